@@ -1,0 +1,11 @@
+# cli: the `rectatlas` executable. Parses options, calls the stages, prints and writes reports;
+# holds no algorithm.
+find_package(CLI11 REQUIRED)
+
+add_executable(rectatlas
+  main.cpp
+  cmd_stats.cpp
+)
+target_include_directories(rectatlas PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(rectatlas PRIVATE rectatlas::core CLI11::CLI11 ra_warnings ra_sanitizers)
+install(TARGETS rectatlas)
