@@ -25,6 +25,8 @@ PolygonSoup parsePly(std::string_view bytes, const std::string& source);
 // glTF 2.0 (.gltf with external or embedded buffers, .glb) through tinygltf: every triangle
 // primitive of every mesh, node transforms applied, kept as triangles; TEXCOORD_0 and NORMAL kept.
 PolygonSoup readGltf(const std::string& path);
+// The same from bytes in memory (binary: a .glb); external buffers resolve next to source.
+PolygonSoup parseGltf(std::string_view bytes, const std::string& source, bool binary);
 
 // Chooses the reader by file extension (case-insensitive): .obj, .ply, .gltf, .glb.
 PolygonSoup readMesh(const std::string& path);
