@@ -167,8 +167,11 @@ TEST(TJunctions, SlitBetweenTwoQuadsAndOne) {
   EXPECT_NEAR(tj[0].t, 0.5, 1e-12);
   const HalfedgeId h(tj[0].edge);
   EXPECT_TRUE(m.isBoundary(h));
-  EXPECT_EQ(m.tail(h).idx, 1u);  // the right quad runs 5 -> 1; its boundary twin 1 -> 5
-  EXPECT_EQ(m.head(h).idx, 5u);
+  // The right quad runs 5 -> 1; its boundary twin 1 -> 5. The slit pinches vertices 1 and 5 (their
+  // faces share no edge), so the halfedge mesh splits each into two fans: compare input ids.
+  EXPECT_EQ(m.originalVertex(m.tail(h)), 1u);
+  EXPECT_EQ(m.originalVertex(m.head(h)), 5u);
+  EXPECT_EQ(m.vertexCount(), 10u);
   // A vertex near but off the line (1e-3 of the length away) is no T-junction.
   s.positions[3].x = 1.002;
   EXPECT_TRUE(findTJunctions(HalfedgeMesh::build(s)).empty());

@@ -87,6 +87,21 @@ TEST(MeshStats, NonManifoldVertexAndComponents) {
   EXPECT_EQ(m.triangles, 3u);
 }
 
+TEST(MeshStats, TJunctionsOnAnEdgeLongerThanTheGridReach) {
+  // A strip of 600 unit quads whose bottom vertices 1..599 lie on the top edge of one 600 x 1
+  // quad. That edge spans 601 cells of the grid (cell = median boundary edge = 1), more than a
+  // grid-only search looks at: all 599 junctions are found by the full scan and marked long.
+  PolygonSoup s = test::grid(600, 1);
+  const uint32_t a = s.vertexCount();
+  s.positions.push_back({0, -1, 0});
+  s.positions.push_back({600, -1, 0});
+  s.addFace({a, a + 1, 600, 0});
+  const MeshStats m = computeMeshStats(s);
+  EXPECT_EQ(m.tjunctions, 599u);
+  EXPECT_EQ(m.tjunctionsOnLongEdges, 599u);
+  EXPECT_EQ(computeMeshStats(test::grid(3, 3)).tjunctions, 0u);
+}
+
 // Corpus agreement. The corpus files are read from ../shared/corpus (RA_SHARED overrides).
 class CorpusStats : public ::testing::TestWithParam<std::string> {};
 
@@ -119,7 +134,6 @@ TEST_P(CorpusStats, AgreesWithMeshstatsPy) {
       {"boundary_loops", "boundary_loops"},
       {"nonmanifold_edges", "nonmanifold_edges"},
       {"nonmanifold_vertices", "nonmanifold_verts"},
-      {"tjunctions", "tjunction_verts"},
       {"components", "components"},
       {"euler", "euler_char"},
       {"degenerate_faces", "degenerate_faces"},
@@ -136,6 +150,12 @@ TEST_P(CorpusStats, AgreesWithMeshstatsPy) {
   for (const auto& [ourKey, pyKey] : keys)
     EXPECT_EQ(ours.at(ourKey).get<int64_t>(), py.at(pyKey).get<int64_t>())
         << GetParam() << ": " << ourKey << " vs meshstats.py " << pyKey;
+  // T-junctions: meshstats.py skips boundary edges whose bounding box spans more than 512 cells of
+  // its grid; rectatlas tests those too (tjunctions_on_long_edges counts what only they give), so
+  // the tool's figure is ours less that part. Only fg_cg57_hd_86k has any (24 of 446).
+  EXPECT_EQ(ours.at("tjunctions").get<int64_t>() - ours.at("tjunctions_on_long_edges").get<int64_t>(),
+            py.at("tjunction_verts").get<int64_t>())
+      << GetParam() << ": tjunctions";
   // The halfedge mesh keeps every face with three distinct corners.
   EXPECT_TRUE(ours.at("halfedge_mesh").at("valid").get<bool>()) << ours["halfedge_mesh"].dump();
   EXPECT_EQ(ours["halfedge_mesh"]["faces"].get<int64_t>(), ours["faces"].get<int64_t>());

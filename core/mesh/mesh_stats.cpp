@@ -224,7 +224,9 @@ MeshStats computeMeshStats(const PolygonSoup& soup) {
     }
   }
 
-  s.tjunctions = countTJunctionVertices(findTJunctions(soup.positions, boundaryEdges));
+  const std::vector<TJunction> junctions = findTJunctions(soup.positions, boundaryEdges);
+  s.tjunctions = countTJunctionVertices(junctions);
+  s.tjunctionsOnLongEdges = countTJunctionVertices(junctions, /*longEdgesOnly=*/true);
   return s;
 }
 
@@ -243,6 +245,7 @@ nlohmann::json toJson(const MeshStats& s) {
       {"nonmanifold_edges", s.nonmanifoldEdges},
       {"nonmanifold_vertices", s.nonmanifoldVertices},
       {"tjunctions", s.tjunctions},
+      {"tjunctions_on_long_edges", s.tjunctionsOnLongEdges},
       {"components", s.components},
       {"euler", s.euler},
       {"degenerate_faces", s.degenerateFaces},

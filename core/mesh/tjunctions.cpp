@@ -9,8 +9,6 @@ namespace rectatlas::core {
 
 namespace {
 
-// Above this many grid cells in an edge's bounding box, scanning all candidates is cheaper.
-constexpr int64_t kMaxCellsPerEdge = 4096;
 constexpr double kEndTolerance = 1e-3;   // of the edge length, at each end
 constexpr double kLineTolerance = 1e-4;  // of the edge length, distance to the line
 
@@ -55,22 +53,24 @@ std::vector<TJunction> findTJunctions(const std::vector<Vec3d>& positions,
     const auto [a, b] = edges[e];
     const Vec3d pa = positions[a], pb = positions[b];
     const Vec3d d = (pb - pa) * (1.0 / len);
+    bool longEdge = false;
     auto test = [&](uint32_t v) {
       if (v == a || v == b) return;
       const Vec3d w = positions[v] - pa;
       const double t = dot(w, d);
       if (t <= kEndTolerance * len || t >= len - kEndTolerance * len) return;
       if (norm(w - d * t) < kLineTolerance * len)
-        out.push_back({v, static_cast<uint32_t>(e), t / len});
+        out.push_back({v, static_cast<uint32_t>(e), t / len, longEdge});
     };
     int64_t lo[3], hi[3], cells = 1;
     for (int i = 0; i < 3; ++i) {
       lo[i] = cellOf(std::min(pa[i], pb[i]));
       hi[i] = cellOf(std::max(pa[i], pb[i]));
-      cells *= std::min<int64_t>(hi[i] - lo[i] + 1, kMaxCellsPerEdge + 1);
-      if (cells > kMaxCellsPerEdge) cells = kMaxCellsPerEdge + 1;
+      cells *= std::min<int64_t>(hi[i] - lo[i] + 1, kGridCellsPerEdge + 1);
+      if (cells > kGridCellsPerEdge) cells = kGridCellsPerEdge + 1;
     }
-    if (cells > kMaxCellsPerEdge) {
+    if (cells > kGridCellsPerEdge) {
+      longEdge = true;
       for (uint32_t v : candidates) test(v);
       continue;
     }
@@ -105,12 +105,15 @@ std::vector<TJunction> findTJunctions(const HalfedgeMesh& mesh) {
   return out;
 }
 
-uint32_t countTJunctionVertices(const std::vector<TJunction>& junctions) {
-  std::vector<uint32_t> vs;
-  vs.reserve(junctions.size());
-  for (const TJunction& j : junctions) vs.push_back(j.vertex);
-  std::sort(vs.begin(), vs.end());
-  return static_cast<uint32_t>(std::unique(vs.begin(), vs.end()) - vs.begin());
+uint32_t countTJunctionVertices(const std::vector<TJunction>& junctions, bool longEdgesOnly) {
+  auto distinct = [&](bool shortOnly) {
+    std::vector<uint32_t> vs;
+    for (const TJunction& j : junctions)
+      if (!shortOnly || !j.longEdge) vs.push_back(j.vertex);
+    std::sort(vs.begin(), vs.end());
+    return static_cast<uint32_t>(std::unique(vs.begin(), vs.end()) - vs.begin());
+  };
+  return longEdgesOnly ? distinct(false) - distinct(true) : distinct(false);
 }
 
 }  // namespace rectatlas::core

@@ -33,6 +33,7 @@ struct MeshStats {
   uint32_t nonmanifoldVertices = 0;   // faces around it form more than one edge-connected fan
   uint32_t inconsistentEdges = 0;     // two faces traverse it in the same direction
   uint32_t tjunctions = 0;            // distinct T-junction vertices (tjunctions.h)
+  uint32_t tjunctionsOnLongEdges = 0; // of these, found only on edges a grid-only search skips
   uint32_t components = 0;
   int64_t euler = 0;                  // vertices - edges + faces
   uint32_t degenerateFaces = 0;

@@ -16,7 +16,13 @@ struct TJunction {
   uint32_t vertex = kInvalidIndex;  // the boundary vertex lying on the edge
   uint32_t edge = kInvalidIndex;    // index into the boundaryEdges argument (or the halfedge)
   double t = 0;                     // position along the edge, in (0, 1)
+  bool longEdge = false;            // the edge spans more than kGridCellsPerEdge grid cells
 };
+
+// Edges whose bounding box covers more grid cells than this are tested against every candidate
+// vertex instead of their cells. A grid-only search (such as ../shared/tools/meshstats.py's,
+// which skips these edges) misses the junctions on them; longEdge marks them.
+inline constexpr int64_t kGridCellsPerEdge = 512;
 
 // Tolerances: the vertex projects strictly inside the edge (t in (1e-3, 1 - 1e-3) of its length)
 // and lies closer than 1e-4 x the edge length to the line. Candidate vertices are the endpoints of
@@ -29,7 +35,8 @@ std::vector<TJunction> findTJunctions(const std::vector<Vec3d>& positions,
 // The same on a halfedge mesh's boundary; TJunction::edge is the boundary halfedge's index.
 std::vector<TJunction> findTJunctions(const HalfedgeMesh& mesh);
 
-// Number of distinct vertices among the junctions.
-uint32_t countTJunctionVertices(const std::vector<TJunction>& junctions);
+// Number of distinct vertices among the junctions; with longEdgesOnly, those found only on long
+// edges.
+uint32_t countTJunctionVertices(const std::vector<TJunction>& junctions, bool longEdgesOnly = false);
 
 }  // namespace rectatlas::core

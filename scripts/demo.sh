@@ -1,0 +1,14 @@
+#!/usr/bin/env bash
+# Sets everything up, builds, and runs the main job on the bundled default scene.
+# Outputs land in out/demo/ (override: scripts/demo.sh [MESH] [OUTDIR]).
+set -euo pipefail
+root=$(cd "$(dirname "$0")/.." && pwd)
+mesh=${1:-$root/scenes/spot_control_mesh.obj}
+out=${2:-$root/out/demo}
+bash "$root/scripts/setup.sh"
+bash "$root/scripts/build.sh" release
+mkdir -p "$out"
+cli="$root/build/release/cli/rectatlas"
+"$cli" stats "$mesh" | tee "$out/stats.txt"
+"$cli" stats --json "$mesh" > "$out/stats.json"
+echo "demo: outputs in $out"

@@ -1,0 +1,36 @@
+#!/usr/bin/env bash
+# Installs every Debian package rectatlas needs to build, test and run. Idempotent: when all are
+# present it changes nothing and asks no server. Run as root (or with sudo available).
+set -euo pipefail
+
+packages=(
+  # toolchain
+  g++ cmake ninja-build pkg-config git
+  clang libclang-rt-14-dev            # sanitizer + libFuzzer build
+  # libraries
+  nlohmann-json3-dev libcli11-dev libtinygltf-dev
+  # tests and benchmarks
+  libgtest-dev libgmock-dev libbenchmark-dev libtinyobjloader-dev
+  python3 python3-numpy python3-scipy python3-pil   # ../shared/tools checkers
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "setup: all ${#packages[@]} packages present"
+  exit 0
+fi
+
+sudo=""
+if [ "$(id -u)" -ne 0 ]; then
+  command -v sudo >/dev/null || { echo "setup: run as root (missing: ${missing[*]})" >&2; exit 1; }
+  sudo="sudo"
+fi
+echo "setup: installing ${missing[*]}"
+export DEBIAN_FRONTEND=noninteractive
+$sudo apt-get update -q
+$sudo apt-get install -y -q --no-install-recommends "${missing[@]}"
