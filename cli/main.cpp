@@ -49,7 +49,7 @@ int main(int argc, char** argv) {
     }
     for (CLI::App* sub : app.get_subcommands({}))
       if (sub->get_name() == helpTopic) {
-        std::printf("%s", sub->help().c_str());
+        std::printf("%s", sub->help("rectatlas").c_str());
         return cli::kExitOk;
       }
     std::fprintf(stderr, "rectatlas: no command '%s'. Run 'rectatlas --help'.\n",
