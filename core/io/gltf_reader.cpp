@@ -54,7 +54,8 @@ Vec3d transformPoint(const Mat4& m, const Vec3d& p) {
 }
 
 // Normals transform by the inverse transpose of the linear part: the cofactor matrix, which is
-// that up to the determinant's factor, removed by normalizing.
+// that times the determinant; normalizing removes the factor but not its sign, so a mirroring
+// transform (negative determinant) negates the result back.
 Vec3d transformNormal(const Mat4& m, const Vec3d& n) {
   Vec3d c0{m[0], m[1], m[2]};
   Vec3d c1{m[4], m[5], m[6]};
@@ -64,7 +65,8 @@ Vec3d transformNormal(const Mat4& m, const Vec3d& n) {
   Vec3d r2 = cross(c0, c1);
   Vec3d t = r0 * n.x + r1 * n.y + r2 * n.z;
   double length = norm(t);
-  return length > 0 ? t * (1 / length) : t;
+  if (dot(c0, r0) < 0) length = -length;  // dot(c0, c1 x c2) is the determinant
+  return length != 0 ? t * (1 / length) : t;
 }
 
 double determinant3(const Mat4& m) {

@@ -308,6 +308,8 @@ class ObjParser {
           failIo(statementLine_, "malformed face corner '" + io::printableToken(corner) + "'");
         }
       }
+      if (vPart.empty())
+        failIo(statementLine_, "malformed face corner '" + io::printableToken(corner) + "'");
       if (degree == 0) {
         cornerHasT = hasT;
         cornerHasN = hasN;
@@ -369,6 +371,10 @@ class ObjParser {
     currentMaterial_ = it->second;
   }
 
+  static std::string plural(std::string_view kind) {
+    return kind == "vertex" ? std::string("vertices") : std::string(kind) + "s";
+  }
+
   void checkForwardReferences() const {
     for (auto [face, line] : forwardFaces_) {
       for (uint32_t c = soup_.faceStart[face]; c < soup_.faceStart[face + 1]; ++c) {
@@ -376,7 +382,7 @@ class ObjParser {
           if (!indices.empty() && indices[c] >= count)
             failInput(line, std::string(kind) + " index " + std::to_string(indices[c] + 1) +
                                 " out of range (the file has " + std::to_string(count) + " " +
-                                kind + (count == 1 ? ")" : "s)"));
+                                (count == 1 ? std::string(kind) : plural(kind)) + ")");
         };
         check(soup_.corners, soup_.positions.size(), "vertex");
         check(soup_.cornerTexcoords, soup_.texcoords.size(), "texcoord");

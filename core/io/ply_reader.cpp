@@ -175,14 +175,14 @@ class PlyParser {
       std::string_view text = bytes_.substr(pos, newline - pos);
       pos = newline + 1;
       if (!text.empty() && text.back() == '\r') text.remove_suffix(1);
-      for (char c : text)
-        if (isBinaryByte(static_cast<unsigned char>(c)))
-          failHeader(line, "unexpected byte " + io::hexByte(static_cast<unsigned char>(c)) +
-                               " in the header (binary data in a text header?)");
       if (line == 1) {
         if (text != "ply") failHeader(1, "not a PLY file (the first line must be 'ply')");
         continue;
       }
+      for (char c : text)
+        if (isBinaryByte(static_cast<unsigned char>(c)))
+          failHeader(line, "unexpected byte " + io::hexByte(static_cast<unsigned char>(c)) +
+                               " in the header (binary data in a text header?)");
       std::vector<std::string_view> w = words(text);
       if (w.empty()) continue;
       if (w[0] == "comment" || w[0] == "obj_info") continue;
@@ -300,14 +300,11 @@ class PlyParser {
         hasNormals_ = seen[static_cast<int>(Role::kNx)] && seen[static_cast<int>(Role::kNy)] &&
                       seen[static_cast<int>(Role::kNz)];
         hasTexcoords_ = seen[static_cast<int>(Role::kU)] && seen[static_cast<int>(Role::kV)];
-        if (e.count > kInvalidIndex - 1)
-          failHeader(e.line, "too many vertices for 32-bit indices");
         vertexCount_ = e.count;
       } else if (e.name == "face") {
         face = &e;
         if (!seen[static_cast<int>(Role::kFaceIndices)])
           failHeader(e.line, "element 'face' has no 'vertex_indices' list property");
-        if (e.count > kInvalidIndex - 1) failHeader(e.line, "too many faces for 32-bit indices");
       }
     }
     if (vertex == nullptr) throw IoError(source_ + ": no 'vertex' element");
@@ -336,6 +333,9 @@ class PlyParser {
                       std::to_string(body_.size()) + " bytes after the header hold at most " +
                       std::to_string(available / each));
       available -= e.count * each;
+      if ((e.name == "vertex" || e.name == "face") && e.count > kInvalidIndex - 1)
+        throw IoError(source_ + ":" + std::to_string(e.line) + ": too many " + e.name +
+                      " elements for 32-bit indices");
     }
   }
 
@@ -405,6 +405,13 @@ class PlyParser {
   void readList(const PlyElement& e, uint64_t i, const PlyProperty& p) {
     int64_t n = readInteger(e, i, p.countType, p.name);
     if (n < 0) failElement(e, i, "negative list length " + std::to_string(n) + " of '" + p.name + "'");
+    if (p.role == Role::kFaceIndices) {
+      if (n == 0) failElementInput(e, i, "face with no vertex indices");
+      if (n > static_cast<int64_t>(kMaxFaceDegree))
+        failElementInput(e, i, "face has " + std::to_string(n) +
+                                   " corners, more than the limit of " +
+                                   std::to_string(kMaxFaceDegree) + " (kMaxFaceDegree)");
+    }
     size_t itemBytes = format_ == Format::kAscii ? 2 : typeSize(p.type);
     // All n items must fit in what is left (the last ascii value needs no separator).
     uint64_t left = format_ == Format::kAscii ? body_.size() - cursor_ + 1 : body_.size() - cursor_;
@@ -417,10 +424,6 @@ class PlyParser {
       }
       return;
     }
-    if (n == 0) failElementInput(e, i, "face with no vertex indices");
-    if (n > static_cast<int64_t>(kMaxFaceDegree))
-      failElementInput(e, i, "face has " + std::to_string(n) + " corners, more than the limit of " +
-                                 std::to_string(kMaxFaceDegree) + " (kMaxFaceDegree)");
     for (int64_t k = 0; k < n; ++k) {
       int64_t v = readInteger(e, i, p.type, p.name);
       if (v < 0 || static_cast<uint64_t>(v) >= vertexCount_)

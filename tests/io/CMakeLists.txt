@@ -1,0 +1,8 @@
+# core/io: readers, writer and the malformed-input contract (tests/io).
+ra_add_test(test_io
+  test_obj.cpp
+  test_ply.cpp
+  test_gltf.cpp
+  test_obj_writer.cpp
+  test_bad_input.cpp
+)
