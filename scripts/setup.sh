@@ -10,7 +10,7 @@ packages=(
   # libraries
   nlohmann-json3-dev libcli11-dev libtinygltf-dev
   # tests and benchmarks
-  libgtest-dev libgmock-dev libbenchmark-dev libtinyobjloader-dev
+  libgtest-dev libgmock-dev libbenchmark-dev libtinyobjloader-dev libopenmesh-dev
   python3 python3-numpy python3-scipy python3-pil   # ../shared/tools checkers
 )
 

@@ -73,62 +73,61 @@ HalfedgeMesh HalfedgeMesh::build(const PolygonSoup& soup, MeshBuildReport* repor
   const uint32_t nFH = static_cast<uint32_t>(keptCorners.size());  // face halfedges
 
   // Face halfedge k runs from corner k to the next corner of its face.
-  std::vector<uint32_t> fhFace(nFH), fhTail(nFH), fhHead(nFH), fhNext(nFH), fhPrev(nFH);
-  for (uint32_t f = 0; f < nF; ++f) {
-    const uint32_t b = keptStart[f], e = keptStart[f + 1], n = e - b;
-    for (uint32_t k = b; k < e; ++k) {
-      const uint32_t kn = b + (k - b + 1) % n, kp = b + (k - b + n - 1) % n;
+  std::vector<uint32_t> fhFace(nFH), fhTail(nFH);
+  for (uint32_t f = 0; f < nF; ++f)
+    for (uint32_t k = keptStart[f]; k < keptStart[f + 1]; ++k) {
       fhFace[k] = f;
       fhTail[k] = soup.corners[keptCorners[k]];
-      fhHead[k] = soup.corners[keptCorners[kn]];
-      fhNext[k] = kn;
-      fhPrev[k] = kp;
     }
-  }
+  auto nextOf = [&](uint32_t k) {
+    return k + 1 == keptStart[fhFace[k] + 1] ? keptStart[fhFace[k]] : k + 1;
+  };
+  auto prevOf = [&](uint32_t k) {
+    return k == keptStart[fhFace[k]] ? keptStart[fhFace[k] + 1] - 1 : k - 1;
+  };
+  auto headOf = [&](uint32_t k) { return fhTail[nextOf(k)]; };
 
-  // 2. Pair face halfedges into edges. Bucket by the smaller endpoint (count / prefix / fill).
+  // 2. Pair face halfedges into edges. Bucket by the smaller endpoint (count / prefix / fill),
+  //    then sort each (small) bucket by the larger endpoint: a run of equal ones is one edge.
   std::vector<uint32_t> bucketStart(nInputV + 1, 0), bucket(nFH);
-  for (uint32_t k = 0; k < nFH; ++k) ++bucketStart[std::min(fhTail[k], fhHead[k]) + 1];
+  for (uint32_t k = 0; k < nFH; ++k) ++bucketStart[std::min(fhTail[k], headOf(k)) + 1];
   std::partial_sum(bucketStart.begin(), bucketStart.end(), bucketStart.begin());
   {
     std::vector<uint32_t> fill(bucketStart.begin(), bucketStart.end() - 1);
-    for (uint32_t k = 0; k < nFH; ++k) bucket[fill[std::min(fhTail[k], fhHead[k])]++] = k;
+    for (uint32_t k = 0; k < nFH; ++k) bucket[fill[std::min(fhTail[k], headOf(k))]++] = k;
   }
   std::vector<uint32_t> partner(nFH, kInvalidIndex);
-  std::vector<uint32_t> group;
-  std::vector<char> grouped(nFH, 0);
+  auto otherEnd = [&](uint32_t k) { return std::max(fhTail[k], headOf(k)); };
   for (uint32_t v = 0; v < nInputV; ++v) {
-    for (uint32_t i = bucketStart[v]; i < bucketStart[v + 1]; ++i) {
-      const uint32_t k = bucket[i];
-      if (grouped[k]) continue;
-      const uint32_t other = std::max(fhTail[k], fhHead[k]);
-      group.clear();
-      for (uint32_t j = i; j < bucketStart[v + 1]; ++j) {
-        const uint32_t kj = bucket[j];
-        if (!grouped[kj] && std::max(fhTail[kj], fhHead[kj]) == other) {
-          grouped[kj] = 1;
-          group.push_back(kj);  // increasing halfedge index: deterministic pairing
+    const auto begin = bucket.begin() + bucketStart[v], end = bucket.begin() + bucketStart[v + 1];
+    // Increasing halfedge index within an edge: deterministic pairing.
+    std::sort(begin, end, [&](uint32_t a, uint32_t b) {
+      const uint32_t oa = otherEnd(a), ob = otherEnd(b);
+      return oa != ob ? oa < ob : a < b;
+    });
+    for (auto run = begin; run != end;) {
+      auto runEnd = run + 1;
+      while (runEnd != end && otherEnd(*runEnd) == otherEnd(*run)) ++runEnd;
+      const uint32_t size = static_cast<uint32_t>(runEnd - run);
+      if (size > 1) {
+        if (size > 2) ++report.nonmanifoldEdges;
+        // Pair each halfedge with the first unpaired opposite one of another face.
+        uint32_t paired = 0;
+        for (auto a = run; a != runEnd; ++a) {
+          if (partner[*a] != kInvalidIndex) continue;
+          for (auto b = a + 1; b != runEnd; ++b)
+            if (partner[*b] == kInvalidIndex && fhTail[*a] != fhTail[*b] &&
+                fhFace[*a] != fhFace[*b]) {
+              partner[*a] = *b, partner[*b] = *a;
+              paired += 2;
+              break;
+            }
         }
+        if (size == 2 && paired == 0 && fhTail[run[0]] == fhTail[run[1]])
+          ++report.inconsistentEdges;
+        report.openedEdgeSides += size - paired;
       }
-      if (group.size() == 1) continue;  // a boundary edge
-      if (group.size() > 2) ++report.nonmanifoldEdges;
-      // Pair each halfedge with the first unpaired opposite one of another face.
-      uint32_t paired = 0;
-      for (size_t a = 0; a < group.size(); ++a) {
-        if (partner[group[a]] != kInvalidIndex) continue;
-        for (size_t b = a + 1; b < group.size(); ++b) {
-          const uint32_t ka = group[a], kb = group[b];
-          if (partner[kb] == kInvalidIndex && fhTail[ka] == fhHead[kb] &&
-              fhFace[ka] != fhFace[kb]) {
-            partner[ka] = kb, partner[kb] = ka;
-            paired += 2;
-            break;
-          }
-        }
-      }
-      if (group.size() == 2 && paired == 0 && fhTail[group[0]] == fhTail[group[1]])
-        ++report.inconsistentEdges;
-      report.openedEdgeSides += static_cast<uint32_t>(group.size()) - paired;
+      run = runEnd;
     }
   }
 
@@ -156,8 +155,8 @@ HalfedgeMesh HalfedgeMesh::build(const PolygonSoup& soup, MeshBuildReport* repor
   for (uint32_t k = 0; k < nFH; ++k) {
     const uint32_t h = fhToHe[k];
     m.heFace_[h] = fhFace[k];
-    m.heNext_[h] = fhToHe[fhNext[k]];
-    m.hePrev_[h] = fhToHe[fhPrev[k]];
+    m.heNext_[h] = fhToHe[nextOf(k)];
+    m.hePrev_[h] = fhToHe[prevOf(k)];
     m.heCorner_[h] = keptCorners[k];
   }
   for (uint32_t f = 0; f < nF; ++f) {
@@ -169,7 +168,7 @@ HalfedgeMesh HalfedgeMesh::build(const PolygonSoup& soup, MeshBuildReport* repor
   //    are linked by an edge: h and twin(prev(h)), both face halfedges leaving the vertex.
   UnionFind fans(nFH);
   for (uint32_t k = 0; k < nFH; ++k) {
-    const uint32_t p = fhPrev[k];
+    const uint32_t p = prevOf(k);
     if (partner[p] != kInvalidIndex) fans.unite(k, partner[p]);
   }
   std::vector<uint32_t> fanVertex(nFH, kInvalidIndex);  // by union-find root

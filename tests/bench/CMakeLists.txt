@@ -1,0 +1,15 @@
+# Benchmarks: built with the tests, run on demand (not registered with CTest).
+
+# bench_mesh: HalfedgeMesh::build against OpenMesh's PolyMesh on the corpus.
+find_package(OpenMesh REQUIRED)
+add_executable(bench_mesh bench_mesh.cpp)
+target_link_libraries(bench_mesh PRIVATE rectatlas::core OpenMeshCore ra_sanitizers)
+target_compile_definitions(bench_mesh PRIVATE RA_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
+                                              _USE_MATH_DEFINES)
+
+# bench_io: every corpus mesh through readMesh; our OBJ reader against tinyobjloader.
+find_package(tinyobjloader REQUIRED)
+add_executable(bench_io bench_io.cpp)
+target_link_libraries(bench_io PRIVATE rectatlas::core tinyobjloader::tinyobjloader_double
+                                       ra_warnings ra_sanitizers)
+target_compile_definitions(bench_io PRIVATE RA_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
