@@ -376,7 +376,9 @@ class ObjParser {
   }
 
   void checkForwardReferences() const {
-    for (auto [face, line] : forwardFaces_) {
+    for (const auto& forward : forwardFaces_) {
+      uint32_t face = forward.first;
+      size_t line = forward.second;  // a plain variable: lambdas cannot capture bindings in C++20
       for (uint32_t c = soup_.faceStart[face]; c < soup_.faceStart[face + 1]; ++c) {
         auto check = [&](const std::vector<uint32_t>& indices, size_t count, const char* kind) {
           if (!indices.empty() && indices[c] >= count)
