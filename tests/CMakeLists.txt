@@ -19,6 +19,7 @@ ra_add_test(test_stats test_stats.cpp)
 add_dependencies(test_stats rectatlas)
 
 add_subdirectory(io)
+add_subdirectory(layout)
 add_subdirectory(bench)
 if(RA_FUZZ)
   add_subdirectory(fuzz)

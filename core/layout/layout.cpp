@@ -1,0 +1,183 @@
+// The layout stage's entry point (paper §3): refinement, motorcycles, patches, and the reports.
+#include "rectatlas/core/layout.h"
+
+#include <algorithm>
+#include <chrono>
+#include <nlohmann/json.hpp>
+
+namespace rectatlas::core {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double secondsSince(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+std::vector<uint8_t> tracedEdges(const layout::MotorcycleGraph& g) {
+  std::vector<uint8_t> traced(g.edgeMotorcycle.size());
+  for (size_t e = 0; e < traced.size(); ++e) traced[e] = g.edgeMotorcycle[e] != kInvalidIndex;
+  return traced;
+}
+
+}  // namespace
+
+LayoutResult computeLayout(const HalfedgeMesh& mesh, const LayoutOptions& options) {
+  const auto start = Clock::now();
+  LayoutResult R;
+  R.mode = options.mode;
+  auto t0 = Clock::now();
+  R.layoutMesh = layout::refineForLayout(mesh, options.refinement);
+  R.seconds.refinement = secondsSince(t0);
+  const HalfedgeMesh& m = R.layoutMesh.mesh();
+
+  std::vector<uint8_t> fullSpawn;
+  layout::MotorcycleGraphOptions mcg = options.motorcycles;
+  for (uint32_t round = 0;; ++round) {
+    t0 = Clock::now();
+    R.graph = layout::traceMotorcycleGraph(m, mcg, fullSpawn.empty() ? nullptr : &fullSpawn);
+    R.seconds.motorcycles += secondsSince(t0);
+    t0 = Clock::now();
+    R.patches = layout::extractPatches(R.layoutMesh, tracedEdges(R.graph));
+    R.seconds.patches += secondsSince(t0);
+    if (R.patches.nonRectangularPatches() == 0 || !mcg.reducedSpawning) break;
+    if (round == options.maxRespawnRounds) {
+      mcg.reducedSpawning = false;  // last resort: every motorcycle at every irregular vertex
+      R.fallbacks.fullSpawning = 1;
+      continue;
+    }
+    // Restore the omitted motorcycles of every vertex on a non-rectangular patch's loops.
+    if (fullSpawn.empty()) fullSpawn.assign(m.vertexCount(), 0);
+    bool changed = false;
+    const layout::PatchLayout& P = R.patches;
+    for (const layout::Patch& p : P.patches) {
+      if (p.rectangular()) continue;
+      for (uint32_t l = p.firstLoop; l < p.firstLoop + p.loopCount; ++l)
+        for (uint32_t k = P.loops[l].first; k < P.loops[l].first + P.loops[l].count; ++k) {
+          const uint32_t v = m.tail(HalfedgeId(P.loopHalfedges[k])).idx;
+          if (R.graph.vertexOmitted[v] && !fullSpawn[v]) fullSpawn[v] = 1, changed = true;
+        }
+    }
+    if (!changed) break;  // nothing left to restore there: keep this graph
+    ++R.fallbacks.respawnRounds;
+  }
+  R.seconds.total = secondsSince(start);
+  return R;
+}
+
+nlohmann::json layoutReportJson(const LayoutResult& R) {
+  const std::string problem = R.validate();
+  const layout::PatchLayout& P = R.patches;
+  const layout::MotorcycleGraphReport& g = R.graph.report;
+  const layout::RefinementReport& ref = R.layoutMesh.report;
+  uint32_t open = 0, tNodes = 0;
+  for (const layout::Patch& p : P.patches) open += p.open, tNodes += p.tNodes;
+  nlohmann::json j;
+  j["valid"] = problem.empty();
+  if (!problem.empty()) j["problem"] = problem;
+  j["mode"] = "mcg";
+  j["faces"] = R.layoutMesh.input->faceCount();
+  j["layout_faces"] = R.layoutMesh.mesh().faceCount();
+  j["patches"] = R.patchCount();
+  j["mcg_patches"] = R.patchCount();  // the same run: this mode is the original MCG
+  j["open_patches"] = open;
+  j["nonrectangular_open_patches"] = P.nonRectangularPatches();
+  j["singularities"] = g.singularities;
+  j["singularities_interior"] = g.irregularInterior;
+  j["singularities_boundary"] = g.irregularBoundary;
+  j["artificial_singularities"] = g.artificialSingularities;
+  j["motorcycles"] = g.motorcycles;
+  j["omitted_motorcycles"] = g.omittedMotorcycles;
+  j["collisions"] = {{"head_on", g.headOnCollisions},
+                     {"lateral", g.lateralCollisions},
+                     {"boundary", g.boundaryStops}};
+  j["traced_edges"] = g.tracedEdges;
+  j["arcs"] = P.arcs.size();
+  j["t_nodes"] = tNodes;
+  j["cc_edges_kept"] = P.ccEdgesKept;
+  j["split_faces"] = P.splitOriginalFaces;
+  j["refinement"] = {{"refined", ref.refined},
+                     {"non_quad_faces", ref.nonQuadFaces},
+                     {"tjunctions", ref.tjunctions},
+                     {"tjunction_corners", ref.tjunctionCorners},
+                     {"tjunctions_skipped", ref.tjunctionsSkipped},
+                     {"slit_sides_closed", ref.slitSidesClosed},
+                     {"slit_sides_open", ref.slitSidesOpen},
+                     {"split_vertices", ref.build.splitVertices}};
+  j["fallbacks"] = nlohmann::json::object();
+  if (R.fallbacks.respawnRounds) j["fallbacks"]["respawn"] = R.fallbacks.respawnRounds;
+  if (R.fallbacks.fullSpawning) j["fallbacks"]["full_spawning"] = R.fallbacks.fullSpawning;
+  j["seconds"] = {{"refinement", R.seconds.refinement},
+                  {"motorcycles", R.seconds.motorcycles},
+                  {"patches", R.seconds.patches},
+                  {"total", R.seconds.total}};
+  return j;
+}
+
+nlohmann::json layoutJson(const LayoutResult& R) {
+  const layout::LayoutMesh& lm = R.layoutMesh;
+  const HalfedgeMesh& in = *lm.input;
+  const HalfedgeMesh& m = lm.mesh();
+  const layout::PatchLayout& P = R.patches;
+  auto vertexJson = [&](VertexId v) -> nlohmann::json {
+    const uint32_t s = lm.source(v);
+    switch (lm.kind(v)) {
+      case layout::RefinedVertexKind::Original: return in.originalVertex(VertexId(s));
+      case layout::RefinedVertexKind::EdgePoint: {
+        const HalfedgeId h = HalfedgeMesh::halfedge(EdgeId(s));
+        return {{"edge", {in.originalVertex(in.tail(h)), in.originalVertex(in.head(h))}}};
+      }
+      case layout::RefinedVertexKind::FacePoint: return {{"face", in.originalFace(FaceId(s))}};
+    }
+    return nullptr;
+  };
+  nlohmann::json arcs = nlohmann::json::array();
+  for (const layout::Arc& a : P.arcs) {
+    nlohmann::json vs = nlohmann::json::array();
+    for (uint32_t k = a.first; k < a.first + a.count; ++k) {
+      const HalfedgeId h(P.arcHalfedges[k]);
+      if (k == a.first) vs.push_back(vertexJson(m.tail(h)));
+      // Without CC edges an edge point is the midpoint of its neighbours: leave it out.
+      if (a.ccEdges || lm.kind(m.head(h)) == layout::RefinedVertexKind::Original ||
+          k + 1 == a.first + a.count)
+        vs.push_back(vertexJson(m.head(h)));
+    }
+    arcs.push_back({{"vertices", vs}, {"cc_edges", a.ccEdges}, {"closed", a.closed}});
+  }
+  nlohmann::json patches = nlohmann::json::array();
+  for (uint32_t p = 0; p < P.patches.size(); ++p) {
+    const layout::Patch& patch = P.patches[p];
+    nlohmann::json faces = nlohmann::json::array(), partial = nlohmann::json::array();
+    for (uint32_t i = patch.firstFace; i < patch.firstFace + patch.faceCount; ++i) {
+      const FaceId f(P.faces[i]);
+      const uint32_t o = lm.originFace(f);
+      if (P.originalFacePatch[o] == layout::kSplitFace) {
+        partial.push_back({in.originalFace(FaceId(o)),
+                           in.originalVertex(VertexId(lm.faceCorner[f.idx]))});
+      } else {
+        faces.push_back(in.originalFace(FaceId(o)));  // once per refined quad; made unique below
+      }
+    }
+    std::sort(faces.begin(), faces.end());
+    faces.erase(std::unique(faces.begin(), faces.end()), faces.end());
+    nlohmann::json corners = nlohmann::json::array(), sides = nlohmann::json::array();
+    for (uint32_t c = patch.firstCorner; c < patch.firstCorner + patch.cornerCount; ++c)
+      corners.push_back(vertexJson(VertexId(P.corners[c])));
+    for (uint32_t s = patch.firstSide; s < patch.firstSide + patch.sideCount; ++s) {
+      nlohmann::json side = nlohmann::json::array();
+      const layout::PatchSide& ps = P.sides[s];
+      for (uint32_t i = ps.firstArc; i < ps.firstArc + ps.arcCount; ++i)
+        side.push_back({{"arc", P.sideArcs[i] / 2}, {"reversed", bool(P.sideArcs[i] & 1)}});
+      sides.push_back(side);
+    }
+    nlohmann::json jp = {{"faces", faces},     {"corners", corners},
+                         {"sides", sides},     {"open", patch.open},
+                         {"loops", patch.loopCount}, {"t_nodes", patch.tNodes}};
+    if (!partial.empty()) jp["partial_faces"] = partial;
+    patches.push_back(jp);
+  }
+  return {{"mode", "mcg"},     {"refined", lm.refined()}, {"patches", patches},
+          {"arcs", arcs},      {"input_faces", in.faceCount()}};
+}
+
+}  // namespace rectatlas::core

@@ -1,0 +1,2 @@
+# core/layout: refinement, motorcycle graph, patches (paper §3.1, §3.5, §3.9-3.10).
+ra_add_test(test_layout test_layout.cpp)
