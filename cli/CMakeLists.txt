@@ -4,6 +4,7 @@ find_package(CLI11 REQUIRED)
 
 add_executable(rectatlas
   main.cpp
+  cmd_layout.cpp
   cmd_stats.cpp
 )
 target_include_directories(rectatlas PRIVATE ${PROJECT_SOURCE_DIR})

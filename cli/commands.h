@@ -20,5 +20,6 @@ struct Command {
 };
 
 Command addStatsCommand(CLI::App& app);
+Command addLayoutCommand(CLI::App& app);
 
 }  // namespace rectatlas::cli

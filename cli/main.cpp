@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
 
   const std::vector<cli::Command> commands = {
       cli::addStatsCommand(app),
+      cli::addLayoutCommand(app),
   };
 
   std::string helpTopic;

@@ -1,0 +1,97 @@
+// `rectatlas layout IN [--report R.json] [-o layout.json] [-v] [--layout mcg]`: the T-layout of a
+// mesh (paper §3) with its report. Exit code 2 when the layout fails validate().
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "cli/commands.h"
+#include "rectatlas/core/errors.h"
+#include "rectatlas/core/halfedge_mesh.h"
+#include "rectatlas/core/io.h"
+#include "rectatlas/core/layout.h"
+
+namespace rectatlas::cli {
+
+namespace {
+
+struct LayoutCommandOptions {
+  std::string input;
+  std::string report;  // empty: print the report to stdout
+  std::string output;
+  std::string mode = "mcg";
+  bool verbose = false;
+};
+
+void writeJson(const nlohmann::json& j, const std::string& path) {
+  std::ofstream f(path, std::ios::binary);
+  if (!f) throw core::IoError(path + ": cannot open for writing");
+  f << j.dump(1) << '\n';
+  if (!f) throw core::IoError(path + ": write failed");
+}
+
+int runLayout(const LayoutCommandOptions& o) {
+  using namespace core;
+  using Clock = std::chrono::steady_clock;
+  LayoutOptions options;
+  options.mode = LayoutMode::Mcg;  // the only mode so far; CLI11 rejects any other value
+
+  auto t0 = Clock::now();
+  const PolygonSoup soup = readMesh(o.input);
+  const HalfedgeMesh mesh = HalfedgeMesh::build(soup);
+  const double readSeconds = std::chrono::duration<double>(Clock::now() - t0).count();
+  if (o.verbose)
+    std::fprintf(stderr, "read %s: %u faces, %u vertices (%.3f s)\n", o.input.c_str(),
+                 mesh.faceCount(), mesh.vertexCount(), readSeconds);
+
+  const LayoutResult result = computeLayout(mesh, options);
+  nlohmann::json report = layoutReportJson(result);
+  report["file"] = o.input;
+  report["file_faces"] = soup.faceCount();
+  report["seconds"]["read"] = readSeconds;
+  if (o.verbose) {
+    const auto& s = result.seconds;
+    std::fprintf(stderr,
+                 "refinement %.3f s (%s, %u layout faces), motorcycles %.3f s (%u), patches %.3f s "
+                 "(%u), total %.3f s\n",
+                 s.refinement, result.layoutMesh.refined() ? "refined" : "as is",
+                 result.layoutMesh.mesh().faceCount(), s.motorcycles,
+                 result.graph.report.motorcycles, s.patches, result.patchCount(), s.total);
+  }
+  if (o.report.empty())
+    std::printf("%s\n", report.dump(1).c_str());
+  else
+    writeJson(report, o.report);
+  if (!o.output.empty()) writeJson(layoutJson(result), o.output);
+  if (!report["valid"].get<bool>()) {
+    std::fprintf(stderr, "rectatlas: layout of %s is invalid: %s\n", o.input.c_str(),
+                 report["problem"].get<std::string>().c_str());
+    return kExitCheckFailed;
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+Command addLayoutCommand(CLI::App& app) {
+  auto options = std::make_shared<LayoutCommandOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "layout",
+      "T-layout of a mesh (paper section 3): patches that are topological rectangles, their\n"
+      "corners, sides and arcs. --layout mcg is the original motorcycle graph (Eppstein et al.\n"
+      "2008) after one virtual Catmull-Clark step where the mesh is not conforming pure-quad.\n"
+      "Exit code 2 when the layout fails its validation.");
+  cmd->add_option("input", options->input, "mesh file (.obj, .ply, .gltf, .glb)")->required();
+  cmd->add_option("--report", options->report,
+                  "write the JSON report here (default: print it to stdout)");
+  cmd->add_option("-o,--output", options->output,
+                  "write the layout (patches, corners, sides, arcs) as JSON here");
+  cmd->add_option("--layout", options->mode, "layout mode: mcg (gmcg arrives with fenced regions)")
+      ->check(CLI::IsMember({"mcg"}));
+  cmd->add_flag("-v,--verbose", options->verbose, "print stage timings to stderr");
+  return {cmd, [options] { return runLayout(*options); }};
+}
+
+}  // namespace rectatlas::cli
