@@ -13,3 +13,8 @@ add_executable(bench_io bench_io.cpp)
 target_link_libraries(bench_io PRIVATE rectatlas::core tinyobjloader::tinyobjloader_double
                                        ra_warnings ra_sanitizers)
 target_compile_definitions(bench_io PRIVATE RA_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
+
+# bench_layout: MCG layout of every corpus mesh (faces, patches, singularities, seconds).
+add_executable(bench_layout bench_layout.cpp)
+target_link_libraries(bench_layout PRIVATE rectatlas::core ra_warnings ra_sanitizers)
+target_compile_definitions(bench_layout PRIVATE RA_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
