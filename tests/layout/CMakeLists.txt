@@ -1,2 +1,3 @@
 # core/layout: refinement, motorcycle graph, patches (paper §3.1, §3.5, §3.9-3.10).
 ra_add_test(test_layout test_layout.cpp)
+add_dependencies(test_layout rectatlas)

@@ -3,7 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
 #include <string>
 
 #include "../mesh_builders.h"
@@ -333,6 +336,41 @@ TEST(LayoutCorpus, EveryMeshIsValid) {
     for (uint32_t o : r.patches.originalFacePatch)
       EXPECT_TRUE(o < r.patchCount() || o == layout::kSplitFace);
   }
+}
+
+// The command writes the report with the keys issue 3 asks for, and the layout file.
+TEST(LayoutCli, ReportAndLayoutFiles) {
+  const std::filesystem::path mesh = std::filesystem::path(RA_SHARED_DIR) / "corpus" / "suzanne.obj";
+  if (!std::filesystem::exists(mesh)) GTEST_SKIP() << "no corpus mesh " << mesh;
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "rectatlas_test_layout";
+  std::filesystem::create_directories(dir);
+  const std::string report = (dir / "r.json").string(), out = (dir / "layout.json").string();
+  const std::string cmd = std::string(RA_CLI) + " layout " + mesh.string() + " --report " + report +
+                          " -o " + out + " --layout mcg";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  const nlohmann::json r = nlohmann::json::parse(std::ifstream(report));
+  for (const char* key : {"valid", "faces", "patches", "mcg_patches", "singularities", "motorcycles",
+                          "cc_edges_kept", "fallbacks", "seconds"})
+    EXPECT_TRUE(r.contains(key)) << key;
+  EXPECT_TRUE(r["valid"].get<bool>());
+  EXPECT_EQ(r["faces"].get<uint32_t>(), 500u);
+  EXPECT_EQ(r["patches"], r["mcg_patches"]);
+  EXPECT_TRUE(r["fallbacks"].is_object() && r["fallbacks"].empty());
+  const nlohmann::json l = nlohmann::json::parse(std::ifstream(out));
+  EXPECT_EQ(l["patches"].size(), r["patches"].get<size_t>());
+  // Every input face appears once, whole or as the refined quads of a split face.
+  std::vector<uint32_t> seen(500, 0);
+  for (const auto& p : l["patches"]) {
+    EXPECT_EQ(p["corners"].size(), 4u);
+    for (const auto& f : p["faces"]) ++seen[f.get<uint32_t>()];
+    if (p.contains("partial_faces"))
+      for (const auto& pf : p["partial_faces"]) seen[pf[0].get<uint32_t>()] = 1;
+  }
+  EXPECT_EQ(std::count(seen.begin(), seen.end(), 1u), 500);
+  // An unknown mode is refused before any work.
+  EXPECT_NE(std::system((std::string(RA_CLI) + " layout " + mesh.string() +
+                         " --layout gmcg --report " + report + " 2>/dev/null").c_str()),
+            0);
 }
 
 }  // namespace
