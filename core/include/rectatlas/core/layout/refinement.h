@@ -10,7 +10,9 @@
 // (motorcycles, patches, and the fenced regions still to come) then walks one ordinary halfedge
 // mesh with one set of navigation rules, and HalfedgeMesh::build already splits whatever
 // non-manifold spot the slit closing could create. The price is memory, about 4x the input's faces
-// (each quad becomes 4), paid only for meshes that are not conforming pure-quad. The refinement
+// (each quad becomes 4), paid only for meshes that are not conforming pure-quad. Closing a slit
+// leaves the edge point of its long edge and the second copy of each slit end vertex unreferenced:
+// they stay as isolated vertices of the layout mesh, which every stage skips. The refinement
 // is undone at the end (§3.10, patches.h) by dissolving every CC edge no motorcycle used and by
 // reporting patches in terms of original faces (faceOrigin below).
 #pragma once
