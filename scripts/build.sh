@@ -8,10 +8,10 @@ flavour=${1:-release}
 jobs=${RA_JOBS:-$(nproc)}
 case "$flavour" in
   release)
-    cmake -S "$root" -B "$root/build/release" -G Ninja -DCMAKE_BUILD_TYPE=Release -DRA_WERROR=ON ;;
+    cmake -S "$root" -B "$root/build/release" -G Ninja -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS= -DRA_WERROR=ON ;;
   sanitize)
     CC=clang CXX=clang++ cmake -S "$root" -B "$root/build/sanitize" -G Ninja \
-      -DCMAKE_BUILD_TYPE=RelWithDebInfo -DRA_WERROR=ON -DRA_SANITIZE=ON -DRA_FUZZ=ON ;;
+      -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS= -DRA_WERROR=ON -DRA_SANITIZE=ON -DRA_FUZZ=ON ;;
   *) echo "usage: $0 release|sanitize" >&2; exit 1 ;;
 esac
 cmake --build "$root/build/$flavour" -j "$jobs"

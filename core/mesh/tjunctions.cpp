@@ -50,7 +50,7 @@ std::vector<TJunction> findTJunctions(const std::vector<Vec3d>& positions,
   for (size_t e = 0; e < edges.size(); ++e) {
     const double len = lengths[e];
     if (len == 0) continue;
-    const auto [a, b] = edges[e];
+    const uint32_t a = edges[e].first, b = edges[e].second;  // (clang 14: no captured bindings)
     const Vec3d pa = positions[a], pb = positions[b];
     const Vec3d d = (pb - pa) * (1.0 / len);
     bool longEdge = false;
