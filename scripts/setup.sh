@@ -12,6 +12,8 @@ packages=(
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev libtinyobjloader-dev libopenmesh-dev
   python3 python3-numpy python3-scipy python3-pil   # ../shared/tools checkers
+  # render/ and shaders/: headless Vulkan on Mesa lavapipe, GLSL -> SPIR-V, images
+  libvulkan-dev mesa-vulkan-drivers glslang-tools vulkan-validationlayers vulkan-tools libglm-dev libopenimageio-dev
 )
 
 missing=()
