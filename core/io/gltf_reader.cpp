@@ -28,10 +28,14 @@ namespace rectatlas::core {
 
 namespace {
 
-// Bound on the corners one file may produce. Node instancing multiplies a mesh, so a small file
-// could otherwise ask for unbounded memory; 2^26 corners (22M triangles) is far above any mesh
-// rectatlas targets.
+// Bounds on the corners (and vertices) one file may produce. Node instancing multiplies a mesh,
+// so a small file could otherwise ask for gigabytes. Without instancing every corner takes at
+// least one byte of buffer data (an unsigned-byte index), so a file may produce up to
+// kCornersPerBufferByte corners per buffer byte (modest instancing) plus kBaseCorners, and never
+// more than kMaxGltfCorners (22M triangles, far above any mesh rectatlas targets).
 constexpr uint64_t kMaxGltfCorners = uint64_t{1} << 26;
+constexpr uint64_t kBaseCorners = uint64_t{1} << 20;
+constexpr uint64_t kCornersPerBufferByte = 8;
 
 using Mat4 = std::array<double, 16>;  // column-major, as glTF stores it
 
@@ -169,6 +173,9 @@ class GltfConverter {
   }
 
   PolygonSoup convert() {
+    uint64_t bufferBytes = 0;
+    for (const tinygltf::Buffer& b : model_.buffers) bufferBytes += b.data.size();
+    cornerLimit_ = std::min(kMaxGltfCorners, kBaseCorners + kCornersPerBufferByte * bufferBytes);
     collectInstances();
     // Attributes are kept only when every triangle primitive has them.
     keepNormals_ = keepTexcoords_ = !instances_.empty();
@@ -359,10 +366,11 @@ class GltfConverter {
     }
     if (cornerCount % 3 != 0)
       fail(where + ": " + std::to_string(cornerCount) + " corners is not a multiple of 3");
-    if (soup_.corners.size() + cornerCount > kMaxGltfCorners ||
-        soup_.positions.size() + positions.count > kMaxGltfCorners)
-      fail(where + ": more than " + std::to_string(kMaxGltfCorners) +
-           " corners in all (the reader's limit)");
+    if (soup_.corners.size() + cornerCount > cornerLimit_ ||
+        soup_.positions.size() + positions.count > cornerLimit_)
+      fail(where + ": more than " + std::to_string(cornerLimit_) +
+           " corners in all (the reader's limit for this file's " +
+           "buffer size; node instancing multiplies meshes)");
 
     uint32_t base = static_cast<uint32_t>(soup_.positions.size());
     for (size_t i = 0; i < positions.count; ++i) {
@@ -411,6 +419,7 @@ class GltfConverter {
   const std::string& source_;
   std::vector<Instance> instances_;
   std::vector<bool> visited_;
+  uint64_t cornerLimit_ = 0;
   bool keepNormals_ = false;
   bool keepTexcoords_ = false;
   PolygonSoup soup_;

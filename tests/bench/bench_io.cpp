@@ -96,6 +96,25 @@ int main(int argc, char** argv) {
     std::printf("all OBJ files: ours %.4f s, tinyobjloader %.4f s, tinyobjloader/ours = %.2fx\n",
                 oursObj, theirsObj, theirsObj / oursObj);
   if (!largest.empty())
-    std::printf("largest: %s, %zu faces in %.4f s\n", largest.c_str(), largestFaces, largestSeconds);
+    std::printf("most faces: %s, %zu faces in %.4f s\n", largest.c_str(), largestFaces,
+                largestSeconds);
+
+  // The largest meshes again as OBJ (written by writeObj, 9 significant digits): what the OBJ
+  // reader does on a file of that size, against tinyobjloader.
+  for (const char* name : {"vox_armadillo_225k.ply", "fg_cg57_hd_86k.ply"}) {
+    std::filesystem::path ply = std::filesystem::path(dir) / name;
+    if (!std::filesystem::exists(ply)) continue;
+    std::string obj = (std::filesystem::temp_directory_path() /
+                       (std::string("bench_io_") + name + ".obj")).string();
+    rectatlas::core::writeObj(rectatlas::core::readMesh(ply.string()), obj);
+    size_t faces = 0;
+    double ours = bestSeconds(repeats, [&] { faces = rectatlas::core::readObj(obj).faceCount(); });
+    double theirs = bestSeconds(repeats, [&] { tinyobjFaces(obj); });
+    std::printf("%s as OBJ (%.1f MB): %zu faces in %.4f s (%.0f faces/s), tinyobjloader %.4f s, "
+                "ratio %.2fx\n",
+                name, std::filesystem::file_size(obj) / 1e6, faces, ours, faces / ours, theirs,
+                theirs / ours);
+    std::filesystem::remove(obj);
+  }
   return failures == 0 ? 0 : 1;
 }
