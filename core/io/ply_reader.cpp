@@ -354,7 +354,11 @@ class PlyParser {
       soup_.corners.reserve(e.count * 3);
     }
     if (format_ != Format::kAscii && !isVertex && !isFace && fixedSize(e)) {
-      size_t size = minimumBytes(e);  // checked against the file size already
+      // The header check assumed the minimum size of earlier elements; their lists may have
+      // taken more, so what is left is checked again.
+      size_t size = minimumBytes(e);
+      uint64_t fit = (body_.size() - cursor_) / size;
+      if (e.count > fit) failTruncated(e, fit);
       cursor_ += e.count * size;
       return;
     }

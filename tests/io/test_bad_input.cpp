@@ -236,6 +236,21 @@ TEST(BadInput, PlyHeaderCountsLie) {
                        {"list.ply: truncated: vertex 0 of 3 ends past the end of the file"});
 }
 
+TEST(BadInput, PlySkippedElementAfterLongListsIsTruncated) {
+  // The header check counts one count byte per list; the lists here are longer, so the skipped
+  // fixed-size element after them no longer fits and must be reported, not read past the end.
+  std::string s = "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\n"
+                  "property float y\nproperty float z\nelement face 1\n"
+                  "property list uchar int vertex_indices\nelement extra 10\nproperty int a\n"
+                  "end_header\n";
+  for (int i = 0; i < 9; ++i) putLe(s, 0.0f);
+  putLe(s, uint8_t{3});
+  for (int k = 0; k < 3; ++k) putLe(s, int32_t{k});
+  s.append(30, '\0');  // 40 bytes are announced for 'extra'; 30 are there
+  expectError<IoError>([&] { parsePly(s, "skip.ply"); },
+                       {"skip.ply: truncated: extra 7 of 10 ends past the end of the file"});
+}
+
 // ---- files ----
 
 TEST(BadInput, UnknownExtension) {
