@@ -1,0 +1,20 @@
+# render: headless Vulkan (Mesa lavapipe in CI) = core + Vulkan. Offscreen float targets, texture
+# upload and MIP chains, the seam-verification passes of DESIGN.md, image diff and PNG output.
+find_package(Vulkan REQUIRED)
+find_package(glm REQUIRED)
+
+# Vulkan structs are written `VkFooCreateInfo info{VK_STRUCTURE_TYPE_...};` so that sType can never
+# be forgotten and every other member is zero; -Wextra would flag each such line. Linked after
+# ra_warnings so that the flag follows -Wextra on the command line (clang honours the last one).
+add_library(ra_vulkan_style INTERFACE)
+target_compile_options(ra_vulkan_style INTERFACE -Wno-missing-field-initializers)
+
+add_library(rectatlas_render STATIC
+  context.cpp
+  resources.cpp
+)
+add_library(rectatlas::render ALIAS rectatlas_render)
+target_include_directories(rectatlas_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(rectatlas_render
+  PUBLIC rectatlas::core Vulkan::Vulkan glm::glm
+  PRIVATE ra_warnings ra_vulkan_style ra_sanitizers)
