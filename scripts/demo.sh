@@ -11,4 +11,5 @@ mkdir -p "$out"
 cli="$root/build/release/cli/rectatlas"
 "$cli" stats "$mesh" | tee "$out/stats.txt"
 "$cli" stats --json "$mesh" > "$out/stats.json"
+"$cli" layout "$mesh" --report "$out/layout_report.json" -o "$out/layout.json" -v
 echo "demo: outputs in $out"
