@@ -3,6 +3,7 @@ find_package(TinyGLTF REQUIRED)
 
 add_library(rectatlas_core STATIC
   io/gltf_reader.cpp
+  io/gltf_writer.cpp
   io/obj_reader.cpp
   io/obj_writer.cpp
   io/ply_reader.cpp

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# Installs every Debian package rectatlas needs to build, test and run. Idempotent: when all are
-# present it changes nothing and asks no server. Run as root (or with sudo available).
+# Installs every Debian package rectatlas needs to build, test and run, and the npm packages of
+# tests/js from their lock file. Idempotent: when everything is present it changes nothing and
+# asks no server. Run as root (or with sudo available).
 set -euo pipefail
 
 packages=(
@@ -12,9 +13,22 @@ packages=(
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev libtinyobjloader-dev libopenmesh-dev
   python3 python3-numpy python3-scipy python3-pil   # ../shared/tools checkers
+  nodejs                              # tests/js: the Khronos glTF validator
   # render/ and shaders/: headless Vulkan on Mesa lavapipe, GLSL -> SPIR-V, images
   libvulkan-dev mesa-vulkan-drivers glslang-tools vulkan-validationlayers vulkan-tools libglm-dev libopenimageio-dev
 )
+
+root=$(cd "$(dirname "$0")/.." && pwd)
+
+# The npm packages of tests/js, installed from its lock file when it changed since the last run.
+install_npm() {
+  local js="$root/tests/js"
+  if ! cmp -s "$js/package-lock.json" "$js/node_modules/.rectatlas-lock" 2>/dev/null; then
+    echo "setup: npm ci in tests/js"
+    (cd "$js" && npm ci --no-audit --no-fund --loglevel=error)
+    cp "$js/package-lock.json" "$js/node_modules/.rectatlas-lock"
+  fi
+}
 
 missing=()
 for p in "${packages[@]}"; do
@@ -24,6 +38,7 @@ for p in "${packages[@]}"; do
 done
 if [ ${#missing[@]} -eq 0 ]; then
   echo "setup: all ${#packages[@]} packages present"
+  install_npm
   exit 0
 fi
 
@@ -36,3 +51,4 @@ echo "setup: installing ${missing[*]}"
 export DEBIAN_FRONTEND=noninteractive
 $sudo apt-get update -q
 $sudo apt-get install -y -q --no-install-recommends "${missing[@]}"
+install_npm

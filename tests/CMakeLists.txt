@@ -20,6 +20,7 @@ add_dependencies(test_stats rectatlas)
 
 add_subdirectory(io)
 add_subdirectory(layout)
+add_subdirectory(export)
 add_subdirectory(render)
 add_subdirectory(bench)
 if(RA_FUZZ)
