@@ -9,7 +9,7 @@ packages=(
   g++ cmake ninja-build pkg-config git
   clang libclang-rt-14-dev            # sanitizer + libFuzzer build
   # libraries
-  nlohmann-json3-dev libcli11-dev libtinygltf-dev
+  nlohmann-json3-dev libcli11-dev libtinygltf-dev libeigen3-dev coinor-libcbc-dev zlib1g-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev libtinyobjloader-dev libopenmesh-dev
   python3 python3-numpy python3-scipy python3-pil   # ../shared/tools checkers
