@@ -1,6 +1,7 @@
 // glTF export: what is written reads back exactly, passes the Khronos glTF validator (npm
-// gltf-validator, tests/js) with no error and no warning, and bad meshes are refused with a
-// message. A must-fail case proves the validator check can fail.
+// gltf-validator, tests/js) with no error and no warning, loads in three.js' GLTFLoader (npm
+// three) with its maps, and bad meshes are refused with a message. Must-fail cases prove that
+// both the validator check and the client check can fail.
 #include <gtest/gtest.h>
 
 #include <array>
@@ -26,9 +27,10 @@ struct Validation {
   nlohmann::json summary;
 };
 
-// Runs tests/js/validate_gltf.mjs (needs `npm ci` in tests/js, which scripts/setup.sh does).
-Validation validate(const fs::path& file) {
-  const std::string cmd = "node '" + std::string(RA_SOURCE_DIR) + "/tests/js/validate_gltf.mjs' '" +
+// Runs a node script of tests/js on a file (needs `npm ci` in tests/js, which scripts/setup.sh
+// does) and parses the JSON line it prints.
+Validation runNode(const char* script, const fs::path& file) {
+  const std::string cmd = "node '" + std::string(RA_SOURCE_DIR) + "/tests/js/" + script + "' '" +
                           file.string() + "' 2>&1";
   std::string out;
   FILE* pipe = popen(cmd.c_str(), "r");
@@ -41,9 +43,33 @@ Validation validate(const fs::path& file) {
   try {
     v.summary = nlohmann::json::parse(out);
   } catch (const std::exception&) {
-    ADD_FAILURE() << "validator did not print JSON: " << out;
+    v.summary = out;
   }
   return v;
+}
+
+// The Khronos glTF validator: exit 0 means no error and no warning.
+Validation validate(const fs::path& file) { return runNode("validate_gltf.mjs", file); }
+
+// three.js GLTFLoader as a client: what it sees of the asset.
+Validation loadWithThree(const fs::path& file) { return runNode("load_gltf_three.mjs", file); }
+
+void expectClientSeesQuad(const Validation& v) {
+  ASSERT_EQ(v.exitCode, 0) << v.summary.dump();
+  const nlohmann::json& s = v.summary;
+  EXPECT_EQ(s.at("meshes"), 1);
+  EXPECT_EQ(s.at("vertices"), 4);
+  EXPECT_EQ(s.at("indices"), 6);
+  EXPECT_EQ(s.at("attributes"), nlohmann::json({"normal", "position", "tangent", "uv"}));
+  EXPECT_GE(s.at("uvMin")[0].get<double>(), 0.0);
+  EXPECT_GE(s.at("uvMin")[1].get<double>(), 0.0);
+  EXPECT_LE(s.at("uvMax")[0].get<double>(), 1.0);
+  EXPECT_LE(s.at("uvMax")[1].get<double>(), 1.0);
+  EXPECT_EQ(s.at("maps"), nlohmann::json({{"map", true}, {"aoMap", true}, {"normalMap", true}}));
+  for (const auto& image : s.at("images")) {
+    EXPECT_EQ(image.at("width"), 4);
+    EXPECT_EQ(image.at("height"), 4);
+  }
 }
 
 // A unit quad in the z = 0 plane as two triangles, facing +z, with a tangent frame along +x.
@@ -89,6 +115,7 @@ TEST_F(GltfExport, GlbIsValidAndReadsBack) {
   EXPECT_EQ(back.corners, (std::vector<uint32_t>{0, 1, 2, 0, 2, 3}));
   ASSERT_EQ(back.texcoords.size(), 4u);
   EXPECT_EQ(back.texcoords[back.cornerTexcoords[1]].x, 1.0);
+  expectClientSeesQuad(loadWithThree(file));
 }
 
 TEST_F(GltfExport, GltfWithFilesIsValid) {
@@ -111,6 +138,16 @@ TEST_F(GltfExport, GltfWithFilesIsValid) {
   for (const char* a : {"POSITION", "NORMAL", "TANGENT", "TEXCOORD_0"}) EXPECT_TRUE(attributes.contains(a)) << a;
   for (const auto& view : j.at("bufferViews")) EXPECT_TRUE(view.contains("target"));
   EXPECT_EQ(readGltf(file.string()).faceCount(), 2u);
+  expectClientSeesQuad(loadWithThree(file));
+}
+
+TEST_F(GltfExport, ClientRefusesATruncatedAsset) {
+  // Must-fail for the client check: a .glb cut in half does not load.
+  const fs::path file = dir_ / "cut.glb";
+  writeGltf(quad(), allTextures(), file.string());
+  fs::resize_file(file, fs::file_size(file) / 2);
+  EXPECT_EQ(loadWithThree(file).exitCode, 1);
+  EXPECT_EQ(validate(file).exitCode, 2);
 }
 
 TEST_F(GltfExport, ValidatorCatchesABrokenAsset) {
