@@ -1,0 +1,66 @@
+// The one header shared by the C++ of render/ and the GLSL of shaders/ (niagara style): binding
+// numbers, vertex locations, attachment locations, the push-constant block and the analytic
+// reference signal. Any change here changes both sides at once; static_asserts in render/ pin the
+// C++ layout to the std430 layout GLSL gives the push-constant block.
+#ifndef RECTATLAS_SHADERS_SHARED_H
+#define RECTATLAS_SHADERS_SHARED_H
+
+#ifdef __cplusplus
+#include <cstdint>
+#include <glm/glm.hpp>
+namespace rectatlas::render::shader {
+using vec2 = glm::vec2;
+using vec3 = glm::vec3;
+using vec4 = glm::vec4;
+using mat4 = glm::mat4;
+using uint = uint32_t;
+using glm::dot;
+using glm::sin;
+#define RA_SHARED_FN inline
+#else
+#define RA_SHARED_FN
+#endif
+
+// Descriptor set 0.
+#define RA_BINDING_TEXTURE 0  // combined image sampler: the atlas (or any texture) to look up
+
+// Vertex attributes (render::MeshVertex).
+#define RA_LOCATION_POSITION 0  // vec3, object space = world space
+#define RA_LOCATION_UV 1        // vec2, texture space: (0,0) is the first texel row's left edge
+#define RA_LOCATION_PATCH 2     // uint, the patch id (flat)
+
+// Colour attachments written by one draw (render::Frame).
+#define RA_OUT_TEXTURED 0  // texture(uv), bilinear; MIP level pinned or free
+#define RA_OUT_ANALYTIC 1  // analyticSignal(interpolated position, k)
+#define RA_OUT_PATCH 2     // (patch id, u, v, 1); the clear value (-1, 0, 0, 0) marks background
+#define RA_OUT_COUNT 3
+
+// Bits of PushConstants::flags.
+#define RA_FLAG_NONE 0u
+
+struct PushConstants {
+  mat4 viewProjection;  // object space to Vulkan clip space (y down, depth 0..1)
+  vec4 analyticK;       // xyz: wave vector of analyticSignal in radians per object-space unit
+  float mipLevel;       // >= 0: textureLod at this level; < 0: texture() with implicit LOD
+  uint flags;           // RA_FLAG_* bits
+  float pad0;
+  float pad1;
+};
+
+// The smooth reference signal of the seam verification (DESIGN.md, "Verification of seam
+// invisibility"): three phase-shifted plane waves over the 3D position p, values in [0, 1].
+// Evaluated per fragment at the interpolated position, and by the CPU (same formula, float) both
+// for the known-answer tests and to bake the `analytic` map into an atlas.
+RA_SHARED_FN vec4 analyticSignal(vec3 p, vec3 k) {
+  return vec4(0.5f + 0.5f * sin(dot(k, p)),
+              0.5f + 0.5f * sin(dot(k, vec3(p.y, p.z, p.x)) + 1.0f),
+              0.5f + 0.5f * sin(dot(k, vec3(p.z, p.x, p.y)) + 2.0f),
+              1.0f);
+}
+
+#ifdef __cplusplus
+}  // namespace rectatlas::render::shader
+#endif
+#undef RA_SHARED_FN
+
+#endif  // RECTATLAS_SHADERS_SHARED_H
