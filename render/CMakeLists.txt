@@ -10,11 +10,15 @@ add_library(ra_vulkan_style INTERFACE)
 target_compile_options(ra_vulkan_style INTERFACE -Wno-missing-field-initializers)
 
 add_library(rectatlas_render STATIC
+  camera.cpp
   context.cpp
+  host_image.cpp
+  renderer.cpp
   resources.cpp
+  texture.cpp
 )
 add_library(rectatlas::render ALIAS rectatlas_render)
 target_include_directories(rectatlas_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(rectatlas_render
-  PUBLIC rectatlas::core Vulkan::Vulkan glm::glm
+  PUBLIC rectatlas::core rectatlas::shaders Vulkan::Vulkan glm::glm
   PRIVATE ra_warnings ra_vulkan_style ra_sanitizers)

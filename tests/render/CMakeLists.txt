@@ -1,13 +1,24 @@
 # render/ and shaders/ on a real Vulkan device (lavapipe in CI): label `vulkan`, so
 # `ctest -L vulkan` runs exactly these. Without a device every test skips with a message.
 
-# The lavapipe ICD, named explicitly so that a machine with other drivers installed (intel, radeon
-# ICDs ship in the same package) still runs the tests on the CPU device they were written for.
-find_file(RA_LVP_ICD lvp_icd.x86_64.json lvp_icd.json
+# The lavapipe ICD, named explicitly (render_test_util.h sets VK_DRIVER_FILES / VK_ICD_FILENAMES to
+# it unless already set) so that a machine with other drivers installed (the intel and radeon ICDs
+# ship in the same package) still runs the tests on the CPU device they were written for.
+find_file(RA_LVP_ICD NAMES lvp_icd.x86_64.json lvp_icd.json
   PATHS /usr/share/vulkan/icd.d /etc/vulkan/icd.d NO_DEFAULT_PATH)
-set(ra_render_env "")
-if(RA_LVP_ICD)
-  list(APPEND ra_render_env "VK_ICD_FILENAMES=${RA_LVP_ICD}" "VK_DRIVER_FILES=${RA_LVP_ICD}")
+if(NOT RA_LVP_ICD)
+  set(RA_LVP_ICD "")
+endif()
+set(ra_render_properties TIMEOUT 600 LABELS vulkan)
+
+# LeakSanitizer (sanitizer build): lavapipe JIT-compiles every pipeline with LLVM, and that generated
+# code allocates small driver objects (56 bytes each) that the driver frees only at unload, after
+# LSan's exit-time scan; their stacks end in "<unknown module>" (the JIT code), so no suppression
+# can name them. Leak detection is therefore off for these tests only; ASan's and UBSan's other
+# checks stay on, and the rest of the suite keeps detect_leaks=1 (scripts/test.sh).
+if(RA_SANITIZE)
+  # One variable only: gtest_discover_tests would split a list-valued ENVIRONMENT.
+  list(APPEND ra_render_properties ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
 endif()
 
 # ra_add_render_test(NAME SOURCES...): ra_add_test's contract plus the Vulkan label and environment.
@@ -17,9 +28,11 @@ function(ra_add_render_test name)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests)
   target_compile_definitions(${name} PRIVATE
     RA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    RA_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
+    RA_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
+    RA_LVP_ICD="${RA_LVP_ICD}")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
-    PROPERTIES TIMEOUT 600 LABELS vulkan ENVIRONMENT "${ra_render_env}")
+    PROPERTIES ${ra_render_properties})
 endfunction()
 
 ra_add_render_test(test_render_context test_context.cpp)
+ra_add_render_test(test_render_passes test_passes.cpp)

@@ -5,11 +5,23 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <string>
 
 #include "rectatlas/render/context.h"
 
 namespace rectatlas::render::test {
+
+// Before any instance exists: the Vulkan loader reads the driver list when an instance is created.
+// An explicit VK_DRIVER_FILES / VK_ICD_FILENAMES from the caller wins (overwrite = 0).
+inline const bool kLavapipeSelected = [] {
+  const char* icd = RA_LVP_ICD;
+  if (icd[0] != '\0' && !std::getenv("VK_DRIVER_FILES") && !std::getenv("VK_ICD_FILENAMES")) {
+    setenv("VK_DRIVER_FILES", icd, 0);
+    setenv("VK_ICD_FILENAMES", icd, 0);
+  }
+  return true;
+}();
 
 class VulkanTest : public ::testing::Test {
  protected:

@@ -1,0 +1,359 @@
+// The mesh pass: render pass with three RGBA32F attachments and depth, one pipeline, read-back.
+#include "rectatlas/render/renderer.h"
+
+#include <chrono>
+#include <cstddef>
+#include <cstdint>
+#include <cstring>
+
+#include "rectatlas/core/check.h"
+#include "rectatlas/render/vk_check.h"
+// clang-format off: the generated SPIR-V headers use uint32_t and expect it declared
+#include <cstdint>
+#include "rectatlas/shaders/mesh.frag.h"
+#include "rectatlas/shaders/mesh.vert.h"
+// clang-format on
+#include "shared.h"
+
+namespace rectatlas::render {
+
+using shader::PushConstants;
+static_assert(sizeof(PushConstants) == 96, "push constants must match GLSL's std430 layout");
+static_assert(offsetof(PushConstants, analyticK) == 64);
+static_assert(offsetof(PushConstants, mipLevel) == 80);
+static_assert(offsetof(PushConstants, flags) == 84);
+static_assert(RA_OUT_COUNT == 3, "RenderTarget::color has three attachments");
+
+namespace {
+
+constexpr VkFormat kColorFormat = VK_FORMAT_R32G32B32A32_SFLOAT;
+constexpr VkFormat kDepthFormat = VK_FORMAT_D32_SFLOAT;
+
+VkShaderModule createShaderModule(Context& context, const uint32_t* code, size_t bytes) {
+  VkShaderModuleCreateInfo info{VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO};
+  info.codeSize = bytes;
+  info.pCode = code;
+  VkShaderModule module = VK_NULL_HANDLE;
+  RA_VK_CHECK(vkCreateShaderModule(context.device, &info, nullptr, &module));
+  return module;
+}
+
+VkSampler createSampler(Context& context, VkSamplerMipmapMode mipmapMode) {
+  VkSamplerCreateInfo info{VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO};
+  info.magFilter = VK_FILTER_LINEAR;
+  info.minFilter = VK_FILTER_LINEAR;
+  info.mipmapMode = mipmapMode;
+  info.addressModeU = info.addressModeV = info.addressModeW = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE;
+  info.minLod = 0.0f;
+  info.maxLod = VK_LOD_CLAMP_NONE;
+  VkSampler sampler = VK_NULL_HANDLE;
+  RA_VK_CHECK(vkCreateSampler(context.device, &info, nullptr, &sampler));
+  return sampler;
+}
+
+VkRenderPass createRenderPass(Context& context) {
+  VkAttachmentDescription attachments[RA_OUT_COUNT + 1]{};
+  for (int i = 0; i < RA_OUT_COUNT; ++i) {
+    attachments[i].format = kColorFormat;
+    attachments[i].samples = VK_SAMPLE_COUNT_1_BIT;
+    attachments[i].loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
+    attachments[i].storeOp = VK_ATTACHMENT_STORE_OP_STORE;
+    attachments[i].stencilLoadOp = VK_ATTACHMENT_LOAD_OP_DONT_CARE;
+    attachments[i].stencilStoreOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
+    attachments[i].initialLayout = VK_IMAGE_LAYOUT_UNDEFINED;
+    attachments[i].finalLayout = VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL;  // read back next
+  }
+  VkAttachmentDescription& depth = attachments[RA_OUT_COUNT];
+  depth.format = kDepthFormat;
+  depth.samples = VK_SAMPLE_COUNT_1_BIT;
+  depth.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
+  depth.storeOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
+  depth.stencilLoadOp = VK_ATTACHMENT_LOAD_OP_DONT_CARE;
+  depth.stencilStoreOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
+  depth.initialLayout = VK_IMAGE_LAYOUT_UNDEFINED;
+  depth.finalLayout = VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL;
+
+  VkAttachmentReference colorRefs[RA_OUT_COUNT];
+  for (uint32_t i = 0; i < RA_OUT_COUNT; ++i) colorRefs[i] = {i, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL};
+  const VkAttachmentReference depthRef{RA_OUT_COUNT, VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL};
+  VkSubpassDescription subpass{};
+  subpass.pipelineBindPoint = VK_PIPELINE_BIND_POINT_GRAPHICS;
+  subpass.colorAttachmentCount = RA_OUT_COUNT;
+  subpass.pColorAttachments = colorRefs;
+  subpass.pDepthStencilAttachment = &depthRef;
+
+  // Before: the previous frame's read-back copy and depth use are done. After: the copy waits for
+  // the colour writes.
+  VkSubpassDependency dependencies[2]{};
+  dependencies[0].srcSubpass = VK_SUBPASS_EXTERNAL;
+  dependencies[0].dstSubpass = 0;
+  dependencies[0].srcStageMask = VK_PIPELINE_STAGE_TRANSFER_BIT | VK_PIPELINE_STAGE_LATE_FRAGMENT_TESTS_BIT;
+  dependencies[0].dstStageMask = VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT |
+                                 VK_PIPELINE_STAGE_EARLY_FRAGMENT_TESTS_BIT;
+  dependencies[0].srcAccessMask = VK_ACCESS_TRANSFER_READ_BIT | VK_ACCESS_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT;
+  dependencies[0].dstAccessMask = VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT |
+                                  VK_ACCESS_DEPTH_STENCIL_ATTACHMENT_READ_BIT |
+                                  VK_ACCESS_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT;
+  dependencies[1].srcSubpass = 0;
+  dependencies[1].dstSubpass = VK_SUBPASS_EXTERNAL;
+  dependencies[1].srcStageMask = VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT;
+  dependencies[1].dstStageMask = VK_PIPELINE_STAGE_TRANSFER_BIT;
+  dependencies[1].srcAccessMask = VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT;
+  dependencies[1].dstAccessMask = VK_ACCESS_TRANSFER_READ_BIT;
+
+  VkRenderPassCreateInfo info{VK_STRUCTURE_TYPE_RENDER_PASS_CREATE_INFO};
+  info.attachmentCount = RA_OUT_COUNT + 1;
+  info.pAttachments = attachments;
+  info.subpassCount = 1;
+  info.pSubpasses = &subpass;
+  info.dependencyCount = 2;
+  info.pDependencies = dependencies;
+  VkRenderPass renderPass = VK_NULL_HANDLE;
+  RA_VK_CHECK(vkCreateRenderPass(context.device, &info, nullptr, &renderPass));
+  return renderPass;
+}
+
+VkPipeline createPipeline(Context& context, const Renderer& renderer) {
+  VkShaderModule vert = createShaderModule(context, kMeshVertSpirv, sizeof(kMeshVertSpirv));
+  VkShaderModule frag = createShaderModule(context, kMeshFragSpirv, sizeof(kMeshFragSpirv));
+  VkPipelineShaderStageCreateInfo stages[2]{};
+  stages[0].sType = stages[1].sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO;
+  stages[0].stage = VK_SHADER_STAGE_VERTEX_BIT;
+  stages[0].module = vert;
+  stages[0].pName = "main";
+  stages[1].stage = VK_SHADER_STAGE_FRAGMENT_BIT;
+  stages[1].module = frag;
+  stages[1].pName = "main";
+
+  const VkVertexInputBindingDescription binding{0, sizeof(MeshVertex), VK_VERTEX_INPUT_RATE_VERTEX};
+  const VkVertexInputAttributeDescription attributes[3] = {
+      {RA_LOCATION_POSITION, 0, VK_FORMAT_R32G32B32_SFLOAT, uint32_t(offsetof(MeshVertex, position))},
+      {RA_LOCATION_UV, 0, VK_FORMAT_R32G32_SFLOAT, uint32_t(offsetof(MeshVertex, uv))},
+      {RA_LOCATION_PATCH, 0, VK_FORMAT_R32_UINT, uint32_t(offsetof(MeshVertex, patchId))},
+  };
+  VkPipelineVertexInputStateCreateInfo vertexInput{VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO};
+  vertexInput.vertexBindingDescriptionCount = 1;
+  vertexInput.pVertexBindingDescriptions = &binding;
+  vertexInput.vertexAttributeDescriptionCount = 3;
+  vertexInput.pVertexAttributeDescriptions = attributes;
+
+  VkPipelineInputAssemblyStateCreateInfo assembly{VK_STRUCTURE_TYPE_PIPELINE_INPUT_ASSEMBLY_STATE_CREATE_INFO};
+  assembly.topology = VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST;
+  VkPipelineViewportStateCreateInfo viewport{VK_STRUCTURE_TYPE_PIPELINE_VIEWPORT_STATE_CREATE_INFO};
+  viewport.viewportCount = 1;
+  viewport.scissorCount = 1;
+  VkPipelineRasterizationStateCreateInfo raster{VK_STRUCTURE_TYPE_PIPELINE_RASTERIZATION_STATE_CREATE_INFO};
+  raster.polygonMode = VK_POLYGON_MODE_FILL;
+  raster.cullMode = VK_CULL_MODE_NONE;
+  raster.frontFace = VK_FRONT_FACE_COUNTER_CLOCKWISE;
+  raster.lineWidth = 1.0f;
+  VkPipelineMultisampleStateCreateInfo multisample{VK_STRUCTURE_TYPE_PIPELINE_MULTISAMPLE_STATE_CREATE_INFO};
+  multisample.rasterizationSamples = VK_SAMPLE_COUNT_1_BIT;
+  VkPipelineDepthStencilStateCreateInfo depth{VK_STRUCTURE_TYPE_PIPELINE_DEPTH_STENCIL_STATE_CREATE_INFO};
+  depth.depthTestEnable = VK_TRUE;
+  depth.depthWriteEnable = VK_TRUE;
+  depth.depthCompareOp = VK_COMPARE_OP_LESS_OR_EQUAL;
+  VkPipelineColorBlendAttachmentState blend[RA_OUT_COUNT]{};
+  for (auto& b : blend)
+    b.colorWriteMask = VK_COLOR_COMPONENT_R_BIT | VK_COLOR_COMPONENT_G_BIT | VK_COLOR_COMPONENT_B_BIT |
+                       VK_COLOR_COMPONENT_A_BIT;
+  VkPipelineColorBlendStateCreateInfo colorBlend{VK_STRUCTURE_TYPE_PIPELINE_COLOR_BLEND_STATE_CREATE_INFO};
+  colorBlend.attachmentCount = RA_OUT_COUNT;
+  colorBlend.pAttachments = blend;
+  const VkDynamicState dynamicStates[2] = {VK_DYNAMIC_STATE_VIEWPORT, VK_DYNAMIC_STATE_SCISSOR};
+  VkPipelineDynamicStateCreateInfo dynamic{VK_STRUCTURE_TYPE_PIPELINE_DYNAMIC_STATE_CREATE_INFO};
+  dynamic.dynamicStateCount = 2;
+  dynamic.pDynamicStates = dynamicStates;
+
+  VkGraphicsPipelineCreateInfo info{VK_STRUCTURE_TYPE_GRAPHICS_PIPELINE_CREATE_INFO};
+  info.stageCount = 2;
+  info.pStages = stages;
+  info.pVertexInputState = &vertexInput;
+  info.pInputAssemblyState = &assembly;
+  info.pViewportState = &viewport;
+  info.pRasterizationState = &raster;
+  info.pMultisampleState = &multisample;
+  info.pDepthStencilState = &depth;
+  info.pColorBlendState = &colorBlend;
+  info.pDynamicState = &dynamic;
+  info.layout = renderer.pipelineLayout;
+  info.renderPass = renderer.renderPass;
+  VkPipeline pipeline = VK_NULL_HANDLE;
+  const VkResult result = vkCreateGraphicsPipelines(context.device, VK_NULL_HANDLE, 1, &info, nullptr, &pipeline);
+  vkDestroyShaderModule(context.device, vert, nullptr);
+  vkDestroyShaderModule(context.device, frag, nullptr);
+  RA_VK_CHECK(result);
+  return pipeline;
+}
+
+}  // namespace
+
+GpuMesh uploadMesh(Context& context, std::span<const MeshVertex> vertices, std::span<const uint32_t> indices) {
+  RA_CHECK(!vertices.empty() && !indices.empty());
+  RA_CHECK_EQ(indices.size() % 3, 0u);
+  for (uint32_t i : indices) RA_CHECK_LT(i, vertices.size());
+  GpuMesh mesh;
+  mesh.vertices = createBufferWithData(context, VK_BUFFER_USAGE_VERTEX_BUFFER_BIT, std::as_bytes(vertices));
+  mesh.indices = createBufferWithData(context, VK_BUFFER_USAGE_INDEX_BUFFER_BIT, std::as_bytes(indices));
+  mesh.indexCount = uint32_t(indices.size());
+  return mesh;
+}
+
+void destroyMesh(Context& context, GpuMesh& mesh) {
+  destroyBuffer(context, mesh.vertices);
+  destroyBuffer(context, mesh.indices);
+  mesh = GpuMesh{};
+}
+
+Renderer createRenderer(Context& context) {
+  Renderer r;
+  r.renderPass = createRenderPass(context);
+
+  const VkDescriptorSetLayoutBinding binding{RA_BINDING_TEXTURE, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1,
+                                             VK_SHADER_STAGE_FRAGMENT_BIT, nullptr};
+  VkDescriptorSetLayoutCreateInfo setInfo{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
+  setInfo.bindingCount = 1;
+  setInfo.pBindings = &binding;
+  RA_VK_CHECK(vkCreateDescriptorSetLayout(context.device, &setInfo, nullptr, &r.setLayout));
+
+  const VkPushConstantRange push{VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0,
+                                 sizeof(PushConstants)};
+  VkPipelineLayoutCreateInfo layoutInfo{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
+  layoutInfo.setLayoutCount = 1;
+  layoutInfo.pSetLayouts = &r.setLayout;
+  layoutInfo.pushConstantRangeCount = 1;
+  layoutInfo.pPushConstantRanges = &push;
+  RA_VK_CHECK(vkCreatePipelineLayout(context.device, &layoutInfo, nullptr, &r.pipelineLayout));
+  r.pipeline = createPipeline(context, r);
+
+  const VkDescriptorPoolSize poolSize{VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1};
+  VkDescriptorPoolCreateInfo poolInfo{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
+  poolInfo.maxSets = 1;
+  poolInfo.poolSizeCount = 1;
+  poolInfo.pPoolSizes = &poolSize;
+  RA_VK_CHECK(vkCreateDescriptorPool(context.device, &poolInfo, nullptr, &r.descriptorPool));
+  VkDescriptorSetAllocateInfo allocInfo{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
+  allocInfo.descriptorPool = r.descriptorPool;
+  allocInfo.descriptorSetCount = 1;
+  allocInfo.pSetLayouts = &r.setLayout;
+  RA_VK_CHECK(vkAllocateDescriptorSets(context.device, &allocInfo, &r.descriptorSet));
+
+  r.bilinear = createSampler(context, VK_SAMPLER_MIPMAP_MODE_NEAREST);
+  r.trilinear = createSampler(context, VK_SAMPLER_MIPMAP_MODE_LINEAR);
+  return r;
+}
+
+void destroyRenderer(Context& context, Renderer& r) {
+  VkDevice d = context.device;
+  if (r.bilinear) vkDestroySampler(d, r.bilinear, nullptr);
+  if (r.trilinear) vkDestroySampler(d, r.trilinear, nullptr);
+  if (r.descriptorPool) vkDestroyDescriptorPool(d, r.descriptorPool, nullptr);
+  if (r.pipeline) vkDestroyPipeline(d, r.pipeline, nullptr);
+  if (r.pipelineLayout) vkDestroyPipelineLayout(d, r.pipelineLayout, nullptr);
+  if (r.setLayout) vkDestroyDescriptorSetLayout(d, r.setLayout, nullptr);
+  if (r.renderPass) vkDestroyRenderPass(d, r.renderPass, nullptr);
+  r = Renderer{};
+}
+
+RenderTarget createRenderTarget(Context& context, const Renderer& renderer, uint32_t width, uint32_t height) {
+  RenderTarget t;
+  t.width = width;
+  t.height = height;
+  VkImageView views[RA_OUT_COUNT + 1];
+  for (int i = 0; i < RA_OUT_COUNT; ++i) {
+    t.color[i] = createImage(context, {width, height, 1, kColorFormat, VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT});
+    views[i] = t.color[i].view;
+  }
+  t.depth = createImage(context, {width, height, 1, kDepthFormat, VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT});
+  views[RA_OUT_COUNT] = t.depth.view;
+  VkFramebufferCreateInfo info{VK_STRUCTURE_TYPE_FRAMEBUFFER_CREATE_INFO};
+  info.renderPass = renderer.renderPass;
+  info.attachmentCount = RA_OUT_COUNT + 1;
+  info.pAttachments = views;
+  info.width = width;
+  info.height = height;
+  info.layers = 1;
+  RA_VK_CHECK(vkCreateFramebuffer(context.device, &info, nullptr, &t.framebuffer));
+  return t;
+}
+
+void destroyRenderTarget(Context& context, RenderTarget& t) {
+  if (t.framebuffer) vkDestroyFramebuffer(context.device, t.framebuffer, nullptr);
+  for (Image& image : t.color) destroyImage(context, image);
+  destroyImage(context, t.depth);
+  t = RenderTarget{};
+}
+
+Frame renderFrame(Context& context, Renderer& renderer, RenderTarget& target, const GpuMesh& mesh,
+                  const Image& texture, const DrawParams& params) {
+  const auto t0 = std::chrono::steady_clock::now();
+  RA_CHECK_EQ(int(texture.layout), int(VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL));
+  // The set is rewritten per frame; safe because every frame waits for the device before returning.
+  VkDescriptorImageInfo imageInfo{params.trilinear ? renderer.trilinear : renderer.bilinear, texture.view,
+                                  VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
+  VkWriteDescriptorSet write{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
+  write.dstSet = renderer.descriptorSet;
+  write.dstBinding = RA_BINDING_TEXTURE;
+  write.descriptorCount = 1;
+  write.descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
+  write.pImageInfo = &imageInfo;
+  vkUpdateDescriptorSets(context.device, 1, &write, 0, nullptr);
+
+  const VkDeviceSize planeBytes = VkDeviceSize(target.width) * target.height * 16;
+  Buffer readback = createBuffer(context, planeBytes * RA_OUT_COUNT, VK_BUFFER_USAGE_TRANSFER_DST_BIT, true);
+
+  VkCommandBuffer cmd = beginCommands(context);
+  VkClearValue clears[RA_OUT_COUNT + 1]{};
+  clears[RA_OUT_PATCH].color = {{-1.0f, 0.0f, 0.0f, 0.0f}};
+  clears[RA_OUT_COUNT].depthStencil = {1.0f, 0};
+  VkRenderPassBeginInfo begin{VK_STRUCTURE_TYPE_RENDER_PASS_BEGIN_INFO};
+  begin.renderPass = renderer.renderPass;
+  begin.framebuffer = target.framebuffer;
+  begin.renderArea = {{0, 0}, {target.width, target.height}};
+  begin.clearValueCount = RA_OUT_COUNT + 1;
+  begin.pClearValues = clears;
+  vkCmdBeginRenderPass(cmd, &begin, VK_SUBPASS_CONTENTS_INLINE);
+  const VkViewport viewport{0.0f, 0.0f, float(target.width), float(target.height), 0.0f, 1.0f};
+  const VkRect2D scissor{{0, 0}, {target.width, target.height}};
+  vkCmdSetViewport(cmd, 0, 1, &viewport);
+  vkCmdSetScissor(cmd, 0, 1, &scissor);
+  vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, renderer.pipeline);
+  vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, renderer.pipelineLayout, 0, 1,
+                          &renderer.descriptorSet, 0, nullptr);
+  PushConstants push{};
+  push.viewProjection = params.viewProjection;
+  push.analyticK = glm::vec4(params.analyticK, 0.0f);
+  push.mipLevel = params.mipLevel;
+  push.flags = RA_FLAG_NONE;
+  vkCmdPushConstants(cmd, renderer.pipelineLayout, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0,
+                     sizeof(push), &push);
+  const VkDeviceSize offset = 0;
+  vkCmdBindVertexBuffers(cmd, 0, 1, &mesh.vertices.buffer, &offset);
+  vkCmdBindIndexBuffer(cmd, mesh.indices.buffer, 0, VK_INDEX_TYPE_UINT32);
+  vkCmdDrawIndexed(cmd, mesh.indexCount, 1, 0, 0, 0);
+  vkCmdEndRenderPass(cmd);
+  for (int i = 0; i < RA_OUT_COUNT; ++i) {
+    target.color[i].layout = VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL;
+    VkBufferImageCopy region{};
+    region.bufferOffset = planeBytes * i;
+    region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+    region.imageExtent = {target.width, target.height, 1};
+    vkCmdCopyImageToBuffer(cmd, target.color[i].image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, readback.buffer, 1,
+                           &region);
+  }
+  target.depth.layout = VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL;
+  submitAndWait(context, cmd);
+
+  Frame frame;
+  HostImage* planes[RA_OUT_COUNT] = {&frame.textured, &frame.analytic, &frame.patch};
+  for (int i = 0; i < RA_OUT_COUNT; ++i) {
+    *planes[i] = HostImage(target.width, target.height);
+    std::memcpy(planes[i]->texels.data(), static_cast<const std::byte*>(readback.mapped) + planeBytes * i,
+                planeBytes);
+  }
+  destroyBuffer(context, readback);
+  frame.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return frame;
+}
+
+}  // namespace rectatlas::render
