@@ -1,5 +1,5 @@
-// `rectatlas layout IN [--report R.json] [-o layout.json] [-v] [--layout mcg]`: the T-layout of a
-// mesh (paper §3) with its report. Exit code 2 when the layout fails validate().
+// `rectatlas layout IN [--report R.json] [-o layout.json] [-v] [--layout gmcg|mcg] [--tmax X]`:
+// the T-layout of a mesh (paper §3) with its report. Exit code 2 when the layout fails validate().
 #include <chrono>
 #include <cstdio>
 #include <fstream>
@@ -21,7 +21,8 @@ struct LayoutCommandOptions {
   std::string input;
   std::string report;  // empty: print the report to stdout
   std::string output;
-  std::string mode = "mcg";
+  std::string mode = "gmcg";
+  double tmax = 20;  // T_max in multiples of the average input face area (§3.6)
   bool verbose = false;
 };
 
@@ -36,7 +37,8 @@ int runLayout(const LayoutCommandOptions& o) {
   using namespace core;
   using Clock = std::chrono::steady_clock;
   LayoutOptions options;
-  options.mode = LayoutMode::Mcg;  // the only mode so far; CLI11 rejects any other value
+  options.mode = o.mode == "mcg" ? LayoutMode::Mcg : LayoutMode::Gmcg;  // CLI11 checked the value
+  options.fencedRegions.tmax = o.tmax;
 
   auto t0 = Clock::now();
   const PolygonSoup soup = readMesh(o.input);
@@ -54,11 +56,12 @@ int runLayout(const LayoutCommandOptions& o) {
   if (o.verbose) {
     const auto& s = result.seconds;
     std::fprintf(stderr,
-                 "refinement %.3f s (%s, %u layout faces), motorcycles %.3f s (%u), patches %.3f s "
-                 "(%u), total %.3f s\n",
+                 "refinement %.3f s (%s, %u layout faces), mcg %.3f s (%u patches), fenced regions "
+                 "%.3f s, motorcycles %.3f s (%u), patches %.3f s (%u), total %.3f s\n",
                  s.refinement, result.layoutMesh.refined() ? "refined" : "as is",
-                 result.layoutMesh.mesh().faceCount(), s.motorcycles,
-                 result.graph.report.motorcycles, s.patches, result.patchCount(), s.total);
+                 result.layoutMesh.mesh().faceCount(), s.mcg, result.mcgPatches, s.regions,
+                 s.motorcycles, result.graph.report.motorcycles, s.patches, result.patchCount(),
+                 s.total);
   }
   if (o.report.empty())
     std::printf("%s\n", report.dump(1).c_str());
@@ -80,16 +83,21 @@ Command addLayoutCommand(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "layout",
       "T-layout of a mesh (paper section 3): patches that are topological rectangles, their\n"
-      "corners, sides and arcs. --layout mcg is the original motorcycle graph (Eppstein et al.\n"
-      "2008) after one virtual Catmull-Clark step where the mesh is not conforming pure-quad.\n"
+      "corners, sides and arcs. --layout gmcg (default) is the generalized motorcycle graph with\n"
+      "fenced regions; --layout mcg the original motorcycle graph (Eppstein et al. 2008), both\n"
+      "after one virtual Catmull-Clark step where the mesh is not conforming pure-quad.\n"
       "Exit code 2 when the layout fails its validation.");
   cmd->add_option("input", options->input, "mesh file (.obj, .ply, .gltf, .glb)")->required();
   cmd->add_option("--report", options->report,
                   "write the JSON report here (default: print it to stdout)");
   cmd->add_option("-o,--output", options->output,
                   "write the layout (patches, corners, sides, arcs) as JSON here");
-  cmd->add_option("--layout", options->mode, "layout mode: mcg (gmcg arrives with fenced regions)")
-      ->check(CLI::IsMember({"mcg"}));
+  cmd->add_option("--layout", options->mode, "layout mode: gmcg (default) or mcg")
+      ->check(CLI::IsMember({"gmcg", "mcg"}));
+  cmd->add_option("--tmax", options->tmax,
+                  "T_max, the largest fenced region, in multiples of the average face area "
+                  "(default 20)")
+      ->check(CLI::PositiveNumber);
   cmd->add_flag("-v,--verbose", options->verbose, "print stage timings to stderr");
   return {cmd, [options] { return runLayout(*options); }};
 }

@@ -8,10 +8,13 @@ add_library(rectatlas_core STATIC
   io/obj_writer.cpp
   io/ply_reader.cpp
   io/read_mesh.cpp
+  layout/fenced_regions.cpp
+  layout/generalized_tracing.cpp
   layout/layout.cpp
   layout/motorcycle_graph.cpp
   layout/patches.cpp
   layout/refinement.cpp
+  layout/spawning.cpp
   mesh/halfedge_mesh.cpp
   mesh/mesh_stats.cpp
   mesh/polygon_soup.cpp

@@ -14,6 +14,8 @@ double secondsSince(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
+const char* modeName(LayoutMode mode) { return mode == LayoutMode::Gmcg ? "gmcg" : "mcg"; }
+
 std::vector<uint8_t> tracedEdges(const layout::MotorcycleGraph& g) {
   std::vector<uint8_t> traced(g.edgeMotorcycle.size());
   for (size_t e = 0; e < traced.size(); ++e) traced[e] = g.edgeMotorcycle[e] != kInvalidIndex;
@@ -22,19 +24,15 @@ std::vector<uint8_t> tracedEdges(const layout::MotorcycleGraph& g) {
 
 }  // namespace
 
-LayoutResult computeLayout(const HalfedgeMesh& mesh, const LayoutOptions& options) {
-  const auto start = Clock::now();
-  LayoutResult R;
-  R.mode = options.mode;
-  auto t0 = Clock::now();
-  R.layoutMesh = layout::refineForLayout(mesh, options.refinement);
-  R.seconds.refinement = secondsSince(t0);
-  const HalfedgeMesh& m = R.layoutMesh.mesh();
+namespace {
 
+// The Mcg mode (§3.1) with its respawn fallback, into R.graph and R.patches.
+void computeMcg(LayoutResult& R, const LayoutOptions& options) {
+  const HalfedgeMesh& m = R.layoutMesh.mesh();
   std::vector<uint8_t> fullSpawn;
   layout::MotorcycleGraphOptions mcg = options.motorcycles;
   for (uint32_t round = 0;; ++round) {
-    t0 = Clock::now();
+    auto t0 = Clock::now();
     R.graph = layout::traceMotorcycleGraph(m, mcg, fullSpawn.empty() ? nullptr : &fullSpawn);
     R.seconds.motorcycles += secondsSince(t0);
     t0 = Clock::now();
@@ -61,8 +59,136 @@ LayoutResult computeLayout(const HalfedgeMesh& mesh, const LayoutOptions& option
     if (!changed) break;  // nothing left to restore there: keep this graph
     ++R.fallbacks.respawnRounds;
   }
+}
+
+// The Gmcg mode (§3.3-3.8) with its fallback cascade (layout.h). Returns false when it gave up.
+bool computeGmcg(LayoutResult& R, const LayoutOptions& options) {
+  const HalfedgeMesh& m = R.layoutMesh.mesh();
+  auto t0 = Clock::now();
+  R.regions = layout::identifyFencedRegions(R.layoutMesh, options.fencedRegions);
+  R.seconds.regions += secondsSince(t0);
+  layout::SpawningOptions spawnOptions;
+  spawnOptions.reducedSpawning = options.motorcycles.reducedSpawning;
+  spawnOptions.artificialSingularities = options.motorcycles.artificialSingularities;
+  spawnOptions.ccPenalty = options.ccPenalty;
+  std::vector<uint8_t> fullSpawn(m.vertexCount(), 0);
+  std::vector<uint8_t> badPatch;
+  std::vector<uint32_t> toDissolve;
+  for (uint32_t round = 0; round < options.maxGmcgRounds; ++round) {
+    ++R.fallbacks.gmcgRounds;
+    t0 = Clock::now();
+    const layout::SpawnPlan plan = layout::planSpawning(R.layoutMesh, R.regions, spawnOptions, &fullSpawn);
+    if (!plan.unspawnable.empty()) {
+      for (uint32_t r : plan.unspawnable) layout::dissolveRegion(R.regions, m, r);
+      R.fallbacks.dissolveSpawn += static_cast<uint32_t>(plan.unspawnable.size());
+      R.seconds.motorcycles += secondsSince(t0);
+      continue;
+    }
+    layout::GeneralizedGraph g = layout::traceGeneralizedGraph(R.layoutMesh, R.regions, plan, options.tracing);
+    R.seconds.motorcycles += secondsSince(t0);
+    if (!g.dissolve.empty()) {
+      for (uint32_t r : g.dissolve) layout::dissolveRegion(R.regions, m, r);
+      R.fallbacks.dissolveTrace += static_cast<uint32_t>(g.dissolve.size());
+      continue;
+    }
+    R.graph = std::move(g.graph);
+    R.trace = g.trace;
+    R.spawning = plan.report;
+    R.fallbacks.stoppingPairs = g.trace.stoppingPairs;
+    t0 = Clock::now();
+    R.patches = layout::extractPatches(R.layoutMesh, tracedEdges(R.graph));
+    R.seconds.patches += secondsSince(t0);
+    const layout::PatchLayout& P = R.patches;
+    if (P.nonRectangularPatches() == 0) return true;
+    // Respawn first: omitted motorcycles on the loops of non-rectangular patches.
+    bool changed = false, closedBad = false;
+    for (const layout::Patch& p : P.patches) {
+      if (p.rectangular()) continue;
+      closedBad |= !p.open;
+      for (uint32_t l = p.firstLoop; l < p.firstLoop + p.loopCount; ++l)
+        for (uint32_t k = P.loops[l].first; k < P.loops[l].first + P.loops[l].count; ++k) {
+          const uint32_t v = m.tail(HalfedgeId(P.loopHalfedges[k])).idx;
+          if (R.graph.vertexOmitted[v] && !fullSpawn[v]) fullSpawn[v] = 1, changed = true;
+        }
+    }
+    if (changed) {
+      ++R.fallbacks.respawnRounds;
+      continue;
+    }
+    if (!closedBad) return true;  // open patches may be non-rectangular (patches.h)
+    // Dissolve the regions under closed patches that are not rectangles.
+    badPatch.assign(P.patches.size(), 0);
+    for (uint32_t i = 0; i < P.patches.size(); ++i)
+      badPatch[i] = !P.patches[i].open && !P.patches[i].rectangular();
+    toDissolve.clear();
+    for (uint32_t f = 0; f < m.faceCount(); ++f) {
+      const uint32_t r = R.regions.faceRegion[f];
+      if (r != kInvalidIndex && badPatch[P.facePatch[f]]) toDissolve.push_back(r);
+    }
+    std::sort(toDissolve.begin(), toDissolve.end());
+    toDissolve.erase(std::unique(toDissolve.begin(), toDissolve.end()), toDissolve.end());
+    if (toDissolve.empty()) return false;
+    for (uint32_t r : toDissolve) layout::dissolveRegion(R.regions, m, r);
+    R.fallbacks.dissolveInvalid += static_cast<uint32_t>(toDissolve.size());
+  }
+  return false;
+}
+
+}  // namespace
+
+LayoutResult computeLayout(const HalfedgeMesh& mesh, const LayoutOptions& options) {
+  const auto start = Clock::now();
+  LayoutResult R;
+  R.mode = options.mode;
+  auto t0 = Clock::now();
+  R.layoutMesh = layout::refineForLayout(mesh, options.refinement);
+  R.seconds.refinement = secondsSince(t0);
+  t0 = Clock::now();
+  computeMcg(R, options);
+  R.seconds.mcg = secondsSince(t0);
+  R.mcgPatches = R.patchCount();
+  if (options.mode == LayoutMode::Gmcg) {
+    layout::MotorcycleGraph mcgGraph = std::move(R.graph);
+    layout::PatchLayout mcgLayout = std::move(R.patches);
+    const LayoutFallbacks mcgFallbacks = R.fallbacks;
+    R.fallbacks = {};
+    R.seconds.motorcycles = R.seconds.patches = 0;
+    t0 = Clock::now();
+    const bool ok = computeGmcg(R, options) && R.validate().empty();
+    R.seconds.gmcg = secondsSince(t0);
+    if (!ok) {
+      R.graph = std::move(mcgGraph);
+      R.patches = std::move(mcgLayout);
+      const uint32_t rounds = R.fallbacks.gmcgRounds;
+      R.fallbacks = mcgFallbacks;
+      R.fallbacks.gmcgRounds = rounds;
+      R.fallbacks.mcgLayout = 1;
+      const HalfedgeMesh& m = R.layoutMesh.mesh();
+      for (uint32_t r = 0; r < R.regions.regions.size(); ++r) {
+        const layout::RegionKind k = R.regions.regions[r].kind;
+        if (k == layout::RegionKind::Regular || k == layout::RegionKind::Irregular)
+          layout::dissolveRegion(R.regions, m, r);
+      }
+    }
+  }
   R.seconds.total = secondsSince(start);
   return R;
+}
+
+RegionCounts regionCounts(const LayoutResult& R) {
+  RegionCounts c;
+  c.singularities = R.graph.report.singularities;
+  if (R.mode == LayoutMode::Gmcg) {
+    c.regular = R.regions.report.regular;
+    c.irregular = R.regions.report.irregular;
+    c.degenerate = R.regions.report.degenerate;
+    c.singularities = R.regions.report.singularities;
+  } else {
+    c.degenerate = c.singularities;
+  }
+  if (c.singularities)
+    c.singularityReduction = 1.0 - double(c.irregular + c.degenerate) / c.singularities;
+  return c;
 }
 
 nlohmann::json layoutReportJson(const LayoutResult& R) {
@@ -75,11 +201,15 @@ nlohmann::json layoutReportJson(const LayoutResult& R) {
   nlohmann::json j;
   j["valid"] = problem.empty();
   if (!problem.empty()) j["problem"] = problem;
-  j["mode"] = "mcg";
+  const RegionCounts rc = regionCounts(R);
+  j["mode"] = modeName(R.mode);
   j["faces"] = R.layoutMesh.input->faceCount();
   j["layout_faces"] = R.layoutMesh.mesh().faceCount();
   j["patches"] = R.patchCount();
-  j["mcg_patches"] = R.patchCount();  // the same run: this mode is the original MCG
+  j["mcg_patches"] = R.mcgPatches;  // measured in the same run
+  j["fenced_regions"] = {{"regular", rc.regular}, {"irregular", rc.irregular},
+                         {"degenerate", rc.degenerate}};
+  j["singularity_reduction"] = rc.singularityReduction;
   j["open_patches"] = open;
   j["nonrectangular_open_patches"] = P.nonRectangularPatches();
   j["singularities"] = g.singularities;
@@ -104,13 +234,40 @@ nlohmann::json layoutReportJson(const LayoutResult& R) {
                      {"slit_sides_closed", ref.slitSidesClosed},
                      {"slit_sides_open", ref.slitSidesOpen},
                      {"split_vertices", ref.build.splitVertices}};
+  const LayoutFallbacks& fb = R.fallbacks;
   j["fallbacks"] = nlohmann::json::object();
-  if (R.fallbacks.respawnRounds) j["fallbacks"]["respawn"] = R.fallbacks.respawnRounds;
-  if (R.fallbacks.fullSpawning) j["fallbacks"]["full_spawning"] = R.fallbacks.fullSpawning;
+  auto fallback = [&](const char* key, uint32_t n) {
+    if (n) j["fallbacks"][key] = n;
+  };
+  fallback("respawn", fb.respawnRounds);
+  fallback("full_spawning", fb.fullSpawning);
+  fallback("dissolve_spawn", fb.dissolveSpawn);
+  fallback("stopping_pairs", fb.stoppingPairs);
+  fallback("dissolve_trace", fb.dissolveTrace);
+  fallback("dissolve_invalid", fb.dissolveInvalid);
+  fallback("mcg_layout", fb.mcgLayout);
   j["seconds"] = {{"refinement", R.seconds.refinement},
                   {"motorcycles", R.seconds.motorcycles},
                   {"patches", R.seconds.patches},
                   {"total", R.seconds.total}};
+  if (R.mode == LayoutMode::Gmcg) {
+    const layout::FencedRegionsReport& fr = R.regions.report;
+    j["seconds"]["fenced_regions"] = R.seconds.regions;
+    j["seconds"]["gmcg"] = R.seconds.gmcg;
+    j["seconds"]["mcg"] = R.seconds.mcg;
+    j["gmcg"] = {{"rounds", fb.gmcgRounds},
+                 {"tmax_area", R.regions.tmaxArea},
+                 {"init_given_up", fr.initGivenUp},
+                 {"merges", fr.merges},
+                 {"expansions", fr.expansions},
+                 {"shrunk_faces", fr.shrunkFaces},
+                 {"lone_irregular", fr.loneIrregular},
+                 {"dissolved", fr.dissolved},
+                 {"starts", R.spawning.starts},
+                 {"region_traversals", R.trace.regionTraversals},
+                 {"region_collisions", R.trace.regionCollisions},
+                 {"failed_routes", R.trace.failedRoutes}};
+  }
   return j;
 }
 
@@ -176,7 +333,7 @@ nlohmann::json layoutJson(const LayoutResult& R) {
     if (!partial.empty()) jp["partial_faces"] = partial;
     patches.push_back(jp);
   }
-  return {{"mode", "mcg"},     {"refined", lm.refined()}, {"patches", patches},
+  return {{"mode", modeName(R.mode)}, {"refined", lm.refined()}, {"patches", patches},
           {"arcs", arcs},      {"input_faces", in.faceCount()}};
 }
 

@@ -1,11 +1,15 @@
-// Benchmark: the MCG layout (paper §3.1, §3.5, §3.9-3.10) of every corpus mesh. Prints input
-// faces, layout (refined) faces, patches, singularities, motorcycles, kept CC edges, the layout
-// time (best of 3, without reading the file or building the halfedge mesh) and faces per second,
-// and whether validate() passes.
-// Usage: bench_layout [CORPUS_DIR]   (default ../shared/corpus)
+// Benchmark: the layout (paper §3) of every corpus mesh in both modes. Gmcg (the default) runs
+// the Mcg mode too, so one run gives both patch counts. Prints input faces, patches (gmcg / mcg),
+// singularities of the refined mesh, fenced regions (regular / irregular / degenerate), the
+// singularity reduction 1 - (irregular + degenerate) / singularities, the fallbacks taken, the
+// Gmcg layout time (best of 3, mcg run included, without reading the file or building the
+// halfedge mesh), faces per second, and whether validate() passes.
+// Usage: bench_layout [CORPUS_DIR] [--tmax X]   (default ../shared/corpus, T_max 20)
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -14,19 +18,47 @@
 #include "rectatlas/core/io.h"
 #include "rectatlas/core/layout.h"
 
+namespace {
+
+std::string fallbacks(const rectatlas::core::LayoutFallbacks& f) {
+  std::string s;
+  auto add = [&](const char* key, uint32_t n) {
+    if (!n) return;
+    if (!s.empty()) s += ',';
+    s += key + std::string("=") + std::to_string(n);
+  };
+  add("respawn", f.respawnRounds);
+  add("full", f.fullSpawning);
+  add("dis_spawn", f.dissolveSpawn);
+  add("stop", f.stoppingPairs);
+  add("dis_trace", f.dissolveTrace);
+  add("dis_invalid", f.dissolveInvalid);
+  add("mcg", f.mcgLayout);
+  return s.empty() ? "-" : s;
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   namespace fs = std::filesystem;
   using namespace rectatlas::core;
   using Clock = std::chrono::steady_clock;
-  const fs::path dir = argc > 1 ? fs::path(argv[1]) : fs::path(RA_SHARED_DIR) / "corpus";
+  fs::path dir = fs::path(RA_SHARED_DIR) / "corpus";
+  LayoutOptions options;
+  for (int i = 1; i < argc; ++i) {
+    if (!std::strcmp(argv[i], "--tmax") && i + 1 < argc)
+      options.fencedRegions.tmax = std::atof(argv[++i]);
+    else
+      dir = argv[i];
+  }
   std::vector<fs::path> files;
   for (const auto& entry : fs::directory_iterator(dir)) {
     const std::string ext = entry.path().extension().string();
     if (ext == ".obj" || ext == ".ply" || ext == ".gltf" || ext == ".glb") files.push_back(entry.path());
   }
   std::sort(files.begin(), files.end());
-  std::printf("%-38s %8s %8s %8s %8s %8s %8s %9s %11s %s\n", "mesh", "faces", "layout_f",
-              "patches", "singul", "motos", "cc_kept", "seconds", "faces/s", "valid");
+  std::printf("%-36s %7s %7s %7s %6s %15s %6s %8s %8s %9s  %s\n", "mesh", "faces", "gmcg", "mcg",
+              "singul", "regions r/i/d", "reduct", "seconds", "faces/s", "valid", "fallbacks");
   int failures = 0;
   for (const fs::path& file : files) {
     try {
@@ -35,20 +67,22 @@ int main(int argc, char** argv) {
       LayoutResult result;
       for (int i = 0; i < 3; ++i) {
         const auto t0 = Clock::now();
-        result = computeLayout(mesh);
+        result = computeLayout(mesh, options);
         best = std::min(best, std::chrono::duration<double>(Clock::now() - t0).count());
       }
       const std::string problem = result.validate();
       failures += !problem.empty();
-      std::printf("%-38s %8u %8u %8u %8u %8u %8u %9.4f %11.0f %s\n",
-                  file.filename().string().c_str(), mesh.faceCount(),
-                  result.layoutMesh.mesh().faceCount(), result.patchCount(),
-                  result.graph.report.singularities, result.graph.report.motorcycles,
-                  result.patches.ccEdgesKept, best, mesh.faceCount() / best,
-                  problem.empty() ? "yes" : problem.c_str());
+      const RegionCounts rc = regionCounts(result);
+      char regions[64];
+      std::snprintf(regions, sizeof regions, "%u/%u/%u", rc.regular, rc.irregular, rc.degenerate);
+      std::printf("%-36s %7u %7u %7u %6u %15s %6.2f %8.4f %8.0f %9s  %s\n",
+                  file.filename().string().c_str(), mesh.faceCount(), result.patchCount(),
+                  result.mcgPatches, rc.singularities, regions, rc.singularityReduction, best,
+                  mesh.faceCount() / best, problem.empty() ? "yes" : problem.c_str(),
+                  fallbacks(result.fallbacks).c_str());
     } catch (const std::exception& e) {
       ++failures;
-      std::printf("%-38s error: %s\n", file.filename().string().c_str(), e.what());
+      std::printf("%-36s error: %s\n", file.filename().string().c_str(), e.what());
     }
     std::fflush(stdout);
   }

@@ -369,7 +369,7 @@ TEST(LayoutCli, ReportAndLayoutFiles) {
   EXPECT_EQ(std::count(seen.begin(), seen.end(), 1u), 500);
   // An unknown mode is refused before any work.
   EXPECT_NE(std::system((std::string(RA_CLI) + " layout " + mesh.string() +
-                         " --layout gmcg --report " + report + " 2>/dev/null").c_str()),
+                         " --layout nonsense --report " + report + " 2>/dev/null").c_str()),
             0);
 }
 

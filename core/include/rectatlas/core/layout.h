@@ -1,18 +1,36 @@
 // The layout stage (paper §3): a quad-dominant mesh -> a T-layout of topologically rectangular
 // patches. result = computeLayout(mesh, LayoutOptions{}) chains
-//   refinement (§3.5, layout/refinement.h) -> motorcycles (§3.1, layout/motorcycle_graph.h)
+//   refinement (§3.5, layout/refinement.h)
+//   -> Gmcg: fenced regions (§3.3, §3.6, layout/fenced_regions.h), spawning (§3.7,
+//      layout/spawning.h), tracing across regions (§3.8, layout/generalized_tracing.h)
+//   -> Mcg: the original motorcycle graph (§3.1, layout/motorcycle_graph.h)
 //   -> patches and subdivision reversal (§3.9-3.10, layout/patches.h).
 //
-// Modes. Only the original motorcycle graph exists so far (LayoutMode::Mcg). The generalized one
-// (fenced regions, §3.3-3.8) is the second part of issue 3; its enumerator is added together with
-// its implementation (and becomes the default), so that no option value can name something that
-// does not exist.
+// Modes. LayoutMode::Gmcg (the default) is the generalized motorcycle graph; LayoutMode::Mcg the
+// original one on the refined mesh. A Gmcg run also runs the Mcg mode first and records its patch
+// count (mcgPatches), so every report shows both, measured in the same run; the Mcg layout is
+// also Gmcg's last-resort fallback.
 //
-// Fallback. Reduced spawning (§3.1) may leave a line of edges untraced at both of its ends; when
-// such lines close up (the four vertical edges of a cube, omitted at all eight corners) a patch is
-// an annulus instead of a rectangle. Then every vertex with an omitted motorcycle on the offending
-// patch's loops spawns all of its motorcycles and the graph is traced again, counted as a
-// "respawn" fallback, at most maxRespawnRounds times, then with full spawning everywhere.
+// Fallbacks, each counted in LayoutFallbacks (STYLE.md: never silent).
+//  Mcg: reduced spawning (§3.1) may leave a line of edges untraced at both of its ends; when such
+//  lines close up (the four vertical edges of a cube, omitted at all eight corners) a patch is an
+//  annulus instead of a rectangle. Then every vertex with an omitted motorcycle on the offending
+//  patch's loops spawns all of its motorcycles and the graph is traced again ("respawn"), at most
+//  maxRespawnRounds times, then with full spawning everywhere.
+//  Gmcg, in cascade, each followed by tracing the whole graph again:
+//   - dissolve_spawn: an irregular region without a consistent start (§3.7) is dissolved into the
+//     degenerate regions of its singularities;
+//   - stopping_pairs: a motorcycle with no admissible route through a region stops at its entry
+//     and two stopping motorcycles run along the fence (Fig. 10), in the same trace;
+//   - dissolve_trace: where that cannot be done (a stopping motorcycle or a concave entry fails),
+//     the region is dissolved (§3.8's last strategy) and the graph restarts;
+//   - respawn: as in Mcg, omitted motorcycles restored on the loops of non-rectangular patches;
+//   - dissolve_invalid: regions with faces in a closed patch that is still not a rectangle are
+//     dissolved (the combinatorial check of patches.h is the final judge);
+//   - mcg_layout: after maxGmcgRounds rounds, or if validate() still fails, the Mcg layout is used
+//     and every region is dissolved (never seen on the corpus; counted so it cannot hide).
+//  The paper's first tracing fallback (cancel a motorcycle and re-choose its vertex's spawn subset)
+//  is not implemented: the respawn rounds restore omitted motorcycles instead.
 #pragma once
 
 #include <cstdint>
@@ -21,32 +39,48 @@
 #include <nlohmann/json_fwd.hpp>
 
 #include "rectatlas/core/halfedge_mesh.h"
+#include "rectatlas/core/layout/fenced_regions.h"
+#include "rectatlas/core/layout/generalized_tracing.h"
 #include "rectatlas/core/layout/motorcycle_graph.h"
 #include "rectatlas/core/layout/patches.h"
 #include "rectatlas/core/layout/refinement.h"
+#include "rectatlas/core/layout/spawning.h"
 
 namespace rectatlas::core {
 
 enum class LayoutMode : uint8_t {
-  Mcg,  // the original motorcycle graph of Eppstein et al. 2008, after refinement (§3.1)
+  Mcg,   // the original motorcycle graph of Eppstein et al. 2008, after refinement (§3.1)
+  Gmcg,  // the generalized motorcycle graph with fenced regions (§3.3-3.8)
 };
 
 struct LayoutOptions {
-  LayoutMode mode = LayoutMode::Mcg;         // the only mode until fenced regions exist
-  layout::RefinementOptions refinement;      // §3.5
-  layout::MotorcycleGraphOptions motorcycles;  // §3.1
-  uint32_t maxRespawnRounds = 4;             // respawn fallback rounds before full spawning
+  LayoutMode mode = LayoutMode::Gmcg;
+  layout::RefinementOptions refinement;        // §3.5
+  layout::MotorcycleGraphOptions motorcycles;  // §3.1 (reducedSpawning also applies to Gmcg)
+  layout::FencedRegionOptions fencedRegions;   // §3.6, T_max
+  layout::GeneralizedTraceOptions tracing;     // §3.8
+  double ccPenalty = 100;                      // path cost of a CC edge at stars (§3.7)
+  uint32_t maxRespawnRounds = 4;               // respawn fallback rounds before full spawning
+  uint32_t maxGmcgRounds = 24;                 // Gmcg traces before the Mcg layout is used
 };
 
-// Fallbacks taken, each counted (STYLE.md: never silent).
+// Fallbacks taken, each counted (STYLE.md: never silent). See the header comment.
 struct LayoutFallbacks {
   uint32_t respawnRounds = 0;  // graph retraced with omitted motorcycles restored locally
-  uint32_t fullSpawning = 0;   // 1 when the last resort, full spawning everywhere, was used
+  uint32_t fullSpawning = 0;   // Mcg: 1 when the last resort, full spawning everywhere, was used
+  uint32_t dissolveSpawn = 0;    // Gmcg: regions dissolved for want of a consistent start
+  uint32_t stoppingPairs = 0;    // Gmcg: Fig. 10 stopping pairs in the final graph
+  uint32_t dissolveTrace = 0;    // Gmcg: regions dissolved for want of an admissible route
+  uint32_t dissolveInvalid = 0;  // Gmcg: regions dissolved under a non-rectangular closed patch
+  uint32_t mcgLayout = 0;        // Gmcg: 1 when the Mcg layout was used instead
+  uint32_t gmcgRounds = 0;       // Gmcg: traces run (1 when no fallback needed a retrace)
 };
 
-// Wall-clock seconds per stage.
+// Wall-clock seconds per stage (Gmcg: regions and gmcg include their retraces; mcg is the Mcg
+// run made for mcg_patches).
 struct LayoutTimings {
   double refinement = 0, motorcycles = 0, patches = 0, total = 0;
+  double regions = 0, gmcg = 0, mcg = 0;
 };
 
 // Lifetime: refers to the input mesh (LayoutMesh::input), which must outlive it.
@@ -55,6 +89,10 @@ struct LayoutResult {
   layout::LayoutMesh layoutMesh;
   layout::MotorcycleGraph graph;
   layout::PatchLayout patches;
+  layout::FencedRegions regions;          // Gmcg only (empty in Mcg mode)
+  layout::SpawnReport spawning;           // Gmcg only
+  layout::GeneralizedTraceReport trace;   // Gmcg only
+  uint32_t mcgPatches = 0;                // patches of the Mcg mode on the same mesh
   LayoutFallbacks fallbacks;
   LayoutTimings seconds;
 
@@ -63,11 +101,20 @@ struct LayoutResult {
   std::string validate() const { return layout::validate(patches, layoutMesh); }
 };
 
+// Fenced regions by kind and 1 - (irregular + degenerate) / singularities (0 without
+// singularities), on the refined mesh; in Mcg mode every singularity is a degenerate region.
+struct RegionCounts {
+  uint32_t regular = 0, irregular = 0, degenerate = 0, singularities = 0;
+  double singularityReduction = 0;
+};
+RegionCounts regionCounts(const LayoutResult& result);
+
 // \pre mesh.validateConnectivity() is empty. Cost O(V + E + F) per tracing round.
 LayoutResult computeLayout(const HalfedgeMesh& mesh, const LayoutOptions& options = {});
 
-// The report of `rectatlas layout --report`: valid, faces, patches, mcg_patches, singularities,
-// motorcycles, cc_edges_kept, fallbacks (only those taken), seconds per stage, and details.
+// The report of `rectatlas layout --report`: valid, mode, faces, patches, mcg_patches,
+// singularities, fenced_regions {regular, irregular, degenerate}, singularity_reduction,
+// motorcycles, cc_edges_kept, fallbacks (only those taken, by kind), seconds per stage, details.
 nlohmann::json layoutReportJson(const LayoutResult& result);
 
 // The layout of `rectatlas layout -o`: patches with their original faces (file face indices),

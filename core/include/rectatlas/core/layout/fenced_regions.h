@@ -1,0 +1,154 @@
+// Paper §3.3 (fenced regions) and §3.6 (their identification), with §3.5's virtual boundary
+// padding, on the pure-quad layout mesh (refinement.h).
+//
+// Singularities. A vertex is singular (irregular) when it is interior with valence != 4 or on the
+// mesh boundary with other than 2 faces: §3.5 pads the boundary with one implicit layer of faces,
+// so a boundary vertex with k faces is an interior vertex with k + 2 faces of the padded mesh.
+//
+// A fenced region is a set of layout faces. Its boundary is walked as loops with the region on
+// the left (as patches.h walks patches); a loop step at vertex w sweeps the region faces between
+// two consecutive boundary halfedges. With the padding implicit:
+//  - a loop vertex between two mesh-boundary halfedges has all of its faces in the region: it is
+//    inside the padded region (its padded faces are in too) and turns by 0;
+//  - every other loop vertex is on the fence and must be regular (valid region), and turns by
+//    2 - (faces swept): +1 convex, 0 straight, -1 concave. On the mesh boundary this counts the
+//    padded face outside, as §3.3's v = n_e - n_v does.
+// The valence v is the sum of turns along the fence loop, the loop that has at least one edge off
+// the mesh boundary. Loops made only of mesh-boundary edges are holes inside the region, filled
+// virtually: their vertices are inside. A region is valid when it is edge-connected, has exactly
+// one fence loop, no vertex twice on it (a disk), and only regular vertices on its fence. Fence
+// halfedges get orientations by accumulated turns (§3.7), kept unwrapped (integers along the loop
+// from 0 at the first loop halfedge; the value after the whole loop is v).
+//
+// Identification (§3.6):
+//  1. Initialization: every singular vertex not yet inside a region seeds a region with its
+//     one-ring; while invalid, the one-rings of singular (or pinched) fence vertices are added,
+//     regions touched are absorbed, and inner fence loops are filled when small. Past T_max (or
+//     with no fence left, or valence < 2) the region is given up: every singular vertex it
+//     gathered becomes a degenerate region, whose one-ring no region may take afterwards.
+//  2. Merging by expansion: irregular regions grow one face at a time, globally the face whose
+//     centroid is closest to its region's start point first, while the area stays <= T_max.
+//     Reaching a face of another irregular region, the two merge when the union is valid, within
+//     T_max, of valence >= 2, and their valence defects (4 - v) have opposite signs (the merge
+//     reduces |defect|, as the authors' candidate links do, METHOD-NOTES). A regular result stops.
+//  3. Shrinking back: faces are removed from the boundary, farthest from the start point first,
+//     while the region stays valid with the same valence and the same singular vertices inside.
+//  An irregular region left with a single singular vertex inside is exactly that vertex's
+//  degenerate region (its valence is the vertex's padded valence, its straight lines the same):
+//  it is stored as degenerate, which is not a fallback.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "rectatlas/core/layout/refinement.h"
+
+namespace rectatlas::core::layout {
+
+enum class RegionKind : uint8_t {
+  Regular = 0,     // v = 4: motorcycles cross it, nothing spawns
+  Irregular = 1,   // v != 4: spawns from one internal start vertex (spawning.h)
+  Degenerate = 2,  // one singular vertex, no faces
+  Dissolved = 3,   // dissolved by a fallback; its singular vertices got degenerate regions
+};
+
+struct FencedRegionOptions {
+  double tmax = 20;       // T_max, in multiples of the average input face area (§3.6)
+  bool merge = true;      // merging by expansion (§3.6); false: initialization and shrinking only
+  bool shrink = true;     // shrinking back (§3.6)
+  uint32_t maxInitSteps = 256;  // growth steps of one initialization before it is given up
+};
+
+struct FencedRegion {
+  RegionKind kind = RegionKind::Degenerate;
+  int32_t valence = 0;
+  uint32_t vertex = kInvalidIndex;          // degenerate: its singular vertex
+  uint32_t firstFace = 0, faceCount = 0;    // into FencedRegions::faces
+  uint32_t firstLoop = 0, loopCount = 0;    // fence loop, into loopHalfedges / loopOrientation
+  uint32_t singularities = 0;               // singular vertices inside (1 for degenerate)
+  double area = 0;
+};
+
+struct FencedRegionsReport {
+  uint32_t singularities = 0;        // singular layout vertices (interior + padded boundary)
+  uint32_t regular = 0, irregular = 0, degenerate = 0;  // alive regions by kind
+  uint32_t initGivenUp = 0;          // initializations dissolved into degenerate regions
+  uint32_t merges = 0;               // pairs merged by expansion
+  uint32_t expansions = 0;           // faces taken by expansion (before shrinking)
+  uint32_t shrunkFaces = 0;          // faces removed by shrinking
+  uint32_t loneIrregular = 0;        // irregular regions stored as degenerate (one singularity)
+  uint32_t dissolved = 0;            // regions dissolved by fallbacks (layout.h)
+};
+
+struct FencedRegions {
+  std::vector<FencedRegion> regions;
+  std::vector<uint32_t> faces;            // region faces grouped by region (dissolved: stale)
+  std::vector<uint32_t> loopHalfedges;    // fence loops, region on the left, head(i) = tail(i+1)
+  std::vector<int32_t> loopOrientation;   // unwrapped orientation of each loop halfedge (§3.7)
+  std::vector<int8_t> loopTurn;           // turn at the head of each loop halfedge
+  std::vector<uint32_t> faceRegion;       // per layout face: its region, or kInvalidIndex
+  std::vector<uint32_t> vertexRegion;     // per vertex: the region it is inside (or degenerate)
+  std::vector<uint32_t> halfedgeLoop;     // per halfedge: its index in loopHalfedges, or invalid
+  std::vector<uint8_t> vertexSingular;    // per vertex
+  double tmaxArea = 0;                    // T_max in area units
+  FencedRegionsReport report;
+
+  // The loop position of region r's fence halfedge leaving w, or kInvalidIndex.
+  uint32_t loopOut(const HalfedgeMesh& m, uint32_t r, VertexId w) const;
+  // The position before p on its region's loop.
+  uint32_t loopPrev(uint32_t r, uint32_t p) const {
+    const FencedRegion& R = regions[r];
+    return p == R.firstLoop ? R.firstLoop + R.loopCount - 1 : p - 1;
+  }
+  void recount();
+};
+
+// Region shape analysis (used by identification, spawning tests and the fallbacks).
+enum class RegionProblem : uint8_t { None, Disconnected, Annulus, Pinch, IrregularFence, NoFence };
+
+struct RegionShape {
+  RegionProblem problem = RegionProblem::None;
+  int32_t valence = 0;
+  std::vector<uint32_t> loop;       // the fence loop (region on the left)
+  std::vector<int8_t> turn;         // at the head of each loop halfedge
+  std::vector<int32_t> orientation; // unwrapped, orientation[0] = 0
+  std::vector<uint32_t> blockers;   // singular or pinched fence vertices
+  std::vector<uint32_t> innerLoopSeeds;  // a halfedge of every fence loop after the first
+  uint32_t singularInside = 0;
+  bool valid() const { return problem == RegionProblem::None; }
+};
+
+// Analyzes the region made of `faces` (distinct layout faces). Cost O(faces) after an O(V + F)
+// allocation per analyzer.
+class RegionAnalyzer {
+ public:
+  RegionAnalyzer(const HalfedgeMesh& mesh, const std::vector<uint8_t>& singular);
+  const RegionShape& analyze(const uint32_t* faces, uint32_t count);
+  const RegionShape& analyze(const std::vector<uint32_t>& f) {
+    return analyze(f.data(), static_cast<uint32_t>(f.size()));
+  }
+  bool inLast(uint32_t f) const { return faceMark_[f] == stamp_; }  // member of the last region
+
+ private:
+  bool regionBoundary(HalfedgeId h) const;
+  const HalfedgeMesh& m_;
+  const std::vector<uint8_t>& singular_;
+  std::vector<uint32_t> faceMark_, faceSeen_, vertexMark_, halfedgeMark_;
+  uint32_t stamp_ = 0;
+  std::vector<uint32_t> stack_, loop_;
+  std::vector<uint32_t> sweep_;
+  RegionShape shape_;
+};
+
+// Singular layout vertices (see the header comment).
+std::vector<uint8_t> singularVertices(const HalfedgeMesh& mesh);
+
+// §3.6: identifies the fenced regions of the layout mesh. Cost about O(F log F + regions x
+// region size^2) for the shrinking; regions are capped by T_max.
+FencedRegions identifyFencedRegions(const LayoutMesh& layoutMesh, const FencedRegionOptions& options = {});
+
+// The dissolve fallback (§3.7, §3.8): region r becomes Dissolved, its faces free, and every
+// singular vertex inside it a new degenerate region.
+void dissolveRegion(FencedRegions& regions, const HalfedgeMesh& mesh, uint32_t r);
+
+}  // namespace rectatlas::core::layout

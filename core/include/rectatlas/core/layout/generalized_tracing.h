@@ -1,0 +1,59 @@
+// Paper §3.8: tracing the motorcycles of the generalized graph across fenced regions.
+//
+// Motorcycles spawned at stars (spawning.h) first run their paths to their exits, in spawn
+// order. Then all motorcycles advance interleaved, one edge per step, as in the original graph
+// (motorcycle_graph.h): a motorcycle reaching a visited vertex stops (head-on or lateral), one
+// reaching the mesh boundary stops.
+//
+// Entering a region. When a motorcycle's straight continuation at a fence vertex a is an inside
+// edge of a regular or irregular region Q, it is routed through Q at once: straight through
+// Q's regular inside vertices (the only admissible route: see spawning.h for why paths do not
+// fork at singular vertices, which is where the paper's Dijkstra would choose), to an admissible
+// end:
+//  - an exit at a straight fence vertex b satisfying the traversal condition: zero accumulated
+//    turns along the fence from a to b, the motorcycle's own turns included, i.e. unwrapped
+//    orientation difference 2 along the counter-clockwise route (v - 2 along the clockwise one).
+//    For irregular regions the route is the one that passes no exit of the star's paths;
+//  - a collision with the trail of a motorcycle whose orientation in Q is i +- 1 (mod v), i the
+//    entering one's (Fig. 9b): lateral, the entering motorcycle stops.
+// The entry orientation i is that of the fence halfedge whose inward normal is the motorcycle's
+// direction (at a straight vertex the fence halfedge leaving a; at a concave vertex, reached along
+// the fence, the fence halfedge it would have crossed).
+//
+// Fallbacks, counted: when no admissible route exists, a motorcycle entering at a straight fence
+// vertex stops there and two stopping motorcycles leave along the fence in both directions
+// (Fig. 10); they are traced like all others, and where they in turn cannot be routed (or the
+// entry was at a concave vertex) Q is reported for the dissolve fallback, which the caller
+// (layout.h) applies before tracing again from scratch.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "rectatlas/core/layout/motorcycle_graph.h"
+#include "rectatlas/core/layout/spawning.h"
+
+namespace rectatlas::core::layout {
+
+struct GeneralizedTraceOptions {
+  bool stoppingMotorcycles = true;  // the Fig. 10 fallback; false: dissolve at once
+};
+
+struct GeneralizedTraceReport {
+  uint32_t regionTraversals = 0;  // routes through a region to an exit
+  uint32_t regionCollisions = 0;  // routes ending in a lateral collision inside a region
+  uint32_t stoppingPairs = 0;     // Fig. 10 fallbacks taken
+  uint32_t failedRoutes = 0;      // routes with no admissible end
+};
+
+struct GeneralizedGraph {
+  MotorcycleGraph graph;           // traced edges, spawn halfedges, omitted vertices, counts
+  GeneralizedTraceReport trace;
+  std::vector<uint32_t> dissolve;  // regions to dissolve (sorted, unique)
+};
+
+// Traces the generalized graph. Cost O(V + E) plus the routes, each O(region size).
+GeneralizedGraph traceGeneralizedGraph(const LayoutMesh& layoutMesh, const FencedRegions& regions,
+                                       const SpawnPlan& plan, const GeneralizedTraceOptions& options = {});
+
+}  // namespace rectatlas::core::layout

@@ -1,0 +1,307 @@
+// Paper §3.8: interleaved tracing with routing across fenced regions (see the header).
+#include "rectatlas/core/layout/generalized_tracing.h"
+
+#include <algorithm>
+
+#include "rectatlas/core/check.h"
+
+namespace rectatlas::core::layout {
+
+namespace {
+
+HalfedgeId straight(const HalfedgeMesh& m, HalfedgeId h) {
+  HalfedgeId g = HalfedgeMesh::twin(h);
+  g = HalfedgeMesh::twin(m.prev(g));
+  return HalfedgeMesh::twin(m.prev(g));
+}
+
+// A motorcycle's trail inside a region: its orientations there (entry and exit; equal for a
+// star path or a route that ended inside).
+struct Trail {
+  uint32_t region;
+  int32_t in, out;
+};
+
+int32_t mod(int32_t x, int32_t v) { return ((x % v) + v) % v; }
+
+// Whether loop position q lies in the cyclic range [from, to) of region R's loop.
+bool inCyclicRange(const FencedRegion& R, uint32_t q, uint32_t from, uint32_t to) {
+  const uint32_t n = R.loopCount, b = R.firstLoop;
+  const uint32_t len = (to + n - from) % n;
+  return (q + n - from) % n < len && q >= b && q < b + n;
+}
+
+struct Tracer {
+  const LayoutMesh& lm;
+  const HalfedgeMesh& m;
+  const FencedRegions& F;
+  const SpawnPlan& plan;
+  const GeneralizedTraceOptions& options;
+  GeneralizedGraph out;
+  std::vector<uint32_t> visitor, rider, next, vertexTrail, vmark;
+  std::vector<uint8_t> stopping;
+  std::vector<Trail> trails;
+  std::vector<uint32_t> route;
+  std::vector<uint32_t> newcomers;
+  uint32_t stamp = 0;
+
+  Tracer(const LayoutMesh& l, const FencedRegions& f, const SpawnPlan& p, const GeneralizedTraceOptions& o)
+      : lm(l), m(l.mesh()), F(f), plan(p), options(o) {
+    visitor.assign(m.vertexCount(), kInvalidIndex);
+    rider.assign(m.halfedgeCount(), kInvalidIndex);
+    vertexTrail.assign(m.vertexCount(), kInvalidIndex);
+    vmark.assign(m.vertexCount(), 0);
+    out.graph.edgeMotorcycle.assign(m.edgeCount(), kInvalidIndex);
+  }
+
+  // The region whose inside edge h is, or kInvalidIndex.
+  uint32_t insideRegion(HalfedgeId h) const {
+    const FaceId a = m.face(h), b = m.face(HalfedgeMesh::twin(h));
+    if (!a.valid() || !b.valid()) return kInvalidIndex;
+    const uint32_t r = F.faceRegion[a.idx];
+    return r != kInvalidIndex && F.faceRegion[b.idx] == r ? r : kInvalidIndex;
+  }
+
+  void traceEdge(uint32_t id, HalfedgeId h) {
+    uint32_t& e = out.graph.edgeMotorcycle[HalfedgeMesh::edge(h).idx];
+    RA_CHECK_EQ(e, kInvalidIndex);
+    e = id;
+    ++out.graph.report.tracedEdges;
+  }
+
+  enum class End { Fail, Exit, Collision };
+
+  // Routes motorcycle `id`, standing at fence vertex a (arrived along hArr), into region q along
+  // its inside edge g. Fills `route`; on Exit the last halfedge ends at the exit vertex.
+  End routeThrough(uint32_t q, VertexId a, HalfedgeId hArr, HalfedgeId g, int32_t& oIn, int32_t& oOut) {
+    const FencedRegion& Q = F.regions[q];
+    const int32_t v = Q.valence;
+    route.clear();
+    const uint32_t po = F.loopOut(m, q, a);
+    if (po == kInvalidIndex) return End::Fail;
+    const uint32_t aIn = F.loopPrev(q, po);
+    uint32_t ref;
+    if (F.loopTurn[aIn] == 0) {
+      ref = po;
+    } else if (F.loopTurn[aIn] == -1) {
+      if (hArr.idx == F.loopHalfedges[aIn]) ref = po;
+      else if (hArr.idx == (F.loopHalfedges[po] ^ 1u)) ref = aIn;
+      else return End::Fail;
+    } else {
+      return End::Fail;
+    }
+    const int32_t oA = F.loopOrientation[ref];
+    oIn = oOut = oA;
+    ++stamp;
+    vmark[a.idx] = stamp;
+    const uint32_t startIdx = plan.regionStart.empty() ? kInvalidIndex : plan.regionStart[q];
+    HalfedgeId h = g;
+    for (uint32_t steps = 0; steps <= Q.faceCount + 4; ++steps) {
+      route.push_back(h.idx);
+      const VertexId x = m.head(h);
+      if (F.vertexRegion[x.idx] == q) {
+        if (visitor[x.idx] != kInvalidIndex) {
+          const uint32_t t = vertexTrail[x.idx];
+          if (t == kInvalidIndex || trails[t].region != q) return End::Fail;
+          const int32_t d1 = mod(oA - trails[t].in, v), d2 = mod(oA - trails[t].out, v);
+          if (d1 == 1 || d1 == v - 1 || d2 == 1 || d2 == v - 1) return End::Collision;
+          return End::Fail;
+        }
+        if (F.vertexSingular[x.idx] || m.isBoundary(x) || vmark[x.idx] == stamp) return End::Fail;
+        vmark[x.idx] = stamp;
+        h = straight(m, h);
+        continue;
+      }
+      const uint32_t pox = F.loopOut(m, q, x);
+      if (pox == kInvalidIndex || m.isBoundary(x)) return End::Fail;
+      const uint32_t xIn = F.loopPrev(q, pox);
+      if (F.loopTurn[xIn] != 0) return End::Fail;
+      const int32_t T = F.loopOrientation[xIn] - oA + (xIn < ref ? v : 0);
+      bool ok = T == 2;
+      if (Q.kind == RegionKind::Irregular) {
+        bool ccwFree = true, cwFree = true;
+        if (startIdx != kInvalidIndex) {
+          const RegionStart& st = plan.starts[startIdx];
+          for (uint32_t k = st.firstPath; k < st.firstPath + st.pathCount; ++k) {
+            const uint32_t e = plan.paths[k].exitLoop;
+            if (inCyclicRange(Q, e, po, xIn)) ccwFree = false;
+            if (inCyclicRange(Q, e, pox, aIn)) cwFree = false;
+          }
+        }
+        ok = (ccwFree && T == 2) || (cwFree && T == v - 2);
+      }
+      if (!ok) return End::Fail;
+      oOut = F.loopOrientation[xIn];
+      if (visitor[x.idx] != kInvalidIndex) return End::Collision;  // stops on the fence
+      const HalfedgeId o = straight(m, h);
+      const FaceId fa = m.face(o), fb = m.face(HalfedgeMesh::twin(o));
+      if ((fa.valid() && F.faceRegion[fa.idx] == q) || (fb.valid() && F.faceRegion[fb.idx] == q))
+        return End::Fail;
+      return End::Exit;
+    }
+    return End::Fail;
+  }
+
+  // Commits `route` for motorcycle id inside region q.
+  void commitRoute(uint32_t id, uint32_t q, int32_t oIn, int32_t oOut) {
+    const uint32_t t = static_cast<uint32_t>(trails.size());
+    trails.push_back({q, oIn, oOut});
+    for (uint32_t hi : route) {
+      const HalfedgeId h(hi);
+      traceEdge(id, h);
+      const uint32_t x = m.head(h).idx;
+      if (visitor[x] == kInvalidIndex) visitor[x] = id;
+      if (F.vertexRegion[x] == q && vertexTrail[x] == kInvalidIndex) vertexTrail[x] = t;
+    }
+  }
+
+  uint32_t addMotorcycle(uint32_t vertex, HalfedgeId h, bool isStopping) {
+    const uint32_t id = static_cast<uint32_t>(next.size());
+    out.graph.spawnHalfedge.push_back(h.idx);
+    next.push_back(h.idx);
+    stopping.push_back(isStopping);
+    if (visitor[vertex] == kInvalidIndex) visitor[vertex] = id;
+    return id;
+  }
+
+  // Motorcycle id stands at w, arrived along h, and is about to go straight. Routes it through
+  // every region it enters; returns the halfedge it continues along, or invalid when it stopped.
+  HalfedgeId continueFrom(uint32_t id, VertexId w, HalfedgeId h) {
+    MotorcycleGraphReport& r = out.graph.report;
+    HalfedgeId g = straight(m, h);
+    for (uint32_t guard = 0; guard <= F.regions.size(); ++guard) {
+      const uint32_t q = insideRegion(g);
+      if (q == kInvalidIndex) return g;
+      int32_t oIn = 0, oOut = 0;
+      const End end = routeThrough(q, w, h, g, oIn, oOut);
+      if (end == End::Fail) {
+        ++out.trace.failedRoutes;
+        const uint32_t po = F.loopOut(m, q, w);
+        const bool straightEntry = po != kInvalidIndex && F.loopTurn[F.loopPrev(q, po)] == 0;
+        if (options.stoppingMotorcycles && !stopping[id] && straightEntry) {
+          ++out.trace.stoppingPairs;
+          ++r.lateralCollisions;
+          const HalfedgeId s1(F.loopHalfedges[po]), s2(F.loopHalfedges[F.loopPrev(q, po)] ^ 1u);
+          for (HalfedgeId s : {s1, s2})
+            if (out.graph.edgeMotorcycle[HalfedgeMesh::edge(s).idx] == kInvalidIndex)
+              newcomers.push_back(addMotorcycle(w.idx, s, true));
+        } else {
+          out.dissolve.push_back(q);
+        }
+        return HalfedgeId();
+      }
+      commitRoute(id, q, oIn, oOut);
+      if (end == End::Collision) {
+        ++out.trace.regionCollisions;
+        ++r.lateralCollisions;
+        return HalfedgeId();
+      }
+      ++out.trace.regionTraversals;
+      h = HalfedgeId(route.back());
+      w = m.head(h);
+      g = straight(m, h);
+    }
+    return HalfedgeId();
+  }
+
+  void run() {
+    MotorcycleGraphReport& r = out.graph.report;
+    r.singularities = F.report.singularities;
+    r.omittedMotorcycles = plan.report.omittedMotorcycles;
+    r.artificialSingularities = plan.report.artificialSingularities;
+    out.graph.vertexOmitted = plan.vertexOmitted;
+    for (const Spawn& s : plan.spawns) addMotorcycle(s.vertex, HalfedgeId(s.halfedge), false);
+    std::vector<uint32_t> active;
+    // Star paths first, to their exits.
+    for (uint32_t id = 0; id < plan.spawns.size(); ++id) {
+      const Spawn& s = plan.spawns[id];
+      if (s.path == kInvalidIndex) {
+        active.push_back(id);
+        continue;
+      }
+      const SpawnPath& p = plan.paths[s.path];
+      const uint32_t t = static_cast<uint32_t>(trails.size());
+      trails.push_back({p.region, p.orientation, p.orientation});
+      bool stopped = false;
+      HalfedgeId h;
+      for (uint32_t k = p.first; k < p.first + p.count && !stopped; ++k) {
+        h = HalfedgeId(plan.pathHalfedges[k]);
+        if (out.graph.edgeMotorcycle[HalfedgeMesh::edge(h).idx] != kInvalidIndex) {
+          stopped = true;
+          break;
+        }
+        traceEdge(id, h);
+        const uint32_t x = m.head(h).idx;
+        if (visitor[x] != kInvalidIndex) {
+          ++r.lateralCollisions;
+          stopped = true;
+          break;
+        }
+        visitor[x] = id;
+        if (F.vertexRegion[x] == p.region) vertexTrail[x] = t;
+      }
+      if (stopped) continue;
+      const HalfedgeId g = continueFrom(id, m.head(h), h);
+      if (!g.valid()) continue;
+      next[id] = g.idx;
+      active.push_back(id);
+    }
+    active.insert(active.end(), newcomers.begin(), newcomers.end());
+    newcomers.clear();
+    for (uint32_t id : active) rider[next[id]] = id;
+    while (!active.empty()) {
+      ++r.steps;
+      size_t kept = 0;
+      newcomers.clear();
+      for (size_t i = 0; i < active.size(); ++i) {
+        const uint32_t id = active[i];
+        const HalfedgeId h(next[id]);
+        if (rider[h.idx] == id) rider[h.idx] = kInvalidIndex;
+        const uint32_t e = HalfedgeMesh::edge(h).idx;
+        if (out.graph.edgeMotorcycle[e] != kInvalidIndex) continue;  // the other half of a head-on
+        traceEdge(id, h);
+        const VertexId w = m.head(h);
+        if (visitor[w.idx] != kInvalidIndex) {
+          if (rider[HalfedgeMesh::twin(h).idx] != kInvalidIndex)
+            ++r.headOnCollisions;
+          else
+            ++r.lateralCollisions;
+          continue;
+        }
+        visitor[w.idx] = id;
+        if (m.isBoundary(w)) {
+          ++r.boundaryStops;
+          continue;
+        }
+        if (m.valence(w) != 4) {
+          ++r.irregularStops;
+          continue;
+        }
+        const HalfedgeId g = continueFrom(id, w, h);
+        if (!g.valid()) continue;
+        next[id] = g.idx;
+        rider[g.idx] = id;
+        active[kept++] = id;
+      }
+      active.resize(kept);
+      for (uint32_t id : newcomers) {
+        rider[next[id]] = id;
+        active.push_back(id);
+      }
+    }
+    r.motorcycles = static_cast<uint32_t>(next.size());
+    std::sort(out.dissolve.begin(), out.dissolve.end());
+    out.dissolve.erase(std::unique(out.dissolve.begin(), out.dissolve.end()), out.dissolve.end());
+  }
+};
+
+}  // namespace
+
+GeneralizedGraph traceGeneralizedGraph(const LayoutMesh& lm, const FencedRegions& F,
+                                       const SpawnPlan& plan, const GeneralizedTraceOptions& options) {
+  Tracer t(lm, F, plan, options);
+  t.run();
+  return std::move(t.out);
+}
+
+}  // namespace rectatlas::core::layout

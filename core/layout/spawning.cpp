@@ -1,0 +1,301 @@
+// Paper §3.7: motorcycle spawning at degenerate and irregular fenced regions (see the header).
+#include "rectatlas/core/layout/spawning.h"
+
+#include <algorithm>
+
+#include "rectatlas/core/check.h"
+
+namespace rectatlas::core::layout {
+
+namespace {
+
+enum : uint8_t { kUndecided = 0, kSpawned = 1, kOmitted = 2 };
+
+// The outgoing halfedge of head(h) opposite to h's edge; head(h) is an interior valence-4 vertex.
+HalfedgeId straight(const HalfedgeMesh& m, HalfedgeId h) {
+  HalfedgeId g = HalfedgeMesh::twin(h);
+  g = HalfedgeMesh::twin(m.prev(g));
+  return HalfedgeMesh::twin(m.prev(g));
+}
+
+bool regularVertex(const HalfedgeMesh& m, uint32_t v) {
+  return m.valence(VertexId(v)) == (m.isBoundary(VertexId(v)) ? 3u : 4u);
+}
+
+// Where the straight line leaving along h first meets a singular interior vertex: the outgoing
+// halfedge there that runs back along the line; invalid at the boundary.
+uint32_t linePartner(const HalfedgeMesh& m, const std::vector<uint8_t>& singular, HalfedgeId h) {
+  for (uint32_t steps = 0; steps <= m.edgeCount(); ++steps) {
+    const uint32_t w = m.head(h).idx;
+    if (m.isBoundary(VertexId(w))) return kInvalidIndex;
+    if (singular[w]) return HalfedgeMesh::twin(h).idx;
+    h = straight(m, h);
+  }
+  return kInvalidIndex;
+}
+
+Vec3d direction(const HalfedgeMesh& m, HalfedgeId h) {
+  const Vec3d d = m.position(m.head(h)) - m.position(m.tail(h));
+  const double n = norm(d);
+  return n > 0 ? d * (1.0 / n) : d;
+}
+
+}  // namespace
+
+bool spawnOrderConsistent(int32_t v, const int32_t* o, const uint32_t* p, uint32_t k) {
+  if (v <= 0 || k == 0) return false;
+  auto mod = [v](int32_t x) { return ((x % v) + v) % v; };
+  for (uint32_t i = 0; i < k; ++i)
+    for (uint32_t j = i + 1; j < k; ++j)
+      if (mod(o[i]) == mod(o[j]) || p[i] == p[j]) return false;
+  if (k <= 2) return true;
+  // Cyclically increasing: exactly one descent around the cycle.
+  uint32_t descentsO = 0, descentsP = 0;
+  for (uint32_t i = 0; i < k; ++i) {
+    const uint32_t j = (i + 1) % k;
+    descentsO += mod(o[j]) < mod(o[i]);
+    descentsP += p[j] < p[i];
+  }
+  return descentsO == 1 && descentsP == 1;
+}
+
+SpawnPlan planSpawning(const LayoutMesh& lm, const FencedRegions& F, const SpawningOptions& options,
+                       const std::vector<uint8_t>* fullSpawn) {
+  const HalfedgeMesh& m = lm.mesh();
+  const uint32_t nV = m.vertexCount();
+  const std::vector<uint8_t>& singular = F.vertexSingular;
+  SpawnPlan plan;
+  SpawnReport& r = plan.report;
+  plan.vertexOmitted.assign(nV, 0);
+  plan.regionStart.assign(F.regions.size(), kInvalidIndex);
+  std::vector<uint8_t> state(m.halfedgeCount(), kUndecided);
+  std::vector<uint8_t> spawnsAt(nV, 0);  // some motorcycle leaves this vertex
+  auto spawn = [&](uint32_t v, HalfedgeId h, uint32_t path) {
+    plan.spawns.push_back({v, h.idx, path});
+    state[h.idx] = kSpawned;
+    spawnsAt[v] = 1;
+  };
+
+  // Irregular regions: the stars.
+  std::vector<uint32_t> vmark(nV, 0), tried(nV, 0);
+  uint32_t stamp = 0;
+  std::vector<HalfedgeId> out;
+  std::vector<uint32_t> candHalfedges;
+  struct CandPath {
+    uint32_t first, count, exitLoop;
+    int32_t orientation;
+    double cost;
+  };
+  std::vector<CandPath> cand;
+  for (uint32_t ri = 0; ri < F.regions.size(); ++ri) {
+    const FencedRegion& R = F.regions[ri];
+    if (R.kind != RegionKind::Irregular) continue;
+    const int32_t v = R.valence;
+    double bestCost = 0;
+    uint32_t bestVertex = kInvalidIndex;
+    std::vector<CandPath> bestPaths;
+    std::vector<uint32_t> bestHalfedges;
+    for (uint32_t i = R.firstFace; i < R.firstFace + R.faceCount; ++i) {
+      m.forEachHalfedge(FaceId(F.faces[i]), [&](HalfedgeId fh) {
+        const uint32_t c = m.tail(fh).idx;
+        if (tried[c] == ri + 1) return;
+        tried[c] = ri + 1;
+        if (F.vertexRegion[c] != ri || m.isBoundary(VertexId(c)) ||
+            m.valence(VertexId(c)) != uint32_t(v))
+          return;
+        ++stamp;
+        vmark[c] = stamp;
+        out.clear();
+        m.forEachOutgoing(VertexId(c), [&](HalfedgeId h) { out.push_back(h); });
+        cand.clear();
+        candHalfedges.clear();
+        for (HalfedgeId h0 : out) {
+          CandPath p{static_cast<uint32_t>(candHalfedges.size()), 0, kInvalidIndex, 0, 0};
+          HalfedgeId h = h0;
+          Vec3d prevDir = direction(m, h);
+          bool ok = false;
+          for (uint32_t steps = 0; steps <= R.faceCount + 4; ++steps) {
+            candHalfedges.push_back(h.idx);
+            const Vec3d d = direction(m, h);
+            p.cost += options.ccPenalty * lm.isCC(HalfedgeMesh::edge(h)) + (1 - dot(d, prevDir));
+            prevDir = d;
+            const uint32_t w = m.head(h).idx;
+            if (vmark[w] == stamp) break;
+            vmark[w] = stamp;
+            if (F.vertexRegion[w] == ri) {
+              if (singular[w] || m.isBoundary(VertexId(w))) break;
+              h = straight(m, h);
+              continue;
+            }
+            const uint32_t po = F.loopOut(m, ri, VertexId(w));
+            if (po == kInvalidIndex || m.isBoundary(VertexId(w))) break;
+            const uint32_t pin = F.loopPrev(ri, po);
+            if (F.loopTurn[pin] != 0) break;  // exits only at straight fence vertices
+            const HalfedgeId o = straight(m, h);
+            const FaceId a = m.face(o), b = m.face(HalfedgeMesh::twin(o));
+            if ((a.valid() && F.faceRegion[a.idx] == ri) || (b.valid() && F.faceRegion[b.idx] == ri)) break;
+            p.exitLoop = pin;
+            p.orientation = F.loopOrientation[pin];
+            ok = true;
+            break;
+          }
+          if (!ok) return;
+          p.count = static_cast<uint32_t>(candHalfedges.size()) - p.first;
+          cand.push_back(p);
+        }
+        // Consistency (§3.7) and the star condition: unwrapped gap 1 between consecutive exits.
+        std::vector<int32_t> o(cand.size());
+        std::vector<uint32_t> pos(cand.size());
+        for (size_t k = 0; k < cand.size(); ++k) o[k] = cand[k].orientation, pos[k] = cand[k].exitLoop;
+        if (!spawnOrderConsistent(v, o.data(), pos.data(), static_cast<uint32_t>(cand.size()))) return;
+        for (size_t k = 0; k < cand.size(); ++k) {
+          const size_t j = (k + 1) % cand.size();
+          const int32_t gap = o[j] - o[k] + (pos[j] <= pos[k] ? v : 0);
+          if (gap != 1) return;
+        }
+        double cost = 0;
+        for (const CandPath& p : cand) cost += p.cost;
+        if (bestVertex == kInvalidIndex || cost < bestCost || (cost == bestCost && c < bestVertex)) {
+          bestCost = cost, bestVertex = c, bestPaths = cand, bestHalfedges = candHalfedges;
+        }
+      });
+    }
+    if (bestVertex == kInvalidIndex) {
+      plan.unspawnable.push_back(ri);
+      continue;
+    }
+    RegionStart st;
+    st.region = ri;
+    st.vertex = bestVertex;
+    st.firstPath = static_cast<uint32_t>(plan.paths.size());
+    st.pathCount = static_cast<uint32_t>(bestPaths.size());
+    for (const CandPath& p : bestPaths) {
+      SpawnPath sp;
+      sp.region = ri;
+      sp.first = static_cast<uint32_t>(plan.pathHalfedges.size());
+      sp.count = p.count;
+      sp.exitLoop = p.exitLoop;
+      sp.orientation = p.orientation;
+      sp.cost = p.cost;
+      plan.pathHalfedges.insert(plan.pathHalfedges.end(), bestHalfedges.begin() + p.first,
+                                bestHalfedges.begin() + p.first + p.count);
+      plan.paths.push_back(sp);
+    }
+    plan.regionStart[ri] = static_cast<uint32_t>(plan.starts.size());
+    plan.starts.push_back(st);
+    ++r.starts;
+    // Reduced spawning at the star: every second path, the cheapest rotation.
+    const uint32_t n = st.pathCount;
+    const bool full = !options.reducedSpawning || n <= 2 || (fullSpawn && (*fullSpawn)[bestVertex]);
+    uint32_t bestRot = 0, spawns = full ? n : (n + 1) / 2, rotations = full ? 1 : (n % 2 ? n : 2);
+    double bestRotCost = 0;
+    for (uint32_t rot = 0; rot < rotations; ++rot) {
+      double c = 0;
+      for (uint32_t i = 0; i < spawns; ++i) c += plan.paths[st.firstPath + (rot + 2 * i) % n].cost;
+      if (rot == 0 || c < bestRotCost) bestRotCost = c, bestRot = rot;
+    }
+    for (uint32_t i = 0; i < spawns; ++i) {
+      const uint32_t k = st.firstPath + (full ? i : (bestRot + 2 * i) % n);
+      spawn(bestVertex, HalfedgeId(plan.pathHalfedges[plan.paths[k].first]), k);
+    }
+    r.omittedMotorcycles += n - spawns;
+    if (n > spawns) plan.vertexOmitted[bestVertex] = 1;
+  }
+
+  // Degenerate regions: the original graph's spawning, in vertex order.
+  std::vector<uint8_t> score;
+  for (uint32_t v = 0; v < nV; ++v) {
+    const uint32_t ri = F.vertexRegion[v];
+    if (ri == kInvalidIndex || F.regions[ri].kind != RegionKind::Degenerate || F.regions[ri].vertex != v)
+      continue;
+    out.clear();
+    m.forEachOutgoing(VertexId(v), [&](HalfedgeId h) { out.push_back(h); });
+    const uint32_t n = static_cast<uint32_t>(out.size());
+    const bool full = !options.reducedSpawning || (fullSpawn && (*fullSpawn)[v]);
+    if (m.isBoundary(VertexId(v))) {
+      uint32_t last = 0;
+      for (uint32_t p = 1; p + 1 < n; ++p) {
+        if (full || p - last == 2) {
+          spawn(v, out[p + 1], kInvalidIndex);
+          last = p;
+        } else {
+          state[out[p + 1].idx] = kOmitted;
+          plan.vertexOmitted[v] = 1;
+          ++r.omittedMotorcycles;
+        }
+      }
+      continue;
+    }
+    if (full) {
+      for (HalfedgeId h : out) spawn(v, h, kInvalidIndex);
+      continue;
+    }
+    const uint32_t spawns = (n + 1) / 2, rotations = n % 2 ? n : 2;
+    score.resize(n);
+    for (uint32_t i = 0; i < n; ++i) {
+      const uint32_t p = linePartner(m, singular, out[i]);
+      score[i] = p == kInvalidIndex ? 1 : state[p] == kSpawned ? 2 : state[p] == kOmitted ? 0 : 1;
+    }
+    uint32_t bestRot = 0;
+    int bestScore = -1;
+    for (uint32_t rot = 0; rot < rotations; ++rot) {
+      int s = 0;
+      for (uint32_t i = 0; i < n; ++i) s += score[i];
+      for (uint32_t i = 0; i < spawns; ++i) s -= score[(rot + 2 * i) % n];
+      if (s > bestScore) bestScore = s, bestRot = rot;
+    }
+    for (HalfedgeId h : out) state[h.idx] = kOmitted;
+    for (uint32_t i = 0; i < spawns; ++i) spawn(v, out[(bestRot + 2 * i) % n], kInvalidIndex);
+    r.omittedMotorcycles += n - spawns;
+    if (n > spawns) plan.vertexOmitted[v] = 1;
+  }
+
+  // Closed components that spawn nothing (a torus, or every singularity in regular regions):
+  // one artificial singularity each, at the first vertex with no face in a region.
+  if (options.artificialSingularities) {
+    const uint32_t nF = m.faceCount();
+    std::vector<uint32_t> comp(nF, kInvalidIndex), stack;
+    std::vector<uint8_t> compSpawns, compBoundary;
+    std::vector<uint32_t> compVertex;
+    uint32_t components = 0;
+    for (uint32_t f0 = 0; f0 < nF; ++f0) {
+      if (comp[f0] != kInvalidIndex) continue;
+      comp[f0] = components;
+      stack.push_back(f0);
+      while (!stack.empty()) {
+        const uint32_t f = stack.back();
+        stack.pop_back();
+        m.forEachHalfedge(FaceId(f), [&](HalfedgeId h) {
+          const FaceId n = m.face(HalfedgeMesh::twin(h));
+          if (n.valid() && comp[n.idx] == kInvalidIndex) comp[n.idx] = components, stack.push_back(n.idx);
+        });
+      }
+      ++components;
+    }
+    compSpawns.assign(components, 0);
+    compBoundary.assign(components, 0);
+    compVertex.assign(components, kInvalidIndex);
+    for (uint32_t v = 0; v < nV; ++v) {
+      if (m.isIsolated(VertexId(v))) continue;
+      HalfedgeId h = m.halfedge(VertexId(v));
+      if (m.isBoundary(h)) h = HalfedgeMesh::twin(m.prev(h));
+      const uint32_t c = comp[m.face(h).idx];
+      compSpawns[c] |= spawnsAt[v];
+      compBoundary[c] |= m.isBoundary(VertexId(v));
+      if (compVertex[c] != kInvalidIndex || m.isBoundary(VertexId(v)) || !regularVertex(m, v)) continue;
+      bool free = true;
+      m.forEachOutgoing(VertexId(v), [&](HalfedgeId o) { free &= F.faceRegion[m.face(o).idx] == kInvalidIndex; });
+      if (free) compVertex[c] = v;
+    }
+    for (uint32_t c = 0; c < components; ++c) {
+      if (compSpawns[c] || compBoundary[c] || compVertex[c] == kInvalidIndex) continue;
+      ++r.artificialSingularities;
+      const uint32_t v = compVertex[c];
+      m.forEachOutgoing(VertexId(v), [&](HalfedgeId h) { spawn(v, h, kInvalidIndex); });
+    }
+  }
+  r.motorcycles = static_cast<uint32_t>(plan.spawns.size());
+  return plan;
+}
+
+}  // namespace rectatlas::core::layout
