@@ -328,6 +328,9 @@ class ObjParser {
       ++degree;
     }
     if (degree == 0) failIo(statementLine_, "face with no vertex indices");
+    if (degree < 3)
+      failInput(statementLine_, "face has " + std::to_string(degree) + (degree == 1 ? " vertex" : " vertices") +
+                                    "; a face needs at least 3");
     skipToLineEnd();
     checkFaceForm(cornerHasT, cornerHasN);
     uint32_t face = soup_.faceCount();

@@ -411,6 +411,9 @@ class PlyParser {
     if (n < 0) failElement(e, i, "negative list length " + std::to_string(n) + " of '" + p.name + "'");
     if (p.role == Role::kFaceIndices) {
       if (n == 0) failElementInput(e, i, "face with no vertex indices");
+      if (n < 3)
+        failElementInput(e, i, "face has " + std::to_string(n) + (n == 1 ? " vertex" : " vertices") +
+                                   "; a face needs at least 3");
       if (n > static_cast<int64_t>(kMaxFaceDegree))
         failElementInput(e, i, "face has " + std::to_string(n) +
                                    " corners, more than the limit of " +

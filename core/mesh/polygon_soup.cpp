@@ -34,8 +34,9 @@ void PolygonSoup::validate() const {
     if (!isFinite(positions[v]))
       fail(source, "vertex " + std::to_string(v + 1) + " has a non-finite coordinate");
   for (uint32_t f = 0; f < faceCount(); ++f) {
-    if (faceStart[f + 1] <= faceStart[f])
-      fail(source, "face " + std::to_string(f + 1) + " has no vertices");
+    if (degree(f) < 3)
+      fail(source, "face " + std::to_string(f + 1) + " has " + std::to_string(degree(f)) +
+                       " vertices; a face needs at least 3");
     if (degree(f) > kMaxFaceDegree)
       fail(source, "face " + std::to_string(f + 1) + " has " + std::to_string(degree(f)) +
                        " vertices (more than the limit of " + std::to_string(kMaxFaceDegree) + ")");

@@ -159,9 +159,18 @@ TEST(BadInput, FaceWithNoIndices) {
                             {"f0.ply: element 'face' 0:", "face with no vertex indices"});
 }
 
-TEST(BadInput, FaceWithOneVertexIsParsed) {
-  PolygonSoup m = parseObj(std::string(kTriangle) + "f 2\n", "f1.obj");
-  EXPECT_EQ(m.degree(0), 1u);
+TEST(BadInput, FaceWithOneOrTwoVertices) {
+  expectError<InvalidInput>([&] { parseObj(std::string(kTriangle) + "f 2\n", "f1.obj"); },
+                            {"f1.obj:4:", "face has 1 vertex; a face needs at least 3"});
+  expectError<InvalidInput>([&] { parseObj(std::string(kTriangle) + "f 2 3\n", "f2.obj"); },
+                            {"f2.obj:4:", "face has 2 vertices; a face needs at least 3"});
+  std::string s = binaryPly(3, 1, 3, 0);
+  putLe(s, uint8_t{1});
+  putLe(s, int32_t{0});
+  expectError<InvalidInput>([&] { parsePly(s, "f1.ply"); },
+                            {"f1.ply: element 'face' 0:", "face has 1 vertex; a face needs at least 3"});
+  // A face that repeats a vertex has three corners: it is read, and counted as degenerate later.
+  EXPECT_EQ(parseObj(std::string(kTriangle) + "f 1 2 1\n", "rep.obj").degree(0), 3u);
 }
 
 // ---- binary garbage ----

@@ -60,6 +60,25 @@ TEST(IoCli, BadFilesExitWithOneLine) {
   testing::writeBytes(dir + "/mesh.stl", "solid\n");
   expectOneLineFailure(dir + "/mesh.stl", "unknown mesh format '.stl'");
   expectOneLineFailure(dir + "/missing.obj", "cannot open: No such file or directory");
+  testing::writeBytes(dir + "/one.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 2\n");
+  expectOneLineFailure(dir + "/one.obj", ":4: face has 1 vertex; a face needs at least 3");
+  testing::writeBytes(dir + "/inf.obj", "v 0 0 0\nv inf 0 0\nv 0 1 0\nf 1 2 3\n");
+  expectOneLineFailure(dir + "/inf.obj", ":2: non-finite x coordinate 'inf'");
+  testing::writeBytes(dir + "/cut.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nv 0.5 0.");
+  expectOneLineFailure(dir + "/cut.obj", ":5: missing z coordinate");
+  std::string ply =
+      "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\n"
+      "property float y\nproperty float z\nelement face 2\n"
+      "property list uchar int vertex_indices\nend_header\n";
+  ply.append(9 * 4, '\0');                         // three vertices
+  ply += std::string("\x03", 1) + std::string(12, '\0');  // face 0: 0 0 0
+  ply += std::string("\x03", 1) + std::string(8, '\0');   // face 1 cut after two indices
+  testing::writeBytes(dir + "/cut.ply", ply);
+  expectOneLineFailure(dir + "/cut.ply", "truncated: face 1 of 2 ends past the end of the file");
+  std::string big = "v 0 0 0\nv 1 0 0\nv 0 1 0\nf";
+  for (int k = 0; k < 1000000; ++k) big += k % 3 == 0 ? " 1" : k % 3 == 1 ? " 2" : " 3";
+  testing::writeBytes(dir + "/big.obj", big + "\n");
+  expectOneLineFailure(dir + "/big.obj", ":4: face has more than 65536 corners");
 }
 
 TEST(IoCli, GoodFileExitsZero) {

@@ -154,12 +154,11 @@ TEST(ObjReader, ForwardReferenceIsAllowed) {
   EXPECT_EQ(faceOf(m, 0), (std::vector<uint32_t>{0, 1, 2}));
 }
 
-TEST(ObjReader, OneAndTwoCornerFacesAreParsed) {
-  // PolygonSoup allows degree >= 1; the mesh build reports such faces as degenerate.
-  PolygonSoup m = parseObj(std::string(kSquare) + "f 1\nf 1 2\nf 1 2 3\n", "t.obj");
-  ASSERT_EQ(m.faceCount(), 3u);
-  EXPECT_EQ(m.degree(0), 1u);
-  EXPECT_EQ(m.degree(1), 2u);
+TEST(ObjReader, FacesNeedThreeCorners) {
+  // A polygon needs three corners; fewer is bad input (test_bad_input.cpp has the messages).
+  EXPECT_THROW(parseObj(std::string(kSquare) + "f 1\n", "t.obj"), InvalidInput);
+  EXPECT_THROW(parseObj(std::string(kSquare) + "f 1 2\n", "t.obj"), InvalidInput);
+  EXPECT_EQ(parseObj(std::string(kSquare) + "f 1 2 3\n", "t.obj").degree(0), 3u);
 }
 
 TEST(ObjReader, MixedTexcoordPresenceIsAnErrorNamingBothLines) {

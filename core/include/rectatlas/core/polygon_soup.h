@@ -54,8 +54,9 @@ struct PolygonSoup {
   }
 
   // Throws InvalidInput naming the first problem: an index out of range, a non-finite
-  // coordinate, a face with fewer than 1 or more than kMaxFaceDegree corners, attribute arrays of
-  // the wrong length. Readers call it before returning.
+  // coordinate, a face with fewer than 3 or more than kMaxFaceDegree corners (repeated vertices
+  // are allowed: the statistics count such faces as degenerate), attribute arrays of the wrong
+  // length. Readers call it before returning.
   void validate() const;
 };
 
