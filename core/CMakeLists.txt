@@ -14,6 +14,7 @@ add_library(rectatlas_core STATIC
   layout/motorcycle_graph.cpp
   layout/patches.cpp
   layout/refinement.cpp
+  layout/region_routes.cpp
   layout/spawning.cpp
   mesh/halfedge_mesh.cpp
   mesh/mesh_stats.cpp

@@ -4,6 +4,7 @@
 #include <algorithm>
 
 #include "rectatlas/core/check.h"
+#include "rectatlas/core/layout/region_routes.h"
 
 namespace rectatlas::core::layout {
 
@@ -38,19 +39,22 @@ struct Tracer {
   const SpawnPlan& plan;
   const GeneralizedTraceOptions& options;
   GeneralizedGraph out;
-  std::vector<uint32_t> visitor, rider, next, vertexTrail, vmark;
-  std::vector<uint8_t> stopping;
+  RegionRouter router;
+  std::vector<uint32_t> visitor, rider, next, vertexTrail, throughIn, throughOut;
+  std::vector<uint8_t> stopping, colliderSides;
   std::vector<Trail> trails;
   std::vector<uint32_t> route;
   std::vector<uint32_t> newcomers;
-  uint32_t stamp = 0;
-
   Tracer(const LayoutMesh& l, const FencedRegions& f, const SpawnPlan& p, const GeneralizedTraceOptions& o)
-      : lm(l), m(l.mesh()), F(f), plan(p), options(o) {
+      : lm(l), m(l.mesh()), F(f), plan(p), options(o), router(l, f, o.ccPenalty) {
     visitor.assign(m.vertexCount(), kInvalidIndex);
     rider.assign(m.halfedgeCount(), kInvalidIndex);
     vertexTrail.assign(m.vertexCount(), kInvalidIndex);
-    vmark.assign(m.vertexCount(), 0);
+    throughIn.assign(m.vertexCount(), kInvalidIndex);
+    throughOut.assign(m.vertexCount(), kInvalidIndex);
+    colliderSides.assign(m.vertexCount(), 0);
+    out.virtualTurns.vertexValence.assign(m.vertexCount(), 0);
+    out.virtualTurns.halfedgeSlot.assign(m.halfedgeCount(), -1);
     out.graph.edgeMotorcycle.assign(m.edgeCount(), kInvalidIndex);
   }
 
@@ -71,9 +75,22 @@ struct Tracer {
 
   enum class End { Fail, Exit, Collision };
 
+  // Which side of the trail through x (slot 1: counter-clockwise from the trail's back edge
+  // before its forward edge, else 3) the outgoing halfedge c lies on.
+  int8_t sideOf(VertexId x, HalfedgeId c) const {
+    const HalfedgeId back = HalfedgeMesh::twin(HalfedgeId(throughIn[x.idx]));
+    const HalfedgeId fwd(throughOut[x.idx]);
+    for (HalfedgeId o = HalfedgeMesh::twin(m.prev(back)); o != back; o = HalfedgeMesh::twin(m.prev(o))) {
+      if (o == c) return 1;
+      if (o == fwd) return 3;
+    }
+    return -1;
+  }
+
   // Routes motorcycle `id`, standing at fence vertex a (arrived along hArr), into region q along
-  // its inside edge g. Fills `route`; on Exit the last halfedge ends at the exit vertex.
-  End routeThrough(uint32_t q, VertexId a, HalfedgeId hArr, HalfedgeId g, int32_t& oIn, int32_t& oOut) {
+  // its inside edge g: Dijkstra to the cheapest admissible end. Fills `route`.
+  End routeThrough(uint32_t q, VertexId a, HalfedgeId hArr, HalfedgeId g, int32_t& oIn, int32_t& oOut,
+                   int8_t& side) {
     const FencedRegion& Q = F.regions[q];
     const int32_t v = Q.valence;
     route.clear();
@@ -92,30 +109,27 @@ struct Tracer {
     }
     const int32_t oA = F.loopOrientation[ref];
     oIn = oOut = oA;
-    ++stamp;
-    vmark[a.idx] = stamp;
     const uint32_t startIdx = plan.regionStart.empty() ? kInvalidIndex : plan.regionStart[q];
-    HalfedgeId h = g;
-    for (uint32_t steps = 0; steps <= Q.faceCount + 4; ++steps) {
-      route.push_back(h.idx);
+    End end = End::Fail;
+    HalfedgeId accepted;
+    const bool found = router.search(q, g, &visitor, [&](HalfedgeId h) {
       const VertexId x = m.head(h);
-      if (F.vertexRegion[x.idx] == q) {
-        if (visitor[x.idx] != kInvalidIndex) {
-          const uint32_t t = vertexTrail[x.idx];
-          if (t == kInvalidIndex || trails[t].region != q) return End::Fail;
-          const int32_t d1 = mod(oA - trails[t].in, v), d2 = mod(oA - trails[t].out, v);
-          if (d1 == 1 || d1 == v - 1 || d2 == 1 || d2 == v - 1) return End::Collision;
-          return End::Fail;
-        }
-        if (F.vertexSingular[x.idx] || m.isBoundary(x) || vmark[x.idx] == stamp) return End::Fail;
-        vmark[x.idx] = stamp;
-        h = straight(m, h);
-        continue;
+      if (F.vertexRegion[x.idx] == q) {  // a visited inside vertex: a lateral collision?
+        const uint32_t t = vertexTrail[x.idx];
+        if (t == kInvalidIndex || trails[t].region != q || throughOut[x.idx] == kInvalidIndex) return false;
+        const int32_t d1 = mod(oA - trails[t].in, v), d2 = mod(oA - trails[t].out, v);
+        if (!(d1 == 1 || d1 == v - 1 || d2 == 1 || d2 == v - 1)) return false;
+        const int8_t s = sideOf(x, HalfedgeMesh::twin(h));
+        if (s < 0 || (colliderSides[x.idx] & (1u << s))) return false;
+        side = s;
+        end = End::Collision;
+        accepted = h;
+        return true;
       }
       const uint32_t pox = F.loopOut(m, q, x);
-      if (pox == kInvalidIndex || m.isBoundary(x)) return End::Fail;
+      if (pox == kInvalidIndex || m.isBoundary(x)) return false;
       const uint32_t xIn = F.loopPrev(q, pox);
-      if (F.loopTurn[xIn] != 0) return End::Fail;
+      if (F.loopTurn[xIn] != 0) return false;
       const int32_t T = F.loopOrientation[xIn] - oA + (xIn < ref ? v : 0);
       bool ok = T == 2;
       if (Q.kind == RegionKind::Irregular) {
@@ -130,28 +144,55 @@ struct Tracer {
         }
         ok = (ccwFree && T == 2) || (cwFree && T == v - 2);
       }
-      if (!ok) return End::Fail;
+      if (!ok) return false;
       oOut = F.loopOrientation[xIn];
-      if (visitor[x.idx] != kInvalidIndex) return End::Collision;  // stops on the fence
+      side = -1;
+      if (visitor[x.idx] != kInvalidIndex) {  // stops on the fence
+        end = End::Collision;
+        accepted = h;
+        return true;
+      }
       const HalfedgeId o = straight(m, h);
       const FaceId fa = m.face(o), fb = m.face(HalfedgeMesh::twin(o));
       if ((fa.valid() && F.faceRegion[fa.idx] == q) || (fb.valid() && F.faceRegion[fb.idx] == q))
-        return End::Fail;
-      return End::Exit;
-    }
-    return End::Fail;
+        return false;
+      end = End::Exit;
+      accepted = h;
+      return true;
+    });
+    if (!found) return End::Fail;
+    router.path(accepted, route);
+    return end;
+  }
+  // Marks x as passed straight by a trail inside a region: virtual slots 0 (back) and 2.
+  void passThrough(uint32_t x, HalfedgeId in, HalfedgeId outH, uint32_t t) {
+    vertexTrail[x] = t;
+    throughIn[x] = in.idx;
+    throughOut[x] = outH.idx;
+    out.virtualTurns.vertexValence[x] = 4;
+    out.virtualTurns.halfedgeSlot[HalfedgeMesh::twin(in).idx] = 0;
+    out.virtualTurns.halfedgeSlot[outH.idx] = 2;
   }
 
-  // Commits `route` for motorcycle id inside region q.
-  void commitRoute(uint32_t id, uint32_t q, int32_t oIn, int32_t oOut) {
+  // Commits `route` for motorcycle id inside region q; side: the collider's slot at a collision
+  // inside q, else -1.
+  void commitRoute(uint32_t id, uint32_t q, int32_t oIn, int32_t oOut, int8_t side) {
     const uint32_t t = static_cast<uint32_t>(trails.size());
     trails.push_back({q, oIn, oOut});
-    for (uint32_t hi : route) {
-      const HalfedgeId h(hi);
+    for (size_t i = 0; i < route.size(); ++i) {
+      const HalfedgeId h(route[i]);
       traceEdge(id, h);
       const uint32_t x = m.head(h).idx;
-      if (visitor[x] == kInvalidIndex) visitor[x] = id;
-      if (F.vertexRegion[x] == q && vertexTrail[x] == kInvalidIndex) vertexTrail[x] = t;
+      if (i + 1 < route.size()) {
+        RA_CHECK_EQ(visitor[x], kInvalidIndex);
+        visitor[x] = id;
+        passThrough(x, h, HalfedgeId(route[i + 1]), t);
+      } else if (side >= 0) {
+        colliderSides[x] |= uint8_t(1u << side);
+        out.virtualTurns.halfedgeSlot[HalfedgeMesh::twin(h).idx] = side;
+      } else if (visitor[x] == kInvalidIndex) {
+        visitor[x] = id;
+      }
     }
   }
 
@@ -173,7 +214,8 @@ struct Tracer {
       const uint32_t q = insideRegion(g);
       if (q == kInvalidIndex) return g;
       int32_t oIn = 0, oOut = 0;
-      const End end = routeThrough(q, w, h, g, oIn, oOut);
+      int8_t side = -1;
+      const End end = routeThrough(q, w, h, g, oIn, oOut, side);
       if (end == End::Fail) {
         ++out.trace.failedRoutes;
         const uint32_t po = F.loopOut(m, q, w);
@@ -190,7 +232,7 @@ struct Tracer {
         }
         return HalfedgeId();
       }
-      commitRoute(id, q, oIn, oOut);
+      commitRoute(id, q, oIn, oOut, side);
       if (end == End::Collision) {
         ++out.trace.regionCollisions;
         ++r.lateralCollisions;
@@ -222,6 +264,9 @@ struct Tracer {
       const SpawnPath& p = plan.paths[s.path];
       const uint32_t t = static_cast<uint32_t>(trails.size());
       trails.push_back({p.region, p.orientation, p.orientation});
+      const int32_t v = F.regions[p.region].valence;
+      out.virtualTurns.vertexValence[s.vertex] = static_cast<uint8_t>(v);
+      out.virtualTurns.halfedgeSlot[s.halfedge] = static_cast<int8_t>(mod(p.orientation, v));
       bool stopped = false;
       HalfedgeId h;
       for (uint32_t k = p.first; k < p.first + p.count && !stopped; ++k) {
@@ -238,7 +283,7 @@ struct Tracer {
           break;
         }
         visitor[x] = id;
-        if (F.vertexRegion[x] == p.region) vertexTrail[x] = t;
+        if (k + 1 < p.first + p.count) passThrough(x, h, HalfedgeId(plan.pathHalfedges[k + 1]), t);
       }
       if (stopped) continue;
       const HalfedgeId g = continueFrom(id, m.head(h), h);

@@ -84,19 +84,22 @@ bool computeGmcg(LayoutResult& R, const LayoutOptions& options) {
       R.seconds.motorcycles += secondsSince(t0);
       continue;
     }
-    layout::GeneralizedGraph g = layout::traceGeneralizedGraph(R.layoutMesh, R.regions, plan, options.tracing);
+    layout::GeneralizedTraceOptions traceOptions = options.tracing;
+    traceOptions.ccPenalty = options.ccPenalty;
+    layout::GeneralizedGraph g = layout::traceGeneralizedGraph(R.layoutMesh, R.regions, plan, traceOptions);
     R.seconds.motorcycles += secondsSince(t0);
     if (!g.dissolve.empty()) {
       for (uint32_t r : g.dissolve) layout::dissolveRegion(R.regions, m, r);
       R.fallbacks.dissolveTrace += static_cast<uint32_t>(g.dissolve.size());
       continue;
     }
+    const layout::VirtualTurns virtualTurns = std::move(g.virtualTurns);
     R.graph = std::move(g.graph);
     R.trace = g.trace;
     R.spawning = plan.report;
     R.fallbacks.stoppingPairs = g.trace.stoppingPairs;
     t0 = Clock::now();
-    R.patches = layout::extractPatches(R.layoutMesh, tracedEdges(R.graph));
+    R.patches = layout::extractPatches(R.layoutMesh, tracedEdges(R.graph), &virtualTurns);
     R.seconds.patches += secondsSince(t0);
     const layout::PatchLayout& P = R.patches;
     if (P.nonRectangularPatches() == 0) return true;

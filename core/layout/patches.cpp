@@ -19,7 +19,8 @@ uint32_t PatchLayout::nonRectangularPatches() const {
   return n;
 }
 
-PatchLayout extractPatches(const LayoutMesh& lm, const std::vector<uint8_t>& edgeTraced) {
+PatchLayout extractPatches(const LayoutMesh& lm, const std::vector<uint8_t>& edgeTraced,
+                           const VirtualTurns* vt) {
   const HalfedgeMesh& m = lm.mesh();
   const uint32_t nV = m.vertexCount(), nE = m.edgeCount(), nF = m.faceCount();
   const uint32_t nH = m.halfedgeCount();
@@ -77,6 +78,15 @@ PatchLayout extractPatches(const LayoutMesh& lm, const std::vector<uint8_t>& edg
             g = m.next(HalfedgeMesh::twin(g));
             ++swept;
             RA_CHECK_LE(swept, nF);
+          }
+          const uint32_t w = m.head(h).idx;
+          if (vt && vt->vertexValence[w]) {  // virtual faces between the two slots
+            const int n = vt->vertexValence[w];
+            const int a = vt->halfedgeSlot[HalfedgeMesh::twin(h).idx], b = vt->halfedgeSlot[g.idx];
+            if (a >= 0 && b >= 0) {
+              const int d = ((a - b) % n + n) % n;
+              swept = d == 0 ? n : d;
+            }
           }
           L.loopSweep.push_back(swept);
           h = g;

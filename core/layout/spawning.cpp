@@ -4,6 +4,7 @@
 #include <algorithm>
 
 #include "rectatlas/core/check.h"
+#include "rectatlas/core/layout/region_routes.h"
 
 namespace rectatlas::core::layout {
 
@@ -32,12 +33,6 @@ uint32_t linePartner(const HalfedgeMesh& m, const std::vector<uint8_t>& singular
     h = straight(m, h);
   }
   return kInvalidIndex;
-}
-
-Vec3d direction(const HalfedgeMesh& m, HalfedgeId h) {
-  const Vec3d d = m.position(m.head(h)) - m.position(m.tail(h));
-  const double n = norm(d);
-  return n > 0 ? d * (1.0 / n) : d;
 }
 
 }  // namespace
@@ -77,86 +72,112 @@ SpawnPlan planSpawning(const LayoutMesh& lm, const FencedRegions& F, const Spawn
   };
 
   // Irregular regions: the stars.
-  std::vector<uint32_t> vmark(nV, 0), tried(nV, 0);
+  RegionRouter router(lm, F, options.ccPenalty);
+  std::vector<uint32_t> vmark(nV, 0), tried(nV, 0), pathBuf;
   uint32_t stamp = 0;
   std::vector<HalfedgeId> out;
-  std::vector<uint32_t> candHalfedges;
-  struct CandPath {
-    uint32_t first, count, exitLoop;
-    int32_t orientation;
-    double cost;
+  struct Best {
+    bool found = false;
+    double cost = 0;
+    uint32_t exitLoop = kInvalidIndex;
+    int32_t orientation = 0;
+    std::vector<uint32_t> halfedges;
   };
-  std::vector<CandPath> cand;
+  std::vector<Best> best;  // per (outgoing i, class k): i * v + k
+  std::vector<uint32_t> pick, chosenPick, chosenClass;
   for (uint32_t ri = 0; ri < F.regions.size(); ++ri) {
     const FencedRegion& R = F.regions[ri];
     if (R.kind != RegionKind::Irregular) continue;
     const int32_t v = R.valence;
+    auto cls = [v](int32_t o) { return ((o % v) + v) % v; };
     double bestCost = 0;
     uint32_t bestVertex = kInvalidIndex;
-    std::vector<CandPath> bestPaths;
+    std::vector<SpawnPath> bestPaths;
     std::vector<uint32_t> bestHalfedges;
-    for (uint32_t i = R.firstFace; i < R.firstFace + R.faceCount; ++i) {
-      m.forEachHalfedge(FaceId(F.faces[i]), [&](HalfedgeId fh) {
+    for (uint32_t fi = R.firstFace; fi < R.firstFace + R.faceCount; ++fi) {
+      m.forEachHalfedge(FaceId(F.faces[fi]), [&](HalfedgeId fh) {
         const uint32_t c = m.tail(fh).idx;
         if (tried[c] == ri + 1) return;
         tried[c] = ri + 1;
-        if (F.vertexRegion[c] != ri || m.isBoundary(VertexId(c)) ||
-            m.valence(VertexId(c)) != uint32_t(v))
-          return;
-        ++stamp;
-        vmark[c] = stamp;
+        const uint32_t n = m.valence(VertexId(c));
+        if (F.vertexRegion[c] != ri || m.isBoundary(VertexId(c)) || n < uint32_t(v) || n > 12) return;
         out.clear();
         m.forEachOutgoing(VertexId(c), [&](HalfedgeId h) { out.push_back(h); });
-        cand.clear();
-        candHalfedges.clear();
-        for (HalfedgeId h0 : out) {
-          CandPath p{static_cast<uint32_t>(candHalfedges.size()), 0, kInvalidIndex, 0, 0};
-          HalfedgeId h = h0;
-          Vec3d prevDir = direction(m, h);
-          bool ok = false;
-          for (uint32_t steps = 0; steps <= R.faceCount + 4; ++steps) {
-            candHalfedges.push_back(h.idx);
-            const Vec3d d = direction(m, h);
-            p.cost += options.ccPenalty * lm.isCC(HalfedgeMesh::edge(h)) + (1 - dot(d, prevDir));
-            prevDir = d;
-            const uint32_t w = m.head(h).idx;
-            if (vmark[w] == stamp) break;
-            vmark[w] = stamp;
-            if (F.vertexRegion[w] == ri) {
-              if (singular[w] || m.isBoundary(VertexId(w))) break;
-              h = straight(m, h);
-              continue;
-            }
-            const uint32_t po = F.loopOut(m, ri, VertexId(w));
-            if (po == kInvalidIndex || m.isBoundary(VertexId(w))) break;
+        best.assign(size_t(n) * v, Best{});
+        for (uint32_t i = 0; i < n; ++i) {
+          uint32_t found = 0;
+          router.search(ri, out[i], nullptr, [&](HalfedgeId h) {
+            const VertexId x = m.head(h);
+            const uint32_t po = F.loopOut(m, ri, x);
+            if (po == kInvalidIndex || m.isBoundary(x)) return false;
             const uint32_t pin = F.loopPrev(ri, po);
-            if (F.loopTurn[pin] != 0) break;  // exits only at straight fence vertices
+            if (F.loopTurn[pin] != 0) return false;  // exits only at straight fence vertices
             const HalfedgeId o = straight(m, h);
-            const FaceId a = m.face(o), b = m.face(HalfedgeMesh::twin(o));
-            if ((a.valid() && F.faceRegion[a.idx] == ri) || (b.valid() && F.faceRegion[b.idx] == ri)) break;
-            p.exitLoop = pin;
-            p.orientation = F.loopOrientation[pin];
-            ok = true;
-            break;
+            const FaceId fa = m.face(o), fb = m.face(HalfedgeMesh::twin(o));
+            if ((fa.valid() && F.faceRegion[fa.idx] == ri) || (fb.valid() && F.faceRegion[fb.idx] == ri))
+              return false;
+            Best& b = best[size_t(i) * v + cls(F.loopOrientation[pin])];
+            if (b.found) return false;
+            b.found = true;
+            b.cost = router.cost(h);
+            b.exitLoop = pin;
+            b.orientation = F.loopOrientation[pin];
+            router.path(h, b.halfedges);
+            return ++found == uint32_t(v);
+          });
+        }
+        // Choose v of the n outgoing edges, counter-clockwise, with classes k0, k0 + 1, ...
+        pick.resize(v);
+        for (int32_t j = 0; j < v; ++j) pick[j] = j;
+        std::vector<int32_t> o(v);
+        std::vector<uint32_t> pos(v);
+        while (true) {
+          for (int32_t k0 = 0; k0 < v; ++k0) {
+            double cost = 0;
+            bool ok = true;
+            for (int32_t j = 0; j < v && ok; ++j) {
+              const Best& b = best[size_t(pick[j]) * v + (k0 + j) % v];
+              ok = b.found;
+              if (ok) o[j] = b.orientation, pos[j] = b.exitLoop, cost += b.cost;
+            }
+            if (!ok || !spawnOrderConsistent(v, o.data(), pos.data(), uint32_t(v))) continue;
+            for (int32_t j = 0; j < v && ok; ++j) {
+              const int32_t jn = (j + 1) % v;
+              ok = o[jn] - o[j] + (pos[jn] <= pos[j] ? v : 0) == 1;
+            }
+            if (!ok) continue;
+            if (bestVertex != kInvalidIndex && !(cost < bestCost)) continue;
+            ++stamp;  // vertex-disjoint paths
+            vmark[c] = stamp;
+            for (int32_t j = 0; j < v && ok; ++j)
+              for (uint32_t h : best[size_t(pick[j]) * v + (k0 + j) % v].halfedges) {
+                const uint32_t x = m.head(HalfedgeId(h)).idx;
+                if (vmark[x] == stamp) ok = false;
+                vmark[x] = stamp;
+              }
+            if (!ok) continue;
+            bestCost = cost, bestVertex = c;
+            bestPaths.clear();
+            bestHalfedges.clear();
+            for (int32_t j = 0; j < v; ++j) {
+              const Best& b = best[size_t(pick[j]) * v + (k0 + j) % v];
+              SpawnPath sp;
+              sp.region = ri;
+              sp.first = static_cast<uint32_t>(bestHalfedges.size());
+              sp.count = static_cast<uint32_t>(b.halfedges.size());
+              sp.exitLoop = b.exitLoop;
+              sp.orientation = b.orientation;
+              sp.cost = b.cost;
+              bestHalfedges.insert(bestHalfedges.end(), b.halfedges.begin(), b.halfedges.end());
+              bestPaths.push_back(sp);
+            }
           }
-          if (!ok) return;
-          p.count = static_cast<uint32_t>(candHalfedges.size()) - p.first;
-          cand.push_back(p);
-        }
-        // Consistency (§3.7) and the star condition: unwrapped gap 1 between consecutive exits.
-        std::vector<int32_t> o(cand.size());
-        std::vector<uint32_t> pos(cand.size());
-        for (size_t k = 0; k < cand.size(); ++k) o[k] = cand[k].orientation, pos[k] = cand[k].exitLoop;
-        if (!spawnOrderConsistent(v, o.data(), pos.data(), static_cast<uint32_t>(cand.size()))) return;
-        for (size_t k = 0; k < cand.size(); ++k) {
-          const size_t j = (k + 1) % cand.size();
-          const int32_t gap = o[j] - o[k] + (pos[j] <= pos[k] ? v : 0);
-          if (gap != 1) return;
-        }
-        double cost = 0;
-        for (const CandPath& p : cand) cost += p.cost;
-        if (bestVertex == kInvalidIndex || cost < bestCost || (cost == bestCost && c < bestVertex)) {
-          bestCost = cost, bestVertex = c, bestPaths = cand, bestHalfedges = candHalfedges;
+          // Next combination of v out of n.
+          int32_t j = v - 1;
+          while (j >= 0 && pick[j] == n - v + uint32_t(j)) --j;
+          if (j < 0) break;
+          ++pick[j];
+          for (int32_t l = j + 1; l < v; ++l) pick[l] = pick[l - 1] + 1;
         }
       });
     }
@@ -169,18 +190,12 @@ SpawnPlan planSpawning(const LayoutMesh& lm, const FencedRegions& F, const Spawn
     st.vertex = bestVertex;
     st.firstPath = static_cast<uint32_t>(plan.paths.size());
     st.pathCount = static_cast<uint32_t>(bestPaths.size());
-    for (const CandPath& p : bestPaths) {
-      SpawnPath sp;
-      sp.region = ri;
-      sp.first = static_cast<uint32_t>(plan.pathHalfedges.size());
-      sp.count = p.count;
-      sp.exitLoop = p.exitLoop;
-      sp.orientation = p.orientation;
-      sp.cost = p.cost;
-      plan.pathHalfedges.insert(plan.pathHalfedges.end(), bestHalfedges.begin() + p.first,
-                                bestHalfedges.begin() + p.first + p.count);
+    const uint32_t base = static_cast<uint32_t>(plan.pathHalfedges.size());
+    for (SpawnPath sp : bestPaths) {
+      sp.first += base;
       plan.paths.push_back(sp);
     }
+    plan.pathHalfedges.insert(plan.pathHalfedges.end(), bestHalfedges.begin(), bestHalfedges.end());
     plan.regionStart[ri] = static_cast<uint32_t>(plan.starts.size());
     plan.starts.push_back(st);
     ++r.starts;

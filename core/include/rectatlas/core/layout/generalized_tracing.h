@@ -31,12 +31,14 @@
 #include <vector>
 
 #include "rectatlas/core/layout/motorcycle_graph.h"
+#include "rectatlas/core/layout/patches.h"
 #include "rectatlas/core/layout/spawning.h"
 
 namespace rectatlas::core::layout {
 
 struct GeneralizedTraceOptions {
   bool stoppingMotorcycles = true;  // the Fig. 10 fallback; false: dissolve at once
+  double ccPenalty = 100;           // route cost of a CC edge (region_routes.h)
 };
 
 struct GeneralizedTraceReport {
@@ -49,6 +51,7 @@ struct GeneralizedTraceReport {
 struct GeneralizedGraph {
   MotorcycleGraph graph;           // traced edges, spawn halfedges, omitted vertices, counts
   GeneralizedTraceReport trace;
+  VirtualTurns virtualTurns;       // for extractPatches (patches.h)
   std::vector<uint32_t> dissolve;  // regions to dissolve (sorted, unique)
 };
 

@@ -15,6 +15,14 @@
 // the run of loop halfedges between two consecutive corners, and a chain of arcs; nodes inside a
 // side are its T-nodes.
 //
+// Virtual turns (Gmcg, §3.8). Inside a fenced region a route may pass a singular vertex, where
+// faces swept do not tell the layout's turn: the paper treats the route as straight there. A
+// VirtualTurns gives such vertices a virtual valence n and their graph halfedges slots in
+// 0..n-1 (counter-clockwise); a loop step from h to g at such a vertex then sweeps
+// (slot(twin h) - slot(g)) mod n virtual faces (n for a dead end) instead of the faces between
+// them. Routes get n = 4 with their two halfedges at slots 0 and 2 and a collider at 1 or 3; a
+// star's start gets the region's valence with each path at its exit orientation (spawning.h).
+//
 // §3.10: CC edges no motorcycle used are dissolved, i.e. simply not in the graph; the kept ones
 // are counted. An original face whose refined quads all lie in one patch belongs to that patch; an
 // original face crossed by a kept CC edge is split between patches, and is then reported by its
@@ -70,7 +78,8 @@ struct PatchLayout {
   std::vector<uint32_t> faces;          // layout faces grouped by patch
   std::vector<PatchLoop> loops;
   std::vector<uint32_t> loopHalfedges;  // each loop: patch face on the left, head(i) = tail(i + 1)
-  std::vector<uint32_t> loopSweep;      // faces swept at the head of each loop halfedge
+  std::vector<uint32_t> loopSweep;      // faces swept at the head of each loop halfedge (virtual
+                                        // faces at a VirtualTurns vertex)
   std::vector<uint32_t> corners;        // vertices
   std::vector<PatchSide> sides;
   std::vector<uint32_t> sideArcs;       // 2 * arc + (1 when the side runs against the arc)
@@ -85,9 +94,15 @@ struct PatchLayout {
   uint32_t nonRectangularPatches() const;
 };
 
-// Extracts patches, loops, corners, arcs and sides. edgeTraced: one byte per layout edge.
-// Cost O(V + E + F).
-PatchLayout extractPatches(const LayoutMesh& layoutMesh, const std::vector<uint8_t>& edgeTraced);
+struct VirtualTurns {
+  std::vector<uint8_t> vertexValence;  // per vertex: virtual valence, 0 = count faces
+  std::vector<int8_t> halfedgeSlot;    // per outgoing halfedge of such a vertex, -1 = none
+};
+
+// Extracts patches, loops, corners, arcs and sides. edgeTraced: one byte per layout edge;
+// virtualTurns optional (Gmcg). Cost O(V + E + F).
+PatchLayout extractPatches(const LayoutMesh& layoutMesh, const std::vector<uint8_t>& edgeTraced,
+                           const VirtualTurns* virtualTurns = nullptr);
 
 // Names the first broken invariant, or returns "": every face in exactly one patch, patches
 // connected and maximal across untraced edges, loops closed and covering every boundary halfedge

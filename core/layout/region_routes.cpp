@@ -1,0 +1,99 @@
+// Paper §3.7-3.8: Dijkstra over the admissible paths inside a fenced region (see the header).
+#include "rectatlas/core/layout/region_routes.h"
+
+#include <algorithm>
+
+namespace rectatlas::core::layout {
+
+namespace {
+
+HalfedgeId straight(const HalfedgeMesh& m, HalfedgeId h) {
+  HalfedgeId g = HalfedgeMesh::twin(h);
+  g = HalfedgeMesh::twin(m.prev(g));
+  return HalfedgeMesh::twin(m.prev(g));
+}
+
+Vec3d direction(const HalfedgeMesh& m, HalfedgeId h) {
+  const Vec3d d = m.position(m.head(h)) - m.position(m.tail(h));
+  const double n = norm(d);
+  return n > 0 ? d * (1.0 / n) : d;
+}
+
+}  // namespace
+
+RegionRouter::RegionRouter(const LayoutMesh& lm, const FencedRegions& F, double ccPenalty)
+    : lm_(lm), m_(lm.mesh()), F_(F), ccPenalty_(ccPenalty) {
+  dist_.assign(m_.halfedgeCount(), 0);
+  parent_.assign(m_.halfedgeCount(), kInvalidIndex);
+  seen_.assign(m_.halfedgeCount(), 0);
+  settled_.assign(m_.halfedgeCount(), 0);
+  vertexMark_.assign(m_.vertexCount(), 0);
+}
+
+bool RegionRouter::simple(HalfedgeId end) {
+  ++vertexStamp_;
+  for (uint32_t h = end.idx; h != kInvalidIndex; h = parent_[h]) {
+    const uint32_t x = m_.head(HalfedgeId(h)).idx;
+    if (vertexMark_[x] == vertexStamp_) return false;
+    vertexMark_[x] = vertexStamp_;
+    if (parent_[h] == kInvalidIndex) {
+      const uint32_t t = m_.tail(HalfedgeId(h)).idx;
+      if (vertexMark_[t] == vertexStamp_) return false;
+    }
+  }
+  return true;
+}
+
+void RegionRouter::path(HalfedgeId end, std::vector<uint32_t>& out) const {
+  out.clear();
+  for (uint32_t h = end.idx; h != kInvalidIndex; h = parent_[h]) out.push_back(h);
+  std::reverse(out.begin(), out.end());
+}
+
+bool RegionRouter::search(uint32_t q, HalfedgeId first, const std::vector<uint32_t>* visited,
+                          const std::function<bool(HalfedgeId)>& onEnd) {
+  ++stamp_;
+  heap_.clear();
+  auto stepCost = [&](HalfedgeId from, HalfedgeId to) {
+    double c = kStep + ccPenalty_ * lm_.isCC(HalfedgeMesh::edge(to));
+    if (from.valid()) c += 1 - dot(direction(m_, from), direction(m_, to));
+    return c;
+  };
+  auto relax = [&](HalfedgeId from, HalfedgeId to, double d) {
+    if (settled_[to.idx] == stamp_) return;
+    if (seen_[to.idx] == stamp_ && dist_[to.idx] <= d) return;
+    seen_[to.idx] = stamp_;
+    dist_[to.idx] = d;
+    parent_[to.idx] = from.idx;
+    heap_.push_back({d, to.idx});
+    std::push_heap(heap_.begin(), heap_.end());
+  };
+  relax(HalfedgeId(), first, stepCost(HalfedgeId(), first));
+  while (!heap_.empty()) {
+    std::pop_heap(heap_.begin(), heap_.end());
+    const Item it = heap_.back();
+    heap_.pop_back();
+    const HalfedgeId h(it.h);
+    if (settled_[h.idx] == stamp_) continue;
+    settled_[h.idx] = stamp_;
+    const VertexId x = m_.head(h);
+    const bool inside = F_.vertexRegion[x.idx] == q;
+    if (!inside || (visited && (*visited)[x.idx] != kInvalidIndex)) {
+      if (simple(h) && onEnd(h)) return true;
+      continue;
+    }
+    if (m_.isBoundary(x)) continue;
+    if (F_.vertexSingular[x.idx]) {
+      const HalfedgeId back = HalfedgeMesh::twin(h);
+      m_.forEachOutgoing(x, [&](HalfedgeId o) {
+        if (o != back && !m_.isBoundary(HalfedgeMesh::edge(o))) relax(h, o, it.d + stepCost(h, o));
+      });
+    } else {
+      const HalfedgeId o = straight(m_, h);
+      relax(h, o, it.d + stepCost(h, o));
+    }
+  }
+  return false;
+}
+
+}  // namespace rectatlas::core::layout
