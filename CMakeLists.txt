@@ -34,6 +34,7 @@ find_package(Threads REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 
 add_subdirectory(core)
+add_subdirectory(bake)
 add_subdirectory(shaders)
 add_subdirectory(render)
 add_subdirectory(cli)

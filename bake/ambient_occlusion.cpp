@@ -1,0 +1,109 @@
+// Ambient occlusion by cosine-weighted hemisphere rays (ambient_occlusion.h). With cosine-weighted
+// directions the estimator of the cosine-weighted visibility integral is simply the fraction of
+// unoccluded rays; its standard deviation is sqrt(A (1 - A) / N), at most sqrt(0.25 / N).
+#include "rectatlas/bake/ambient_occlusion.h"
+
+#include <cmath>
+#include <numbers>
+
+#include "parallel_texels.h"
+#include "rectatlas/core/errors.h"
+
+namespace rectatlas::bake {
+
+namespace {
+
+// A 64-bit finalizer (multiply-xorshift, constants of the SplitMix64 generator): every input bit
+// affects every output bit, so consecutive counters give independent-looking outputs.
+uint64_t mix64(uint64_t z) {
+  z += 0x9e3779b97f4a7c15ull;
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+  return z ^ (z >> 31);
+}
+
+// Any unit vectors t, b with (t, b, n) right-handed and orthonormal; depends on n only.
+void frameAround(const glm::vec3& n, glm::vec3& t, glm::vec3& b) {
+  const glm::vec3 a = std::abs(n.z) < 0.9f ? glm::vec3(0, 0, 1) : glm::vec3(1, 0, 0);
+  t = glm::normalize(glm::cross(a, n));
+  b = glm::cross(n, t);
+}
+
+}  // namespace
+
+void sampleUniforms(uint64_t seed, uint32_t texel, uint32_t sample, float& u1, float& u2) {
+  const uint64_t h = mix64(mix64(seed) ^ ((uint64_t(texel) << 32) | sample));
+  constexpr float kScale = 1.0f / 16777216.0f;  // 24 bits: every value exact in float, < 1
+  u1 = float(h >> 40) * kScale;
+  u2 = float((h >> 8) & 0xffffffu) * kScale;
+}
+
+Image bakeAmbientOcclusion(const BakeAtlas& atlas, const TexelSamples& s, const RayScene& occluders,
+                           const AoOptions& options, BakeStats* statsOut, const ProgressFn& progress) {
+  if (options.samples == 0) throw core::InvalidInput("ambient occlusion: samples must be at least 1");
+  const float maxDistance = options.maxDistance > 0
+                                ? options.maxDistance
+                                : AoOptions::kDefaultDistanceFraction * occluders.boundsDiagonal();
+  const float sceneMaxAbs = occluders.maxAbsCoordinate();
+  Image image(s.width, s.height, 1);
+  BakeStats stats;
+  detail::forEachTexel(s.bakeList, options.tileTexels, progress, stats,
+                       [&](uint32_t texel, detail::TileCounters& counters) {
+    const glm::vec3 p = s.position[texel];
+    const glm::vec3 n = s.normal[texel];
+    // Origin: off the triangle along its geometric normal (on the shading normal's side).
+    const auto& tri = atlas.triangles[s.triangle[texel]];
+    glm::vec3 ng = glm::cross(atlas.positions[tri[1]] - atlas.positions[tri[0]],
+                              atlas.positions[tri[2]] - atlas.positions[tri[0]]);
+    const float ngLen = glm::length(ng);
+    ng = ngLen > 0 ? ng / ngLen : n;
+    if (glm::dot(ng, n) < 0) ng = -ng;
+    const float offset = selfIntersectionOffset(p, sceneMaxAbs);
+    const glm::vec3 origin = p + ng * offset;
+    glm::vec3 t, b;
+    frameAround(n, t, b);
+    const auto direction = [&](uint32_t sample) {
+      float u1, u2;
+      sampleUniforms(options.seed, texel, sample, u1, u2);
+      const float r = std::sqrt(u1), phi = 2.0f * std::numbers::pi_v<float> * u2;
+      return glm::normalize(t * (r * std::cos(phi)) + b * (r * std::sin(phi)) +
+                            n * std::sqrt(std::max(0.0f, 1.0f - u1)));
+    };
+    uint32_t open = 0;
+    if (!options.packets) {
+      for (uint32_t k = 0; k < options.samples; ++k) {
+        const glm::vec3 d = direction(k);
+        if (glm::dot(d, ng) <= 0) continue;  // into the surface: occluded by it
+        ++counters.rays;
+        if (!occluders.occluded(origin, d, offset, maxDistance)) ++open;
+      }
+    } else {
+      glm::vec3 origins[8], dirs[8];
+      int valid[8];
+      bool hit[8];
+      for (int q = 0; q < 8; ++q) origins[q] = origin;
+      for (uint32_t k0 = 0; k0 < options.samples; k0 += 8) {
+        for (uint32_t q = 0; q < 8; ++q) {
+          valid[q] = 0;
+          if (k0 + q >= options.samples) continue;
+          dirs[q] = direction(k0 + q);
+          valid[q] = glm::dot(dirs[q], ng) > 0;
+          counters.rays += uint64_t(valid[q]);
+        }
+        occluders.occluded8(origins, dirs, valid, offset, maxDistance, hit);
+        for (int q = 0; q < 8; ++q) open += uint32_t(valid[q] && !hit[q]);
+      }
+    }
+    image.texel(texel)[0] = float(open) / float(options.samples);
+  });
+  finishTexels(atlas, s, image);
+  if (statsOut) {
+    statsOut->texels += stats.texels;
+    statsOut->rays += stats.rays;
+    statsOut->misses += stats.misses;
+    statsOut->seconds += stats.seconds;
+  }
+  return image;
+}
+
+}  // namespace rectatlas::bake

@@ -1,0 +1,48 @@
+// Float images of baked texel values and the pass that makes them seam-consistent and fully
+// defined (DESIGN.md "Texels sit on the patch grid", paper Fig. 13): copies across invisible cuts
+// get the one computed value, x2 in-between texels the average of their neighbours, and every
+// empty texel a value by dilation, so bilinear lookup at any MIP level never reads an undefined
+// texel and is continuous across every invisible cut.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+#include "rectatlas/bake/texel_samples.h"
+
+namespace rectatlas::bake {
+
+struct Image {
+  uint32_t width = 0, height = 0, channels = 0;
+  std::vector<float> pixels;  // row-major, row 0 first (top), channels interleaved
+
+  Image() = default;
+  Image(uint32_t w, uint32_t h, uint32_t c) : width(w), height(h), channels(c), pixels(size_t(w) * h * c, 0.0f) {}
+  float* texel(uint32_t index) { return pixels.data() + size_t(index) * channels; }
+  const float* texel(uint32_t index) const { return pixels.data() + size_t(index) * channels; }
+};
+
+// Fills every non-kBaked texel of image from the kBaked ones, in this order:
+// 1. kCopy texels take their source's value (bit-identical);
+// 2. kMidpoint texels take (a + b) / 2 of their two neighbours;
+// 3. dilation: empty texels in layers of growing 4-neighbour distance, each the mean of its
+//    neighbours filled in earlier layers, first only from texels of the same patch, then (for
+//    texels outside every patch, or patches with no covered texel reachable) from any texel. Every
+//    texel of the image ends up defined, which covers all MIP levels.
+// Deterministic: layers are processed in ascending texel order and read only earlier layers.
+void finishTexels(const BakeAtlas& atlas, const TexelSamples& samples, Image& image);
+
+// Bakes a function of the surface point: fn(position, unit normal, out[channels]) at every kBaked
+// texel (in parallel; fn must be thread-safe), then finishTexels. For smooth analytic signals
+// (seam verification, DESIGN.md) and tests.
+using SurfaceFn = std::function<void(const glm::vec3& position, const glm::vec3& normal, float* out)>;
+Image bakeSurfaceFunction(const BakeAtlas& atlas, const TexelSamples& samples, uint32_t channels,
+                          const SurfaceFn& fn);
+
+// Re-applies the x2 midpoint relation after quantization to integer codes of the given maximum
+// (255 or 65535): code(texel) = (code(a) + code(b) + 1) / 2, which is within half an LSB of the
+// exact average (the most any integer can be). Copies are already bit-identical.
+void enforceMidpointCodes(const TexelSamples& samples, uint32_t channels, std::vector<uint16_t>& codes);
+
+}  // namespace rectatlas::bake

@@ -1,0 +1,47 @@
+// Texel sample points (bake/): the surface point of every texel that lies on its patch's UV
+// triangles, found by point location in the patch's UV triangulation (DESIGN.md "Texels sit on the
+// patch grid"; paper §5, Fig. 13), and the role each texel plays in the bake: computed once, copied
+// from the one computed copy of its 3D point (invisible cuts), the average of two neighbours (x2
+// cuts), or filled by dilation (empty).
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "rectatlas/bake/texel_grid.h"
+
+namespace rectatlas::bake {
+
+inline constexpr uint32_t kNoTriangle = 0xffffffffu;
+
+enum class TexelRole : uint8_t {
+  kEmpty,     // on no triangle of its patch: dilation fills it
+  kBaked,     // the bake computes its value
+  kCopy,      // a copy of one 3D point across an invisible cut: takes source's value
+  kMidpoint,  // fine side of a x2 cut between two copies: the average of its two neighbours
+};
+
+struct TexelSamples {
+  uint32_t width = 0, height = 0;
+  std::vector<TexelRole> role;        // per texel
+  std::vector<uint32_t> source;       // per texel: kCopy's source texel (a kBaked one), else itself
+  std::vector<uint32_t> triangle;     // per texel: the triangle holding the centre, or kNoTriangle
+  std::vector<glm::vec3> barycentric; // per texel, of that triangle's corners
+  std::vector<glm::vec3> position;    // per texel, object space (zero when no triangle)
+  std::vector<glm::vec3> normal;      // per texel, unit interpolated corner normal
+  std::vector<uint32_t> bakeList;     // the kBaked texels, ascending: what a bake computes
+  std::vector<TexelMidpoint> midpoints;  // every x2 midpoint, in cut order
+  uint32_t covered = 0;               // texels on a triangle (kBaked + kCopy + kMidpoint)
+};
+
+// Locates every texel centre of every patch in the patch's triangles (in triangle order; a centre
+// on several triangles takes the one where it lies deepest, the earlier one on ties; centres within
+// 1e-4 texel outside a triangle count as on it, so patch boundaries are included). Then marks cut
+// relations: in each group of copies the smallest covered texel index is baked and the others copy
+// it; midpoint texels are not baked.
+// \pre atlas.validate() is empty.
+TexelSamples computeTexelSamples(const BakeAtlas& atlas);
+
+}  // namespace rectatlas::bake

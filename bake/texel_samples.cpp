@@ -1,0 +1,128 @@
+// Texel sample points by point location in each patch's UV triangulation (texel_samples.h). Each
+// triangle is rasterized over the integer texel centres of its UV bounding box clipped to its patch
+// rectangle: that is a uniform grid over the triangles with one cell per texel, so the cost is the
+// patch area plus the triangle count, and every texel centre is tested against exactly the
+// triangles that can hold it. Barycentrics are computed in double.
+#include "rectatlas/bake/texel_samples.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+#include "rectatlas/core/check.h"
+
+namespace rectatlas::bake {
+
+namespace {
+
+// Union-find over texel indices with path halving; the root is the smallest index of its set.
+struct TexelSets {
+  std::vector<uint32_t> parent;
+  explicit TexelSets(uint32_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0u); }
+  uint32_t find(uint32_t x) {
+    while (parent[x] != x) x = parent[x] = parent[parent[x]];
+    return x;
+  }
+  void join(uint32_t a, uint32_t b) {
+    a = find(a), b = find(b);
+    if (a != b) parent[std::max(a, b)] = std::min(a, b);
+  }
+};
+
+}  // namespace
+
+TexelSamples computeTexelSamples(const BakeAtlas& atlas) {
+  RA_CHECK_EQ(atlas.validate(), std::string());
+  const uint32_t n = atlas.texelCount();
+  TexelSamples s;
+  s.width = atlas.width;
+  s.height = atlas.height;
+  s.role.assign(n, TexelRole::kEmpty);
+  s.source.resize(n);
+  std::iota(s.source.begin(), s.source.end(), 0u);
+  s.triangle.assign(n, kNoTriangle);
+  s.barycentric.assign(n, glm::vec3(0));
+  s.position.assign(n, glm::vec3(0));
+  s.normal.assign(n, glm::vec3(0));
+
+  // A centre this far (in texels) outside a triangle still counts as on it: UVs of patch
+  // boundaries are integers, but computed ones carry rounding.
+  constexpr double kInside = 1e-4;
+  std::vector<double> depth(n, -1e300);  // min barycentric x 2 area / edge scale of the best hit
+  for (uint32_t t = 0; t < atlas.triangleCount(); ++t) {
+    const uint32_t p = atlas.trianglePatch[t];
+    if (p == kNoPatch) continue;
+    const PatchRect& r = atlas.patches[p];
+    const glm::dvec2 a(atlas.cornerUvs[3 * t]), b(atlas.cornerUvs[3 * t + 1]), c(atlas.cornerUvs[3 * t + 2]);
+    const double area2 = (b.x - a.x) * (c.y - a.y) - (c.x - a.x) * (b.y - a.y);
+    if (std::abs(area2) < 1e-12) continue;  // degenerate in UV: holds no texel centre
+    const double lo[2] = {std::max(double(r.x), std::ceil(std::min({a.x, b.x, c.x}) - kInside)),
+                          std::max(double(r.y), std::ceil(std::min({a.y, b.y, c.y}) - kInside))};
+    const double hi[2] = {std::min(double(r.x + r.w - 1), std::floor(std::max({a.x, b.x, c.x}) + kInside)),
+                          std::min(double(r.y + r.h - 1), std::floor(std::max({a.y, b.y, c.y}) + kInside))};
+    // Edge lengths turn barycentrics into distances in texels for the tolerance.
+    const double la = glm::length(c - b), lb = glm::length(a - c), lc = glm::length(b - a);
+    for (double y = lo[1]; y <= hi[1]; y += 1) {
+      for (double x = lo[0]; x <= hi[0]; x += 1) {
+        const glm::dvec2 q(x, y);
+        const double wa = ((b.x - q.x) * (c.y - q.y) - (c.x - q.x) * (b.y - q.y)) / area2;
+        const double wb = ((c.x - q.x) * (a.y - q.y) - (a.x - q.x) * (c.y - q.y)) / area2;
+        const double wc = 1.0 - wa - wb;
+        // Signed distance to each edge, in texels: w * 2 area / edge length.
+        const double d = std::min({wa * std::abs(area2) / la, wb * std::abs(area2) / lb,
+                                   wc * std::abs(area2) / lc});
+        if (d < -kInside) continue;
+        const uint32_t texel = atlas.texelIndex(uint32_t(x), uint32_t(y));
+        if (d <= depth[texel]) continue;
+        depth[texel] = d;
+        s.triangle[texel] = t;
+        s.barycentric[texel] = glm::vec3(float(wa), float(wb), float(wc));
+      }
+    }
+  }
+
+  for (uint32_t texel = 0; texel < n; ++texel) {
+    const uint32_t t = s.triangle[texel];
+    if (t == kNoTriangle) continue;
+    const glm::dvec3 w(s.barycentric[texel]);
+    const auto& tri = atlas.triangles[t];
+    const glm::dvec3 pos = w.x * glm::dvec3(atlas.positions[tri[0]]) + w.y * glm::dvec3(atlas.positions[tri[1]]) +
+                           w.z * glm::dvec3(atlas.positions[tri[2]]);
+    const glm::dvec3 nrm = w.x * glm::dvec3(atlas.cornerNormals[3 * t]) +
+                           w.y * glm::dvec3(atlas.cornerNormals[3 * t + 1]) +
+                           w.z * glm::dvec3(atlas.cornerNormals[3 * t + 2]);
+    const double len = glm::length(nrm);
+    s.position[texel] = glm::vec3(pos);
+    s.normal[texel] = len > 0 ? glm::vec3(nrm / len) : glm::vec3(atlas.cornerNormals[3 * t]);
+    s.role[texel] = TexelRole::kBaked;
+    ++s.covered;
+  }
+
+  // Copies: one value per group of copies, computed at its smallest covered texel.
+  TexelSets sets(n);
+  for (const Cut& cut : atlas.cuts)
+    for (const TexelCopy& copy : cut.copies) sets.join(copy.a, copy.b);
+  std::vector<uint32_t> groupSource(n, kNoTriangle);
+  for (uint32_t texel = 0; texel < n; ++texel) {
+    const uint32_t root = sets.find(texel);
+    if (s.role[texel] != TexelRole::kEmpty && groupSource[root] == kNoTriangle) groupSource[root] = texel;
+  }
+  for (uint32_t texel = 0; texel < n; ++texel) {
+    const uint32_t src = groupSource[sets.find(texel)];
+    if (src == kNoTriangle || src == texel) continue;
+    s.source[texel] = src;
+    if (s.role[texel] == TexelRole::kEmpty) ++s.covered;  // a copy of a covered point is covered
+    s.role[texel] = TexelRole::kCopy;
+  }
+  for (const Cut& cut : atlas.cuts)
+    for (const TexelMidpoint& m : cut.midpoints) {
+      if (s.role[m.texel] == TexelRole::kEmpty) ++s.covered;
+      s.role[m.texel] = TexelRole::kMidpoint;
+      s.midpoints.push_back(m);
+    }
+  for (uint32_t texel = 0; texel < n; ++texel)
+    if (s.role[texel] == TexelRole::kBaked) s.bakeList.push_back(texel);
+  return s;
+}
+
+}  // namespace rectatlas::bake

@@ -1,0 +1,13 @@
+# Bake tests: texel sample points, seam relations and dilation, and the known answers of
+# ambient occlusion and normal maps on small hand-built atlases (a few thousand texels at most).
+find_package(TBB REQUIRED)
+
+function(ra_add_bake_test name)
+  ra_add_test(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE rectatlas::bake TBB::tbb)
+endfunction()
+
+ra_add_bake_test(test_bake_texels test_texel_samples.cpp)
+ra_add_bake_test(test_bake_ao test_ambient_occlusion.cpp)
+ra_add_bake_test(test_bake_normals test_normal_map.cpp)
+ra_add_bake_test(test_bake_seams test_seams.cpp)
