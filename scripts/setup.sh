@@ -16,6 +16,7 @@ packages=(
   nodejs                              # tests/js: the Khronos glTF validator
   # render/ and shaders/: headless Vulkan on Mesa lavapipe, GLSL -> SPIR-V, images
   libvulkan-dev mesa-vulkan-drivers glslang-tools vulkan-validationlayers vulkan-tools libglm-dev libopenimageio-dev
+  libembree-dev libtbb-dev            # bake/: Embree 3 rays, oneTBB texel tiles (GLM and OpenImageIO above)
 )
 
 root=$(cd "$(dirname "$0")/.." && pwd)
