@@ -2,6 +2,10 @@
 # upload and MIP chains, the seam-verification passes of DESIGN.md, image diff and PNG output.
 find_package(Vulkan REQUIRED)
 find_package(glm REQUIRED)
+# OpenImageIO through pkg-config: Debian's CMake package config references the tools of
+# openimageio-tools (/usr/bin/iconvert, ...) and fails without them (as in bake/).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(RA_RENDER_OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
 
 # Vulkan structs are written `VkFooCreateInfo info{VK_STRUCTURE_TYPE_...};` so that sType can never
 # be forgotten and every other member is zero; -Wextra would flag each such line. Linked after
@@ -13,6 +17,7 @@ add_library(rectatlas_render STATIC
   camera.cpp
   context.cpp
   host_image.cpp
+  image_diff.cpp
   renderer.cpp
   resources.cpp
   texture.cpp
@@ -21,4 +26,4 @@ add_library(rectatlas::render ALIAS rectatlas_render)
 target_include_directories(rectatlas_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(rectatlas_render
   PUBLIC rectatlas::core rectatlas::shaders Vulkan::Vulkan glm::glm
-  PRIVATE ra_warnings ra_vulkan_style ra_sanitizers)
+  PRIVATE PkgConfig::RA_RENDER_OIIO ra_warnings ra_vulkan_style ra_sanitizers)

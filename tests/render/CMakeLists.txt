@@ -36,3 +36,5 @@ endfunction()
 
 ra_add_render_test(test_render_context test_context.cpp)
 ra_add_render_test(test_render_passes test_passes.cpp)
+ra_add_render_test(test_render_mip test_mip.cpp)
+ra_add_render_test(test_render_image test_image.cpp)
