@@ -9,26 +9,9 @@
 #include <string>
 
 #include "rectatlas/core/check.h"
+#include "rectatlas/core/union_find.h"
 
 namespace rectatlas::core {
-
-namespace {
-
-// Union-find over face halfedges, path halving, union by smaller index (deterministic roots).
-struct UnionFind {
-  std::vector<uint32_t> parent;
-  explicit UnionFind(size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0u); }
-  uint32_t find(uint32_t x) {
-    while (parent[x] != x) x = parent[x] = parent[parent[x]];
-    return x;
-  }
-  void unite(uint32_t a, uint32_t b) {
-    a = find(a), b = find(b);
-    if (a != b) parent[std::max(a, b)] = std::min(a, b);
-  }
-};
-
-}  // namespace
 
 HalfedgeMesh HalfedgeMesh::build(const PolygonSoup& soup, MeshBuildReport* reportOut) {
   MeshBuildReport report;

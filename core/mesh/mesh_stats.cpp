@@ -7,23 +7,11 @@
 #include <nlohmann/json.hpp>
 
 #include "rectatlas/core/tjunctions.h"
+#include "rectatlas/core/union_find.h"
 
 namespace rectatlas::core {
 
 namespace {
-
-struct UnionFind {
-  std::vector<uint32_t> parent;
-  explicit UnionFind(size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0u); }
-  uint32_t find(uint32_t x) {
-    while (parent[x] != x) x = parent[x] = parent[parent[x]];
-    return x;
-  }
-  void unite(uint32_t a, uint32_t b) {
-    a = find(a), b = find(b);
-    if (a != b) parent[a] = b;
-  }
-};
 
 uint64_t edgeKey(uint32_t a, uint32_t b) {
   return a < b ? (uint64_t(a) << 32) | b : (uint64_t(b) << 32) | a;
