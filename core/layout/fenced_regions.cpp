@@ -475,6 +475,39 @@ FencedRegions identifyFencedRegions(const LayoutMesh& lm, const FencedRegionOpti
     }
   }
 
+  // Convexifying: a concave fence vertex takes the one outside face it has when the region stays
+  // valid with the same valence and singularities (fewer motorcycles running along a fence into
+  // a concave corner, where no stopping pair can be set).
+  for (uint32_t r = 0; r < work.size(); ++r) {
+    Work& w = work[r];
+    if (!w.alive) continue;
+    for (uint32_t pass = 0; pass < 4; ++pass) {
+      const RegionShape sh0 = analyzer.analyze(w.faces);
+      if (!sh0.valid()) break;
+      bool changed = false;
+      for (size_t k = 0; k < sh0.loop.size(); ++k) {
+        if (sh0.turn[k] != -1) continue;
+        const HalfedgeId h(sh0.loop[k]);
+        if (m.isBoundary(m.head(h))) continue;
+        const FaceId f = m.face(HalfedgeMesh::twin(h));
+        if (!f.valid() || faceWork[f.idx] != kInvalidIndex || forbidden[f.idx]) continue;
+        if (w.area + area[f.idx] > tmax) continue;
+        w.faces.push_back(f.idx);
+        const RegionShape& sh = analyzer.analyze(w.faces);
+        if (!sh.valid() || sh.valence != sh0.valence || sh.singularInside != sh0.singularInside) {
+          w.faces.pop_back();
+          continue;
+        }
+        faceWork[f.idx] = r;
+        w.area += area[f.idx];
+        ++out.report.convexified;
+        changed = true;
+        break;  // the loop changed: analyze again
+      }
+      if (!changed) break;
+    }
+  }
+
   // Final regions: valid ones kept, invalid ones (a merge left unrepairable) given up.
   out.faceRegion.assign(nF, kInvalidIndex);
   out.vertexRegion.assign(nV, kInvalidIndex);

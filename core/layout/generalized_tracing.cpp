@@ -46,7 +46,7 @@ struct Tracer {
   std::vector<uint32_t> route;
   std::vector<uint32_t> newcomers;
   Tracer(const LayoutMesh& l, const FencedRegions& f, const SpawnPlan& p, const GeneralizedTraceOptions& o)
-      : lm(l), m(l.mesh()), F(f), plan(p), options(o), router(l, f, o.ccPenalty) {
+      : lm(l), m(l.mesh()), F(f), plan(p), options(o), router(l, f, o.ccPenalty, o.turnPenalty) {
     visitor.assign(m.vertexCount(), kInvalidIndex);
     rider.assign(m.halfedgeCount(), kInvalidIndex);
     vertexTrail.assign(m.vertexCount(), kInvalidIndex);
@@ -129,32 +129,39 @@ struct Tracer {
       const uint32_t pox = F.loopOut(m, q, x);
       if (pox == kInvalidIndex || m.isBoundary(x)) return false;
       const uint32_t xIn = F.loopPrev(q, pox);
-      if (F.loopTurn[xIn] != 0) return false;
+      const int8_t turn = F.loopTurn[xIn];
+      if (turn != 0 && turn != -1) return false;
       const int32_t T = F.loopOrientation[xIn] - oA + (xIn < ref ? v : 0);
-      bool ok = T == 2;
-      if (Q.kind == RegionKind::Irregular) {
-        bool ccwFree = true, cwFree = true;
-        if (startIdx != kInvalidIndex) {
-          const RegionStart& st = plan.starts[startIdx];
-          for (uint32_t k = st.firstPath; k < st.firstPath + st.pathCount; ++k) {
-            const uint32_t e = plan.paths[k].exitLoop;
-            if (inCyclicRange(Q, e, po, xIn)) ccwFree = false;
-            if (inCyclicRange(Q, e, pox, aIn)) cwFree = false;
-          }
+      bool ccwFree = true, cwFree = true;
+      if (Q.kind == RegionKind::Irregular && startIdx != kInvalidIndex) {
+        const RegionStart& st = plan.starts[startIdx];
+        for (uint32_t k = st.firstPath; k < st.firstPath + st.pathCount; ++k) {
+          const uint32_t e = plan.paths[k].exitLoop;
+          if (inCyclicRange(Q, e, po, xIn)) ccwFree = false;
+          if (inCyclicRange(Q, e, pox, aIn)) cwFree = false;
         }
+      }
+      const HalfedgeId o = straight(m, h);
+      bool ok;
+      if (turn == 0) {  // through the one outward edge
         ok = (ccwFree && T == 2) || (cwFree && T == v - 2);
+      } else if (o.idx == F.loopHalfedges[pox]) {  // concave: on along the fence, ahead
+        ok = ccwFree && T == 2;
+      } else if (o.idx == (F.loopHalfedges[xIn] ^ 1u)) {  // concave: on along the fence, back
+        ok = cwFree && T == v - 1;
+      } else {
+        ok = false;
       }
       if (!ok) return false;
-      oOut = F.loopOrientation[xIn];
+      oOut = oA + 2;
       side = -1;
       if (visitor[x.idx] != kInvalidIndex) {  // stops on the fence
         end = End::Collision;
         accepted = h;
         return true;
       }
-      const HalfedgeId o = straight(m, h);
       const FaceId fa = m.face(o), fb = m.face(HalfedgeMesh::twin(o));
-      if ((fa.valid() && F.faceRegion[fa.idx] == q) || (fb.valid() && F.faceRegion[fb.idx] == q))
+      if (fa.valid() && fb.valid() && F.faceRegion[fa.idx] == q && F.faceRegion[fb.idx] == q)
         return false;
       end = End::Exit;
       accepted = h;

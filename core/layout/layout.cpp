@@ -71,6 +71,7 @@ bool computeGmcg(LayoutResult& R, const LayoutOptions& options) {
   spawnOptions.reducedSpawning = options.motorcycles.reducedSpawning;
   spawnOptions.artificialSingularities = options.motorcycles.artificialSingularities;
   spawnOptions.ccPenalty = options.ccPenalty;
+  spawnOptions.turnPenalty = options.turnPenalty;
   std::vector<uint8_t> fullSpawn(m.vertexCount(), 0);
   std::vector<uint8_t> badPatch;
   std::vector<uint32_t> toDissolve;
@@ -86,6 +87,7 @@ bool computeGmcg(LayoutResult& R, const LayoutOptions& options) {
     }
     layout::GeneralizedTraceOptions traceOptions = options.tracing;
     traceOptions.ccPenalty = options.ccPenalty;
+    traceOptions.turnPenalty = options.turnPenalty;
     layout::GeneralizedGraph g = layout::traceGeneralizedGraph(R.layoutMesh, R.regions, plan, traceOptions);
     R.seconds.motorcycles += secondsSince(t0);
     if (!g.dissolve.empty()) {

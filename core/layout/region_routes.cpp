@@ -21,8 +21,9 @@ Vec3d direction(const HalfedgeMesh& m, HalfedgeId h) {
 
 }  // namespace
 
-RegionRouter::RegionRouter(const LayoutMesh& lm, const FencedRegions& F, double ccPenalty)
-    : lm_(lm), m_(lm.mesh()), F_(F), ccPenalty_(ccPenalty) {
+RegionRouter::RegionRouter(const LayoutMesh& lm, const FencedRegions& F, double ccPenalty,
+                           double turnPenalty)
+    : lm_(lm), m_(lm.mesh()), F_(F), ccPenalty_(ccPenalty), turnPenalty_(turnPenalty) {
   dist_.assign(m_.halfedgeCount(), 0);
   parent_.assign(m_.halfedgeCount(), kInvalidIndex);
   seen_.assign(m_.halfedgeCount(), 0);
@@ -91,6 +92,13 @@ bool RegionRouter::search(uint32_t q, HalfedgeId first, const std::vector<uint32
     } else {
       const HalfedgeId o = straight(m_, h);
       relax(h, o, it.d + stepCost(h, o));
+      if (turnPenalty_ > 0) {
+        const HalfedgeId back = HalfedgeMesh::twin(h);
+        m_.forEachOutgoing(x, [&](HalfedgeId t) {
+          if (t != back && t != o && !m_.isBoundary(HalfedgeMesh::edge(t)))
+            relax(h, t, it.d + turnPenalty_ + stepCost(h, t));
+        });
+      }
     }
   }
   return false;

@@ -72,7 +72,7 @@ SpawnPlan planSpawning(const LayoutMesh& lm, const FencedRegions& F, const Spawn
   };
 
   // Irregular regions: the stars.
-  RegionRouter router(lm, F, options.ccPenalty);
+  RegionRouter router(lm, F, options.ccPenalty, options.turnPenalty);
   std::vector<uint32_t> vmark(nV, 0), tried(nV, 0), pathBuf;
   uint32_t stamp = 0;
   std::vector<HalfedgeId> out;

@@ -59,7 +59,8 @@ struct LayoutOptions {
   layout::MotorcycleGraphOptions motorcycles;  // §3.1 (reducedSpawning also applies to Gmcg)
   layout::FencedRegionOptions fencedRegions;   // §3.6, T_max
   layout::GeneralizedTraceOptions tracing;     // §3.8
-  double ccPenalty = 100;                      // path cost of a CC edge at stars (§3.7)
+  double ccPenalty = 100;                      // route cost of a CC edge in regions (§3.7-3.8)
+  double turnPenalty = 4;                      // route cost of a turn at a regular vertex there
   uint32_t maxRespawnRounds = 4;               // respawn fallback rounds before full spawning
   uint32_t maxGmcgRounds = 24;                 // Gmcg traces before the Mcg layout is used
 };

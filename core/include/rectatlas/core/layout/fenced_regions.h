@@ -76,6 +76,7 @@ struct FencedRegionsReport {
   uint32_t merges = 0;               // pairs merged by expansion
   uint32_t expansions = 0;           // faces taken by expansion (before shrinking)
   uint32_t shrunkFaces = 0;          // faces removed by shrinking
+  uint32_t convexified = 0;          // faces added at concave fence corners
   uint32_t loneIrregular = 0;        // irregular regions stored as degenerate (one singularity)
   uint32_t dissolved = 0;            // regions dissolved by fallbacks (layout.h)
 };

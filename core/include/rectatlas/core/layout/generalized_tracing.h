@@ -39,6 +39,7 @@ namespace rectatlas::core::layout {
 struct GeneralizedTraceOptions {
   bool stoppingMotorcycles = true;  // the Fig. 10 fallback; false: dissolve at once
   double ccPenalty = 100;           // route cost of a CC edge (region_routes.h)
+  double turnPenalty = 4;           // route cost of a turn at a regular vertex (region_routes.h)
 };
 
 struct GeneralizedTraceReport {

@@ -2,7 +2,11 @@
 //
 // A path enters a region along an inside edge and is followed straight (in the topological sense)
 // through regular inside vertices; at a singular inside vertex it forks over every other interior
-// edge. It may not pass a boundary vertex (a hole inside the region is routed around) nor visit a
+// edge. With turnPenalty > 0 it may also turn at a regular inside vertex, at that extra cost: the
+// authors' "desperate" routes (METHOD-NOTES), here simply more expensive ones in the same search,
+// so a straight admissible route always wins over a turning one. Turning at a regular vertex is
+// as consistent as turning at a singular one (the virtual turns below make both straight); it
+// only costs parametrization distortion, which the cost keeps rare. It may not pass a boundary vertex (a hole inside the region is routed around) nor visit a
 // vertex twice. A path ends where it reaches the fence again, or, during tracing, an inside vertex
 // some motorcycle already visited; the caller decides whether that end is admissible.
 //   Cost per step: kStep (a short path wins among equals) + ccPenalty per CC edge (§3.5: CC
@@ -25,7 +29,8 @@ class RegionRouter {
  public:
   static constexpr double kStep = 0.01;
 
-  RegionRouter(const LayoutMesh& layoutMesh, const FencedRegions& regions, double ccPenalty);
+  RegionRouter(const LayoutMesh& layoutMesh, const FencedRegions& regions, double ccPenalty,
+               double turnPenalty);
 
   // Runs Dijkstra in region q from halfedge first (tail on q's fence, or an inside start vertex).
   // onEnd(h) is called for each path end h (head(h) on q's fence, or visited[head(h)] valid),
@@ -42,7 +47,7 @@ class RegionRouter {
   const LayoutMesh& lm_;
   const HalfedgeMesh& m_;
   const FencedRegions& F_;
-  double ccPenalty_;
+  double ccPenalty_, turnPenalty_;
   std::vector<double> dist_;
   std::vector<uint32_t> parent_, seen_, settled_, vertexMark_;
   uint32_t stamp_ = 0, vertexStamp_ = 0;

@@ -37,6 +37,7 @@ struct SpawningOptions {
   bool reducedSpawning = true;          // Eppstein's variation (§3.1), at stars too
   bool artificialSingularities = true;  // one per closed component that spawns nothing
   double ccPenalty = 100;               // path cost of one CC edge (METHOD-NOTES: 100)
+  double turnPenalty = 4;               // path cost of a turn at a regular vertex (region_routes.h)
 };
 
 struct Spawn {
