@@ -21,5 +21,6 @@ struct Command {
 
 Command addStatsCommand(CLI::App& app);
 Command addLayoutCommand(CLI::App& app);
+Command addBakeCommand(CLI::App& app);
 
 }  // namespace rectatlas::cli

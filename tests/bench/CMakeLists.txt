@@ -18,3 +18,10 @@ target_compile_definitions(bench_io PRIVATE RA_SHARED_DIR="${PROJECT_SOURCE_DIR}
 add_executable(bench_layout bench_layout.cpp)
 target_link_libraries(bench_layout PRIVATE rectatlas::core ra_warnings ra_sanitizers)
 target_compile_definitions(bench_layout PRIVATE RA_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
+
+# bench_bake: AO rays/second at 1 and 2 threads (single rays and packets of 8) against the raw
+# Embree rate on the same rays, and the qf_bunny_5k / bake_high_bunny normal bake.
+find_package(TBB REQUIRED)
+add_executable(bench_bake bench_bake.cpp)
+target_link_libraries(bench_bake PRIVATE rectatlas::bake TBB::tbb ra_warnings ra_sanitizers)
+target_compile_definitions(bench_bake PRIVATE RA_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
