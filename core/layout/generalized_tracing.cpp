@@ -2,6 +2,7 @@
 #include "rectatlas/core/layout/generalized_tracing.h"
 
 #include <algorithm>
+#include <optional>
 
 #include "rectatlas/core/check.h"
 #include "rectatlas/core/layout/region_routes.h"
@@ -25,6 +26,9 @@ struct Trail {
 
 int32_t mod(int32_t x, int32_t v) { return ((x % v) + v) % v; }
 
+// Stopping depth of a motorcycle that may take no fallback of its own.
+constexpr uint8_t kNoMoreFallbacks = 255;
+
 // Whether loop position q lies in the cyclic range [from, to) of region R's loop.
 bool inCyclicRange(const FencedRegion& R, uint32_t q, uint32_t from, uint32_t to) {
   const uint32_t n = R.loopCount, b = R.firstLoop;
@@ -39,14 +43,16 @@ struct Tracer {
   const SpawnPlan& plan;
   const GeneralizedTraceOptions& options;
   GeneralizedGraph out;
-  RegionRouter router;
+  std::optional<RegionRouter> ownRouter;
+  RegionRouter* shared;
   std::vector<uint32_t> visitor, rider, next, vertexTrail, throughIn, throughOut;
   std::vector<uint8_t> stopping, colliderSides;
   std::vector<Trail> trails;
   std::vector<uint32_t> route;
   std::vector<uint32_t> newcomers;
-  Tracer(const LayoutMesh& l, const FencedRegions& f, const SpawnPlan& p, const GeneralizedTraceOptions& o)
-      : lm(l), m(l.mesh()), F(f), plan(p), options(o), router(l, f, o.ccPenalty, o.turnPenalty) {
+  Tracer(const LayoutMesh& l, const FencedRegions& f, const SpawnPlan& p, const GeneralizedTraceOptions& o,
+         RegionRouter* r)
+      : lm(l), m(l.mesh()), F(f), plan(p), options(o), shared(r) {
     visitor.assign(m.vertexCount(), kInvalidIndex);
     rider.assign(m.halfedgeCount(), kInvalidIndex);
     vertexTrail.assign(m.vertexCount(), kInvalidIndex);
@@ -112,6 +118,8 @@ struct Tracer {
     const uint32_t startIdx = plan.regionStart.empty() ? kInvalidIndex : plan.regionStart[q];
     End end = End::Fail;
     HalfedgeId accepted;
+    if (!shared && !ownRouter) ownRouter.emplace(lm, F, options.ccPenalty, options.turnPenalty);
+    RegionRouter& router = shared ? *shared : *ownRouter;
     const bool found = router.search(q, g, &visitor, [&](HalfedgeId h) {
       const VertexId x = m.head(h);
       if (F.vertexRegion[x.idx] == q) {  // a visited inside vertex: a lateral collision?
@@ -203,11 +211,11 @@ struct Tracer {
     }
   }
 
-  uint32_t addMotorcycle(uint32_t vertex, HalfedgeId h, bool isStopping) {
+  uint32_t addMotorcycle(uint32_t vertex, HalfedgeId h, uint8_t stoppingDepth) {
     const uint32_t id = static_cast<uint32_t>(next.size());
     out.graph.spawnHalfedge.push_back(h.idx);
     next.push_back(h.idx);
-    stopping.push_back(isStopping);
+    stopping.push_back(stoppingDepth);
     if (visitor[vertex] == kInvalidIndex) visitor[vertex] = id;
     return id;
   }
@@ -227,14 +235,39 @@ struct Tracer {
         ++out.trace.failedRoutes;
         const uint32_t po = F.loopOut(m, q, w);
         const bool straightEntry = po != kInvalidIndex && F.loopTurn[F.loopPrev(q, po)] == 0;
-        if (options.stoppingMotorcycles && !stopping[id] && straightEntry) {
+        const bool concaveEntry = po != kInvalidIndex && F.loopTurn[F.loopPrev(q, po)] == -1;
+        if (options.stoppingMotorcycles && stopping[id] < options.maxStoppingDepth && concaveEntry) {
+          // Arrived along one fence edge e1 at a concave vertex: the bar of the T is the other
+          // fence edge e2 and the inside edge opposite it, which is routed like a motorcycle
+          // that came along e2.
+          const HalfedgeId inH(F.loopHalfedges[F.loopPrev(q, po)]), outH(F.loopHalfedges[po]);
+          HalfedgeId e2, arrival;
+          if (h == inH) e2 = outH, arrival = HalfedgeMesh::twin(outH);
+          else if (h == HalfedgeMesh::twin(outH)) e2 = HalfedgeMesh::twin(inH), arrival = inH;
+          if (e2.valid()) {
+            ++out.trace.stoppingPairs;
+            ++r.lateralCollisions;
+            const uint8_t depth = kNoMoreFallbacks;
+            newcomers.push_back(addMotorcycle(w.idx, e2, uint8_t(stopping[id] + 1)));
+            const uint32_t inner = addMotorcycle(w.idx, straight(m, arrival), depth);
+            const HalfedgeId n = continueFrom(inner, w, arrival);
+            if (n.valid()) {
+              next[inner] = n.idx;
+              newcomers.push_back(inner);
+            }
+            return HalfedgeId();
+          }
+        }
+        if (options.stoppingMotorcycles && stopping[id] < options.maxStoppingDepth && straightEntry) {
           ++out.trace.stoppingPairs;
           ++r.lateralCollisions;
           const HalfedgeId s1(F.loopHalfedges[po]), s2(F.loopHalfedges[F.loopPrev(q, po)] ^ 1u);
           for (HalfedgeId s : {s1, s2})
             if (out.graph.edgeMotorcycle[HalfedgeMesh::edge(s).idx] == kInvalidIndex)
-              newcomers.push_back(addMotorcycle(w.idx, s, true));
+              newcomers.push_back(addMotorcycle(w.idx, s, uint8_t(stopping[id] + 1)));
         } else {
+          ++(straightEntry || stopping[id] == kNoMoreFallbacks ? out.trace.failedStopping
+                                                               : out.trace.failedConcave);
           out.dissolve.push_back(q);
         }
         return HalfedgeId();
@@ -259,7 +292,7 @@ struct Tracer {
     r.omittedMotorcycles = plan.report.omittedMotorcycles;
     r.artificialSingularities = plan.report.artificialSingularities;
     out.graph.vertexOmitted = plan.vertexOmitted;
-    for (const Spawn& s : plan.spawns) addMotorcycle(s.vertex, HalfedgeId(s.halfedge), false);
+    for (const Spawn& s : plan.spawns) addMotorcycle(s.vertex, HalfedgeId(s.halfedge), 0);
     std::vector<uint32_t> active;
     // Star paths first, to their exits.
     for (uint32_t id = 0; id < plan.spawns.size(); ++id) {
@@ -350,8 +383,9 @@ struct Tracer {
 }  // namespace
 
 GeneralizedGraph traceGeneralizedGraph(const LayoutMesh& lm, const FencedRegions& F,
-                                       const SpawnPlan& plan, const GeneralizedTraceOptions& options) {
-  Tracer t(lm, F, plan, options);
+                                       const SpawnPlan& plan, const GeneralizedTraceOptions& options,
+                                       RegionRouter* router) {
+  Tracer t(lm, F, plan, options, router);
   t.run();
   return std::move(t.out);
 }

@@ -73,12 +73,14 @@ bool computeGmcg(LayoutResult& R, const LayoutOptions& options) {
   spawnOptions.ccPenalty = options.ccPenalty;
   spawnOptions.turnPenalty = options.turnPenalty;
   std::vector<uint8_t> fullSpawn(m.vertexCount(), 0);
+  layout::StartCache starts;
+  layout::RegionRouter router(R.layoutMesh, R.regions, options.ccPenalty, options.turnPenalty);
   std::vector<uint8_t> badPatch;
   std::vector<uint32_t> toDissolve;
   for (uint32_t round = 0; round < options.maxGmcgRounds; ++round) {
     ++R.fallbacks.gmcgRounds;
     t0 = Clock::now();
-    const layout::SpawnPlan plan = layout::planSpawning(R.layoutMesh, R.regions, spawnOptions, &fullSpawn);
+    const layout::SpawnPlan plan = layout::planSpawning(R.layoutMesh, R.regions, spawnOptions, &fullSpawn, &starts, &router);
     if (!plan.unspawnable.empty()) {
       for (uint32_t r : plan.unspawnable) layout::dissolveRegion(R.regions, m, r);
       R.fallbacks.dissolveSpawn += static_cast<uint32_t>(plan.unspawnable.size());
@@ -88,7 +90,7 @@ bool computeGmcg(LayoutResult& R, const LayoutOptions& options) {
     layout::GeneralizedTraceOptions traceOptions = options.tracing;
     traceOptions.ccPenalty = options.ccPenalty;
     traceOptions.turnPenalty = options.turnPenalty;
-    layout::GeneralizedGraph g = layout::traceGeneralizedGraph(R.layoutMesh, R.regions, plan, traceOptions);
+    layout::GeneralizedGraph g = layout::traceGeneralizedGraph(R.layoutMesh, R.regions, plan, traceOptions, &router);
     R.seconds.motorcycles += secondsSince(t0);
     if (!g.dissolve.empty()) {
       for (uint32_t r : g.dissolve) layout::dissolveRegion(R.regions, m, r);
@@ -271,7 +273,9 @@ nlohmann::json layoutReportJson(const LayoutResult& R) {
                  {"starts", R.spawning.starts},
                  {"region_traversals", R.trace.regionTraversals},
                  {"region_collisions", R.trace.regionCollisions},
-                 {"failed_routes", R.trace.failedRoutes}};
+                 {"failed_routes", R.trace.failedRoutes},
+                 {"failed_concave", R.trace.failedConcave},
+                 {"failed_stopping", R.trace.failedStopping}};
   }
   return j;
 }

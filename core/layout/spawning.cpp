@@ -2,6 +2,7 @@
 #include "rectatlas/core/layout/spawning.h"
 
 #include <algorithm>
+#include <optional>
 
 #include "rectatlas/core/check.h"
 #include "rectatlas/core/layout/region_routes.h"
@@ -55,7 +56,8 @@ bool spawnOrderConsistent(int32_t v, const int32_t* o, const uint32_t* p, uint32
 }
 
 SpawnPlan planSpawning(const LayoutMesh& lm, const FencedRegions& F, const SpawningOptions& options,
-                       const std::vector<uint8_t>* fullSpawn) {
+                       const std::vector<uint8_t>* fullSpawn, StartCache* cache,
+                       RegionRouter* sharedRouter) {
   const HalfedgeMesh& m = lm.mesh();
   const uint32_t nV = m.vertexCount();
   const std::vector<uint8_t>& singular = F.vertexSingular;
@@ -72,7 +74,12 @@ SpawnPlan planSpawning(const LayoutMesh& lm, const FencedRegions& F, const Spawn
   };
 
   // Irregular regions: the stars.
-  RegionRouter router(lm, F, options.ccPenalty, options.turnPenalty);
+  std::optional<RegionRouter> ownRouter;
+  auto getRouter = [&]() -> RegionRouter& {
+    if (sharedRouter) return *sharedRouter;
+    if (!ownRouter) ownRouter.emplace(lm, F, options.ccPenalty, options.turnPenalty);
+    return *ownRouter;
+  };
   std::vector<uint32_t> vmark(nV, 0), tried(nV, 0), pathBuf;
   uint32_t stamp = 0;
   std::vector<HalfedgeId> out;
@@ -94,7 +101,14 @@ SpawnPlan planSpawning(const LayoutMesh& lm, const FencedRegions& F, const Spawn
     uint32_t bestVertex = kInvalidIndex;
     std::vector<SpawnPath> bestPaths;
     std::vector<uint32_t> bestHalfedges;
-    for (uint32_t fi = R.firstFace; fi < R.firstFace + R.faceCount; ++fi) {
+    const bool cached = cache && ri < cache->state.size() && cache->state[ri] != 0;
+    if (cached) {
+      const StartCache::Entry& e = cache->entries[ri];
+      bestVertex = e.vertex;
+      bestPaths = e.paths;
+      bestHalfedges = e.halfedges;
+    }
+    for (uint32_t fi = R.firstFace; !cached && fi < R.firstFace + R.faceCount; ++fi) {
       m.forEachHalfedge(FaceId(F.faces[fi]), [&](HalfedgeId fh) {
         const uint32_t c = m.tail(fh).idx;
         if (tried[c] == ri + 1) return;
@@ -106,7 +120,7 @@ SpawnPlan planSpawning(const LayoutMesh& lm, const FencedRegions& F, const Spawn
         best.assign(size_t(n) * v, Best{});
         for (uint32_t i = 0; i < n; ++i) {
           uint32_t found = 0;
-          router.search(ri, out[i], nullptr, [&](HalfedgeId h) {
+          getRouter().search(ri, out[i], nullptr, [&](HalfedgeId h) {
             const VertexId x = m.head(h);
             const uint32_t po = F.loopOut(m, ri, x);
             if (po == kInvalidIndex || m.isBoundary(x)) return false;
@@ -119,10 +133,10 @@ SpawnPlan planSpawning(const LayoutMesh& lm, const FencedRegions& F, const Spawn
             Best& b = best[size_t(i) * v + cls(F.loopOrientation[pin])];
             if (b.found) return false;
             b.found = true;
-            b.cost = router.cost(h);
+            b.cost = getRouter().cost(h);
             b.exitLoop = pin;
             b.orientation = F.loopOrientation[pin];
-            router.path(h, b.halfedges);
+            getRouter().path(h, b.halfedges);
             return ++found == uint32_t(v);
           });
         }
@@ -180,6 +194,14 @@ SpawnPlan planSpawning(const LayoutMesh& lm, const FencedRegions& F, const Spawn
           for (int32_t l = j + 1; l < v; ++l) pick[l] = pick[l - 1] + 1;
         }
       });
+    }
+    if (cache && !cached) {
+      if (cache->state.size() < F.regions.size()) {
+        cache->state.resize(F.regions.size(), 0);
+        cache->entries.resize(F.regions.size());
+      }
+      cache->state[ri] = 1;
+      cache->entries[ri] = {bestVertex, bestPaths, bestHalfedges};
     }
     if (bestVertex == kInvalidIndex) {
       plan.unspawnable.push_back(ri);

@@ -22,8 +22,11 @@
 //
 // Fallbacks, counted: when no admissible route exists, a motorcycle entering at a straight fence
 // vertex stops there and two stopping motorcycles leave along the fence in both directions
-// (Fig. 10); they are traced like all others, and where they in turn cannot be routed (or the
-// entry was at a concave vertex) Q is reported for the dissolve fallback, which the caller
+// (Fig. 10); they are traced like all others (and may need stopping pairs of their own, up to
+// maxStoppingDepth). A motorcycle that came along the fence to a concave fence vertex stops there
+// too; the bar of its T is the other fence edge and the inside edge opposite it, a stopping
+// motorcycle routed into Q as if it had come along that fence edge (no fallback of its own).
+// Where none of this is possible Q is reported for the dissolve fallback, which the caller
 // (layout.h) applies before tracing again from scratch.
 #pragma once
 
@@ -38,6 +41,7 @@ namespace rectatlas::core::layout {
 
 struct GeneralizedTraceOptions {
   bool stoppingMotorcycles = true;  // the Fig. 10 fallback; false: dissolve at once
+  uint8_t maxStoppingDepth = 4;     // stopping motorcycles of stopping motorcycles, at most
   double ccPenalty = 100;           // route cost of a CC edge (region_routes.h)
   double turnPenalty = 4;           // route cost of a turn at a regular vertex (region_routes.h)
 };
@@ -47,6 +51,8 @@ struct GeneralizedTraceReport {
   uint32_t regionCollisions = 0;  // routes ending in a lateral collision inside a region
   uint32_t stoppingPairs = 0;     // Fig. 10 fallbacks taken
   uint32_t failedRoutes = 0;      // routes with no admissible end
+  uint32_t failedConcave = 0;     // of those, entered at a concave fence vertex: dissolve
+  uint32_t failedStopping = 0;    // of those, stopping motorcycles past the depth: dissolve
 };
 
 struct GeneralizedGraph {
@@ -57,7 +63,9 @@ struct GeneralizedGraph {
 };
 
 // Traces the generalized graph. Cost O(V + E) plus the routes, each O(region size).
+// router (optional, built with options' penalties) lends its scratch arrays.
 GeneralizedGraph traceGeneralizedGraph(const LayoutMesh& layoutMesh, const FencedRegions& regions,
-                                       const SpawnPlan& plan, const GeneralizedTraceOptions& options = {});
+                                       const SpawnPlan& plan, const GeneralizedTraceOptions& options = {},
+                                       RegionRouter* router = nullptr);
 
 }  // namespace rectatlas::core::layout

@@ -30,6 +30,7 @@
 #include <vector>
 
 #include "rectatlas/core/layout/fenced_regions.h"
+#include "rectatlas/core/layout/region_routes.h"
 
 namespace rectatlas::core::layout {
 
@@ -83,11 +84,26 @@ struct SpawnPlan {
 bool spawnOrderConsistent(int32_t valence, const int32_t* orientations, const uint32_t* positions,
                           uint32_t k);
 
+// The stars found so far, per region id (regions only ever get appended or dissolved, so ids
+// stay valid across the retraces of layout.h): a fallback round does not search them again.
+struct StartCache {
+  struct Entry {
+    uint32_t vertex = kInvalidIndex;  // invalid: no consistent start
+    std::vector<SpawnPath> paths;     // first relative to halfedges
+    std::vector<uint32_t> halfedges;
+  };
+  std::vector<uint8_t> state;  // per region: 1 when searched
+  std::vector<Entry> entries;
+};
+
 // Plans every motorcycle: degenerate regions, stars of irregular regions, artificial
 // singularities. fullSpawn (optional, per vertex) switches reduced spawning off there (the
-// respawn fallback). Cost O(V + E) plus O(region size x valence) per irregular region.
+// respawn fallback); cache (optional) keeps star searches between calls; router (optional, built
+// with options' penalties) lends its scratch arrays, which are O(halfedges) to allocate. Cost O(V + E) plus
+// one Dijkstra per outgoing edge of every candidate start of every irregular region.
 SpawnPlan planSpawning(const LayoutMesh& layoutMesh, const FencedRegions& regions,
                        const SpawningOptions& options = {},
-                       const std::vector<uint8_t>* fullSpawn = nullptr);
+                       const std::vector<uint8_t>* fullSpawn = nullptr, StartCache* cache = nullptr,
+                       RegionRouter* router = nullptr);
 
 }  // namespace rectatlas::core::layout
