@@ -1,5 +1,8 @@
 # core: the CPU pipeline from a mesh file to the atlas. Knows no Embree and no Vulkan.
 find_package(TinyGLTF REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CBC REQUIRED IMPORTED_TARGET cbc)
 
 add_library(rectatlas_core STATIC
   io/gltf_reader.cpp
@@ -20,10 +23,12 @@ add_library(rectatlas_core STATIC
   mesh/mesh_stats.cpp
   mesh/polygon_soup.cpp
   mesh/tjunctions.cpp
+  sizing/integer_sizes.cpp
+  sizing/sizing_problem.cpp
 )
 add_library(rectatlas::core ALIAS rectatlas_core)
 target_include_directories(rectatlas_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(rectatlas_core
   PUBLIC nlohmann_json::nlohmann_json
-  PRIVATE TinyGLTF::TinyGLTF ra_warnings ra_sanitizers)
+  PRIVATE TinyGLTF::TinyGLTF Eigen3::Eigen PkgConfig::CBC ra_warnings ra_sanitizers)
 target_link_libraries(rectatlas_core INTERFACE ra_sanitizers)

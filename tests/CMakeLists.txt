@@ -20,6 +20,7 @@ add_dependencies(test_stats rectatlas)
 
 add_subdirectory(io)
 add_subdirectory(layout)
+add_subdirectory(atlas)
 add_subdirectory(export)
 add_subdirectory(bake)
 add_subdirectory(render)

@@ -1,0 +1,95 @@
+// Paper §4.2-4.4: integer half-arc lengths with every rectangle constraint exact, arc constraints
+// kept where feasible, and the two relaxations of §4.4.
+//
+// Objective (§4.1, METHOD-NOTES): sum over half-arcs of w (x - t)^2 with w = 1 / (max(t,1)/2)^2,
+// i.e. the squared relative error (a target below one texel is weighed as one texel: no length
+// can be below 1). Variables are integers >= 1.
+//
+// Method. (1) Equalities of the form x_a = x_b (kept arc constraints with multiplier 1, and
+// rectangle constraints whose two sides are one half-arc each) are merged by union-find: a merged
+// variable carries the summed quadratic. (2) What remains are the rectangle constraints of sides
+// with T-nodes (and x2 arc constraints); they split the merged variables into independent
+// components. A component without constraint is a one-dimensional convex integer problem, solved
+// exactly by comparing floor and ceil of its minimiser. (3) Every other component goes to its own
+// COIN-OR CBC mixed-integer program, fed by an Eigen least-squares relaxation (the equality-
+// constrained quadratic program solved through its regularised KKT system): each quadratic is
+// replaced by its piecewise-linear interpolant through integer breakpoints (every integer within
+// 2 of the relaxed optimum and of the unconstrained optimum, then geometrically spaced ones out
+// to 1 and to 8x the optimum; past the last one the secant extends linearly). The interpolant of a convex function through integer points equals it at those
+// points, so the MILP minimises the true quadratic exactly over every integer vector whose
+// entries lie on breakpoints, which contains every solution within 2 of the relaxation, and
+// rectangle constraints are equalities of the MILP: no rounding step exists that could break
+// one. Why not an MIQP: CBC has no quadratic objective; the linearisation is exact where it
+// matters and keeps CBC's LP-based branch and bound.
+//
+// Relaxation (§4.4). (a) A component the MILP proves infeasible gets a feasibility relaxation:
+// a second MILP over its raw half-arcs with one binary per arc constraint (big-M), minimising the
+// total 3D length of the dropped constraints; those are dropped ("infeasible") and the system is
+// solved again. (b) When a solved length leaves [t/2, 2t] of its target (where that interval
+// and the target is at least ratioMinTarget), every arc constraint on that patch side is dropped ("ratio") and the
+// system is solved again, up to maxRounds times. Dropped arc constraints are visible cuts.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "rectatlas/core/sizing/sizing_problem.h"
+
+namespace rectatlas::core::sizing {
+
+struct SizeOptions {
+  double ratioBound = 2.0;     // §4.4: a length outside [t / r, t r] relaxes its side (paper: 2)
+  // The ratio rule applies to targets of at least this many texels: below, integer rounding alone
+  // moves a length by more than 2x, and relaxing would only make cuts visible.
+  double ratioMinTarget = 4.0;
+  uint32_t maxRounds = 4;      // re-solves after relaxing (each relaxation round solves again)
+  int32_t maxLength = 1 << 15; // upper bound of a half-arc length (texels)
+  // CBC time limit per component MILP (s); on expiry the best integer point is kept, and with
+  // none the component's arc constraints are dropped (ArcDrop::Fallback, counted).
+  double secondsLimit = 1.0;
+  // Components with more merged variables skip the MILP and take the fallback directly: CBC's
+  // root processing ignores its time limit, and such components took it tens of seconds.
+  uint32_t maxMilpVariables = 64;
+};
+
+enum class SolverStatus : uint8_t {
+  Optimal = 0,      // every component proven optimal
+  TimeLimited = 1,  // some MILP stopped at its time limit with a feasible solution (counted)
+  Fallback = 2,     // some component was too large or unsolved in time: arcs dropped (counted)
+};
+const char* toString(SolverStatus status);
+
+enum class ArcDrop : uint8_t {
+  Kept = 0,
+  Infeasible = 1,  // removed by the feasibility relaxation (least total length)
+  Ratio = 2,       // removed because a length on its side left [t/2, 2t]
+  Fallback = 3,    // removed by the fallback for a component too large or unsolved in time
+};
+
+struct SizingResult {
+  std::vector<int32_t> length;  // per half-arc, >= 1
+  std::vector<ArcDrop> drop;    // per arc constraint of the problem
+  SolverStatus status = SolverStatus::Optimal;
+  uint32_t mergedVariables = 0;  // after union-find
+  uint32_t closedForm = 0;       // components solved in closed form
+  uint32_t milpComponents = 0;   // components given to CBC
+  uint32_t milpVariables = 0, milpRows = 0;
+  uint32_t rounds = 0;           // solves (1 + relaxation rounds)
+  uint32_t relaxedInfeasible = 0, relaxedRatio = 0, relaxedFallback = 0;
+  uint32_t fallbackComponents = 0;  // components whose arc constraints were all dropped
+  double objective = 0;          // sum w (x - t)^2 at the solution
+  double seconds = 0;
+
+  uint32_t relaxedArcs() const { return relaxedInfeasible + relaxedRatio + relaxedFallback; }
+};
+
+// \pre problem.validate() is empty. \throw SolverError when CBC finds no integer solution for a
+// system that the relaxation made feasible (cannot happen when every patch side is a variable).
+SizingResult solveIntegerSizes(const SizingProblem& problem, const SizeOptions& options = {});
+
+// "" or the first broken invariant of a solution: a length < 1, a rectangle constraint whose
+// opposite sums differ, a kept arc constraint that does not hold exactly.
+std::string validate(const SizingProblem& problem, const SizingResult& result);
+
+}  // namespace rectatlas::core::sizing

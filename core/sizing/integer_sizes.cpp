@@ -1,0 +1,542 @@
+// Paper §4.2-4.4: integer sizes. Union-find merging, closed-form components, an Eigen KKT
+// relaxation and one exact CBC MILP (piecewise-linear on integer breakpoints), and the
+// feasibility / ratio relaxations. See integer_sizes.h for the method and why it is exact.
+#include "rectatlas/core/sizing/integer_sizes.h"
+
+#include <coin/CbcModel.hpp>
+#include <coin/Cbc_C_Interface.h>
+#include <coin/OsiClpSolverInterface.hpp>
+
+#include <Eigen/Sparse>
+#include <Eigen/SparseCholesky>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <numeric>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "rectatlas/core/check.h"
+#include "rectatlas/core/errors.h"
+
+namespace rectatlas::core::sizing {
+
+const char* toString(SolverStatus status) {
+  switch (status) {
+    case SolverStatus::Optimal: return "optimal";
+    case SolverStatus::TimeLimited: return "time_limited";
+    case SolverStatus::Fallback: return "fallback";
+  }
+  return "?";
+}
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::max();
+constexpr int kDirectColumns = 400;  // models up to this size skip the CbcMain driver
+
+struct UnionFind {
+  std::vector<uint32_t> parent;
+  explicit UnionFind(uint32_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0u); }
+  uint32_t find(uint32_t x) {
+    while (parent[x] != x) x = parent[x] = parent[parent[x]];
+    return x;
+  }
+  void unite(uint32_t a, uint32_t b) {
+    a = find(a), b = find(b);
+    if (a != b) parent[std::max(a, b)] = std::min(a, b);  // smallest index is the root
+  }
+};
+
+// 1 / (t/2)^2 (METHOD-NOTES), with t clamped to >= 1 texel: no length can be below 1, and an arc
+// whose target is a fraction of a texel must not outweigh the whole system.
+double weight(double t) {
+  t = std::max(t, 1.0);
+  return 4.0 / (t * t);
+}
+
+// sum_k coef_k * X_k = 0 over merged variables.
+struct Row {
+  std::vector<std::pair<uint32_t, double>> terms;
+};
+
+// The system after union-find: per merged variable f(X) = W X^2 - 2 B X (+ const).
+struct Merged {
+  std::vector<uint32_t> varOf;  // per half-arc
+  std::vector<double> W, B;
+  std::vector<Row> rows;
+};
+
+void addRow(std::vector<Row>& rows, std::vector<std::pair<uint32_t, double>> terms) {
+  std::sort(terms.begin(), terms.end());
+  std::vector<std::pair<uint32_t, double>> merged;
+  for (const auto& t : terms) {
+    if (!merged.empty() && merged.back().first == t.first)
+      merged.back().second += t.second;
+    else
+      merged.push_back(t);
+  }
+  std::erase_if(merged, [](const auto& t) { return t.second == 0; });
+  if (!merged.empty()) rows.push_back({std::move(merged)});
+}
+
+Merged mergeSystem(const SizingProblem& P, const std::vector<uint8_t>& active) {
+  const uint32_t n = P.halfArcCount();
+  UnionFind uf(n);
+  for (uint32_t c = 0; c < P.arcConstraints.size(); ++c)
+    if (active[c] && P.arcConstraints[c].multiplier == 1)
+      uf.unite(P.arcConstraints[c].a, P.arcConstraints[c].b);
+  for (const SizingPatch& p : P.patches)
+    for (uint32_t s = 0; s < 2; ++s)
+      if (p.sideCount[s] == 1 && p.sideCount[s + 2] == 1)
+        uf.unite(P.sideHalfArcs[p.sideFirst[s]], P.sideHalfArcs[p.sideFirst[s + 2]]);
+
+  Merged M;
+  M.varOf.assign(n, kInvalidIndex);
+  std::vector<uint32_t> rootVar(n, kInvalidIndex);
+  for (uint32_t h = 0; h < n; ++h) {
+    const uint32_t r = uf.find(h);
+    if (rootVar[r] == kInvalidIndex) {
+      rootVar[r] = static_cast<uint32_t>(M.W.size());
+      M.W.push_back(0);
+      M.B.push_back(0);
+    }
+    const uint32_t v = M.varOf[h] = rootVar[r];
+    const double w = weight(P.target[h]);
+    M.W[v] += w;
+    M.B[v] += w * P.target[h];
+  }
+  for (const SizingPatch& p : P.patches)
+    for (uint32_t s = 0; s < 2; ++s) {
+      if (p.sideCount[s] == 1 && p.sideCount[s + 2] == 1) continue;
+      std::vector<std::pair<uint32_t, double>> terms;
+      for (uint32_t i = 0; i < p.sideCount[s]; ++i)
+        terms.push_back({M.varOf[P.sideHalfArcs[p.sideFirst[s] + i]], 1.0});
+      for (uint32_t i = 0; i < p.sideCount[s + 2]; ++i)
+        terms.push_back({M.varOf[P.sideHalfArcs[p.sideFirst[s + 2] + i]], -1.0});
+      addRow(M.rows, std::move(terms));
+    }
+  for (uint32_t c = 0; c < P.arcConstraints.size(); ++c) {
+    const ArcConstraint& a = P.arcConstraints[c];
+    if (active[c] && a.multiplier != 1)
+      addRow(M.rows, {{M.varOf[a.a], double(a.multiplier)}, {M.varOf[a.b], -1.0}});
+  }
+  return M;
+}
+
+// argmin over integers in [1, maxLength] of W X^2 - 2 B X.
+int32_t bestInteger(double W, double B, int32_t maxLength) {
+  const double c = std::clamp(B / W, 1.0, double(maxLength));
+  const int32_t lo = static_cast<int32_t>(std::floor(c)), hi = std::min(lo + 1, maxLength);
+  auto f = [&](int32_t x) { return W * x * x - 2 * B * x; };
+  return f(hi) < f(lo) ? hi : lo;
+}
+
+// Equality-constrained least squares over the variables `vars` (§4.4's relaxation): minimise
+// sum W X^2 - 2 B X s.t. rows, via the quasi-definite KKT matrix [2W A^T; A -eps I].
+std::vector<double> relaxedOptimum(const Merged& M, const std::vector<uint32_t>& vars,
+                                   const std::vector<uint32_t>& rows,
+                                   const std::vector<uint32_t>& local) {
+  const int n = static_cast<int>(vars.size()), r = static_cast<int>(rows.size());
+  std::vector<Eigen::Triplet<double>> trip;
+  Eigen::VectorXd rhs = Eigen::VectorXd::Zero(n + r);
+  for (int i = 0; i < n; ++i) {
+    trip.emplace_back(i, i, 2 * M.W[vars[i]]);
+    rhs[i] = 2 * M.B[vars[i]];
+  }
+  for (int k = 0; k < r; ++k) {
+    for (const auto& [v, coef] : M.rows[rows[k]].terms) {
+      trip.emplace_back(n + k, int(local[v]), coef);
+      trip.emplace_back(int(local[v]), n + k, coef);
+    }
+    trip.emplace_back(n + k, n + k, -1e-9);
+  }
+  Eigen::SparseMatrix<double> K(n + r, n + r);
+  K.setFromTriplets(trip.begin(), trip.end());
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(K);
+  std::vector<double> x(n);
+  if (ldlt.info() == Eigen::Success) {
+    const Eigen::VectorXd sol = ldlt.solve(rhs);
+    for (int i = 0; i < n; ++i) x[i] = sol[i];
+  }
+  for (int i = 0; i < n; ++i)
+    if (ldlt.info() != Eigen::Success || !std::isfinite(x[i])) x[i] = M.B[vars[i]] / M.W[vars[i]];
+  return x;
+}
+
+// Integer breakpoints for one variable: dense within 4 of each centre, geometric beyond.
+std::vector<int32_t> breakpoints(double c1, double c2, int32_t maxLength) {
+  // The far end stays within 8x of the centres: beyond it the last secant extends linearly (a
+  // lower bound of the quadratic), which keeps the MILP's coefficients in a sane range.
+  const int32_t far = std::min<int32_t>(maxLength, int32_t(16 + 8 * std::max({c1, c2, 1.0})));
+  std::vector<int32_t> b = {1, far};
+  for (double c : {c1, c2}) {
+    c = std::clamp(c, 1.0, double(maxLength));
+    const int32_t f = static_cast<int32_t>(std::floor(c));
+    for (int32_t k = f - 2; k <= f + 3; ++k) b.push_back(k);
+    for (double r : {0.25, 0.5, 0.75, 1.5, 2.0, 4.0})
+      b.push_back(static_cast<int32_t>(std::lround(c * r)));
+  }
+  std::erase_if(b, [&](int32_t k) { return k < 1 || k > far; });
+  std::sort(b.begin(), b.end());
+  b.erase(std::unique(b.begin(), b.end()), b.end());
+  return b;
+}
+
+// A MILP in CBC from row-wise triplets. Rows: lo <= a x <= hi.
+struct Milp {
+  std::vector<double> colLo, colHi, obj;
+  std::vector<uint8_t> integer;
+  std::vector<double> rowLo, rowHi;
+  std::vector<std::vector<std::pair<int, double>>> cols;  // per column: (row, coef)
+
+  int addCol(double lo, double hi, double c, bool isInt) {
+    colLo.push_back(lo), colHi.push_back(hi), obj.push_back(c), integer.push_back(isInt);
+    cols.emplace_back();
+    return int(obj.size()) - 1;
+  }
+  int addRow(double lo, double hi, std::initializer_list<std::pair<int, double>> terms) {
+    const int r = int(rowLo.size());
+    rowLo.push_back(lo), rowHi.push_back(hi);
+    for (const auto& [c, a] : terms) cols[c].push_back({r, a});
+    return r;
+  }
+  void addTerm(int row, int col, double a) { cols[col].push_back({row, a}); }
+
+  enum class Outcome { Optimal, TimeLimited, Infeasible, Failed };
+  // Solves; x receives the column values (rounded for integer columns).
+  Outcome solve(double seconds, std::vector<double>& x) const {
+    std::vector<int> start = {0}, index;
+    std::vector<double> value;
+    for (const auto& col : cols) {
+      for (const auto& [r, a] : col) index.push_back(r), value.push_back(a);
+      start.push_back(int(index.size()));
+    }
+    // Small models go to CbcModel's branch and bound directly (no CbcMain driver: its set-up
+    // costs tens of milliseconds per model, and most components have a handful of variables);
+    // larger ones to the full driver with its cuts and heuristics.
+    const int ncols = int(obj.size()), nrows = int(rowLo.size());
+    Outcome outcome = Outcome::Failed;
+    if (ncols <= kDirectColumns) {
+      OsiClpSolverInterface solver;
+      solver.messageHandler()->setLogLevel(0);
+      solver.loadProblem(ncols, nrows, start.data(), index.data(), value.data(), colLo.data(),
+                         colHi.data(), obj.data(), rowLo.data(), rowHi.data());
+      for (int c = 0; c < ncols; ++c)
+        if (integer[c]) solver.setInteger(c);
+      CbcModel model(solver);
+      model.setLogLevel(0);
+      model.messageHandler()->setLogLevel(0);
+      model.setAllowableGap(1e-7);
+      model.setAllowableFractionGap(0);
+      model.setMaximumSeconds(seconds);
+      model.branchAndBound();
+      const double* sol = model.bestSolution();
+      if (model.isProvenOptimal() && sol) outcome = Outcome::Optimal;
+      else if (model.isProvenInfeasible()) outcome = Outcome::Infeasible;
+      else if (sol) outcome = Outcome::TimeLimited;
+      if (sol) x.assign(sol, sol + ncols);
+    } else {
+      Cbc_Model* model = Cbc_newModel();
+      Cbc_loadProblem(model, ncols, nrows, start.data(), index.data(), value.data(), colLo.data(),
+                      colHi.data(), obj.data(), rowLo.data(), rowHi.data());
+      for (int c = 0; c < ncols; ++c)
+        if (integer[c]) Cbc_setInteger(model, c);
+      Cbc_setLogLevel(model, 0);
+      Cbc_setParameter(model, "log", "0");
+      Cbc_setParameter(model, "slog", "0");
+      Cbc_setAllowableGap(model, 1e-7);
+      Cbc_setAllowableFractionGap(model, 0);
+      Cbc_setMaximumSeconds(model, seconds);
+      Cbc_solve(model);
+      const double* sol = Cbc_bestSolution(model);
+      if (Cbc_isProvenOptimal(model) && sol) outcome = Outcome::Optimal;
+      else if (Cbc_isProvenInfeasible(model)) outcome = Outcome::Infeasible;
+      else if (sol) outcome = Outcome::TimeLimited;
+      if (sol) x.assign(sol, sol + ncols);
+      Cbc_deleteModel(model);
+    }
+    for (size_t c = 0; c < x.size(); ++c)
+      if (integer[c]) x[c] = std::round(x[c]);
+    return outcome;
+  }
+};
+
+// Components of merged variables linked by rows; returns per-variable component (kInvalidIndex
+// for variables in no row) and per-component row lists.
+struct Components {
+  std::vector<uint32_t> ofVar;
+  std::vector<std::vector<uint32_t>> vars, rows;
+};
+
+Components findComponents(const Merged& M) {
+  const uint32_t n = static_cast<uint32_t>(M.W.size());
+  UnionFind uf(n);
+  std::vector<uint8_t> inRow(n, 0);
+  for (const Row& r : M.rows)
+    for (const auto& [v, a] : r.terms) uf.unite(v, r.terms.front().first), inRow[v] = 1;
+  Components C;
+  C.ofVar.assign(n, kInvalidIndex);
+  std::vector<uint32_t> rootComp(n, kInvalidIndex);
+  for (uint32_t v = 0; v < n; ++v) {
+    if (!inRow[v]) continue;
+    const uint32_t r = uf.find(v);
+    if (rootComp[r] == kInvalidIndex) {
+      rootComp[r] = static_cast<uint32_t>(C.vars.size());
+      C.vars.emplace_back();
+      C.rows.emplace_back();
+    }
+    C.ofVar[v] = rootComp[r];
+    C.vars[rootComp[r]].push_back(v);
+  }
+  for (uint32_t k = 0; k < M.rows.size(); ++k) C.rows[C.ofVar[M.rows[k].terms.front().first]].push_back(k);
+  return C;
+}
+
+// The distortion MILP over the given components (one model); X receives integer values.
+Milp::Outcome solveComponents(const Merged& M, const Components& C,
+                              const std::vector<uint32_t>& comps, const SizeOptions& o,
+                              std::vector<int32_t>& X, uint32_t* milpVars, uint32_t* milpRows) {
+  std::vector<uint32_t> vars, rows;
+  for (uint32_t c : comps) {
+    vars.insert(vars.end(), C.vars[c].begin(), C.vars[c].end());
+    rows.insert(rows.end(), C.rows[c].begin(), C.rows[c].end());
+  }
+  std::vector<uint32_t> local(M.W.size(), kInvalidIndex);
+  for (uint32_t i = 0; i < vars.size(); ++i) local[vars[i]] = i;
+  const std::vector<double> relaxed = relaxedOptimum(M, vars, rows, local);
+
+  Milp milp;
+  for (uint32_t i = 0; i < vars.size(); ++i) milp.addCol(1, o.maxLength, 0, true);
+  for (uint32_t i = 0; i < vars.size(); ++i) milp.addCol(-kInf, kInf, 1, false);
+  for (uint32_t k : rows) {
+    const int r = milp.addRow(0, 0, {});
+    for (const auto& [v, a] : M.rows[k].terms) milp.addTerm(r, int(local[v]), a);
+  }
+  const int n = int(vars.size());
+  for (int i = 0; i < n; ++i) {
+    const double W = M.W[vars[i]], B = M.B[vars[i]];
+    auto f = [&](double x) { return W * x * x - 2 * B * x; };
+    const std::vector<int32_t> bp = breakpoints(relaxed[i], B / W, o.maxLength);
+    // e_i >= f(k0) + s (X - k0) for consecutive breakpoints k0 < k1, s the secant slope.
+    for (size_t j = 0; j + 1 < bp.size(); ++j) {
+      const double k0 = bp[j], k1 = bp[j + 1], s = (f(k1) - f(k0)) / (k1 - k0);
+      milp.addRow(f(k0) - s * k0, kInf, {{n + i, 1.0}, {i, -s}});
+    }
+  }
+  if (milpVars) *milpVars += 2 * n;
+  if (milpRows) *milpRows += uint32_t(milp.rowLo.size());
+  std::vector<double> x;
+  const Milp::Outcome out = milp.solve(o.secondsLimit, x);
+  if (out == Milp::Outcome::Optimal || out == Milp::Outcome::TimeLimited)
+    for (int i = 0; i < n; ++i) X[vars[i]] = static_cast<int32_t>(x[i]);
+  return out;
+}
+
+// Feasibility relaxation (§4.4) of one infeasible component: drop arc constraints of least total
+// length. Works on raw half-arcs; rectangle constraints are hard. Returns the constraints dropped.
+std::vector<uint32_t> feasibilityRelaxation(const SizingProblem& P, const Merged& M,
+                                            const Components& C, uint32_t comp,
+                                            const std::vector<uint8_t>& active,
+                                            const SizeOptions& o) {
+  // The component over raw half-arcs: merging may have made some of them vanish from its rows.
+  const uint32_t n = P.halfArcCount();
+  UnionFind raw(n);
+  for (const SizingPatch& p : P.patches)
+    for (uint32_t s = 0; s < 2; ++s) {
+      const uint32_t first = P.sideHalfArcs[p.sideFirst[s]];
+      for (uint32_t i = 0; i < p.sideCount[s]; ++i) raw.unite(first, P.sideHalfArcs[p.sideFirst[s] + i]);
+      for (uint32_t i = 0; i < p.sideCount[s + 2]; ++i)
+        raw.unite(first, P.sideHalfArcs[p.sideFirst[s + 2] + i]);
+    }
+  for (uint32_t c = 0; c < P.arcConstraints.size(); ++c)
+    if (active[c]) raw.unite(P.arcConstraints[c].a, P.arcConstraints[c].b);
+  std::vector<uint8_t> rootIn(n, 0);
+  for (uint32_t h = 0; h < n; ++h)
+    if (C.ofVar[M.varOf[h]] == comp) rootIn[raw.find(h)] = 1;
+  std::vector<int> col(n, -1);
+  Milp milp;
+  for (uint32_t h = 0; h < n; ++h)
+    if (rootIn[raw.find(h)]) col[h] = milp.addCol(1, o.maxLength, 0, true);
+  for (const SizingPatch& p : P.patches)
+    for (uint32_t s = 0; s < 2; ++s) {
+      if (col[P.sideHalfArcs[p.sideFirst[s]]] < 0) continue;
+      const int r = milp.addRow(0, 0, {});
+      for (uint32_t i = 0; i < p.sideCount[s]; ++i)
+        milp.addTerm(r, col[P.sideHalfArcs[p.sideFirst[s] + i]], 1.0);
+      for (uint32_t i = 0; i < p.sideCount[s + 2]; ++i)
+        milp.addTerm(r, col[P.sideHalfArcs[p.sideFirst[s + 2] + i]], -1.0);
+    }
+  const double bigM = 2.0 * o.maxLength + 1;
+  std::vector<std::pair<uint32_t, int>> zs;
+  for (uint32_t c = 0; c < P.arcConstraints.size(); ++c) {
+    const ArcConstraint& a = P.arcConstraints[c];
+    if (!active[c] || col[a.a] < 0) continue;
+    // Penalty: the arc's length, plus a tiny constant so that zero-length arcs are not free.
+    const int z = milp.addCol(0, 1, a.length + 1e-6, true);
+    const double m = a.multiplier;
+    milp.addRow(-kInf, 0, {{col[a.a], m}, {col[a.b], -1.0}, {z, -bigM}});
+    milp.addRow(-kInf, 0, {{col[a.a], -m}, {col[a.b], 1.0}, {z, -bigM}});
+    zs.push_back({c, z});
+  }
+  std::vector<double> x;
+  const Milp::Outcome out = milp.solve(o.secondsLimit, x);
+  if (out != Milp::Outcome::Optimal && out != Milp::Outcome::TimeLimited)
+    throw SolverError("the feasibility relaxation of a sizing component found no solution");
+  std::vector<uint32_t> dropped;
+  for (const auto& [c, z] : zs)
+    if (x[z] > 0.5) dropped.push_back(c);
+  return dropped;
+}
+
+}  // namespace
+
+SizingResult solveIntegerSizes(const SizingProblem& P, const SizeOptions& o) {
+  const auto t0 = std::chrono::steady_clock::now();
+  RA_CHECK_EQ(P.validate(), std::string());
+  const uint32_t n = P.halfArcCount();
+  SizingResult R;
+  R.drop.assign(P.arcConstraints.size(), ArcDrop::Kept);
+  std::vector<uint8_t> active(P.arcConstraints.size(), 1);
+
+  // Half-arcs on a side with T-nodes (more than one half-arc), for the fallback.
+  std::vector<uint8_t> onMultiSide(n, 0);
+  for (const SizingPatch& p : P.patches)
+    for (uint32_t s = 0; s < 4; ++s)
+      if (p.sideCount[s] > 1)
+        for (uint32_t i = 0; i < p.sideCount[s]; ++i) onMultiSide[P.sideHalfArcs[p.sideFirst[s] + i]] = 1;
+  // Arc constraints touching each half-arc, for the ratio rule.
+  std::vector<std::vector<uint32_t>> halfArcConstraints(n);
+  for (uint32_t c = 0; c < P.arcConstraints.size(); ++c) {
+    halfArcConstraints[P.arcConstraints[c].a].push_back(c);
+    halfArcConstraints[P.arcConstraints[c].b].push_back(c);
+  }
+
+  for (uint32_t round = 0;; ++round) {
+    R.rounds = round + 1;
+    const Merged M = mergeSystem(P, active);
+    const Components C = findComponents(M);
+    R.mergedVariables = static_cast<uint32_t>(M.W.size());
+    R.closedForm = 0;
+    R.milpComponents = static_cast<uint32_t>(C.vars.size());
+    R.milpVariables = R.milpRows = 0;
+    std::vector<int32_t> X(M.W.size(), 1);
+    for (uint32_t v = 0; v < M.W.size(); ++v)
+      if (C.ofVar[v] == kInvalidIndex) X[v] = bestInteger(M.W[v], M.B[v], o.maxLength), ++R.closedForm;
+
+    std::vector<uint32_t> infeasible, failed;
+    for (uint32_t c = 0; c < C.vars.size(); ++c) {
+      if (C.vars[c].size() > o.maxMilpVariables) {
+        failed.push_back(c);
+        continue;
+      }
+      const Milp::Outcome oc = solveComponents(M, C, {c}, o, X, &R.milpVariables, &R.milpRows);
+      if (oc == Milp::Outcome::Infeasible) infeasible.push_back(c);
+      else if (oc == Milp::Outcome::Failed) failed.push_back(c);
+      else if (oc == Milp::Outcome::TimeLimited) R.status = SolverStatus::TimeLimited;
+    }
+    if (!failed.empty()) {
+      // Fallback (counted): a component too large for the MILP, or CBC found no integer point
+      // within its time limit. First its arc constraints on sides with T-nodes are dropped (the
+      // T-node arcs become free and absorb the rectangle constraints, which splits the component);
+      // a component that has none left loses all of its arc constraints, which decouples its
+      // patches, each then trivially feasible.
+      R.status = SolverStatus::Fallback;
+      for (uint32_t comp : failed) {
+        ++R.fallbackComponents;
+        std::vector<uint32_t> inComp, onTSide;
+        for (uint32_t c = 0; c < P.arcConstraints.size(); ++c)
+          if (active[c] && C.ofVar[M.varOf[P.arcConstraints[c].a]] == comp) {
+            inComp.push_back(c);
+            if (onMultiSide[P.arcConstraints[c].a] || onMultiSide[P.arcConstraints[c].b])
+              onTSide.push_back(c);
+          }
+        for (uint32_t c : onTSide.empty() ? inComp : onTSide) {
+          active[c] = 0;
+          R.drop[c] = ArcDrop::Fallback;
+          ++R.relaxedFallback;
+        }
+      }
+      if (round + 1 >= o.maxRounds + 8)
+        throw SolverError("the sizing system stayed unsolved after the fallbacks");
+      continue;
+    }
+    if (!infeasible.empty()) {
+      for (uint32_t comp : infeasible)
+        for (uint32_t c : feasibilityRelaxation(P, M, C, comp, active, o)) {
+          active[c] = 0;
+          R.drop[c] = ArcDrop::Infeasible;
+          ++R.relaxedInfeasible;
+        }
+      if (round + 1 >= o.maxRounds + 8)
+        throw SolverError("the sizing system stayed infeasible after relaxation");
+      continue;
+    }
+    R.length.assign(n, 1);
+    for (uint32_t h = 0; h < n; ++h) R.length[h] = X[M.varOf[h]];
+
+    // Ratio rule (§4.4): a side with a length outside [t/r, t r] loses its arc constraints.
+    if (round >= o.maxRounds) break;
+    bool relaxed = false;
+    for (const SizingPatch& p : P.patches)
+      for (uint32_t s = 0; s < 4; ++s) {
+        bool bad = false;
+        for (uint32_t i = 0; i < p.sideCount[s] && !bad; ++i) {
+          const uint32_t h = P.sideHalfArcs[p.sideFirst[s] + i];
+          const double t = P.target[h], x = R.length[h];
+          bad = t >= o.ratioMinTarget && (x < t / o.ratioBound || x > t * o.ratioBound);
+        }
+        if (!bad) continue;
+        for (uint32_t i = 0; i < p.sideCount[s]; ++i)
+          for (uint32_t c : halfArcConstraints[P.sideHalfArcs[p.sideFirst[s] + i]])
+            if (active[c]) {
+              active[c] = 0;
+              R.drop[c] = ArcDrop::Ratio;
+              ++R.relaxedRatio;
+              relaxed = true;
+            }
+      }
+    if (!relaxed) break;
+  }
+
+  R.objective = 0;
+  for (uint32_t h = 0; h < n; ++h) {
+    const double d = R.length[h] - P.target[h];
+    R.objective += weight(P.target[h]) * d * d;  // the weight the solver minimised
+  }
+  const std::string problem = validate(P, R);
+  if (!problem.empty()) throw SolverError("integer sizes break an invariant: " + problem);
+  R.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return R;
+}
+
+std::string validate(const SizingProblem& P, const SizingResult& R) {
+  if (R.length.size() != P.halfArcCount()) return "length count differs from half-arc count";
+  for (uint32_t h = 0; h < R.length.size(); ++h)
+    if (R.length[h] < 1) return "half-arc " + std::to_string(h) + " has length " + std::to_string(R.length[h]);
+  for (uint32_t p = 0; p < P.patches.size(); ++p)
+    for (uint32_t s = 0; s < 2; ++s) {
+      int64_t a = 0, b = 0;
+      for (uint32_t i = 0; i < P.patches[p].sideCount[s]; ++i)
+        a += R.length[P.sideHalfArcs[P.patches[p].sideFirst[s] + i]];
+      for (uint32_t i = 0; i < P.patches[p].sideCount[s + 2]; ++i)
+        b += R.length[P.sideHalfArcs[P.patches[p].sideFirst[s + 2] + i]];
+      if (a != b)
+        return "patch " + std::to_string(p) + ": rectangle constraint side " + std::to_string(s) +
+               " = " + std::to_string(a) + " but side " + std::to_string(s + 2) + " = " +
+               std::to_string(b);
+    }
+  if (R.drop.size() != P.arcConstraints.size()) return "drop count differs from arc constraint count";
+  for (uint32_t c = 0; c < P.arcConstraints.size(); ++c) {
+    const ArcConstraint& a = P.arcConstraints[c];
+    if (R.drop[c] == ArcDrop::Kept && int64_t(a.multiplier) * R.length[a.a] != R.length[a.b])
+      return "kept arc constraint " + std::to_string(c) + ": " + std::to_string(a.multiplier) +
+             " x " + std::to_string(R.length[a.a]) + " != " + std::to_string(R.length[a.b]);
+  }
+  return "";
+}
+
+}  // namespace rectatlas::core::sizing

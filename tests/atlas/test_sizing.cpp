@@ -1,0 +1,182 @@
+// Integer sizes (paper §4): exact answers on small layouts and hand-built systems, the
+// feasibility relaxation dropping the shortest arc, and must-fail cases of validate().
+#include <gtest/gtest.h>
+
+#include <memory>
+
+#include "../mesh_builders.h"
+#include "rectatlas/core/halfedge_mesh.h"
+#include "rectatlas/core/layout.h"
+#include "rectatlas/core/sizing/integer_sizes.h"
+#include "rectatlas/core/sizing/sizing_problem.h"
+
+namespace rectatlas::core::sizing {
+namespace {
+
+struct Built {
+  HalfedgeMesh mesh;
+  LayoutResult layout;
+};
+
+std::unique_ptr<Built> layoutOf(const PolygonSoup& soup) {
+  auto b = std::make_unique<Built>();
+  b->mesh = HalfedgeMesh::build(soup);
+  b->layout = computeLayout(b->mesh);
+  EXPECT_EQ(b->layout.validate(), "");
+  return b;
+}
+
+int32_t sideSum(const SizingProblem& P, const SizingResult& R, uint32_t patch, uint32_t side) {
+  int32_t sum = 0;
+  for (uint32_t i = 0; i < P.patches[patch].sideCount[side]; ++i)
+    sum += R.length[P.sideHalfArcs[P.patches[patch].sideFirst[side] + i]];
+  return sum;
+}
+
+TEST(Sizing, FlatGridAtOneTexelPerUnitIsFourByThree) {
+  const auto b = layoutOf(test::grid(4, 3));
+  ASSERT_EQ(b->layout.patchCount(), 1u);
+  TargetOptions t;
+  t.texelsPerUnit = 1;
+  TargetReport rep;
+  const SizingProblem P = buildSizingProblem(b->layout, t, &rep);
+  EXPECT_EQ(P.validate(), "");
+  EXPECT_DOUBLE_EQ(rep.area, 12.0);
+  EXPECT_EQ(rep.untracedPatches, 0u);
+  EXPECT_TRUE(P.arcConstraints.empty());  // every arc is on the mesh boundary
+  const SizingResult R = solveIntegerSizes(P);
+  EXPECT_EQ(validate(P, R), "");
+  // Side 0 starts at corner 0; whichever direction it is, the sides are 4 and 3 long.
+  const int32_t a = sideSum(P, R, 0, 0), c = sideSum(P, R, 0, 1);
+  EXPECT_EQ(std::min(a, c), 3);
+  EXPECT_EQ(std::max(a, c), 4);
+  EXPECT_DOUBLE_EQ(R.objective, 0.0);
+  EXPECT_EQ(R.status, SolverStatus::Optimal);
+}
+
+TEST(Sizing, MipLevelDividesTargets) {
+  const auto b = layoutOf(test::grid(8, 4));
+  TargetOptions t;
+  t.texelsPerUnit = 1;
+  t.mipLevel = 2;
+  const SizingProblem P = buildSizingProblem(b->layout, t);
+  const SizingResult R = solveIntegerSizes(P);
+  const int32_t a = sideSum(P, R, 0, 0), c = sideSum(P, R, 0, 1);
+  EXPECT_EQ(std::min(a, c), 1);
+  EXPECT_EQ(std::max(a, c), 2);
+}
+
+TEST(Sizing, TexelCountSetsTheScale) {
+  const auto b = layoutOf(test::grid(4, 4));
+  TargetOptions t;
+  t.texels = 64;  // area 16: sqrt(64 / 16) = 2 texels per unit
+  TargetReport rep;
+  const SizingProblem P = buildSizingProblem(b->layout, t, &rep);
+  EXPECT_DOUBLE_EQ(rep.texelsPerUnit, 2.0);
+  const SizingResult R = solveIntegerSizes(P);
+  EXPECT_EQ(sideSum(P, R, 0, 0), 8);
+  EXPECT_EQ(sideSum(P, R, 0, 1), 8);
+}
+
+TEST(Sizing, SubdividedCubeGivesSixEqualSquaresWithEveryArcKept) {
+  const auto b = layoutOf(test::subdividedCube(3));
+  ASSERT_EQ(b->layout.patchCount(), 6u);
+  TargetOptions t;
+  t.texelsPerUnit = 2;
+  const SizingProblem P = buildSizingProblem(b->layout, t);
+  EXPECT_EQ(P.arcConstraints.size(), 12u);  // the cube's 12 edges
+  const SizingResult R = solveIntegerSizes(P);
+  EXPECT_EQ(validate(P, R), "");
+  for (uint32_t p = 0; p < 6; ++p)
+    for (uint32_t s = 0; s < 4; ++s) EXPECT_EQ(sideSum(P, R, p, s), 6) << p << " " << s;
+  for (ArcDrop d : R.drop) EXPECT_EQ(d, ArcDrop::Kept);
+  EXPECT_EQ(R.relaxedArcs(), 0u);
+}
+
+// Two patches whose rectangle and arc constraints conflict: P's bottom is arc A, its top arcs
+// B + C (a T-node); Q's bottom is arc B, its top arc A. Keeping both arc constraints forces
+// x_C = 0, so the relaxation must drop one: B, the shorter (length 2 against 5).
+SizingProblem conflicting() {
+  SizingProblem P;
+  // Half-arcs: P: A0 D1 B2 C3 E4, Q: B5 F6 A7 G8.
+  P.target = {4, 3, 2, 2, 3, 2, 3, 4, 3};
+  SizingPatch p, q;
+  P.sideHalfArcs = {0, 1, 2, 3, 4, 5, 6, 7, 8};
+  p.sideFirst[0] = 0, p.sideCount[0] = 1;
+  p.sideFirst[1] = 1, p.sideCount[1] = 1;
+  p.sideFirst[2] = 2, p.sideCount[2] = 2;
+  p.sideFirst[3] = 4, p.sideCount[3] = 1;
+  q.sideFirst[0] = 5, q.sideCount[0] = 1;
+  q.sideFirst[1] = 6, q.sideCount[1] = 1;
+  q.sideFirst[2] = 7, q.sideCount[2] = 1;
+  q.sideFirst[3] = 8, q.sideCount[3] = 1;
+  P.patches = {p, q};
+  P.arcConstraints = {{0, 7, 1, 0, 5.0}, {2, 5, 1, 1, 2.0}};
+  return P;
+}
+
+TEST(Sizing, ConflictDropsTheShortestArc) {
+  const SizingProblem P = conflicting();
+  ASSERT_EQ(P.validate(), "");
+  const SizingResult R = solveIntegerSizes(P);
+  EXPECT_EQ(validate(P, R), "");
+  EXPECT_EQ(R.drop[0], ArcDrop::Kept);
+  EXPECT_EQ(R.drop[1], ArcDrop::Infeasible);
+  EXPECT_EQ(R.relaxedInfeasible, 1u);
+  EXPECT_EQ(R.length[0], R.length[7]);
+  EXPECT_EQ(R.length[0], R.length[2] + R.length[3]);
+  // Once B is free, A = Q's bottom = Q's top is one variable X with targets 4, 4, 2 (weights
+  // 1/4, 1/4, 1: f = 1.5 X^2 - 8 X) and P's top B + C = X with targets 2, 2. X = 4: -8 + 0;
+  // X = 3: -10.5 + 1 (B, C = 1, 2); X = 2: -10 + 2. The integer optimum is X = 3.
+  EXPECT_EQ(R.length[0], 3);
+  EXPECT_EQ(R.length[5], 3);
+  EXPECT_EQ(R.length[2] * R.length[3], 2);
+}
+
+TEST(Sizing, ConflictDropsTheOtherArcWhenItIsShorter) {
+  SizingProblem P = conflicting();
+  P.arcConstraints[0].length = 1.0;
+  const SizingResult R = solveIntegerSizes(P);
+  EXPECT_EQ(validate(P, R), "");
+  EXPECT_EQ(R.drop[0], ArcDrop::Infeasible);
+  EXPECT_EQ(R.drop[1], ArcDrop::Kept);
+}
+
+TEST(Sizing, RatioRuleRelaxesASideFarFromItsTarget) {
+  // One strip of two patches side by side sharing arc S; P is 10 x 10, Q's targets ask 10 x 40
+  // but S forces Q's height 10: ratio 4 > 2 drops S.
+  SizingProblem P;
+  P.target = {10, 10, 10, 10, 40, 10, 40, 10};
+  P.sideHalfArcs = {0, 1, 2, 3, 4, 5, 6, 7};
+  SizingPatch p, q;
+  for (uint32_t s = 0; s < 4; ++s) p.sideFirst[s] = s, p.sideCount[s] = 1;
+  for (uint32_t s = 0; s < 4; ++s) q.sideFirst[s] = 4 + s, q.sideCount[s] = 1;
+  P.patches = {p, q};
+  P.arcConstraints = {{1, 7, 1, 0, 10.0}};  // P's right side is Q's left side (heights)
+  // Q: side 0 (40) and side 2 (40) are its width; sides 1 and 3 its height (10 and 10):
+  // consistent. Make Q's height target 40 on side 1 and 3 instead.
+  P.target = {10, 10, 10, 10, 10, 40, 10, 40};
+  const SizingResult R = solveIntegerSizes(P);
+  EXPECT_EQ(validate(P, R), "");
+  EXPECT_EQ(R.drop[0], ArcDrop::Ratio);
+  EXPECT_EQ(R.length[1], 10);
+  EXPECT_EQ(R.length[7], 40);
+}
+
+TEST(Sizing, ValidateNamesABrokenRectangleConstraint) {
+  const SizingProblem P = conflicting();
+  SizingResult R = solveIntegerSizes(P);
+  ASSERT_EQ(validate(P, R), "");
+  R.length[3] += 1;
+  EXPECT_NE(validate(P, R).find("rectangle constraint"), std::string::npos);
+}
+
+TEST(Sizing, ValidateNamesABrokenKeptArcConstraint) {
+  const SizingProblem P = conflicting();
+  SizingResult R = solveIntegerSizes(P);
+  R.length[7] += 1, R.length[5] += 1;  // Q stays a rectangle, arc A no longer matches
+  EXPECT_NE(validate(P, R).find("kept arc constraint 0"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace rectatlas::core::sizing
