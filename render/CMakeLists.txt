@@ -16,6 +16,7 @@ target_compile_options(ra_vulkan_style INTERFACE -Wno-missing-field-initializers
 add_library(rectatlas_render STATIC
   camera.cpp
   context.cpp
+  display_mesh.cpp
   host_image.cpp
   image_diff.cpp
   renderer.cpp

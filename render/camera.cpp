@@ -27,11 +27,12 @@ Camera frameBoundingBox(glm::vec3 lo, glm::vec3 hi, float fovyDegrees) {
   const float radius = std::max(0.5f * glm::length(hi - lo), 1e-6f);
   const float half = glm::radians(fovyDegrees) * 0.5f;
   const float distance = radius / std::sin(half);
-  const float tilt = half * (2.0f / 3.0f);
+  const float turn = glm::radians(30.0f), tilt = glm::radians(20.0f);
   Camera camera;
   camera.fovyDegrees = fovyDegrees;
   camera.target = centre;
-  camera.eye = centre + distance * glm::vec3(0.0f, std::sin(tilt), std::cos(tilt));
+  camera.eye = centre + distance * glm::vec3(std::cos(tilt) * std::sin(turn), std::sin(tilt),
+                                             std::cos(tilt) * std::cos(turn));
   camera.up = {0.0f, 1.0f, 0.0f};
   return camera;
 }
@@ -44,9 +45,10 @@ void clipPlanesFor(const Camera& camera, glm::vec3 lo, glm::vec3 hi, float* near
     const float d = glm::dot(p - camera.eye, forward);
     nearest = std::min(nearest, d), farthest = std::max(farthest, d);
   }
-  const float extent = std::max(farthest - nearest, 1e-6f);
-  *farPlane = farthest + 0.01f * extent;
-  *nearPlane = std::max(nearest - 0.01f * extent, *farPlane * 1e-4f);
+  // Margin from the box diagonal, not the depth range: a flat box seen face-on has no depth range.
+  const float margin = 0.05f * std::max(glm::length(hi - lo), 1e-6f);
+  *farPlane = farthest + margin;
+  *nearPlane = std::max(nearest - margin, *farPlane * 1e-4f);
 }
 
 }  // namespace rectatlas::render

@@ -22,8 +22,9 @@ glm::mat4 perspectiveViewProjection(const Camera& camera, float aspect, float ne
 glm::mat4 orthographicViewProjection(float left, float right, float bottom, float top, float nearPlane,
                                      float farPlane);
 
-// A camera looking at the box centre from the +z side (tilted up by a third of the view angle
-// for depth cues) at a distance where the bounding sphere fills the vertical field of view.
+// A three-quarter view of the box: looking at its centre from the +z side turned 30 degrees
+// towards +x and 20 degrees up, at the distance where the bounding sphere fills the vertical
+// field of view. y is up.
 Camera frameBoundingBox(glm::vec3 lo, glm::vec3 hi, float fovyDegrees = 40.0f);
 // Near and far planes that enclose the bounding box seen from camera.eye.
 void clipPlanesFor(const Camera& camera, glm::vec3 lo, glm::vec3 hi, float* nearPlane, float* farPlane);
