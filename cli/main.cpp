@@ -22,6 +22,7 @@ int main(int argc, char** argv) {
       cli::addStatsCommand(app),
       cli::addLayoutCommand(app),
       cli::addBakeCommand(app),
+      cli::addRenderCommand(app),
   };
 
   std::string helpTopic;
