@@ -29,7 +29,8 @@ function(ra_add_render_test name)
   target_compile_definitions(${name} PRIVATE
     RA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     RA_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
-    RA_LVP_ICD="${RA_LVP_ICD}")
+    RA_LVP_ICD="${RA_LVP_ICD}"
+    RA_CLI="$<TARGET_FILE:rectatlas>")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
     PROPERTIES ${ra_render_properties})
 endfunction()
@@ -38,3 +39,5 @@ ra_add_render_test(test_render_context test_context.cpp)
 ra_add_render_test(test_render_passes test_passes.cpp)
 ra_add_render_test(test_render_mip test_mip.cpp)
 ra_add_render_test(test_render_image test_image.cpp)
+ra_add_render_test(test_render_cli test_render_cli.cpp)
+add_dependencies(test_render_cli rectatlas)
