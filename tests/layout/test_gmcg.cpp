@@ -1,0 +1,263 @@
+// The generalized motorcycle graph (paper §3.3-3.8): the configurations of Fig. 4 inside a
+// regular grid, the consistency conditions of Fig. 8, closed meshes where both modes must agree.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "../mesh_builders.h"
+#include "rectatlas/core/halfedge_mesh.h"
+#include "rectatlas/core/layout.h"
+
+namespace rectatlas::core {
+namespace {
+
+struct Built {
+  HalfedgeMesh mesh;
+  LayoutResult result;
+};
+
+std::unique_ptr<Built> layoutOf(const PolygonSoup& soup, LayoutMode mode = LayoutMode::Gmcg) {
+  auto b = std::make_unique<Built>();
+  b->mesh = HalfedgeMesh::build(soup);
+  EXPECT_EQ(b->mesh.validateConnectivity(), "");
+  LayoutOptions options;
+  options.mode = mode;
+  b->result = computeLayout(b->mesh, options);
+  return b;
+}
+
+// Vertex (i, j) of test::grid(8, 8).
+uint32_t g8(uint32_t i, uint32_t j) { return j * 9 + i; }
+
+// Replaces face f of a soup by the given corners (same count or not: the soup is rebuilt).
+PolygonSoup replaceFaces(const PolygonSoup& s, const std::vector<uint32_t>& drop,
+                         const std::vector<std::vector<uint32_t>>& add) {
+  PolygonSoup out;
+  out.positions = s.positions;
+  for (uint32_t f = 0; f + 1 < s.faceStart.size(); ++f) {
+    if (std::find(drop.begin(), drop.end(), f) != drop.end()) continue;
+    std::vector<uint32_t> c(s.corners.begin() + s.faceStart[f], s.corners.begin() + s.faceStart[f + 1]);
+    out.addFace(c.begin(), c.end());
+  }
+  for (const auto& c : add) out.addFace(c.begin(), c.end());
+  return out;
+}
+
+// Face index of grid(8, 8)'s quad with lower-left corner (i, j).
+uint32_t q8(uint32_t i, uint32_t j) { return j * 8 + i; }
+
+// The Fig. 4 configurations, each in the middle of an 8 x 8 grid of unit quads.
+PolygonSoup triangles() {  // the quad at (4, 4) split by its diagonal: two triangles
+  return replaceFaces(test::grid(8, 8), {q8(4, 4)},
+                      {{g8(4, 4), g8(5, 4), g8(5, 5)}, {g8(4, 4), g8(5, 5), g8(4, 5)}});
+}
+PolygonSoup pentagon() {  // the quads at (3, 4) and (4, 4) as a pentagon and a triangle
+  return replaceFaces(test::grid(8, 8), {q8(3, 4), q8(4, 4)},
+                      {{g8(3, 4), g8(4, 4), g8(5, 4), g8(4, 5), g8(3, 5)},
+                       {g8(5, 4), g8(5, 5), g8(4, 5)}});
+}
+PolygonSoup hole() {  // the quad at (4, 4) removed
+  return replaceFaces(test::grid(8, 8), {q8(4, 4)}, {});
+}
+// The column of quads at i = 4 split lengthwise from row 4 up to the top: the split's lower end
+// (4.5, 4) is a T-junction on the quad at (4, 3). Refined, it is a 3-5 pair: the junction vertex
+// has valence 3, the face point of the quad it cuts (a pentagon) valence 5.
+PolygonSoup tjunction() {
+  PolygonSoup s = test::grid(8, 8);
+  std::vector<uint32_t> drop, mid;
+  for (uint32_t j = 4; j <= 8; ++j) {
+    mid.push_back(static_cast<uint32_t>(s.positions.size()));
+    s.positions.push_back({4.5, double(j), 0});
+  }
+  std::vector<std::vector<uint32_t>> add;
+  for (uint32_t j = 4; j < 8; ++j) {
+    drop.push_back(q8(4, j));
+    add.push_back({g8(4, j), mid[j - 4], mid[j - 3], g8(4, j + 1)});
+    add.push_back({mid[j - 4], g8(5, j), g8(5, j + 1), mid[j - 3]});
+  }
+  return replaceFaces(s, drop, add);
+}
+// The same with the split running down to the bottom too: two T-junctions would cancel; here a
+// second one at (4.5, 5) on the quad at (4, 5) (split rows 0..4 and 5..8 apart): two 3-5 pairs.
+// The 3-3-5-5 group: the edge (4,4)-(4,5) rotated, which takes one edge from (4,4) and (4,5)
+// (valence 3) and gives one to (5,5) and (3,4) (valence 5).
+PolygonSoup group3355() {
+  // Quads (3,4): (3,4) (4,4) (4,5) (3,5) and (4,4): (4,4) (5,4) (5,5) (4,5) form a hexagon
+  // w=(4,5) x1=(3,5) x2=(3,4) u=(4,4) y1=(5,4) y2=(5,5); the rotated edge joins x1 and y1... see
+  // the hexagon order: (4,4) (5,4) (5,5) (4,5) (3,5) (3,4). Rotating the shared edge one step
+  // counter-clockwise joins (5,4) and (3,5).
+  return replaceFaces(test::grid(8, 8), {q8(3, 4), q8(4, 4)},
+                      {{g8(5, 4), g8(5, 5), g8(4, 5), g8(3, 5)},
+                       {g8(3, 5), g8(3, 4), g8(4, 4), g8(5, 4)}});
+}
+// A 3-5 pair with a valence-3 partner is Fig. 4 (right); a plain 3-5 pair in a grid is what the
+// refined T-junction gives (above).
+
+struct Config {
+  const char* name;
+  PolygonSoup (*build)();
+};
+
+class Fig4 : public ::testing::TestWithParam<Config> {};
+
+// Each configuration is enclosed in one regular fenced region; the four grid corners are the
+// degenerate regions of their valence-2 boundary vertices (which spawn nothing: no interior
+// edge). So no motorcycle is spawned, and the grid stays one patch, open, its four grid corners
+// as corners (a hole leaves it with a second loop). The original graph spawns at every
+// singularity and splits it.
+TEST_P(Fig4, OneRegularRegionOnePatch) {
+  const Config& c = GetParam();
+  auto g = layoutOf(c.build());
+  const LayoutResult& r = g->result;
+  ASSERT_EQ(r.validate(), "") << c.name;
+  const RegionCounts rc = regionCounts(r);
+  EXPECT_EQ(rc.regular, 1u) << c.name;
+  EXPECT_EQ(rc.irregular, 0u) << c.name;
+  EXPECT_EQ(rc.degenerate, 4u) << c.name;  // the grid corners
+  EXPECT_EQ(r.graph.report.motorcycles, 0u) << c.name;
+  EXPECT_EQ(r.patchCount(), 1u) << c.name;
+  EXPECT_EQ(r.fallbacks.mcgLayout + r.fallbacks.dissolveSpawn + r.fallbacks.dissolveTrace +
+                r.fallbacks.dissolveInvalid,
+            0u)
+      << c.name;
+  EXPECT_GT(r.mcgPatches, 1u) << c.name;
+  EXPECT_EQ(r.patches.patches[0].cornerCount, 4u) << c.name;
+  // The singularities inside the region count as removed: 1 - 4 corners / singularities.
+  EXPECT_DOUBLE_EQ(rc.singularityReduction, 1.0 - 4.0 / rc.singularities) << c.name;
+
+  auto mcg = layoutOf(c.build(), LayoutMode::Mcg);
+  EXPECT_EQ(mcg->result.validate(), "") << c.name;
+  EXPECT_EQ(mcg->result.patchCount(), r.mcgPatches) << c.name;
+  EXPECT_GT(mcg->result.patchCount(), 1u) << c.name;
+}
+
+INSTANTIATE_TEST_SUITE_P(Layout, Fig4,
+                         ::testing::Values(Config{"triangles", triangles}, Config{"pentagon", pentagon},
+                                           Config{"hole", hole}, Config{"tjunction", tjunction},
+                                           Config{"group3355", group3355}),
+                         [](const auto& p) { return std::string(p.param.name); });
+
+TEST(LayoutGmcg, HoleKeepsItsLoop) {
+  // The hole's four corners (three faces each, padded valence 5) are inside the regular region;
+  // the hole's boundary is mesh boundary, hence in the graph: the one patch has two loops.
+  auto g = layoutOf(hole());
+  ASSERT_EQ(g->result.patchCount(), 1u);
+  EXPECT_EQ(g->result.patches.patches[0].loopCount, 2u);
+  EXPECT_EQ(g->result.patches.nonRectangularPatches(), 1u);  // open: allowed (patches.h)
+}
+
+TEST(LayoutGmcg, Group3355ExactMcgCount) {
+  // Pure quad, no refinement. Mcg: (4,4) and (4,5) have valence 3 and spawn 2 motorcycles each,
+  // (3,4) and (5,5) valence 5 and spawn 3 each; the grid corners spawn nothing. Whatever the
+  // collisions, the 10 motorcycles cut the grid; Gmcg spawns none.
+  auto mcg = layoutOf(group3355(), LayoutMode::Mcg);
+  EXPECT_EQ(mcg->result.graph.report.singularities, 8u);  // 4 grid corners + the group
+  EXPECT_EQ(mcg->result.graph.report.motorcycles, 10u);
+  auto g = layoutOf(group3355());
+  EXPECT_EQ(g->result.graph.report.motorcycles, 0u);
+  EXPECT_EQ(regionCounts(g->result).singularities, 8u);
+  EXPECT_DOUBLE_EQ(regionCounts(g->result).singularityReduction, 0.5);
+}
+
+TEST(LayoutGmcg, SubdividedCubeIsSixPatchesInBothModes) {
+  // The eight valence-3 corners are isolated: each corner's one-ring is a valid irregular region
+  // of valence 3 (n >= 2) that cannot merge (all defects +1, merges need opposite signs) and
+  // shrinks back to the corner: a degenerate region. Gmcg spawns exactly as Mcg does
+  // (LayoutMcg.SubdividedCubeIsSixPatchesForEveryN): 6 patches, the cube faces. For n = 1 every
+  // corner's one-ring reaches the other corners and covers the cube (no fence): given up, the
+  // same degenerate regions.
+  for (uint32_t n = 1; n <= 6; ++n) {
+    auto g = layoutOf(test::subdividedCube(n));
+    const LayoutResult& r = g->result;
+    EXPECT_EQ(r.validate(), "") << n;
+    EXPECT_EQ(r.patchCount(), 6u) << n;
+    EXPECT_EQ(r.mcgPatches, 6u) << n;
+    const RegionCounts rc = regionCounts(r);
+    EXPECT_EQ(rc.degenerate, 8u) << n;
+    EXPECT_EQ(rc.regular + rc.irregular, 0u) << n;
+    EXPECT_EQ(rc.singularityReduction, 0.0) << n;
+    EXPECT_EQ(r.graph.report.motorcycles, 16u) << n;
+  }
+}
+
+TEST(LayoutGmcg, CleanQuadMeshesAgreeWithMcg) {
+  // Isolated singularities (no two within T_max of each other): every fenced region is
+  // degenerate and the generalized graph is the original one, edge for edge.
+  for (uint32_t n = 3; n <= 6; ++n) {
+    auto g = layoutOf(test::subdividedCube(n));
+    auto mcg = layoutOf(test::subdividedCube(n), LayoutMode::Mcg);
+    EXPECT_EQ(g->result.patchCount(), mcg->result.patchCount());
+    EXPECT_EQ(g->result.patches.edgeInGraph, mcg->result.patches.edgeInGraph);
+  }
+}
+
+TEST(LayoutGmcg, TorusGridIsValid) {
+  // No singularity at all: the artificial singularity of motorcycle_graph.h, as in Mcg.
+  auto g = layoutOf(test::torus(8, 6));
+  EXPECT_EQ(g->result.validate(), "");
+  EXPECT_EQ(g->result.patchCount(), 1u);
+  EXPECT_EQ(g->result.spawning.artificialSingularities, 1u);
+}
+
+TEST(LayoutGmcg, TorusWithGroupIsValid) {
+  // A 3-3-5-5 group on a torus: a regular region that the artificial singularity's motorcycles
+  // have to cross or stop at (routes, stopping pairs): valid in any case.
+  PolygonSoup s = test::torus(16, 16);
+  auto id = [](uint32_t i, uint32_t j) { return (j % 16) * 16 + (i % 16); };
+  // Rotate the edge (0,8)-(1,8): its quads (0,7) and (0,8) as in group3355 (face = j * 16 + i).
+  s = replaceFaces(s, {7 * 16 + 0, 8 * 16 + 0},
+                   {{id(1, 7), id(1, 8), id(0, 8), id(0, 9)}, {id(0, 9), id(1, 9), id(1, 8), id(1, 7)}});
+  auto g = layoutOf(s);
+  EXPECT_EQ(g->result.validate(), "");
+  EXPECT_EQ(g->result.fallbacks.mcgLayout, 0u);
+}
+
+// Fig. 8: a valence-3 region (a cube corner's one-ring); exits listed counter-clockwise around
+// the start must carry orientations in the same cyclic order.
+TEST(LayoutGmcg, OrderingViolationIsRejected) {
+  const HalfedgeMesh m = HalfedgeMesh::build(test::subdividedCube(4));
+  const std::vector<uint8_t> singular = layout::singularVertices(m);
+  std::vector<uint32_t> ring;
+  m.forEachOutgoing(VertexId(0), [&](HalfedgeId h) { ring.push_back(m.face(h).idx); });
+  layout::RegionAnalyzer analyzer(m, singular);
+  const layout::RegionShape& s = analyzer.analyze(ring);
+  ASSERT_TRUE(s.valid());
+  ASSERT_EQ(s.valence, 3);
+  ASSERT_EQ(s.loop.size(), 6u);  // two edges per cube face, around the corner
+  // One straight fence vertex per orientation class: the middle of each face's two fence edges.
+  std::vector<uint32_t> pos;
+  std::vector<int32_t> o;
+  for (uint32_t k = 0; k < s.loop.size(); ++k)
+    if (s.turn[k] == 0) pos.push_back(k), o.push_back(s.orientation[k]);
+  ASSERT_EQ(pos.size(), 3u);
+  EXPECT_EQ(o[1] - o[0], 1);  // one convex turn between consecutive cube faces
+  EXPECT_EQ(o[2] - o[1], 1);
+  // Consistent: orientations 0, 1, 2 at exits in counter-clockwise order.
+  EXPECT_TRUE(layout::spawnOrderConsistent(3, o.data(), pos.data(), 3));
+  // Fig. 8 left: distinct orientations, but the start's order sends the motorcycles to 0, 2, 1.
+  const int32_t badO[3] = {o[0], o[2], o[1]};
+  const uint32_t badPos[3] = {pos[0], pos[2], pos[1]};
+  EXPECT_FALSE(layout::spawnOrderConsistent(3, badO, badPos, 3));
+  // Two motorcycles leaving through the same orientation.
+  const int32_t sameO[3] = {o[0], o[0] + 3, o[2]};
+  EXPECT_FALSE(layout::spawnOrderConsistent(3, sameO, pos.data(), 3));
+}
+
+TEST(LayoutGmcg, ReportHasBothPatchCounts) {
+  auto g = layoutOf(pentagon());
+  const nlohmann::json j = layoutReportJson(g->result);
+  EXPECT_EQ(j["mode"], "gmcg");
+  EXPECT_TRUE(j["valid"].get<bool>());
+  EXPECT_EQ(j["patches"], 1);
+  EXPECT_EQ(j["mcg_patches"].get<uint32_t>(), g->result.mcgPatches);
+  EXPECT_EQ(j["fenced_regions"]["regular"], 1);
+  EXPECT_EQ(j["fenced_regions"]["degenerate"], 4);
+  EXPECT_TRUE(j.contains("singularity_reduction"));
+  EXPECT_TRUE(j["fallbacks"].is_object());
+}
+
+}  // namespace
+}  // namespace rectatlas::core
