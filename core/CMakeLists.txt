@@ -23,6 +23,7 @@ add_library(rectatlas_core STATIC
   mesh/mesh_stats.cpp
   mesh/polygon_soup.cpp
   mesh/tjunctions.cpp
+  pack/max_rects.cpp
   sizing/integer_sizes.cpp
   sizing/sizing_problem.cpp
 )

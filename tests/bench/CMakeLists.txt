@@ -19,6 +19,11 @@ add_executable(bench_layout bench_layout.cpp)
 target_link_libraries(bench_layout PRIVATE rectatlas::core ra_warnings ra_sanitizers)
 target_compile_definitions(bench_layout PRIVATE RA_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
 
+# bench_atlas: packing of 1,000 rectangles, and the atlas stage on every corpus mesh.
+add_executable(bench_atlas bench_atlas.cpp)
+target_link_libraries(bench_atlas PRIVATE rectatlas::core ra_warnings ra_sanitizers)
+target_compile_definitions(bench_atlas PRIVATE RA_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
+
 # bench_bake: AO rays/second at 1 and 2 threads (single rays and packets of 8) against the raw
 # Embree rate on the same rays, and the qf_bunny_5k / bake_high_bunny normal bake.
 find_package(TBB REQUIRED)
