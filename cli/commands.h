@@ -22,6 +22,6 @@ struct Command {
 Command addStatsCommand(CLI::App& app);
 Command addLayoutCommand(CLI::App& app);
 Command addBakeCommand(CLI::App& app);
-Command addRenderCommand(CLI::App& app);
+Command addExportCommand(CLI::App& app);
 
 }  // namespace rectatlas::cli

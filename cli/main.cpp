@@ -22,7 +22,7 @@ int main(int argc, char** argv) {
       cli::addStatsCommand(app),
       cli::addLayoutCommand(app),
       cli::addBakeCommand(app),
-      cli::addRenderCommand(app),
+      cli::addExportCommand(app),
   };
 
   std::string helpTopic;

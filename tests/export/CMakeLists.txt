@@ -1,2 +1,4 @@
 # Export tests: glTF written by rectatlas, checked by the Khronos validator under node.
 ra_add_test(test_gltf_export test_gltf_export.cpp)
+ra_add_test(test_export_cli test_export_cli.cpp)
+add_dependencies(test_export_cli rectatlas)
