@@ -49,8 +49,8 @@ struct SizeOptions {
   // none the component's arc constraints are dropped (ArcDrop::Fallback, counted).
   double secondsLimit = 1.0;
   // Components with more merged variables skip the MILP and take the fallback directly: CBC's
-  // root processing ignores its time limit, and such components took it tens of seconds.
-  uint32_t maxMilpVariables = 64;
+  // root processing ignores its time limit: components of ~1,000 variables took it 3 to 40 s.
+  uint32_t maxMilpVariables = 300;
 };
 
 enum class SolverStatus : uint8_t {
