@@ -7,8 +7,9 @@ add_executable(rectatlas
   cmd_bake.cpp
   cmd_export.cpp
   cmd_layout.cpp
+  cmd_render.cpp
   cmd_stats.cpp
 )
 target_include_directories(rectatlas PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(rectatlas PRIVATE rectatlas::core rectatlas::bake CLI11::CLI11 ra_warnings ra_sanitizers)
+target_link_libraries(rectatlas PRIVATE rectatlas::core rectatlas::bake rectatlas::render CLI11::CLI11 ra_warnings ra_sanitizers)
 install(TARGETS rectatlas)

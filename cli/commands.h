@@ -23,5 +23,6 @@ Command addStatsCommand(CLI::App& app);
 Command addLayoutCommand(CLI::App& app);
 Command addBakeCommand(CLI::App& app);
 Command addExportCommand(CLI::App& app);
+Command addRenderCommand(CLI::App& app);
 
 }  // namespace rectatlas::cli

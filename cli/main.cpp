@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
       cli::addLayoutCommand(app),
       cli::addBakeCommand(app),
       cli::addExportCommand(app),
+      cli::addRenderCommand(app),
   };
 
   std::string helpTopic;
