@@ -22,6 +22,10 @@ HalfedgeId straight(const HalfedgeMesh& m, HalfedgeId h) {
 struct Trail {
   uint32_t region;
   int32_t in, out;
+  // Fence points (loop position of the fence halfedge into a straight fence vertex) of its two
+  // ends, kInvalidIndex when an end is not one (a star's start, a concave vertex, a collision).
+  uint32_t endA = kInvalidIndex, endB = kInvalidIndex;
+  bool star = false;  // a star's path: endA is its start, inside the region
 };
 
 int32_t mod(int32_t x, int32_t v) { return ((x % v) + v) % v; }
@@ -96,7 +100,7 @@ struct Tracer {
   // Routes motorcycle `id`, standing at fence vertex a (arrived along hArr), into region q along
   // its inside edge g: Dijkstra to the cheapest admissible end. Fills `route`.
   End routeThrough(uint32_t q, VertexId a, HalfedgeId hArr, HalfedgeId g, int32_t& oIn, int32_t& oOut,
-                   int8_t& side) {
+                   int8_t& side, uint32_t& entryPoint, uint32_t& exitPoint, bool strict) {
     const FencedRegion& Q = F.regions[q];
     const int32_t v = Q.valence;
     route.clear();
@@ -115,6 +119,8 @@ struct Tracer {
     }
     const int32_t oA = F.loopOrientation[ref];
     oIn = oOut = oA;
+    entryPoint = F.loopTurn[aIn] == 0 ? aIn : kInvalidIndex;
+    exitPoint = kInvalidIndex;
     const uint32_t startIdx = plan.regionStart.empty() ? kInvalidIndex : plan.regionStart[q];
     End end = End::Fail;
     HalfedgeId accepted;
@@ -125,10 +131,44 @@ struct Tracer {
       if (F.vertexRegion[x.idx] == q) {  // a visited inside vertex: a lateral collision?
         const uint32_t t = vertexTrail[x.idx];
         if (t == kInvalidIndex || trails[t].region != q || throughOut[x.idx] == kInvalidIndex) return false;
-        const int32_t d1 = mod(oA - trails[t].in, v), d2 = mod(oA - trails[t].out, v);
+        const Trail& tr = trails[t];
+        const int32_t d1 = mod(oA - tr.in, v), d2 = mod(oA - tr.out, v);
         if (!(d1 == 1 || d1 == v - 1 || d2 == 1 || d2 == v - 1)) return false;
         const int8_t s = sideOf(x, HalfedgeMesh::twin(h));
         if (s < 0 || (colliderSides[x.idx] & (1u << s))) return false;
+        if (!strict) {  // optimistic: the orientation test alone (validated afterwards)
+          side = s;
+          end = End::Collision;
+          accepted = h;
+          return true;
+        }
+        // The two sub-regions the collision cuts off must be four-sided: counting turns strictly
+        // between the entry a and the trail's fence end on each side, one turn is needed where a
+        // itself turns by +1 for that side (a straight entry; the side a concave entry turns
+        // towards), two where a is straight for it (the side A arrived along the fence from).
+        {
+          const uint32_t n = Q.loopCount;
+          const bool concave = F.loopTurn[aIn] != 0;
+          const int32_t rightNeed = concave && ref == aIn ? 2 : 1;
+          const int32_t leftNeed = concave && ref == po ? 2 : 1;
+          auto dist = [&](uint32_t p) { return (p + n - po) % n; };
+          auto turnsTo = [&](uint32_t p) {  // strictly between a and p, counter-clockwise
+            return F.loopOrientation[p] - F.loopOrientation[po] + (p < po ? v : 0);
+          };
+          auto turnsFrom = [&](uint32_t p) {  // strictly between p and a, counter-clockwise
+            const uint32_t pOut = p + 1 == Q.firstLoop + n ? Q.firstLoop : p + 1;
+            return F.loopOrientation[aIn] - F.loopOrientation[pOut] + (aIn < pOut ? v : 0);
+          };
+          if (tr.endA != kInvalidIndex && tr.endB != kInvalidIndex) {
+            const uint32_t p1 = dist(tr.endA) < dist(tr.endB) ? tr.endA : tr.endB;
+            const uint32_t p2 = p1 == tr.endA ? tr.endB : tr.endA;
+            if (turnsTo(p1) != rightNeed || turnsFrom(p2) != leftNeed) return false;
+          } else if (tr.star && tr.endB != kInvalidIndex) {  // the other side is a star sector
+            if (turnsTo(tr.endB) != rightNeed && turnsFrom(tr.endB) != leftNeed) return false;
+          } else {
+            return false;  // no fence point to count turns to: not provably consistent
+          }
+        }
         side = s;
         end = End::Collision;
         accepted = h;
@@ -162,6 +202,7 @@ struct Tracer {
       }
       if (!ok) return false;
       oOut = oA + 2;
+      exitPoint = turn == 0 ? xIn : kInvalidIndex;
       side = -1;
       if (visitor[x.idx] != kInvalidIndex) {  // stops on the fence
         end = End::Collision;
@@ -191,9 +232,10 @@ struct Tracer {
 
   // Commits `route` for motorcycle id inside region q; side: the collider's slot at a collision
   // inside q, else -1.
-  void commitRoute(uint32_t id, uint32_t q, int32_t oIn, int32_t oOut, int8_t side) {
+  void commitRoute(uint32_t id, uint32_t q, int32_t oIn, int32_t oOut, int8_t side, uint32_t entryPoint,
+                   uint32_t exitPoint) {
     const uint32_t t = static_cast<uint32_t>(trails.size());
-    trails.push_back({q, oIn, oOut});
+    trails.push_back({q, oIn, oOut, entryPoint, exitPoint, false});
     for (size_t i = 0; i < route.size(); ++i) {
       const HalfedgeId h(route[i]);
       traceEdge(id, h);
@@ -230,7 +272,12 @@ struct Tracer {
       if (q == kInvalidIndex) return g;
       int32_t oIn = 0, oOut = 0;
       int8_t side = -1;
-      const End end = routeThrough(q, w, h, g, oIn, oOut, side);
+      uint32_t entryPoint = kInvalidIndex, exitPoint = kInvalidIndex;
+      End end = routeThrough(q, w, h, g, oIn, oOut, side, entryPoint, exitPoint, true);
+      if (end == End::Fail && stopping[id] == kNoMoreFallbacks) {
+        end = routeThrough(q, w, h, g, oIn, oOut, side, entryPoint, exitPoint, false);
+        out.trace.optimisticRoutes += end != End::Fail;
+      }
       if (end == End::Fail) {
         ++out.trace.failedRoutes;
         const uint32_t po = F.loopOut(m, q, w);
@@ -272,7 +319,7 @@ struct Tracer {
         }
         return HalfedgeId();
       }
-      commitRoute(id, q, oIn, oOut, side);
+      commitRoute(id, q, oIn, oOut, side, entryPoint, end == End::Exit ? exitPoint : kInvalidIndex);
       if (end == End::Collision) {
         ++out.trace.regionCollisions;
         ++r.lateralCollisions;
@@ -303,7 +350,7 @@ struct Tracer {
       }
       const SpawnPath& p = plan.paths[s.path];
       const uint32_t t = static_cast<uint32_t>(trails.size());
-      trails.push_back({p.region, p.orientation, p.orientation});
+      trails.push_back({p.region, p.orientation, p.orientation, kInvalidIndex, p.exitLoop, true});
       const int32_t v = F.regions[p.region].valence;
       out.virtualTurns.vertexValence[s.vertex] = static_cast<uint8_t>(v);
       out.virtualTurns.halfedgeSlot[s.halfedge] = static_cast<int8_t>(mod(p.orientation, v));

@@ -275,7 +275,8 @@ nlohmann::json layoutReportJson(const LayoutResult& R) {
                  {"region_collisions", R.trace.regionCollisions},
                  {"failed_routes", R.trace.failedRoutes},
                  {"failed_concave", R.trace.failedConcave},
-                 {"failed_stopping", R.trace.failedStopping}};
+                 {"failed_stopping", R.trace.failedStopping},
+                 {"optimistic_routes", R.trace.optimisticRoutes}};
   }
   return j;
 }

@@ -26,7 +26,12 @@
 // maxStoppingDepth). A motorcycle that came along the fence to a concave fence vertex stops there
 // too; the bar of its T is the other fence edge and the inside edge opposite it, a stopping
 // motorcycle routed into Q as if it had come along that fence edge (no fallback of its own).
-// Where none of this is possible Q is reported for the dissolve fallback, which the caller
+// Collisions inside a region must cut it into four-sided parts: the orientation test of Fig. 9b
+// plus an exact count of fence turns between the entry and the trail's fence ends. Where that
+// count is not available (trails with a concave end) the collision is refused, except for the
+// concave stoppers, which as a last try accept the orientation test alone (counted as
+// optimisticRoutes; a wrong guess shows as a non-rectangular patch, repaired by layout.h's
+// dissolve_invalid). Where none of this is possible Q is reported for the dissolve fallback, which the caller
 // (layout.h) applies before tracing again from scratch.
 #pragma once
 
@@ -53,6 +58,7 @@ struct GeneralizedTraceReport {
   uint32_t failedRoutes = 0;      // routes with no admissible end
   uint32_t failedConcave = 0;     // of those, entered at a concave fence vertex: dissolve
   uint32_t failedStopping = 0;    // of those, stopping motorcycles past the depth: dissolve
+  uint32_t optimisticRoutes = 0;  // concave stoppers' collisions on the orientation test alone
 };
 
 struct GeneralizedGraph {
