@@ -19,8 +19,10 @@ add_library(rectatlas_render STATIC
   display_mesh.cpp
   host_image.cpp
   image_diff.cpp
+  pipeline_util.cpp
   renderer.cpp
   resources.cpp
+  texel_gbuffer.cpp
   texture.cpp
 )
 add_library(rectatlas::render ALIAS rectatlas_render)

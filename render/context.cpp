@@ -217,6 +217,9 @@ Status createContext(Context& context, const ContextOptions& options, std::strin
                     ": " + list);
   }
   vkGetPhysicalDeviceMemoryProperties(context.physicalDevice, &context.memory);
+  VkPhysicalDeviceFeatures available{};
+  vkGetPhysicalDeviceFeatures(context.physicalDevice, &available);
+  context.enabledFeatures.fillModeNonSolid = available.fillModeNonSolid;  // texel G-buffer edges
 
   const float priority = 1.0f;
   VkDeviceQueueCreateInfo queueInfo{VK_STRUCTURE_TYPE_DEVICE_QUEUE_CREATE_INFO};
@@ -226,6 +229,7 @@ Status createContext(Context& context, const ContextOptions& options, std::strin
   VkDeviceCreateInfo deviceInfo{VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO};
   deviceInfo.queueCreateInfoCount = 1;
   deviceInfo.pQueueCreateInfos = &queueInfo;
+  deviceInfo.pEnabledFeatures = &context.enabledFeatures;
   RA_VK_CHECK(vkCreateDevice(context.physicalDevice, &deviceInfo, nullptr, &context.device));
   vkGetDeviceQueue(context.device, context.queueFamily, 0, &context.queue);
 

@@ -7,6 +7,7 @@
 #include <cstring>
 
 #include "rectatlas/core/check.h"
+#include "pipeline_util.h"
 #include "rectatlas/render/vk_check.h"
 // clang-format off: the generated SPIR-V headers use uint32_t and expect it declared
 #include <cstdint>
@@ -29,15 +30,6 @@ namespace {
 constexpr VkFormat kColorFormat = VK_FORMAT_R32G32B32A32_SFLOAT;
 constexpr VkFormat kDepthFormat = VK_FORMAT_D32_SFLOAT;
 
-VkShaderModule createShaderModule(Context& context, const uint32_t* code, size_t bytes) {
-  VkShaderModuleCreateInfo info{VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO};
-  info.codeSize = bytes;
-  info.pCode = code;
-  VkShaderModule module = VK_NULL_HANDLE;
-  RA_VK_CHECK(vkCreateShaderModule(context.device, &info, nullptr, &module));
-  return module;
-}
-
 VkSampler createSampler(Context& context, VkSamplerMipmapMode mipmapMode) {
   VkSamplerCreateInfo info{VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO};
   info.magFilter = VK_FILTER_LINEAR;
@@ -51,71 +43,9 @@ VkSampler createSampler(Context& context, VkSamplerMipmapMode mipmapMode) {
   return sampler;
 }
 
-VkRenderPass createRenderPass(Context& context) {
-  VkAttachmentDescription attachments[RA_OUT_COUNT + 1]{};
-  for (int i = 0; i < RA_OUT_COUNT; ++i) {
-    attachments[i].format = kColorFormat;
-    attachments[i].samples = VK_SAMPLE_COUNT_1_BIT;
-    attachments[i].loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
-    attachments[i].storeOp = VK_ATTACHMENT_STORE_OP_STORE;
-    attachments[i].stencilLoadOp = VK_ATTACHMENT_LOAD_OP_DONT_CARE;
-    attachments[i].stencilStoreOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
-    attachments[i].initialLayout = VK_IMAGE_LAYOUT_UNDEFINED;
-    attachments[i].finalLayout = VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL;  // read back next
-  }
-  VkAttachmentDescription& depth = attachments[RA_OUT_COUNT];
-  depth.format = kDepthFormat;
-  depth.samples = VK_SAMPLE_COUNT_1_BIT;
-  depth.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
-  depth.storeOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
-  depth.stencilLoadOp = VK_ATTACHMENT_LOAD_OP_DONT_CARE;
-  depth.stencilStoreOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
-  depth.initialLayout = VK_IMAGE_LAYOUT_UNDEFINED;
-  depth.finalLayout = VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL;
-
-  VkAttachmentReference colorRefs[RA_OUT_COUNT];
-  for (uint32_t i = 0; i < RA_OUT_COUNT; ++i) colorRefs[i] = {i, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL};
-  const VkAttachmentReference depthRef{RA_OUT_COUNT, VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL};
-  VkSubpassDescription subpass{};
-  subpass.pipelineBindPoint = VK_PIPELINE_BIND_POINT_GRAPHICS;
-  subpass.colorAttachmentCount = RA_OUT_COUNT;
-  subpass.pColorAttachments = colorRefs;
-  subpass.pDepthStencilAttachment = &depthRef;
-
-  // Before: the previous frame's read-back copy and depth use are done. After: the copy waits for
-  // the colour writes.
-  VkSubpassDependency dependencies[2]{};
-  dependencies[0].srcSubpass = VK_SUBPASS_EXTERNAL;
-  dependencies[0].dstSubpass = 0;
-  dependencies[0].srcStageMask = VK_PIPELINE_STAGE_TRANSFER_BIT | VK_PIPELINE_STAGE_LATE_FRAGMENT_TESTS_BIT;
-  dependencies[0].dstStageMask = VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT |
-                                 VK_PIPELINE_STAGE_EARLY_FRAGMENT_TESTS_BIT;
-  dependencies[0].srcAccessMask = VK_ACCESS_TRANSFER_READ_BIT | VK_ACCESS_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT;
-  dependencies[0].dstAccessMask = VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT |
-                                  VK_ACCESS_DEPTH_STENCIL_ATTACHMENT_READ_BIT |
-                                  VK_ACCESS_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT;
-  dependencies[1].srcSubpass = 0;
-  dependencies[1].dstSubpass = VK_SUBPASS_EXTERNAL;
-  dependencies[1].srcStageMask = VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT;
-  dependencies[1].dstStageMask = VK_PIPELINE_STAGE_TRANSFER_BIT;
-  dependencies[1].srcAccessMask = VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT;
-  dependencies[1].dstAccessMask = VK_ACCESS_TRANSFER_READ_BIT;
-
-  VkRenderPassCreateInfo info{VK_STRUCTURE_TYPE_RENDER_PASS_CREATE_INFO};
-  info.attachmentCount = RA_OUT_COUNT + 1;
-  info.pAttachments = attachments;
-  info.subpassCount = 1;
-  info.pSubpasses = &subpass;
-  info.dependencyCount = 2;
-  info.pDependencies = dependencies;
-  VkRenderPass renderPass = VK_NULL_HANDLE;
-  RA_VK_CHECK(vkCreateRenderPass(context.device, &info, nullptr, &renderPass));
-  return renderPass;
-}
-
 VkPipeline createPipeline(Context& context, const Renderer& renderer) {
-  VkShaderModule vert = createShaderModule(context, kMeshVertSpirv, sizeof(kMeshVertSpirv));
-  VkShaderModule frag = createShaderModule(context, kMeshFragSpirv, sizeof(kMeshFragSpirv));
+  VkShaderModule vert = detail::createShaderModule(context, kMeshVertSpirv, sizeof(kMeshVertSpirv));
+  VkShaderModule frag = detail::createShaderModule(context, kMeshFragSpirv, sizeof(kMeshFragSpirv));
   VkPipelineShaderStageCreateInfo stages[2]{};
   stages[0].sType = stages[1].sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO;
   stages[0].stage = VK_SHADER_STAGE_VERTEX_BIT;
@@ -207,7 +137,7 @@ void destroyMesh(Context& context, GpuMesh& mesh) {
 
 Renderer createRenderer(Context& context) {
   Renderer r;
-  r.renderPass = createRenderPass(context);
+  r.renderPass = detail::createColorRenderPass(context, RA_OUT_COUNT, true);
 
   const VkDescriptorSetLayoutBinding binding{RA_BINDING_TEXTURE, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1,
                                              VK_SHADER_STAGE_FRAGMENT_BIT, nullptr};

@@ -35,6 +35,17 @@ using glm::sin;
 #define RA_OUT_PATCH 2     // (patch id, u, v, 1); the clear value (-1, 0, 0, 0) marks background
 #define RA_OUT_COUNT 3
 
+// Texel G-buffer pass (render::TexelVertex, render::TexelGBuffer): the mesh drawn in UV space.
+#define RA_TEXEL_LOCATION_POSITION 0  // vec3
+#define RA_TEXEL_LOCATION_NORMAL 1    // vec3
+#define RA_TEXEL_LOCATION_TANGENT 2   // vec4, w = bitangent sign
+#define RA_TEXEL_LOCATION_UV 3        // vec2, texture space
+#define RA_TEXEL_LOCATION_PATCH 4     // uint
+#define RA_TEXEL_OUT_POSITION 0       // (position, 1); clear (0, 0, 0, 0) = no surface
+#define RA_TEXEL_OUT_NORMAL 1         // (normal, patch id)
+#define RA_TEXEL_OUT_TANGENT 2        // tangent
+#define RA_TEXEL_OUT_COUNT 3
+
 // Bits of PushConstants::flags.
 #define RA_FLAG_NONE 0u
 

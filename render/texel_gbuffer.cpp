@@ -1,0 +1,226 @@
+// Texel G-buffer: the mesh rasterized in UV space, edges as lines first, triangles over them.
+#include "rectatlas/render/texel_gbuffer.h"
+
+#include <chrono>
+#include <cstddef>
+#include <cstring>
+
+#include "pipeline_util.h"
+#include "rectatlas/core/check.h"
+#include "rectatlas/render/resources.h"
+#include "rectatlas/render/vk_check.h"
+// clang-format off: the generated SPIR-V headers use uint32_t and expect it declared
+#include <cstdint>
+#include "rectatlas/shaders/texel.frag.h"
+#include "rectatlas/shaders/texel.vert.h"
+// clang-format on
+#include "shared.h"
+
+namespace rectatlas::render {
+
+static_assert(RA_TEXEL_OUT_COUNT == 3, "TexelGBuffer has three images");
+
+std::vector<TexelVertex> flatTexelVertices(const DisplayMesh& mesh) {
+  std::vector<TexelVertex> out;
+  out.reserve(mesh.indices.size());
+  for (size_t t = 0; t + 2 < mesh.indices.size(); t += 3) {
+    const MeshVertex& a = mesh.vertices[mesh.indices[t]];
+    const MeshVertex& b = mesh.vertices[mesh.indices[t + 1]];
+    const MeshVertex& c = mesh.vertices[mesh.indices[t + 2]];
+    const glm::vec3 e1 = b.position - a.position, e2 = c.position - a.position;
+    const glm::vec2 d1 = b.uv - a.uv, d2 = c.uv - a.uv;
+    glm::vec3 n = glm::cross(e1, e2);
+    const float nl = glm::length(n);
+    n = nl > 0.0f ? n / nl : glm::vec3(0.0f);
+    glm::vec4 tangent(0.0f);
+    const float det = d1.x * d2.y - d2.x * d1.y;
+    if (det != 0.0f && nl > 0.0f) {
+      const glm::vec3 dpdu = (e1 * d2.y - e2 * d1.y) / det;
+      const glm::vec3 dpdv = (e2 * d1.x - e1 * d2.x) / det;
+      const glm::vec3 tu = dpdu - n * glm::dot(n, dpdu);
+      const float tl = glm::length(tu);
+      if (tl > 0.0f) {
+        const glm::vec3 tn = tu / tl;
+        tangent = glm::vec4(tn, glm::dot(glm::cross(n, tn), dpdv) < 0.0f ? -1.0f : 1.0f);
+      }
+    }
+    for (const MeshVertex* v : {&a, &b, &c}) out.push_back({v->position, n, tangent, v->uv, v->patchId});
+  }
+  return out;
+}
+
+namespace {
+
+VkPipeline createTexelPipeline(Context& context, const TexelRasterizer& r, VkPolygonMode mode) {
+  VkShaderModule vert = detail::createShaderModule(context, kTexelVertSpirv, sizeof(kTexelVertSpirv));
+  VkShaderModule frag = detail::createShaderModule(context, kTexelFragSpirv, sizeof(kTexelFragSpirv));
+  VkPipelineShaderStageCreateInfo stages[2]{};
+  stages[0].sType = stages[1].sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO;
+  stages[0].stage = VK_SHADER_STAGE_VERTEX_BIT;
+  stages[0].module = vert;
+  stages[0].pName = "main";
+  stages[1].stage = VK_SHADER_STAGE_FRAGMENT_BIT;
+  stages[1].module = frag;
+  stages[1].pName = "main";
+
+  const VkVertexInputBindingDescription binding{0, sizeof(TexelVertex), VK_VERTEX_INPUT_RATE_VERTEX};
+  const VkVertexInputAttributeDescription attributes[5] = {
+      {RA_TEXEL_LOCATION_POSITION, 0, VK_FORMAT_R32G32B32_SFLOAT, uint32_t(offsetof(TexelVertex, position))},
+      {RA_TEXEL_LOCATION_NORMAL, 0, VK_FORMAT_R32G32B32_SFLOAT, uint32_t(offsetof(TexelVertex, normal))},
+      {RA_TEXEL_LOCATION_TANGENT, 0, VK_FORMAT_R32G32B32A32_SFLOAT, uint32_t(offsetof(TexelVertex, tangent))},
+      {RA_TEXEL_LOCATION_UV, 0, VK_FORMAT_R32G32_SFLOAT, uint32_t(offsetof(TexelVertex, uv))},
+      {RA_TEXEL_LOCATION_PATCH, 0, VK_FORMAT_R32_UINT, uint32_t(offsetof(TexelVertex, patchId))},
+  };
+  VkPipelineVertexInputStateCreateInfo vertexInput{VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO};
+  vertexInput.vertexBindingDescriptionCount = 1;
+  vertexInput.pVertexBindingDescriptions = &binding;
+  vertexInput.vertexAttributeDescriptionCount = 5;
+  vertexInput.pVertexAttributeDescriptions = attributes;
+  VkPipelineInputAssemblyStateCreateInfo assembly{VK_STRUCTURE_TYPE_PIPELINE_INPUT_ASSEMBLY_STATE_CREATE_INFO};
+  assembly.topology = VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST;
+  VkPipelineViewportStateCreateInfo viewport{VK_STRUCTURE_TYPE_PIPELINE_VIEWPORT_STATE_CREATE_INFO};
+  viewport.viewportCount = 1;
+  viewport.scissorCount = 1;
+  VkPipelineRasterizationStateCreateInfo raster{VK_STRUCTURE_TYPE_PIPELINE_RASTERIZATION_STATE_CREATE_INFO};
+  raster.polygonMode = mode;
+  raster.cullMode = VK_CULL_MODE_NONE;  // charts may be mirrored in UV space
+  raster.frontFace = VK_FRONT_FACE_COUNTER_CLOCKWISE;
+  raster.lineWidth = 1.0f;
+  VkPipelineMultisampleStateCreateInfo multisample{VK_STRUCTURE_TYPE_PIPELINE_MULTISAMPLE_STATE_CREATE_INFO};
+  multisample.rasterizationSamples = VK_SAMPLE_COUNT_1_BIT;
+  VkPipelineColorBlendAttachmentState blend[RA_TEXEL_OUT_COUNT]{};
+  for (auto& b : blend)
+    b.colorWriteMask = VK_COLOR_COMPONENT_R_BIT | VK_COLOR_COMPONENT_G_BIT | VK_COLOR_COMPONENT_B_BIT |
+                       VK_COLOR_COMPONENT_A_BIT;
+  VkPipelineColorBlendStateCreateInfo colorBlend{VK_STRUCTURE_TYPE_PIPELINE_COLOR_BLEND_STATE_CREATE_INFO};
+  colorBlend.attachmentCount = RA_TEXEL_OUT_COUNT;
+  colorBlend.pAttachments = blend;
+  const VkDynamicState dynamicStates[2] = {VK_DYNAMIC_STATE_VIEWPORT, VK_DYNAMIC_STATE_SCISSOR};
+  VkPipelineDynamicStateCreateInfo dynamic{VK_STRUCTURE_TYPE_PIPELINE_DYNAMIC_STATE_CREATE_INFO};
+  dynamic.dynamicStateCount = 2;
+  dynamic.pDynamicStates = dynamicStates;
+
+  VkGraphicsPipelineCreateInfo info{VK_STRUCTURE_TYPE_GRAPHICS_PIPELINE_CREATE_INFO};
+  info.stageCount = 2;
+  info.pStages = stages;
+  info.pVertexInputState = &vertexInput;
+  info.pInputAssemblyState = &assembly;
+  info.pViewportState = &viewport;
+  info.pRasterizationState = &raster;
+  info.pMultisampleState = &multisample;
+  info.pColorBlendState = &colorBlend;
+  info.pDynamicState = &dynamic;
+  info.layout = r.pipelineLayout;
+  info.renderPass = r.renderPass;
+  VkPipeline pipeline = VK_NULL_HANDLE;
+  const VkResult result = vkCreateGraphicsPipelines(context.device, VK_NULL_HANDLE, 1, &info, nullptr, &pipeline);
+  vkDestroyShaderModule(context.device, vert, nullptr);
+  vkDestroyShaderModule(context.device, frag, nullptr);
+  RA_VK_CHECK(result);
+  return pipeline;
+}
+
+}  // namespace
+
+TexelRasterizer createTexelRasterizer(Context& context) {
+  TexelRasterizer r;
+  r.renderPass = detail::createColorRenderPass(context, RA_TEXEL_OUT_COUNT, false);
+  VkPipelineLayoutCreateInfo layoutInfo{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
+  RA_VK_CHECK(vkCreatePipelineLayout(context.device, &layoutInfo, nullptr, &r.pipelineLayout));
+  r.fill = createTexelPipeline(context, r, VK_POLYGON_MODE_FILL);
+  if (context.enabledFeatures.fillModeNonSolid) {
+    r.lines = createTexelPipeline(context, r, VK_POLYGON_MODE_LINE);
+    r.points = createTexelPipeline(context, r, VK_POLYGON_MODE_POINT);
+  }
+  return r;
+}
+
+void destroyTexelRasterizer(Context& context, TexelRasterizer& r) {
+  if (r.points) vkDestroyPipeline(context.device, r.points, nullptr);
+  if (r.lines) vkDestroyPipeline(context.device, r.lines, nullptr);
+  if (r.fill) vkDestroyPipeline(context.device, r.fill, nullptr);
+  if (r.pipelineLayout) vkDestroyPipelineLayout(context.device, r.pipelineLayout, nullptr);
+  if (r.renderPass) vkDestroyRenderPass(context.device, r.renderPass, nullptr);
+  r = TexelRasterizer{};
+}
+
+TexelGBuffer rasterizeTexels(Context& context, const TexelRasterizer& rasterizer,
+                             std::span<const TexelVertex> triangles, uint32_t width, uint32_t height) {
+  RA_CHECK_EQ(triangles.size() % 3, 0u);
+  RA_CHECK(width > 0 && height > 0);
+  const auto t0 = std::chrono::steady_clock::now();
+  TexelGBuffer out;
+  out.boundaryTexels = rasterizer.lines != VK_NULL_HANDLE && rasterizer.points != VK_NULL_HANDLE;
+
+  Image images[RA_TEXEL_OUT_COUNT];
+  VkImageView views[RA_TEXEL_OUT_COUNT];
+  for (int i = 0; i < RA_TEXEL_OUT_COUNT; ++i) {
+    images[i] = createImage(context, {width, height, 1, VK_FORMAT_R32G32B32A32_SFLOAT, VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT});
+    views[i] = images[i].view;
+  }
+  VkFramebufferCreateInfo fbInfo{VK_STRUCTURE_TYPE_FRAMEBUFFER_CREATE_INFO};
+  fbInfo.renderPass = rasterizer.renderPass;
+  fbInfo.attachmentCount = RA_TEXEL_OUT_COUNT;
+  fbInfo.pAttachments = views;
+  fbInfo.width = width;
+  fbInfo.height = height;
+  fbInfo.layers = 1;
+  VkFramebuffer framebuffer = VK_NULL_HANDLE;
+  RA_VK_CHECK(vkCreateFramebuffer(context.device, &fbInfo, nullptr, &framebuffer));
+  Buffer vertices;
+  if (!triangles.empty())
+    vertices = createBufferWithData(context, VK_BUFFER_USAGE_VERTEX_BUFFER_BIT, std::as_bytes(triangles));
+  const VkDeviceSize planeBytes = VkDeviceSize(width) * height * 16;
+  Buffer readback = createBuffer(context, planeBytes * RA_TEXEL_OUT_COUNT, VK_BUFFER_USAGE_TRANSFER_DST_BIT, true);
+
+  VkCommandBuffer cmd = beginCommands(context);
+  VkClearValue clears[RA_TEXEL_OUT_COUNT]{};
+  VkRenderPassBeginInfo begin{VK_STRUCTURE_TYPE_RENDER_PASS_BEGIN_INFO};
+  begin.renderPass = rasterizer.renderPass;
+  begin.framebuffer = framebuffer;
+  begin.renderArea = {{0, 0}, {width, height}};
+  begin.clearValueCount = RA_TEXEL_OUT_COUNT;
+  begin.pClearValues = clears;
+  vkCmdBeginRenderPass(cmd, &begin, VK_SUBPASS_CONTENTS_INLINE);
+  const VkViewport viewport{0.0f, 0.0f, float(width), float(height), 0.0f, 1.0f};
+  const VkRect2D scissor{{0, 0}, {width, height}};
+  vkCmdSetViewport(cmd, 0, 1, &viewport);
+  vkCmdSetScissor(cmd, 0, 1, &scissor);
+  if (!triangles.empty()) {
+    const VkDeviceSize offset = 0;
+    vkCmdBindVertexBuffers(cmd, 0, 1, &vertices.buffer, &offset);
+    // Corners, then edges, then triangles over them: a texel centre on an edge or a corner keeps
+    // the point or line sample only where no triangle covers it.
+    for (VkPipeline pipeline : {rasterizer.points, rasterizer.lines}) {
+      if (!pipeline) continue;
+      vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline);
+      vkCmdDraw(cmd, uint32_t(triangles.size()), 1, 0, 0);
+    }
+    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, rasterizer.fill);
+    vkCmdDraw(cmd, uint32_t(triangles.size()), 1, 0, 0);
+  }
+  vkCmdEndRenderPass(cmd);
+  for (int i = 0; i < RA_TEXEL_OUT_COUNT; ++i) {
+    images[i].layout = VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL;
+    VkBufferImageCopy region{};
+    region.bufferOffset = planeBytes * i;
+    region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+    region.imageExtent = {width, height, 1};
+    vkCmdCopyImageToBuffer(cmd, images[i].image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, readback.buffer, 1, &region);
+  }
+  submitAndWait(context, cmd);
+
+  HostImage* planes[RA_TEXEL_OUT_COUNT] = {&out.position, &out.normal, &out.tangent};
+  for (int i = 0; i < RA_TEXEL_OUT_COUNT; ++i) {
+    *planes[i] = HostImage(width, height);
+    std::memcpy(planes[i]->texels.data(), static_cast<const std::byte*>(readback.mapped) + planeBytes * i, planeBytes);
+  }
+  destroyBuffer(context, readback);
+  destroyBuffer(context, vertices);
+  vkDestroyFramebuffer(context.device, framebuffer, nullptr);
+  for (Image& image : images) destroyImage(context, image);
+  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return out;
+}
+
+}  // namespace rectatlas::render
