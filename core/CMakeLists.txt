@@ -5,6 +5,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(CBC REQUIRED IMPORTED_TARGET cbc)
 
 add_library(rectatlas_core STATIC
+  atlas/atlas.cpp
   io/gltf_reader.cpp
   io/gltf_writer.cpp
   io/obj_reader.cpp
@@ -24,6 +25,7 @@ add_library(rectatlas_core STATIC
   mesh/polygon_soup.cpp
   mesh/tjunctions.cpp
   pack/max_rects.cpp
+  param/rectangle_map.cpp
   sizing/integer_sizes.cpp
   sizing/sizing_problem.cpp
 )

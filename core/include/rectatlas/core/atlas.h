@@ -1,0 +1,81 @@
+// Paper §4-5: the atlas of a T-layout. result = computeAtlas(layout, AtlasOptions{}) chains
+//   sizing (§4.1-4.4, sizing/sizing_problem.h, sizing/integer_sizes.h)
+//   -> parametrization (§5, param/rectangle_map.h)
+//   -> packing (§5, pack/max_rects.h)
+// and gives every local vertex its texture coordinate in the atlas:
+//   u = (x + 0.5 + s') / W, v = (y + 0.5 + t') / H
+// with (x, y) the patch's lower-left texel, (s', t') its patch coordinates after the packer's
+// rotation ((s, t) -> (n - t, s) for a +90 degree turn), so corners and sides sit on texel centres
+// (Fig. 13) and v = 0 is the image's bottom row (OBJ convention).
+//
+// Statistics (METHOD-NOTES "Statistics", DESIGN.md), on the triangles of the parametrization in
+// texel space (UV scaled by W x H; triangles of zero 3D area left out):
+//   rho = ln(A_uv / A_3d) per triangle, R_p = exp(pct_p(rho) - median(rho)) (the paper's R10,
+//   R90); r_p10 / r_p90 are the area ratios normalised by the totals instead (uvmetrics.py R_p10);
+//   MIPS = s1/s2 + s2/s1 per triangle (mean and 90th percentile);
+//   visible_cut_ratio = 3D length of interior arcs without a kept arc constraint / 3D length of
+//   all interior arcs (the mesh boundary is not a cut);
+//   utilization = texels of the patch rectangles / (W x H) (every texel centre of a rectangle is
+//   covered by its patch, which maps onto the whole rectangle); packing_utilization the same over
+//   the placed rectangles' bounding box.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json_fwd.hpp>
+
+#include "rectatlas/core/layout.h"
+#include "rectatlas/core/pack/max_rects.h"
+#include "rectatlas/core/param/rectangle_map.h"
+#include "rectatlas/core/sizing/integer_sizes.h"
+#include "rectatlas/core/sizing/sizing_problem.h"
+
+namespace rectatlas::core {
+
+struct AtlasOptions {
+  sizing::TargetOptions targets;       // texel scale and MIP level (§4.1, §5)
+  sizing::SizeOptions sizes;           // integer sizes and relaxations (§4.2-4.4)
+  param::RectangleMapOptions param;    // texelsPerUnit is set from the sizing scale
+  pack::PackOptions packing;           // §5
+};
+
+struct AtlasStatistics {
+  uint32_t flipped = 0;              // triangles with signed UV area <= 0
+  uint32_t triangles = 0;
+  double rMedian = 0;                // exp(median rho): texels^2 per unit^2
+  double r10 = 0, r90 = 0;           // exp(pct(rho) - median(rho))
+  double rp10 = 0, rp90 = 0;         // pct of (A_uv / sum A_uv) / (A_3d / sum A_3d)
+  double mipsMean = 0, mipsP90 = 0;
+  double visibleCutRatio = 0;
+  double cutLength = 0, visibleCutLength = 0;  // 3D length of interior arcs / of visible ones
+};
+
+struct AtlasResult {
+  sizing::SizingProblem problem;
+  sizing::TargetReport targetReport;
+  sizing::SizingResult sizes;
+  param::RectangleMaps maps;
+  std::vector<pack::RectSize> rects;  // per patch: (m+1) x (n+1)
+  pack::PackResult packing;
+  std::vector<Vec2d> uv;              // per local vertex of maps: atlas texture coordinates
+  AtlasStatistics stats;
+  double seconds = 0, packSeconds = 0;
+
+  // The first broken invariant: sizing (rectangle constraints, kept arc constraints), the
+  // parametrization (UVs inside their rectangle, no flip), packing (inside, no overlap), a UV
+  // outside its placed rectangle; "" when all hold.
+  std::string validate() const;
+};
+
+// \pre layout.validate() is empty. \throw InvalidInput for scale options out of range,
+// SolverError when packing cannot place the rectangles within packing.maxSize.
+AtlasResult computeAtlas(const LayoutResult& layout, const AtlasOptions& options = {});
+
+// The report's atlas part: flipped, atlas {width, height, utilization, packing_utilization},
+// R10, R90, R_median, r_p10, r_p90, mips_mean, mips_p90, visible_cut_ratio, patches by map kind,
+// solver {status, relaxed_arcs, seconds}, seconds per stage.
+nlohmann::json atlasReportJson(const AtlasResult& atlas);
+
+}  // namespace rectatlas::core

@@ -1,0 +1,94 @@
+// Paper §5, "Parametrization": each rectangular patch of integer size m x n (core/sizing) is
+// mapped onto [0, m] x [0, n] with its four corners on the rectangle's corners and every side
+// vertex on its side, so matching half-arcs of a kept arc constraint get the same parametrization
+// and the cut between them is invisible.
+//
+// Triangulation. Each layout face (a quad: the layout mesh is pure-quad) is split by its shorter
+// 3D diagonal, chosen once (faceDiagonal) so the atlas, the OBJ writer and every metric use the
+// same triangles; except where that diagonal makes a triangle of three side vertices on one
+// line (a quad with two edges on one side: zero area whatever the interior does), which takes
+// the other diagonal (counted in diagonalsSwapped).
+//
+// Boundary. Corner k of the patch goes to (0,0), (m,0), (m,n), (0,n) for k = 0..3 (sides run
+// counter-clockwise, patch on their left). Along a side, each half-arc owns an interval of its
+// integer length (SizingResult::length, in side order) and its vertices are spread inside it by
+// 3D arc length (uniformly when the arc has zero length).
+//
+// Interior. A harmonic map with Floater's mean-value weights (positive, so by Tutte-Floater the
+// map of a disk onto a convex polygon is an embedding: no flip, up to zero-area triangles where
+// an edge joins two vertices of one side). One sparse LU solve per patch (Eigen SparseLU: the
+// weights are not symmetric). Where a 3D triangle is degenerate the uniform weight is used.
+//
+// Local vertices. A layout vertex is split along the graph edges inside a patch (a patch may meet
+// itself across an arc), so local vertices are the classes of face corners connected around their
+// vertex across non-graph edges.
+//
+// Patches that are not rectangles (open patches with more or fewer than four corners, concave
+// turns) but are disks with one loop are mapped by the same method onto a bounding square of side
+// k = max(1, round(perimeter texels / 4)), boundary vertices spread by 3D length along its
+// perimeter (a convex boundary: still an embedding). Patches with several loops or handles are not
+// embeddable in a disk: their vertices all go to the square's centre and they are counted
+// (`nonEmbeddable`), never a crash.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "rectatlas/core/layout.h"
+#include "rectatlas/core/sizing/integer_sizes.h"
+#include "rectatlas/core/vec.h"
+
+namespace rectatlas::core::param {
+
+struct RectangleMapOptions {
+  bool meanValueWeights = true;  // false: uniform (Tutte) weights
+  // Texels per unit of 3D length at the solved MIP level: sizes the bounding square of a patch
+  // that is not a rectangle.
+  double texelsPerUnit = 1;
+};
+
+enum class PatchMapKind : uint8_t {
+  Rectangle = 0,       // a rectangular disk, mapped onto [0,m] x [0,n]
+  BoundingSquare = 1,  // a non-rectangular disk, mapped onto a k x k square
+  NonEmbeddable = 2,   // several loops or handles: collapsed to the square's centre (counted)
+};
+const char* toString(PatchMapKind kind);
+
+struct PatchMap {
+  PatchMapKind kind = PatchMapKind::Rectangle;
+  int32_t m = 1, n = 1;  // parametric size (texels): the patch occupies (m+1) x (n+1) texels
+  uint32_t firstVertex = 0, vertexCount = 0;      // into RectangleMaps::uv / vertexOf
+  uint32_t firstTriangle = 0, triangleCount = 0;  // into RectangleMaps::triangles
+  uint32_t flipped = 0;  // triangles with signed UV area <= 0
+};
+
+struct RectangleMaps {
+  std::vector<PatchMap> patches;                 // per layout patch
+  std::vector<Vec2d> uv;                         // per local vertex: patch coordinates (s, t)
+  std::vector<uint32_t> vertexOf;                // per local vertex: its layout-mesh vertex
+  std::vector<std::array<uint32_t, 3>> triangles;  // local vertices, counter-clockwise
+  std::vector<uint32_t> triangleFace;            // per triangle: its layout face
+  // Per layout face: 0 = split by corners 0-2 (triangles 0 1 2, 0 2 3), 1 = by corners 1-3
+  // (triangles 1 2 3, 1 3 0); corner 0 is halfedge(f)'s tail.
+  std::vector<uint8_t> faceDiagonal;
+  // Per layout face and corner (in halfedge order from halfedge(f)): the local vertex.
+  std::vector<std::array<uint32_t, 4>> faceCornerVertex;
+  uint32_t flipped = 0, boundingSquare = 0, nonEmbeddable = 0;
+  uint32_t diagonalsSwapped = 0;  // faces given the longer diagonal (see the header comment)
+  double seconds = 0;
+};
+
+// \pre layout.validate() is empty, sizes.length has one entry per half-arc and sizing::validate
+// holds. Cost: one sparse LU per patch over its interior vertices.
+RectangleMaps mapPatches(const LayoutResult& layout, const sizing::SizingResult& sizes,
+                         const RectangleMapOptions& options = {});
+
+// "" or the first broken invariant: a rectangular patch whose size differs from its side sums,
+// a UV outside its patch rectangle, a flipped triangle (non-embeddable patches are counted in
+// RectangleMaps::nonEmbeddable, not reported here).
+std::string validate(const LayoutResult& layout, const sizing::SizingResult& sizes,
+                     const RectangleMaps& maps);
+
+}  // namespace rectatlas::core::param

@@ -1,0 +1,334 @@
+// Paper §5, "Parametrization": rectangular patches onto [0,m] x [0,n] (see rectangle_map.h).
+#include "rectatlas/core/param/rectangle_map.h"
+
+#include <Eigen/Sparse>
+#include <Eigen/SparseLU>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "rectatlas/core/check.h"
+#include "rectatlas/core/union_find.h"
+
+namespace rectatlas::core::param {
+
+const char* toString(PatchMapKind kind) {
+  switch (kind) {
+    case PatchMapKind::Rectangle: return "rectangle";
+    case PatchMapKind::BoundingSquare: return "bounding_square";
+    case PatchMapKind::NonEmbeddable: return "non_embeddable";
+  }
+  return "?";
+}
+
+namespace {
+
+double signedArea(const Vec2d& a, const Vec2d& b, const Vec2d& c) {
+  return 0.5 * ((b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x));
+}
+
+// Interior angle at a of the 3D triangle (a, b, c); NaN when degenerate.
+double angleAt(const Vec3d& a, const Vec3d& b, const Vec3d& c) {
+  const Vec3d u = b - a, v = c - a;
+  const double nu = norm(u), nv = norm(v);
+  if (!(nu > 0) || !(nv > 0)) return std::nan("");
+  return std::atan2(norm(cross(u, v)), dot(u, v));
+}
+
+// Solves the harmonic map of one patch: `fixed` marks boundary local vertices (their uv set),
+// the others get the weighted average of their neighbours. Returns false if the solve failed.
+bool solveInterior(const std::vector<std::array<uint32_t, 3>>& tris, uint32_t firstTri,
+                   uint32_t triCount, uint32_t firstVertex, uint32_t vertexCount,
+                   const std::vector<Vec3d>& pos, const std::vector<uint8_t>& fixed,
+                   bool meanValue, std::vector<Vec2d>& uv) {
+  std::vector<int32_t> unknown(vertexCount, -1);
+  int32_t unknowns = 0;
+  for (uint32_t i = 0; i < vertexCount; ++i)
+    if (!fixed[i]) unknown[i] = unknowns++;
+  if (unknowns == 0) return true;
+  std::vector<Eigen::Triplet<double>> entries;
+  entries.reserve(size_t(triCount) * 9);
+  Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(unknowns, 2);
+  for (uint32_t t = firstTri; t < firstTri + triCount; ++t) {
+    for (int c = 0; c < 3; ++c) {
+      const uint32_t i = tris[t][c] - firstVertex;
+      if (fixed[i]) continue;
+      const int32_t row = unknown[i];
+      for (int d = 1; d <= 2; ++d) {
+        const uint32_t j = tris[t][(c + d) % 3] - firstVertex;
+        double w = 1;
+        if (meanValue) {
+          // Floater: the angle at i in this triangle contributes tan(angle / 2) / |x_i - x_j|
+          // to both edges of i in it.
+          const Vec3d& pi = pos[i];
+          const double angle =
+              angleAt(pi, pos[tris[t][(c + 1) % 3] - firstVertex], pos[tris[t][(c + 2) % 3] - firstVertex]);
+          const double len = norm(pos[j] - pi);
+          w = std::isfinite(angle) && len > 0 ? std::tan(0.5 * angle) / len : 0;
+          if (!(w > 0) || !std::isfinite(w)) w = 1e-12;  // degenerate: a tiny positive weight
+        }
+        entries.emplace_back(row, row, w);
+        if (fixed[j]) {
+          rhs(row, 0) += w * uv[firstVertex + j].x;
+          rhs(row, 1) += w * uv[firstVertex + j].y;
+        } else {
+          entries.emplace_back(row, unknown[j], -w);
+        }
+      }
+    }
+  }
+  Eigen::SparseMatrix<double> A(unknowns, unknowns);
+  A.setFromTriplets(entries.begin(), entries.end());
+  A.makeCompressed();
+  Eigen::SparseLU<Eigen::SparseMatrix<double>> lu;
+  lu.analyzePattern(A);
+  lu.factorize(A);
+  if (lu.info() != Eigen::Success) return false;
+  const Eigen::MatrixXd x = lu.solve(rhs);
+  if (lu.info() != Eigen::Success || !x.allFinite()) return false;
+  for (uint32_t i = 0; i < vertexCount; ++i)
+    if (!fixed[i]) uv[firstVertex + i] = {x(unknown[i], 0), x(unknown[i], 1)};
+  return true;
+}
+
+// A point at perimeter position q (texels, counter-clockwise from (0,0)) of a w x h rectangle.
+Vec2d onPerimeter(double q, double w, double h) {
+  const double per = 2 * (w + h);
+  q = std::fmod(std::max(q, 0.0), per);
+  if (q <= w) return {q, 0};
+  if (q <= w + h) return {w, q - w};
+  if (q <= 2 * w + h) return {w - (q - w - h), h};
+  return {0, h - (q - 2 * w - h)};
+}
+
+}  // namespace
+
+RectangleMaps mapPatches(const LayoutResult& layout, const sizing::SizingResult& sizes,
+                         const RectangleMapOptions& options) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const HalfedgeMesh& mesh = layout.layoutMesh.mesh();
+  const layout::PatchLayout& L = layout.patches;
+  RA_CHECK_EQ(sizes.length.size(), L.sideArcs.size());
+  RectangleMaps R;
+  R.faceDiagonal.assign(mesh.faceCount(), 0);
+  R.faceCornerVertex.assign(mesh.faceCount(), {kInvalidIndex, kInvalidIndex, kInvalidIndex,
+                                               kInvalidIndex});
+
+  // Face corners (halfedges of faces, by their tail) joined around their vertex across edges
+  // that are not in the layout graph: the classes are the local vertices.
+  UnionFind corners(mesh.halfedgeCount());
+  for (uint32_t h = 0; h < mesh.halfedgeCount(); ++h) {
+    const HalfedgeId he(h);
+    if (mesh.isBoundary(he)) continue;
+    const HalfedgeId p = mesh.prev(he);
+    if (L.edgeInGraph[HalfedgeMesh::edge(p).idx]) continue;
+    corners.unite(h, HalfedgeMesh::twin(p).idx);
+  }
+  std::vector<uint32_t> rootLocal(mesh.halfedgeCount(), kInvalidIndex);
+
+  const double scale = options.texelsPerUnit > 0 ? options.texelsPerUnit : 1;
+  std::vector<Vec3d> pos;
+  std::vector<uint8_t> fixed;
+  R.patches.resize(L.patches.size());
+  for (uint32_t pi = 0; pi < L.patches.size(); ++pi) {
+    const layout::Patch& patch = L.patches[pi];
+    PatchMap& P = R.patches[pi];
+    P.firstVertex = static_cast<uint32_t>(R.uv.size());
+    P.firstTriangle = static_cast<uint32_t>(R.triangles.size());
+
+    // Local vertices and the triangulation (shorter 3D diagonal).
+    uint32_t halfedges = 0, innerHalfedges = 0;
+    for (uint32_t k = patch.firstFace; k < patch.firstFace + patch.faceCount; ++k) {
+      const FaceId f(L.faces[k]);
+      RA_CHECK_EQ(mesh.degree(f), 4u);  // the layout mesh is pure-quad (refinement.h)
+      std::array<uint32_t, 4> local{};
+      std::array<Vec3d, 4> p{};
+      int c = 0;
+      mesh.forEachHalfedge(f, [&](HalfedgeId h) {
+        const uint32_t root = corners.find(h.idx);
+        if (rootLocal[root] == kInvalidIndex) {
+          rootLocal[root] = static_cast<uint32_t>(R.uv.size());
+          R.uv.push_back({});
+          R.vertexOf.push_back(mesh.tail(h).idx);
+        }
+        local[c] = rootLocal[root];
+        p[c] = mesh.position(mesh.tail(h));
+        ++c;
+        ++halfedges;
+        if (!L.edgeInGraph[HalfedgeMesh::edge(h).idx]) ++innerHalfedges;
+      });
+      R.faceCornerVertex[f.idx] = local;
+      const uint8_t diagonal = norm(p[1] - p[3]) < norm(p[0] - p[2]) ? 1 : 0;
+      R.faceDiagonal[f.idx] = diagonal;
+      const int a = diagonal;
+      R.triangles.push_back({local[a], local[a + 1], local[(a + 2) % 4]});
+      R.triangles.push_back({local[a], local[(a + 2) % 4], local[(a + 3) % 4]});
+      R.triangleFace.push_back(f.idx);
+      R.triangleFace.push_back(f.idx);
+    }
+    P.vertexCount = static_cast<uint32_t>(R.uv.size()) - P.firstVertex;
+    P.triangleCount = static_cast<uint32_t>(R.triangles.size()) - P.firstTriangle;
+    pos.resize(P.vertexCount);
+    for (uint32_t i = 0; i < P.vertexCount; ++i)
+      pos[i] = mesh.position(VertexId(R.vertexOf[P.firstVertex + i]));
+    fixed.assign(P.vertexCount, 0);
+
+    // Euler characteristic of the patch cut along its graph edges: 1 for a disk.
+    const int64_t edges = innerHalfedges / 2 + (halfedges - innerHalfedges);
+    const int64_t chi = int64_t(P.vertexCount) - edges + int64_t(patch.faceCount);
+    const bool disk = chi == 1 && patch.loopCount == 1;
+    auto localOfTail = [&](uint32_t h) { return rootLocal[corners.find(h)] - P.firstVertex; };
+
+    if (disk && patch.rectangular()) {
+      P.kind = PatchMapKind::Rectangle;
+      int32_t sideLength[4] = {0, 0, 0, 0};
+      for (int s = 0; s < 4; ++s) {
+        const layout::PatchSide& side = L.sides[patch.firstSide + s];
+        for (uint32_t i = side.firstArc; i < side.firstArc + side.arcCount; ++i)
+          sideLength[s] += sizes.length[i];
+      }
+      RA_CHECK_EQ(sideLength[0], sideLength[2]);  // rectangle constraints (§4.2) hold exactly
+      RA_CHECK_EQ(sideLength[1], sideLength[3]);
+      P.m = sideLength[0];
+      P.n = sideLength[1];
+      const Vec2d cornerUv[4] = {{0, 0}, {double(P.m), 0}, {double(P.m), double(P.n)},
+                                 {0, double(P.n)}};
+      const Vec2d dir[4] = {{1, 0}, {0, 1}, {-1, 0}, {0, -1}};
+      for (int s = 0; s < 4; ++s) {
+        const layout::PatchSide& side = L.sides[patch.firstSide + s];
+        uint32_t k = side.first;
+        double offset = 0;
+        for (uint32_t i = side.firstArc; i < side.firstArc + side.arcCount; ++i) {
+          const uint32_t count = L.arcs[L.sideArcs[i] / 2].count;
+          double total = 0;
+          for (uint32_t j = 0; j < count; ++j) {
+            const HalfedgeId h(L.loopHalfedges[k + j]);
+            total += norm(mesh.position(mesh.head(h)) - mesh.position(mesh.tail(h)));
+          }
+          double along = 0;
+          for (uint32_t j = 0; j < count; ++j, ++k) {
+            const HalfedgeId h(L.loopHalfedges[k]);
+            const double q = offset + sizes.length[i] * (total > 0 ? along / total : double(j) / count);
+            const uint32_t v = localOfTail(h.idx);
+            R.uv[P.firstVertex + v] = {cornerUv[s].x + dir[s].x * q, cornerUv[s].y + dir[s].y * q};
+            fixed[v] = 1;
+            along += norm(mesh.position(mesh.head(h)) - mesh.position(mesh.tail(h)));
+          }
+          offset += sizes.length[i];
+        }
+        RA_CHECK_EQ(k, side.first + side.count);
+      }
+    } else {
+      // Bounding square of the perimeter (3D length times the texel scale).
+      double perimeter = 0;
+      for (uint32_t l = patch.firstLoop; l < patch.firstLoop + patch.loopCount; ++l)
+        for (uint32_t k = L.loops[l].first; k < L.loops[l].first + L.loops[l].count; ++k) {
+          const HalfedgeId h(L.loopHalfedges[k]);
+          perimeter += norm(mesh.position(mesh.head(h)) - mesh.position(mesh.tail(h)));
+        }
+      const int32_t side = std::max<int32_t>(1, int32_t(std::lround(perimeter * scale / 4)));
+      P.m = P.n = side;
+      if (disk) {
+        P.kind = PatchMapKind::BoundingSquare;
+        ++R.boundingSquare;
+        const layout::PatchLoop& loop = L.loops[patch.firstLoop];
+        double along = 0;
+        for (uint32_t k = loop.first; k < loop.first + loop.count; ++k) {
+          const HalfedgeId h(L.loopHalfedges[k]);
+          const double q = perimeter > 0 ? 4.0 * side * along / perimeter
+                                         : 4.0 * side * (k - loop.first) / loop.count;
+          const uint32_t v = localOfTail(h.idx);
+          R.uv[P.firstVertex + v] = onPerimeter(q, side, side);
+          fixed[v] = 1;
+          along += norm(mesh.position(mesh.head(h)) - mesh.position(mesh.tail(h)));
+        }
+      } else {
+        P.kind = PatchMapKind::NonEmbeddable;
+        ++R.nonEmbeddable;
+        for (uint32_t i = 0; i < P.vertexCount; ++i) {
+          R.uv[P.firstVertex + i] = {0.5 * side, 0.5 * side};
+          fixed[i] = 1;
+        }
+      }
+    }
+
+    if (P.kind != PatchMapKind::NonEmbeddable) {
+      // A quad with two edges on one side: its shorter diagonal may make a triangle of three
+      // collinear side vertices (zero area whatever the interior does); take the other one.
+      auto collinearFixed = [&](const std::array<uint32_t, 3>& tri) {
+        for (uint32_t v : tri)
+          if (!fixed[v - P.firstVertex]) return false;
+        return std::abs(signedArea(R.uv[tri[0]], R.uv[tri[1]], R.uv[tri[2]])) <= 1e-12;
+      };
+      for (uint32_t k = 0; k < patch.faceCount; ++k) {
+        const uint32_t f = L.faces[patch.firstFace + k];
+        auto& first = R.triangles[P.firstTriangle + 2 * k];
+        auto& second = R.triangles[P.firstTriangle + 2 * k + 1];
+        if (!collinearFixed(first) && !collinearFixed(second)) continue;
+        const auto& local = R.faceCornerVertex[f];
+        const int a = 1 - R.faceDiagonal[f];
+        const std::array<uint32_t, 3> n0 = {local[a], local[a + 1], local[(a + 2) % 4]};
+        const std::array<uint32_t, 3> n1 = {local[a], local[(a + 2) % 4], local[(a + 3) % 4]};
+        if (collinearFixed(n0) || collinearFixed(n1)) continue;
+        R.faceDiagonal[f] = static_cast<uint8_t>(a);
+        first = n0;
+        second = n1;
+        ++R.diagonalsSwapped;
+      }
+      bool solved = solveInterior(R.triangles, P.firstTriangle, P.triangleCount, P.firstVertex,
+                                  P.vertexCount, pos, fixed, options.meanValueWeights, R.uv);
+      if (!solved && options.meanValueWeights)
+        solved = solveInterior(R.triangles, P.firstTriangle, P.triangleCount, P.firstVertex,
+                               P.vertexCount, pos, fixed, false, R.uv);
+      if (!solved) {  // cannot happen for a disk (the system is an M-matrix); counted if it does
+        P.kind = PatchMapKind::NonEmbeddable;
+        ++R.nonEmbeddable;
+        for (uint32_t i = 0; i < P.vertexCount; ++i)
+          if (!fixed[i]) R.uv[P.firstVertex + i] = {0.5 * P.m, 0.5 * P.n};
+      }
+    }
+    for (uint32_t t = P.firstTriangle; t < P.firstTriangle + P.triangleCount; ++t) {
+      const auto& tri = R.triangles[t];
+      if (signedArea(R.uv[tri[0]], R.uv[tri[1]], R.uv[tri[2]]) <= 0) ++P.flipped;
+    }
+    R.flipped += P.flipped;
+  }
+  R.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return R;
+}
+
+std::string validate(const LayoutResult& layout, const sizing::SizingResult& sizes,
+                     const RectangleMaps& maps) {
+  const layout::PatchLayout& L = layout.patches;
+  if (maps.patches.size() != L.patches.size()) return "patch count differs from the layout";
+  for (uint32_t pi = 0; pi < maps.patches.size(); ++pi) {
+    const PatchMap& P = maps.patches[pi];
+    const std::string name = "patch " + std::to_string(pi);
+    if (P.m < 1 || P.n < 1) return name + " has an empty rectangle";
+    if (P.kind == PatchMapKind::Rectangle) {
+      const layout::Patch& patch = L.patches[pi];
+      int32_t len[4] = {0, 0, 0, 0};
+      for (int s = 0; s < 4; ++s) {
+        const layout::PatchSide& side = L.sides[patch.firstSide + s];
+        for (uint32_t i = side.firstArc; i < side.firstArc + side.arcCount; ++i)
+          len[s] += sizes.length[i];
+      }
+      if (len[0] != P.m || len[2] != P.m || len[1] != P.n || len[3] != P.n)
+        return name + " is " + std::to_string(P.m) + " x " + std::to_string(P.n) +
+               " but its sides are " + std::to_string(len[0]) + ", " + std::to_string(len[1]) +
+               ", " + std::to_string(len[2]) + ", " + std::to_string(len[3]);
+    }
+    for (uint32_t i = P.firstVertex; i < P.firstVertex + P.vertexCount; ++i) {
+      const Vec2d& q = maps.uv[i];
+      const double eps = 1e-9 * std::max(P.m, P.n);
+      if (!(q.x >= -eps && q.x <= P.m + eps && q.y >= -eps && q.y <= P.n + eps))
+        return name + ": vertex " + std::to_string(maps.vertexOf[i]) + " maps to (" +
+               std::to_string(q.x) + ", " + std::to_string(q.y) + "), outside its rectangle";
+    }
+    if (P.kind != PatchMapKind::NonEmbeddable && P.flipped)
+      return name + " has " + std::to_string(P.flipped) + " flipped triangles";
+  }
+  return "";
+}
+
+}  // namespace rectatlas::core::param

@@ -1,0 +1,155 @@
+// The atlas (paper §4-5): sizing -> parametrization -> packing. Exact UVs on a flat grid, six
+// squares on a subdivided cube, validate() and no flip on small corpus meshes, must-fail cases.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <memory>
+#include <string>
+
+#include "../mesh_builders.h"
+#include "rectatlas/core/atlas.h"
+#include "rectatlas/core/halfedge_mesh.h"
+#include "rectatlas/core/io.h"
+#include "rectatlas/core/layout.h"
+#include "rectatlas/core/param/rectangle_map.h"
+
+namespace rectatlas::core {
+namespace {
+
+struct Built {
+  HalfedgeMesh mesh;
+  LayoutResult layout;
+};
+
+std::unique_ptr<Built> layoutOf(const PolygonSoup& soup) {
+  auto b = std::make_unique<Built>();
+  b->mesh = HalfedgeMesh::build(soup);
+  b->layout = computeLayout(b->mesh);
+  EXPECT_EQ(b->layout.validate(), "");
+  return b;
+}
+
+AtlasOptions perUnit(double texelsPerUnit) {
+  AtlasOptions o;
+  o.targets.texelsPerUnit = texelsPerUnit;
+  return o;
+}
+
+TEST(RectangleMap, FlatGridIsTheIdentityUpToASymmetry) {
+  const auto b = layoutOf(test::grid(4, 3));
+  const AtlasResult A = computeAtlas(b->layout, perUnit(1));
+  ASSERT_EQ(A.maps.patches.size(), 1u);
+  const param::PatchMap& P = A.maps.patches[0];
+  EXPECT_EQ(P.kind, param::PatchMapKind::Rectangle);
+  EXPECT_EQ(std::min(P.m, P.n), 3);
+  EXPECT_EQ(std::max(P.m, P.n), 4);
+  EXPECT_EQ(P.vertexCount, 20u);
+  EXPECT_EQ(P.triangleCount, 24u);
+  EXPECT_EQ(P.flipped, 0u);
+  EXPECT_EQ(param::validate(b->layout, A.sizes, A.maps), "");
+  // Every vertex of a unit grid lands on an integer point (an isometry of the rectangle).
+  for (uint32_t i = 0; i < P.vertexCount; ++i) {
+    const Vec2d q = A.maps.uv[i];
+    EXPECT_NEAR(q.x, std::round(q.x), 1e-9);
+    EXPECT_NEAR(q.y, std::round(q.y), 1e-9);
+  }
+}
+
+TEST(Atlas, FlatGridAtOneTexelPerUnitIsFiveByFourTexelsWithExactUvs) {
+  const auto b = layoutOf(test::grid(4, 3));
+  AtlasOptions o = perUnit(1);
+  const AtlasResult A = computeAtlas(b->layout, o);
+  EXPECT_EQ(A.validate(), "");
+  ASSERT_EQ(A.rects.size(), 1u);
+  const uint32_t w = A.packing.placements[0].rotated ? A.rects[0].h : A.rects[0].w;
+  const uint32_t h = A.packing.placements[0].rotated ? A.rects[0].w : A.rects[0].h;
+  EXPECT_EQ(std::min(w, h), 4u);
+  EXPECT_EQ(std::max(w, h), 5u);
+  const double W = A.packing.width, H = A.packing.height;
+  EXPECT_EQ(A.stats.flipped, 0u);
+  // Exact texel-centre UVs: 3D (i, j) goes to texel centre (x + 0.5 + s, y + 0.5 + t), with
+  // (s, t) one of the isometries of the 4 x 3 grid onto its placed rectangle.
+  const param::PatchMap& P = A.maps.patches[0];
+  const pack::Placement& at = A.packing.placements[0];
+  bool anyIsometry = false;
+  for (int iso = 0; iso < 8 && !anyIsometry; ++iso) {
+    bool all = true;
+    for (uint32_t i = 0; i < P.vertexCount && all; ++i) {
+      const Vec3d p = b->mesh.position(VertexId(A.maps.vertexOf[i]));
+      double s = p.x, t = p.y;
+      if (iso & 1) std::swap(s, t);
+      if (iso & 2) s = double(w - 1) - s;
+      if (iso & 4) t = double(h - 1) - t;
+      const double u = (at.x + 0.5 + s) / W, v = (at.y + 0.5 + t) / H;
+      all = std::abs(A.uv[i].x - u) < 1e-12 && std::abs(A.uv[i].y - v) < 1e-12;
+    }
+    anyIsometry = all;
+  }
+  EXPECT_TRUE(anyIsometry);
+  EXPECT_NEAR(A.stats.r10, 1.0, 1e-9);
+  EXPECT_NEAR(A.stats.r90, 1.0, 1e-9);
+  EXPECT_NEAR(A.stats.mipsMean, 2.0, 1e-9);
+  EXPECT_DOUBLE_EQ(A.stats.visibleCutRatio, 0.0);  // no interior arc
+}
+
+TEST(Atlas, SubdividedCubeGivesSixSquaresWithoutFlip) {
+  const auto b = layoutOf(test::subdividedCube(4));
+  ASSERT_EQ(b->layout.patchCount(), 6u);
+  const AtlasResult A = computeAtlas(b->layout, perUnit(2));
+  EXPECT_EQ(A.validate(), "");
+  EXPECT_EQ(A.stats.flipped, 0u);
+  for (const param::PatchMap& P : A.maps.patches) {
+    EXPECT_EQ(P.kind, param::PatchMapKind::Rectangle);
+    EXPECT_EQ(P.m, P.n);
+    EXPECT_EQ(P.m, A.maps.patches[0].m);
+  }
+  EXPECT_DOUBLE_EQ(A.stats.visibleCutRatio, 0.0);  // every arc constraint kept
+  EXPECT_NEAR(A.stats.r10, 1.0, 1e-9);
+  EXPECT_NEAR(A.stats.r90, 1.0, 1e-9);
+  EXPECT_NEAR(A.stats.mipsMean, 2.0, 1e-9);
+}
+
+TEST(Atlas, MustFailWhenAUvLeavesItsRectangle) {
+  const auto b = layoutOf(test::grid(4, 3));
+  AtlasResult A = computeAtlas(b->layout, perUnit(1));
+  ASSERT_EQ(A.validate(), "");
+  A.uv[0].x += 10.0 / A.packing.width;
+  EXPECT_NE(A.validate(), "");
+}
+
+TEST(RectangleMap, MustFailOnAFlippedTriangle) {
+  const auto b = layoutOf(test::grid(4, 3));
+  AtlasResult A = computeAtlas(b->layout, perUnit(1));
+  param::RectangleMaps& M = A.maps;
+  M.patches[0].flipped = 1;
+  EXPECT_NE(param::validate(b->layout, A.sizes, M), "");
+  EXPECT_NE(A.validate(), "");
+}
+
+// validate() and no flip on small corpus meshes.
+class AtlasCorpus : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(AtlasCorpus, ValidWithoutFlip) {
+  const std::filesystem::path path =
+      std::filesystem::path(RA_SHARED_DIR) / "corpus" / (std::string(GetParam()) + ".obj");
+  if (!std::filesystem::exists(path)) GTEST_SKIP() << "no corpus mesh " << path;
+  const auto b = layoutOf(readMesh(path.string()));
+  AtlasOptions o;
+  o.targets.texels = 1 << 18;
+  const AtlasResult A = computeAtlas(b->layout, o);
+  EXPECT_EQ(A.validate(), "");
+  EXPECT_EQ(A.stats.flipped, 0u);
+  EXPECT_EQ(A.maps.nonEmbeddable, 0u);
+  EXPECT_GT(A.packing.utilization(), 0.3);
+  EXPECT_GE(A.stats.r10, 0.0);
+  EXPECT_LE(A.stats.r10, 1.0);
+  EXPECT_GE(A.stats.r90, 1.0);
+  EXPECT_GE(A.stats.mipsMean, 2.0);
+}
+
+INSTANTIATE_TEST_SUITE_P(Small, AtlasCorpus,
+                         ::testing::Values("spot_quadrangulated", "fandisk_quads", "qf_bunny_5k"));
+
+}  // namespace
+}  // namespace rectatlas::core
