@@ -33,6 +33,9 @@
 //     reduces |defect|, as the authors' candidate links do, METHOD-NOTES). A regular result stops.
 //  3. Shrinking back: faces are removed from the boundary, farthest from the start point first,
 //     while the region stays valid with the same valence and the same singular vertices inside.
+//  4. Convexifying (ours): a concave fence vertex takes the one outside face it has, when the
+//     region stays valid with the same valence, singularities and area <= T_max: fewer
+//     motorcycles running along a fence into a concave corner (generalized_tracing.h).
 //  An irregular region left with a single singular vertex inside is exactly that vertex's
 //  degenerate region (its valence is the vertex's padded valence, its straight lines the same):
 //  it is stored as degenerate, which is not a fallback.

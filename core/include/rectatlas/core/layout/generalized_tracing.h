@@ -1,19 +1,21 @@
 // Paper §3.8: tracing the motorcycles of the generalized graph across fenced regions.
 //
 // Motorcycles spawned at stars (spawning.h) first run their paths to their exits, in spawn
-// order. Then all motorcycles advance interleaved, one edge per step, as in the original graph
+// order. Every inside vertex a route or a star path passes gets virtual turns (patches.h): slots
+// 0 and 2 for the path, 1 or 3 for a motorcycle colliding there (one per side). Then all motorcycles advance interleaved, one edge per step, as in the original graph
 // (motorcycle_graph.h): a motorcycle reaching a visited vertex stops (head-on or lateral), one
 // reaching the mesh boundary stops.
 //
 // Entering a region. When a motorcycle's straight continuation at a fence vertex a is an inside
-// edge of a regular or irregular region Q, it is routed through Q at once: straight through
-// Q's regular inside vertices (the only admissible route: see spawning.h for why paths do not
-// fork at singular vertices, which is where the paper's Dijkstra would choose), to an admissible
-// end:
+// edge of a regular or irregular region Q, it is routed through Q at once (the whole route is
+// committed in one step) by Dijkstra over the admissible paths (region_routes.h: straight at
+// regular vertices, forks at singular ones, CC edges and turns at regular vertices penalised,
+// straightness favoured) to the cheapest admissible end:
 //  - an exit at a straight fence vertex b satisfying the traversal condition: zero accumulated
 //    turns along the fence from a to b, the motorcycle's own turns included, i.e. unwrapped
 //    orientation difference 2 along the counter-clockwise route (v - 2 along the clockwise one).
-//    For irregular regions the route is the one that passes no exit of the star's paths;
+//    For irregular regions the route is the one that passes no exit of the star's paths. An exit
+//    at a concave fence vertex, onto the fence, counts its own turn the same way;
 //  - a collision with the trail of a motorcycle whose orientation in Q is i +- 1 (mod v), i the
 //    entering one's (Fig. 9b): lateral, the entering motorcycle stops.
 // The entry orientation i is that of the fence halfedge whose inward normal is the motorcycle's

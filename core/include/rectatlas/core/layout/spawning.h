@@ -4,26 +4,26 @@
 // spawning, ceil(n/2) of n motorcycles around an interior vertex with the rotation whose omitted
 // edges are best covered from the far end, every second interior edge around a boundary vertex.
 //
-// Irregular regions of valence v need one internal start vertex and v exits. The start is an
-// inside vertex of valence v; from each of its outgoing edges a path runs straight (the regular
-// inside vertices leave no choice) until it reaches the fence at a straight fence vertex, where
-// it exits along that vertex's one outward edge. A path may not meet a singular vertex, a hole,
-// another path or itself. The exits must satisfy §3.7's two consistency conditions, distinct
-// orientations and the same counter-clockwise order as around the start (Fig. 8), which
-// spawnOrderConsistent() checks; the start is also required to be a star of the region in the
-// strict sense that consecutive exits are one turn apart along the fence (unwrapped orientation
-// gap 1), which makes every sector between two paths free of net singularity. That is what lets
-// the combinatorial corners of patches.h agree with the paper's: a sector's patch turns by one at
-// the start, as around an ordinary valence-v vertex.
-//   Why no branching at irregular inside vertices (the paper forks there): a path through a
-// singular vertex w turns by 2 - k on a side sweeping k faces at w, so the patch on one side gets
-// an extra corner or a concave turn, which the combinatorial rectangle test of patches.h rejects.
-// Straight paths through regular vertices keep the layout valid by construction.
-//   Paths are ranked by cost: kCcPenalty per CC edge plus the straightness deviation
-// sum(1 - cos(turn angle)) between consecutive edges; the cheapest valid start wins (ties: the
-// lowest vertex index). The reduced spawning keeps every second path (ceil(v/2), all of them for
-// v <= 2) with the cheapest rotation. A region with no valid start is reported for the dissolve
-// fallback (layout.h).
+// Irregular regions of valence v need one internal start vertex and v exits. Every inside vertex
+// of valence n >= v (not on a hole) is a candidate start; from each of its outgoing edges the
+// router (region_routes.h: straight at regular vertices, forking at singular ones, turning at
+// regular ones only at turnPenalty) finds the cheapest path to an exit of every orientation
+// class, an exit being a straight fence vertex left along its one outward edge. Then v of the n
+// edges, in counter-clockwise order, get the classes k0, k0 + 1, ... (mod v), every choice
+// tried: the exits must satisfy §3.7's two consistency conditions, distinct orientations and the
+// same counter-clockwise order as around the start (Fig. 8), which spawnOrderConsistent() checks;
+// consecutive exits must moreover be one turn apart along the fence (unwrapped orientation gap
+// 1), so that every sector between two paths is four-sided; and the paths must be
+// vertex-disjoint. The cheapest valid choice over all candidates wins (ties: the first found, in
+// face order). This is the paper's exhaustive search in the form METHOD-NOTES describes (paths
+// traced per orientation, then an ordered choice), with the cheapest path per (edge, class) only.
+//   The start gets virtual turns (patches.h): its spawned paths sit at the slots of their exit
+// classes, so a patch between two consecutive paths of class gap g turns by 2 - g there, as
+// around an ordinary valence-v vertex, whatever the start's real valence.
+//   Path cost: kCcPenalty per CC edge, the straightness deviation 1 - cos(angle) per step and
+// the turn penalty (region_routes.h). The reduced spawning keeps every second path (ceil(v/2),
+// all of them for v <= 2) with the cheapest rotation. A region with no valid start is reported
+// for the dissolve fallback (layout.h).
 #pragma once
 
 #include <cstdint>
