@@ -4,6 +4,7 @@ find_package(CLI11 REQUIRED)
 
 add_executable(rectatlas
   main.cpp
+  cmd_atlas.cpp
   cmd_bake.cpp
   cmd_export.cpp
   cmd_layout.cpp

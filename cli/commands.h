@@ -24,5 +24,6 @@ Command addLayoutCommand(CLI::App& app);
 Command addBakeCommand(CLI::App& app);
 Command addExportCommand(CLI::App& app);
 Command addRenderCommand(CLI::App& app);
+Command addAtlasCommand(CLI::App& app);
 
 }  // namespace rectatlas::cli

@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
   const std::vector<cli::Command> commands = {
       cli::addStatsCommand(app),
       cli::addLayoutCommand(app),
+      cli::addAtlasCommand(app),
       cli::addBakeCommand(app),
       cli::addExportCommand(app),
       cli::addRenderCommand(app),

@@ -106,6 +106,26 @@ AtlasStatistics statistics(const LayoutResult& layout, const AtlasResult& A) {
   return S;
 }
 
+// Texels claimed by two placed rectangles (summed over pairs; 0 for a valid packing). O(n^2).
+uint64_t overlapTexels(const std::vector<pack::RectSize>& rects, const pack::PackResult& packing) {
+  struct Box { int64_t x0, y0, x1, y1; };
+  std::vector<Box> boxes;
+  for (size_t i = 0; i < rects.size(); ++i) {
+    const pack::Placement& at = packing.placements[i];
+    const int64_t w = at.rotated ? rects[i].h : rects[i].w, h = at.rotated ? rects[i].w : rects[i].h;
+    boxes.push_back({at.x, at.y, at.x + w, at.y + h});
+  }
+  std::sort(boxes.begin(), boxes.end(), [](const Box& a, const Box& b) { return a.x0 < b.x0; });
+  uint64_t overlap = 0;
+  for (size_t i = 0; i < boxes.size(); ++i)
+    for (size_t k = i + 1; k < boxes.size() && boxes[k].x0 < boxes[i].x1; ++k) {
+      const int64_t w = std::min(boxes[i].x1, boxes[k].x1) - boxes[k].x0;
+      const int64_t h = std::min(boxes[i].y1, boxes[k].y1) - std::max(boxes[i].y0, boxes[k].y0);
+      if (w > 0 && h > 0) overlap += uint64_t(w * h);
+    }
+  return overlap;
+}
+
 }  // namespace
 
 AtlasResult computeAtlas(const LayoutResult& layout, const AtlasOptions& options) {
@@ -175,6 +195,7 @@ nlohmann::json atlasReportJson(const AtlasResult& A) {
   j["atlas_valid"] = problem.empty();
   if (!problem.empty()) j["atlas_problem"] = problem;
   j["flipped"] = S.flipped;
+  j["overlap_texels"] = overlapTexels(A.rects, A.packing);
   j["triangles"] = S.triangles;
   j["atlas"] = {{"width", A.packing.width},
                 {"height", A.packing.height},

@@ -2,3 +2,4 @@
 ra_add_test(test_sizing test_sizing.cpp)
 ra_add_test(test_pack test_pack.cpp)
 ra_add_test(test_atlas test_atlas.cpp)
+add_dependencies(test_atlas rectatlas)

@@ -3,8 +3,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <string>
 
 #include "../mesh_builders.h"
@@ -150,6 +153,53 @@ TEST_P(AtlasCorpus, ValidWithoutFlip) {
 
 INSTANTIATE_TEST_SUITE_P(Small, AtlasCorpus,
                          ::testing::Values("spot_quadrangulated", "fandisk_quads", "qf_bunny_5k"));
+
+nlohmann::json readJson(const std::filesystem::path& path) {
+  std::ifstream f(path);
+  return nlohmann::json::parse(f);
+}
+
+// `rectatlas atlas` on spot: the report agrees with /work/shared/tools/uvmetrics.py on the
+// written OBJ: flips and overlap exactly, the area-ratio percentiles (normalised by the totals)
+// and the MIPS mean within 1e-9 relative (both compute them on the same triangles in texel
+// space; only summation order differs).
+TEST(AtlasCli, ReportAgreesWithUvmetrics) {
+  namespace fs = std::filesystem;
+  const fs::path mesh = fs::path(RA_SHARED_DIR) / "corpus" / "spot_quadrangulated.obj";
+  const fs::path checker = fs::path(RA_SHARED_DIR) / "tools" / "uvmetrics.py";
+  if (!fs::exists(mesh) || !fs::exists(checker)) GTEST_SKIP() << "no corpus mesh or checker";
+  if (!fs::exists("/usr/bin/python3")) GTEST_SKIP() << "no /usr/bin/python3";
+  const fs::path dir = fs::temp_directory_path() / "rectatlas_test_atlas_cli";
+  fs::create_directories(dir);
+  const fs::path obj = dir / "spot.obj", report = dir / "spot.json", metrics = dir / "metrics.json";
+  const std::string run = std::string("'") + RA_CLI + "' atlas '" + mesh.string() + "' -o '" +
+                          obj.string() + "' --report '" + report.string() + "' --texels 262144";
+  ASSERT_EQ(std::system(run.c_str()), 0) << run;
+  const nlohmann::json r = readJson(report);
+  EXPECT_TRUE(r["atlas_valid"].get<bool>());
+  EXPECT_TRUE(r["valid"].get<bool>());
+  for (const char* key : {"flipped", "R10", "R90", "mips_mean", "mips_p90", "visible_cut_ratio",
+                          "overlap_texels", "patches"})
+    EXPECT_TRUE(r.contains(key)) << key;
+  const std::string size = std::to_string(r["atlas"]["width"].get<int>()) + "x" +
+                           std::to_string(r["atlas"]["height"].get<int>());
+  const std::string check = "/usr/bin/python3 '" + checker.string() + "' '" + obj.string() +
+                            "' --texture-size " + size + " --res 512 --overlap-res 1024 --out '" +
+                            metrics.string() + "' >/dev/null";
+  ASSERT_EQ(std::system(check.c_str()), 0) << check;
+  const nlohmann::json m = readJson(metrics);
+  EXPECT_EQ(r["flipped"].get<int>(), 0);
+  EXPECT_EQ(m["flipped"].get<int>(), r["flipped"].get<int>());
+  EXPECT_EQ(m["uv_negative_tris"].get<int>(), 0);
+  EXPECT_EQ(m["overlap_texels"].get<int>(), r["overlap_texels"].get<int>());
+  EXPECT_EQ(m["charts"].get<int>(), r["patches"].get<int>());
+  EXPECT_EQ(m["triangles"].get<int>(), r["triangles"].get<int>());
+  auto near = [](double a, double b) { return std::abs(a - b) <= 1e-9 * std::max(1.0, std::abs(b)); };
+  EXPECT_TRUE(near(m["R_p10"].get<double>(), r["r_p10"].get<double>()));
+  EXPECT_TRUE(near(m["R_p90"].get<double>(), r["r_p90"].get<double>()));
+  EXPECT_TRUE(near(m["mips_mean"].get<double>(), r["mips_mean"].get<double>()));
+  fs::remove_all(dir);
+}
 
 }  // namespace
 }  // namespace rectatlas::core

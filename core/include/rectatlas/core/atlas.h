@@ -73,7 +73,7 @@ struct AtlasResult {
 // SolverError when packing cannot place the rectangles within packing.maxSize.
 AtlasResult computeAtlas(const LayoutResult& layout, const AtlasOptions& options = {});
 
-// The report's atlas part: flipped, atlas {width, height, utilization, packing_utilization},
+// The report's atlas part: flipped, overlap_texels (texels claimed by two patch rectangles), atlas {width, height, utilization, packing_utilization},
 // R10, R90, R_median, r_p10, r_p90, mips_mean, mips_p90, visible_cut_ratio, patches by map kind,
 // solver {status, relaxed_arcs, seconds}, seconds per stage.
 nlohmann::json atlasReportJson(const AtlasResult& atlas);

@@ -1,0 +1,136 @@
+// `rectatlas atlas IN -o OUT.obj [--report R.json] [--texels N | --texels-per-unit X]
+// [--mip-level l] [--layout gmcg|mcg] [-v]`: the T-layout (paper §3), integer sizes (§4),
+// parametrization and packing (§5) of a mesh. Writes the layout mesh split into the atlas's
+// triangles (each quad by its recorded diagonal) with one texture coordinate per patch vertex,
+// v = 0 at the image's bottom row, and the JSON report (the layout keys plus the atlas's).
+// Exit code 2 when the layout or the atlas fails its validation.
+#include <cstdio>
+#include <fstream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "cli/commands.h"
+#include "rectatlas/core/atlas.h"
+#include "rectatlas/core/errors.h"
+#include "rectatlas/core/halfedge_mesh.h"
+#include "rectatlas/core/io.h"
+#include "rectatlas/core/layout.h"
+
+namespace rectatlas::cli {
+
+namespace {
+
+struct AtlasCommandOptions {
+  std::string input;
+  std::string output;
+  std::string report;  // empty: print the report to stdout
+  std::string mode = "gmcg";
+  double texels = 0;         // N_T; 0: the default of sizing::TargetOptions
+  double texelsPerUnit = 0;  // 0: use texels
+  uint32_t mipLevel = 0;
+  bool verbose = false;
+};
+
+// The layout mesh as triangles of the atlas, texture coordinates per local vertex.
+core::PolygonSoup atlasMesh(const core::LayoutResult& layout, const core::AtlasResult& atlas) {
+  const core::HalfedgeMesh& mesh = layout.layoutMesh.mesh();
+  core::PolygonSoup soup;
+  soup.positions = mesh.positions();
+  soup.texcoords = atlas.uv;
+  for (const auto& tri : atlas.maps.triangles) {
+    for (int c = 0; c < 3; ++c) {
+      soup.corners.push_back(atlas.maps.vertexOf[tri[c]]);
+      soup.cornerTexcoords.push_back(tri[c]);
+    }
+    soup.faceStart.push_back(static_cast<uint32_t>(soup.corners.size()));
+  }
+  return soup;
+}
+
+void writeJson(const nlohmann::json& j, const std::string& path) {
+  std::ofstream f(path, std::ios::binary);
+  if (!f) throw core::IoError(path + ": cannot open for writing");
+  f << j.dump(1) << '\n';
+  if (!f) throw core::IoError(path + ": write failed");
+}
+
+int runAtlas(const AtlasCommandOptions& o) {
+  using namespace core;
+  if (o.texels > 0 && o.texelsPerUnit > 0)
+    throw InvalidInput("--texels and --texels-per-unit exclude each other");
+  LayoutOptions layoutOptions;
+  layoutOptions.mode = o.mode == "mcg" ? LayoutMode::Mcg : LayoutMode::Gmcg;
+  AtlasOptions options;
+  if (o.texels > 0) options.targets.texels = o.texels;
+  options.targets.texelsPerUnit = o.texelsPerUnit;
+  options.targets.mipLevel = o.mipLevel;
+
+  const PolygonSoup soup = readMesh(o.input);
+  const HalfedgeMesh mesh = HalfedgeMesh::build(soup);
+  const LayoutResult layout = computeLayout(mesh, layoutOptions);
+  nlohmann::json report = layoutReportJson(layout);
+  report["file"] = o.input;
+  report["file_faces"] = soup.faceCount();
+  if (!report["valid"].get<bool>()) {
+    if (o.report.empty())
+      std::printf("%s\n", report.dump(1).c_str());
+    else
+      writeJson(report, o.report);
+    std::fprintf(stderr, "rectatlas: layout of %s is invalid: %s\n", o.input.c_str(),
+                 report["problem"].get<std::string>().c_str());
+    return kExitCheckFailed;
+  }
+  const AtlasResult atlas = computeAtlas(layout, options);
+  report.update(atlasReportJson(atlas));
+  if (o.verbose)
+    std::fprintf(stderr,
+                 "atlas %u x %u, utilization %.3f, flipped %u, R10 %.3f R90 %.3f, MIPS %.3f; "
+                 "sizing %.3f s, param %.3f s, pack %.3f s\n",
+                 atlas.packing.width, atlas.packing.height, atlas.packing.utilization(),
+                 atlas.stats.flipped, atlas.stats.r10, atlas.stats.r90, atlas.stats.mipsMean,
+                 atlas.sizes.seconds, atlas.maps.seconds, atlas.packSeconds);
+  ObjWriteOptions objOptions;
+  objOptions.precision = 0;  // shortest round-trip text: the checker sees our exact UVs
+  writeObj(atlasMesh(layout, atlas), o.output, objOptions);
+  if (o.report.empty())
+    std::printf("%s\n", report.dump(1).c_str());
+  else
+    writeJson(report, o.report);
+  if (!report["atlas_valid"].get<bool>()) {
+    std::fprintf(stderr, "rectatlas: atlas of %s is invalid: %s\n", o.input.c_str(),
+                 report["atlas_problem"].get<std::string>().c_str());
+    return kExitCheckFailed;
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+Command addAtlasCommand(CLI::App& app) {
+  auto options = std::make_shared<AtlasCommandOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "atlas",
+      "Texture atlas of a mesh (paper sections 4-5): T-layout, integer patch sizes, each patch\n"
+      "mapped onto its rectangle (corners and sides on texel centres), max-rects packing.\n"
+      "Writes the mesh as triangles with texture coordinates (OBJ, v = 0 at the bottom row)\n"
+      "and a JSON report (layout keys, flipped, atlas size and utilization, R10/R90, MIPS,\n"
+      "visible cut ratio, solver status). Exit code 2 when the layout or atlas is invalid.");
+  cmd->add_option("input", options->input, "mesh file (.obj, .ply, .gltf, .glb)")->required();
+  cmd->add_option("-o,--output", options->output, "the OBJ with texture coordinates")->required();
+  cmd->add_option("--report", options->report,
+                  "write the JSON report here (default: print it to stdout)");
+  cmd->add_option("--texels", options->texels, "texel count N_T at MIP level 0 (default 2^20)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--texels-per-unit", options->texelsPerUnit,
+                  "texels per unit of 3D length at MIP level 0 (instead of --texels)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--mip-level", options->mipLevel, "MIP level l: lengths divided by 2^l")
+      ->check(CLI::Range(0u, 15u));
+  cmd->add_option("--layout", options->mode, "layout mode: gmcg (default) or mcg")
+      ->check(CLI::IsMember({"gmcg", "mcg"}));
+  cmd->add_flag("-v,--verbose", options->verbose, "print the atlas summary to stderr");
+  return {cmd, [options] { return runAtlas(*options); }};
+}
+
+}  // namespace rectatlas::cli
