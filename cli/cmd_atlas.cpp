@@ -1,8 +1,9 @@
 // `rectatlas atlas IN -o OUT.obj [--report R.json] [--texels N | --texels-per-unit X]
-// [--mip-level l] [--layout gmcg|mcg] [-v]`: the T-layout (paper §3), integer sizes (§4),
+// [--mip-level l] [--layout gmcg|mcg] [--png ATLAS.png] [-v]`: the T-layout (paper §3), integer sizes (§4),
 // parametrization and packing (§5) of a mesh. Writes the layout mesh split into the atlas's
 // triangles (each quad by its recorded diagonal) with one texture coordinate per patch vertex,
-// v = 0 at the image's bottom row, and the JSON report (the layout keys plus the atlas's).
+// v = 0 at the image's bottom row, and the JSON report (the layout keys plus the atlas's);
+// --png draws the atlas with each patch rectangle in its own colour (its border texels darker).
 // Exit code 2 when the layout or the atlas fails its validation.
 #include <cstdio>
 #include <fstream>
@@ -11,6 +12,8 @@
 #include <string>
 
 #include "cli/commands.h"
+#include "rectatlas/bake/bake_image.h"
+#include "rectatlas/bake/image_io.h"
 #include "rectatlas/core/atlas.h"
 #include "rectatlas/core/errors.h"
 #include "rectatlas/core/halfedge_mesh.h"
@@ -26,6 +29,7 @@ struct AtlasCommandOptions {
   std::string output;
   std::string report;  // empty: print the report to stdout
   std::string mode = "gmcg";
+  std::string png;           // empty: no image
   double texels = 0;         // N_T; 0: the default of sizing::TargetOptions
   double texelsPerUnit = 0;  // 0: use texels
   uint32_t mipLevel = 0;
@@ -46,6 +50,32 @@ core::PolygonSoup atlasMesh(const core::LayoutResult& layout, const core::AtlasR
     soup.faceStart.push_back(static_cast<uint32_t>(soup.corners.size()));
   }
   return soup;
+}
+
+// The atlas as an image: patch p's placed rectangle in a colour hashed from p (deterministic),
+// its border texels at half brightness, free texels black. Row 0 of the image is the top (v = 1).
+bake::Image atlasImage(const core::AtlasResult& atlas) {
+  const uint32_t W = atlas.packing.width, H = atlas.packing.height;
+  bake::Image image(W, H, 3);
+  for (size_t p = 0; p < atlas.rects.size(); ++p) {
+    const core::pack::Placement& at = atlas.packing.placements[p];
+    const uint32_t w = at.rotated ? atlas.rects[p].h : atlas.rects[p].w;
+    const uint32_t h = at.rotated ? atlas.rects[p].w : atlas.rects[p].h;
+    uint32_t hash = uint32_t(p) * 2654435761u + 0x9e3779b9u;
+    hash ^= hash >> 15;
+    hash *= 2246822519u;
+    hash ^= hash >> 13;
+    const float rgb[3] = {0.25f + 0.75f * float(hash & 255) / 255.0f,
+                          0.25f + 0.75f * float((hash >> 8) & 255) / 255.0f,
+                          0.25f + 0.75f * float((hash >> 16) & 255) / 255.0f};
+    for (uint32_t y = 0; y < h; ++y)
+      for (uint32_t x = 0; x < w; ++x) {
+        const bool border = x == 0 || y == 0 || x + 1 == w || y + 1 == h;
+        float* texel = image.texel((H - 1 - (at.y + y)) * W + at.x + x);
+        for (int c = 0; c < 3; ++c) texel[c] = border ? 0.5f * rgb[c] : rgb[c];
+      }
+  }
+  return image;
 }
 
 void writeJson(const nlohmann::json& j, const std::string& path) {
@@ -93,6 +123,7 @@ int runAtlas(const AtlasCommandOptions& o) {
   ObjWriteOptions objOptions;
   objOptions.precision = 0;  // shortest round-trip text: the checker sees our exact UVs
   writeObj(atlasMesh(layout, atlas), o.output, objOptions);
+  if (!o.png.empty()) bake::writeImage(atlasImage(atlas), o.png, bake::PixelFormat::kUint8);
   if (o.report.empty())
     std::printf("%s\n", report.dump(1).c_str());
   else
@@ -129,6 +160,8 @@ Command addAtlasCommand(CLI::App& app) {
       ->check(CLI::Range(0u, 15u));
   cmd->add_option("--layout", options->mode, "layout mode: gmcg (default) or mcg")
       ->check(CLI::IsMember({"gmcg", "mcg"}));
+  cmd->add_option("--png", options->png,
+                  "write the atlas image here: each patch rectangle in its own colour");
   cmd->add_flag("-v,--verbose", options->verbose, "print the atlas summary to stderr");
   return {cmd, [options] { return runAtlas(*options); }};
 }

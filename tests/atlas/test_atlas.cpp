@@ -173,9 +173,11 @@ TEST(AtlasCli, ReportAgreesWithUvmetrics) {
   fs::create_directories(dir);
   const fs::path obj = dir / "spot.obj", report = dir / "spot.json", metrics = dir / "metrics.json";
   const std::string run = std::string("'") + RA_CLI + "' atlas '" + mesh.string() + "' -o '" +
-                          obj.string() + "' --report '" + report.string() + "' --texels 262144";
+                          obj.string() + "' --report '" + report.string() + "' --texels 262144 --png '" +
+                          (dir / "spot.png").string() + "'";
   ASSERT_EQ(std::system(run.c_str()), 0) << run;
   const nlohmann::json r = readJson(report);
+  EXPECT_TRUE(fs::exists(dir / "spot.png"));
   EXPECT_TRUE(r["atlas_valid"].get<bool>());
   EXPECT_TRUE(r["valid"].get<bool>());
   for (const char* key : {"flipped", "R10", "R90", "mips_mean", "mips_p90", "visible_cut_ratio",
