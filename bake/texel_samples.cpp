@@ -10,26 +10,9 @@
 #include <numeric>
 
 #include "rectatlas/core/check.h"
+#include "rectatlas/core/union_find.h"
 
 namespace rectatlas::bake {
-
-namespace {
-
-// Union-find over texel indices with path halving; the root is the smallest index of its set.
-struct TexelSets {
-  std::vector<uint32_t> parent;
-  explicit TexelSets(uint32_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0u); }
-  uint32_t find(uint32_t x) {
-    while (parent[x] != x) x = parent[x] = parent[parent[x]];
-    return x;
-  }
-  void join(uint32_t a, uint32_t b) {
-    a = find(a), b = find(b);
-    if (a != b) parent[std::max(a, b)] = std::min(a, b);
-  }
-};
-
-}  // namespace
 
 TexelSamples computeTexelSamples(const BakeAtlas& atlas) {
   RA_CHECK_EQ(atlas.validate(), std::string());
@@ -99,9 +82,9 @@ TexelSamples computeTexelSamples(const BakeAtlas& atlas) {
   }
 
   // Copies: one value per group of copies, computed at its smallest covered texel.
-  TexelSets sets(n);
+  core::UnionFind sets(n);
   for (const Cut& cut : atlas.cuts)
-    for (const TexelCopy& copy : cut.copies) sets.join(copy.a, copy.b);
+    for (const TexelCopy& copy : cut.copies) sets.unite(copy.a, copy.b);
   std::vector<uint32_t> groupSource(n, kNoTriangle);
   for (uint32_t texel = 0; texel < n; ++texel) {
     const uint32_t root = sets.find(texel);
