@@ -22,6 +22,7 @@ add_library(rectatlas_render STATIC
   pipeline_util.cpp
   renderer.cpp
   resources.cpp
+  seam_errors.cpp
   texel_gbuffer.cpp
   texture.cpp
 )

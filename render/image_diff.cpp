@@ -67,13 +67,14 @@ ScalarImage distanceToCut(const HostImage& patch, float maxDistance) {
   return d;
 }
 
-CutMasks cutMasks(const HostImage& patch, float bandPixels) {
-  const ScalarImage d = distanceToCut(patch, bandPixels);
+CutMasks cutMasks(const HostImage& patch, float bandPixels, float interiorMinPixels) {
+  const float interiorFrom = std::max(bandPixels, interiorMinPixels);
+  const ScalarImage d = distanceToCut(patch, interiorFrom);
   CutMasks m{std::vector<uint8_t>(d.values.size()), std::vector<uint8_t>(d.values.size())};
   for (size_t i = 0; i < d.values.size(); ++i) {
     const bool covered = patch.texels[i * 4 + 3] > 0.5f;
     m.band[i] = covered && d.values[i] <= bandPixels;
-    m.interior[i] = covered && !m.band[i];
+    m.interior[i] = covered && d.values[i] > interiorFrom;
   }
   return m;
 }

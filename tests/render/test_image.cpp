@@ -70,6 +70,14 @@ TEST(ImageDiff, DistanceToCutIsExact) {
   EXPECT_EQ(e.at(0, 4), std::numeric_limits<float>::infinity());
 }
 
+TEST(ImageDiff, InteriorKeptAwayFromTheBand) {
+  const CutMasks m = cutMasks(twoPatches(20, 1, 10), 2.0f, 4.0f);
+  for (uint32_t x = 0; x < 20; ++x) {
+    EXPECT_EQ(m.band[x], x >= 8 && x <= 11) << x;
+    EXPECT_EQ(m.interior[x], x <= 5 || x >= 14) << x;
+  }
+}
+
 TEST(ImageDiff, BandAndInteriorMasks) {
   const CutMasks m = cutMasks(twoPatches(10, 2, 5), 2.0f);
   int band = 0, interior = 0;

@@ -39,12 +39,15 @@ ErrorStats errorStats(const ScalarImage& values, std::span<const uint8_t> mask =
 // uncovered pixels. Cost: O(pixels * maxDistance^2).
 ScalarImage distanceToCut(const HostImage& patch, float maxDistance);
 
-// Covered pixels within bandPixels of a cut (band) and the other covered pixels (interior).
+// Covered pixels within bandPixels of a cut (band) and covered pixels farther than
+// max(bandPixels, interiorMinPixels) from every cut (interior). Under magnification a defect in a
+// boundary texel spreads one texel into the patch: an interiorMinPixels of one texel in pixels
+// keeps that spread out of the interior reference.
 struct CutMasks {
   std::vector<uint8_t> band;
   std::vector<uint8_t> interior;
 };
-CutMasks cutMasks(const HostImage& patch, float bandPixels = 2.0f);
+CutMasks cutMasks(const HostImage& patch, float bandPixels = 2.0f, float interiorMinPixels = 0.0f);
 
 // Colour ramp black -> blue -> red -> yellow -> white over [0, maxValue]; values above are white,
 // NaN and +infinity grey. Alpha 1.
