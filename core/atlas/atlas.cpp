@@ -214,6 +214,7 @@ nlohmann::json atlasReportJson(const AtlasResult& A) {
   j["visible_cut_length"] = S.visibleCutLength;
   j["param"] = {{"bounding_square", A.maps.boundingSquare},
                 {"non_embeddable", A.maps.nonEmbeddable},
+                {"collapsed_triangles", A.maps.collapsedTriangles},
                 {"diagonals_swapped", A.maps.diagonalsSwapped},
                 {"untraced_patches", A.targetReport.untracedPatches}};
   j["solver"] = {{"status", sizing::toString(A.sizes.status)},

@@ -91,14 +91,13 @@ bool solveInterior(const std::vector<std::array<uint32_t, 3>>& tris, uint32_t fi
   return true;
 }
 
-// A point at perimeter position q (texels, counter-clockwise from (0,0)) of a w x h rectangle.
-Vec2d onPerimeter(double q, double w, double h) {
-  const double per = 2 * (w + h);
-  q = std::fmod(std::max(q, 0.0), per);
-  if (q <= w) return {q, 0};
-  if (q <= w + h) return {w, q - w};
-  if (q <= 2 * w + h) return {w - (q - w - h), h};
-  return {0, h - (q - 2 * w - h)};
+// The point at fraction f of the way round the circle inscribed in a k x k square,
+// counter-clockwise from its bottom: a strictly convex boundary, so no triangle of three boundary
+// vertices is degenerate (a square's side would make those of a quad with four boundary corners
+// collinear).
+Vec2d onInscribedCircle(double f, double k) {
+  const double a = 2 * 3.14159265358979323846 * f - 0.5 * 3.14159265358979323846;
+  return {0.5 * k * (1 + std::cos(a)), 0.5 * k * (1 + std::sin(a))};
 }
 
 }  // namespace
@@ -235,10 +234,9 @@ RectangleMaps mapPatches(const LayoutResult& layout, const sizing::SizingResult&
         double along = 0;
         for (uint32_t k = loop.first; k < loop.first + loop.count; ++k) {
           const HalfedgeId h(L.loopHalfedges[k]);
-          const double q = perimeter > 0 ? 4.0 * side * along / perimeter
-                                         : 4.0 * side * (k - loop.first) / loop.count;
+          const double f = perimeter > 0 ? along / perimeter : double(k - loop.first) / loop.count;
           const uint32_t v = localOfTail(h.idx);
-          R.uv[P.firstVertex + v] = onPerimeter(q, side, side);
+          R.uv[P.firstVertex + v] = onInscribedCircle(f, side);
           fixed[v] = 1;
           along += norm(mesh.position(mesh.head(h)) - mesh.position(mesh.tail(h)));
         }
@@ -291,7 +289,10 @@ RectangleMaps mapPatches(const LayoutResult& layout, const sizing::SizingResult&
       const auto& tri = R.triangles[t];
       if (signedArea(R.uv[tri[0]], R.uv[tri[1]], R.uv[tri[2]]) <= 0) ++P.flipped;
     }
-    R.flipped += P.flipped;
+    if (P.kind == PatchMapKind::NonEmbeddable)
+      R.collapsedTriangles += P.flipped;
+    else
+      R.flipped += P.flipped;
   }
   R.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return R;

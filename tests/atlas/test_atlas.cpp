@@ -144,6 +144,9 @@ TEST_P(AtlasCorpus, ValidWithoutFlip) {
   EXPECT_EQ(A.validate(), "");
   EXPECT_EQ(A.stats.flipped, 0u);
   EXPECT_EQ(A.maps.nonEmbeddable, 0u);
+  if (std::string(GetParam()) == "qf_stanford_bunny_holes_4k") {
+    EXPECT_GT(A.maps.boundingSquare, 0u);  // open patches that are not rectangles: no flip either
+  }
   EXPECT_GT(A.packing.utilization(), 0.3);
   EXPECT_GE(A.stats.r10, 0.0);
   EXPECT_LE(A.stats.r10, 1.0);
@@ -152,7 +155,8 @@ TEST_P(AtlasCorpus, ValidWithoutFlip) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Small, AtlasCorpus,
-                         ::testing::Values("spot_quadrangulated", "fandisk_quads", "qf_bunny_5k"));
+                         ::testing::Values("spot_quadrangulated", "fandisk_quads", "qf_bunny_5k",
+                                           "qf_stanford_bunny_holes_4k"));
 
 nlohmann::json readJson(const std::filesystem::path& path) {
   std::ifstream f(path);

@@ -42,7 +42,7 @@ struct AtlasOptions {
 };
 
 struct AtlasStatistics {
-  uint32_t flipped = 0;              // triangles with signed UV area <= 0
+  uint32_t flipped = 0;  // triangles with signed UV area <= 0 (non-embeddable patches apart)
   uint32_t triangles = 0;
   double rMedian = 0;                // exp(median rho): texels^2 per unit^2
   double r10 = 0, r90 = 0;           // exp(pct(rho) - median(rho))
@@ -73,7 +73,8 @@ struct AtlasResult {
 // SolverError when packing cannot place the rectangles within packing.maxSize.
 AtlasResult computeAtlas(const LayoutResult& layout, const AtlasOptions& options = {});
 
-// The report's atlas part: flipped, overlap_texels (texels claimed by two patch rectangles), atlas {width, height, utilization, packing_utilization},
+// The report's atlas part: flipped, overlap_texels (texels claimed by two patch rectangles),
+// atlas {width, height, utilization, packing_utilization},
 // R10, R90, R_median, r_p10, r_p90, mips_mean, mips_p90, visible_cut_ratio, patches by map kind,
 // solver {status, relaxed_arcs, seconds}, seconds per stage.
 nlohmann::json atlasReportJson(const AtlasResult& atlas);

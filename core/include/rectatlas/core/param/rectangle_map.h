@@ -24,11 +24,12 @@
 // vertex across non-graph edges.
 //
 // Patches that are not rectangles (open patches with more or fewer than four corners, concave
-// turns) but are disks with one loop are mapped by the same method onto a bounding square of side
-// k = max(1, round(perimeter texels / 4)), boundary vertices spread by 3D length along its
-// perimeter (a convex boundary: still an embedding). Patches with several loops or handles are not
-// embeddable in a disk: their vertices all go to the square's centre and they are counted
-// (`nonEmbeddable`), never a crash.
+// turns) but are disks with one loop are mapped by the same method into a bounding square of side
+// k = max(1, round(perimeter texels / 4)), boundary vertices spread by 3D length along the circle
+// inscribed in it (strictly convex: still an embedding, and no triangle of three boundary vertices
+// is degenerate, as on a square's side). Patches with several loops or handles are not embeddable
+// in a disk: their vertices all go to the square's centre and they are counted (`nonEmbeddable`,
+// their triangles in `collapsedTriangles`, not in `flipped`), never a crash.
 #pragma once
 
 #include <array>
@@ -61,7 +62,7 @@ struct PatchMap {
   int32_t m = 1, n = 1;  // parametric size (texels): the patch occupies (m+1) x (n+1) texels
   uint32_t firstVertex = 0, vertexCount = 0;      // into RectangleMaps::uv / vertexOf
   uint32_t firstTriangle = 0, triangleCount = 0;  // into RectangleMaps::triangles
-  uint32_t flipped = 0;  // triangles with signed UV area <= 0
+  uint32_t flipped = 0;  // triangles with signed UV area <= 0 (non-embeddable patches apart)
 };
 
 struct RectangleMaps {
@@ -75,7 +76,9 @@ struct RectangleMaps {
   std::vector<uint8_t> faceDiagonal;
   // Per layout face and corner (in halfedge order from halfedge(f)): the local vertex.
   std::vector<std::array<uint32_t, 4>> faceCornerVertex;
-  uint32_t flipped = 0, boundingSquare = 0, nonEmbeddable = 0;
+  uint32_t flipped = 0;  // over the embeddable patches (Rectangle, BoundingSquare)
+  uint32_t boundingSquare = 0, nonEmbeddable = 0;
+  uint32_t collapsedTriangles = 0;  // triangles of non-embeddable patches (zero UV area)
   uint32_t diagonalsSwapped = 0;  // faces given the longer diagonal (see the header comment)
   double seconds = 0;
 };
