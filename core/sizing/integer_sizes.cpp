@@ -21,6 +21,7 @@
 
 #include "rectatlas/core/check.h"
 #include "rectatlas/core/errors.h"
+#include "rectatlas/core/union_find.h"
 
 namespace rectatlas::core::sizing {
 
@@ -37,19 +38,6 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::max();
 constexpr int kDirectColumns = 400;  // models up to this size skip the CbcMain driver
-
-struct UnionFind {
-  std::vector<uint32_t> parent;
-  explicit UnionFind(uint32_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0u); }
-  uint32_t find(uint32_t x) {
-    while (parent[x] != x) x = parent[x] = parent[parent[x]];
-    return x;
-  }
-  void unite(uint32_t a, uint32_t b) {
-    a = find(a), b = find(b);
-    if (a != b) parent[std::max(a, b)] = std::min(a, b);  // smallest index is the root
-  }
-};
 
 // 1 / (t/2)^2 (METHOD-NOTES), with t clamped to >= 1 texel: no length can be below 1, and an arc
 // whose target is a fraction of a texel must not outweigh the whole system.
