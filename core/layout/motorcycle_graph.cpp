@@ -47,6 +47,20 @@ struct Tracer {
 
 }  // namespace
 
+uint32_t bestSpawnRotation(const std::vector<uint8_t>& score) {
+  const uint32_t n = static_cast<uint32_t>(score.size()), spawns = (n + 1) / 2;
+  const uint32_t rotations = n % 2 ? n : 2;
+  uint32_t bestRot = 0;
+  int bestScore = -1;
+  for (uint32_t rot = 0; rot < rotations; ++rot) {
+    int s = 0;
+    for (uint32_t i = 0; i < n; ++i) s += score[i];
+    for (uint32_t i = 0; i < spawns; ++i) s -= score[(rot + 2 * i) % n];
+    if (s > bestScore) bestScore = s, bestRot = rot;
+  }
+  return bestRot;
+}
+
 MotorcycleGraph traceMotorcycleGraph(const HalfedgeMesh& m, const MotorcycleGraphOptions& options,
                                      const std::vector<uint8_t>* fullSpawn) {
   for (uint32_t f = 0; f < m.faceCount(); ++f)
@@ -133,20 +147,13 @@ MotorcycleGraph traceMotorcycleGraph(const HalfedgeMesh& m, const MotorcycleGrap
     // Reduced spawning: ceil(n/2) motorcycles at out[(rot + 2i) % n]; rotations 0..n-1 (odd n)
     // or 0..1 (even n). Score of an omitted edge: 2 when the irregular vertex at the far end of
     // its straight line already spawns back along it, 0 when that one omitted it too, else 1.
-    const uint32_t spawns = (n + 1) / 2, rotations = n % 2 ? n : 2;
+    const uint32_t spawns = (n + 1) / 2;
     score.resize(n);
     for (uint32_t i = 0; i < n; ++i) {
       const uint32_t p = t.linePartner(out[i]);
       score[i] = p == kInvalidIndex ? 1 : state[p] == kSpawned ? 2 : state[p] == kOmitted ? 0 : 1;
     }
-    uint32_t bestRot = 0;
-    int bestScore = -1;
-    for (uint32_t rot = 0; rot < rotations; ++rot) {
-      int s = 0;
-      for (uint32_t i = 0; i < n; ++i) s += score[i];
-      for (uint32_t i = 0; i < spawns; ++i) s -= score[(rot + 2 * i) % n];
-      if (s > bestScore) bestScore = s, bestRot = rot;
-    }
+    const uint32_t bestRot = bestSpawnRotation(score);
     for (HalfedgeId h : out) state[h.idx] = kOmitted;
     for (uint32_t i = 0; i < spawns; ++i) spawn(v, out[(bestRot + 2 * i) % n]);
     r.omittedMotorcycles += n - spawns;

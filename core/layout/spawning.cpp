@@ -5,6 +5,7 @@
 #include <optional>
 
 #include "rectatlas/core/check.h"
+#include "rectatlas/core/layout/motorcycle_graph.h"
 #include "rectatlas/core/layout/region_routes.h"
 
 namespace rectatlas::core::layout {
@@ -267,20 +268,13 @@ SpawnPlan planSpawning(const LayoutMesh& lm, const FencedRegions& F, const Spawn
       for (HalfedgeId h : out) spawn(v, h, kInvalidIndex);
       continue;
     }
-    const uint32_t spawns = (n + 1) / 2, rotations = n % 2 ? n : 2;
+    const uint32_t spawns = (n + 1) / 2;
     score.resize(n);
     for (uint32_t i = 0; i < n; ++i) {
       const uint32_t p = linePartner(m, singular, out[i]);
       score[i] = p == kInvalidIndex ? 1 : state[p] == kSpawned ? 2 : state[p] == kOmitted ? 0 : 1;
     }
-    uint32_t bestRot = 0;
-    int bestScore = -1;
-    for (uint32_t rot = 0; rot < rotations; ++rot) {
-      int s = 0;
-      for (uint32_t i = 0; i < n; ++i) s += score[i];
-      for (uint32_t i = 0; i < spawns; ++i) s -= score[(rot + 2 * i) % n];
-      if (s > bestScore) bestScore = s, bestRot = rot;
-    }
+    const uint32_t bestRot = bestSpawnRotation(score);
     for (HalfedgeId h : out) state[h.idx] = kOmitted;
     for (uint32_t i = 0; i < spawns; ++i) spawn(v, out[(bestRot + 2 * i) % n], kInvalidIndex);
     r.omittedMotorcycles += n - spawns;

@@ -60,6 +60,12 @@ struct MotorcycleGraph {
   MotorcycleGraphReport report;
 };
 
+// Eppstein's reduced spawning (§3.1): of the n edges around a singular vertex spawn every second
+// one, (n + 1) / 2 in all, starting at the rotation returned here. score[i] rates leaving edge i
+// out (2: its line is spawned from the far end, 1: unknown, 0: omitted there too); the rotation
+// whose omitted edges score highest wins, the first one on ties. Shared by both layout modes.
+uint32_t bestSpawnRotation(const std::vector<uint8_t>& score);
+
 // Traces the motorcycle graph of a pure-quad mesh. fullSpawn (optional, one byte per vertex)
 // switches reduced spawning off at the marked vertices (the respawn fallback of layout.h).
 // Cost O(V + E) time and memory.
