@@ -52,15 +52,15 @@ core::PolygonSoup atlasMesh(const core::LayoutResult& layout, const core::AtlasR
   return soup;
 }
 
-// The atlas as an image: patch p's placed rectangle in a colour hashed from p (deterministic),
-// its border texels at half brightness, free texels black. Row 0 of the image is the top (v = 1).
+// The atlas as a level-0 image: patch p's level-0 rectangle in a colour hashed from p
+// (deterministic), its border texels at level l (2^l level-0 texels thick) at half brightness,
+// free texels black. Row 0 of the image is the top (v = 1).
 bake::Image atlasImage(const core::AtlasResult& atlas) {
-  const uint32_t W = atlas.packing.width, H = atlas.packing.height;
+  const uint32_t W = atlas.width(), H = atlas.height(), b = atlas.levelScale();
   bake::Image image(W, H, 3);
-  for (size_t p = 0; p < atlas.rects.size(); ++p) {
-    const core::pack::Placement& at = atlas.packing.placements[p];
-    const uint32_t w = at.rotated ? atlas.rects[p].h : atlas.rects[p].w;
-    const uint32_t h = at.rotated ? atlas.rects[p].w : atlas.rects[p].h;
+  for (uint32_t p = 0; p < atlas.patchCount(); ++p) {
+    const core::AtlasRect at = atlas.patchRect0(p);
+    const uint32_t w = at.w, h = at.h;
     uint32_t hash = uint32_t(p) * 2654435761u + 0x9e3779b9u;
     hash ^= hash >> 15;
     hash *= 2246822519u;
@@ -70,7 +70,7 @@ bake::Image atlasImage(const core::AtlasResult& atlas) {
                           0.25f + 0.75f * float((hash >> 16) & 255) / 255.0f};
     for (uint32_t y = 0; y < h; ++y)
       for (uint32_t x = 0; x < w; ++x) {
-        const bool border = x == 0 || y == 0 || x + 1 == w || y + 1 == h;
+        const bool border = x < b || y < b || x + b >= w || y + b >= h;
         float* texel = image.texel((H - 1 - (at.y + y)) * W + at.x + x);
         for (int c = 0; c < 3; ++c) texel[c] = border ? 0.5f * rgb[c] : rgb[c];
       }
@@ -117,7 +117,7 @@ int runAtlas(const AtlasCommandOptions& o) {
     std::fprintf(stderr,
                  "atlas %u x %u, utilization %.3f, flipped %u, R10 %.3f R90 %.3f, MIPS %.3f; "
                  "sizing %.3f s, param %.3f s, pack %.3f s\n",
-                 atlas.packing.width, atlas.packing.height, atlas.packing.utilization(),
+                 atlas.width(), atlas.height(), atlas.packing.utilization(),
                  atlas.stats.flipped, atlas.stats.r10, atlas.stats.r90, atlas.stats.mipsMean,
                  atlas.sizes.seconds, atlas.maps.seconds, atlas.packSeconds);
   ObjWriteOptions objOptions;
@@ -156,7 +156,9 @@ Command addAtlasCommand(CLI::App& app) {
   cmd->add_option("--texels-per-unit", options->texelsPerUnit,
                   "texels per unit of 3D length at MIP level 0 (instead of --texels)")
       ->check(CLI::PositiveNumber);
-  cmd->add_option("--mip-level", options->mipLevel, "MIP level l: lengths divided by 2^l")
+  cmd->add_option("--mip-level", options->mipLevel,
+                  "MIP level l: sizes solved and packed at level l (lengths divided by 2^l), the "
+                  "atlas scaled back by 2^l (report and PNG at level 0)")
       ->check(CLI::Range(0u, 15u));
   cmd->add_option("--layout", options->mode, "layout mode: gmcg (default) or mcg")
       ->check(CLI::IsMember({"gmcg", "mcg"}));

@@ -35,7 +35,7 @@ AtlasStatistics statistics(const LayoutResult& layout, const AtlasResult& A) {
   S.flipped = A.maps.flipped;
   const size_t n = A.maps.triangles.size();
   S.triangles = static_cast<uint32_t>(n);
-  const double W = A.packing.width, H = A.packing.height;
+  const double W = A.width(), H = A.height();  // level 0 (scale-invariant but R_median)
   std::vector<double> a3(n), auv(n), mips(n, std::nan(""));
   double total3 = 0, totalUv = 0;
   for (size_t t = 0; t < n; ++t) {
@@ -107,13 +107,13 @@ AtlasStatistics statistics(const LayoutResult& layout, const AtlasResult& A) {
 }
 
 // Texels claimed by two placed rectangles (summed over pairs; 0 for a valid packing). O(n^2).
-uint64_t overlapTexels(const std::vector<pack::RectSize>& rects, const pack::PackResult& packing) {
+// Level-0 texels: the boxes are the level-0 rectangles.
+uint64_t overlapTexels(const AtlasResult& A) {
   struct Box { int64_t x0, y0, x1, y1; };
   std::vector<Box> boxes;
-  for (size_t i = 0; i < rects.size(); ++i) {
-    const pack::Placement& at = packing.placements[i];
-    const int64_t w = at.rotated ? rects[i].h : rects[i].w, h = at.rotated ? rects[i].w : rects[i].h;
-    boxes.push_back({at.x, at.y, at.x + w, at.y + h});
+  for (uint32_t i = 0; i < A.patchCount(); ++i) {
+    const AtlasRect r = A.patchRect0(i);
+    boxes.push_back({r.x, r.y, int64_t(r.x) + r.w, int64_t(r.y) + r.h});
   }
   std::sort(boxes.begin(), boxes.end(), [](const Box& a, const Box& b) { return a.x0 < b.x0; });
   uint64_t overlap = 0;
@@ -131,6 +131,7 @@ uint64_t overlapTexels(const std::vector<pack::RectSize>& rects, const pack::Pac
 AtlasResult computeAtlas(const LayoutResult& layout, const AtlasOptions& options) {
   const auto t0 = Clock::now();
   AtlasResult A;
+  A.mipLevel = options.targets.mipLevel;
   A.problem = sizing::buildSizingProblem(layout, options.targets, &A.targetReport);
   A.sizes = sizing::solveIntegerSizes(A.problem, options.sizes);
 
@@ -142,12 +143,14 @@ AtlasResult computeAtlas(const LayoutResult& layout, const AtlasOptions& options
   A.rects.reserve(A.maps.patches.size());
   for (const param::PatchMap& P : A.maps.patches)
     A.rects.push_back({uint32_t(P.m) + 1, uint32_t(P.n) + 1});
-  A.packing = pack::packAuto(A.rects, options.packing);
+  pack::PackOptions packOptions = options.packing;  // maxSize is a level-0 side
+  packOptions.maxSize = std::max<uint32_t>(1, options.packing.maxSize >> A.mipLevel);
+  A.packing = pack::packAuto(A.rects, packOptions);
   A.packSeconds = secondsSince(tp);
   if (!A.packing.packed)
     throw SolverError("packing: " + std::to_string(A.rects.size()) +
                       " patch rectangles do not fit in " + std::to_string(options.packing.maxSize) +
-                      " x " + std::to_string(options.packing.maxSize) + " texels");
+                      " x " + std::to_string(options.packing.maxSize) + " texels at MIP level 0");
 
   const double W = A.packing.width, H = A.packing.height;
   A.uv.resize(A.maps.uv.size());
@@ -163,6 +166,19 @@ AtlasResult computeAtlas(const LayoutResult& layout, const AtlasOptions& options
   A.stats = statistics(layout, A);
   A.seconds = secondsSince(t0);
   return A;
+}
+
+AtlasRect AtlasResult::patchRect(uint32_t p) const {
+  RA_CHECK(p < rects.size() && p < packing.placements.size());
+  const pack::Placement& at = packing.placements[p];
+  return {at.x, at.y, at.rotated ? rects[p].h : rects[p].w, at.rotated ? rects[p].w : rects[p].h,
+          at.rotated};
+}
+
+AtlasRect AtlasResult::patchRect0(uint32_t p) const {
+  AtlasRect r = patchRect(p);
+  r.x <<= mipLevel, r.y <<= mipLevel, r.w <<= mipLevel, r.h <<= mipLevel;
+  return r;
 }
 
 std::string AtlasResult::validate() const {
@@ -195,10 +211,13 @@ nlohmann::json atlasReportJson(const AtlasResult& A) {
   j["atlas_valid"] = problem.empty();
   if (!problem.empty()) j["atlas_problem"] = problem;
   j["flipped"] = S.flipped;
-  j["overlap_texels"] = overlapTexels(A.rects, A.packing);
+  j["overlap_texels"] = overlapTexels(A);
   j["triangles"] = S.triangles;
-  j["atlas"] = {{"width", A.packing.width},
-                {"height", A.packing.height},
+  j["atlas"] = {{"width", A.width()},
+                {"height", A.height()},
+                {"mip_level", A.mipLevel},
+                {"level_width", A.levelWidth()},
+                {"level_height", A.levelHeight()},
                 {"utilization", A.packing.utilization()},
                 {"packing_utilization", A.packing.packingUtilization()},
                 {"texels_per_unit", A.targetReport.texelsPerUnit}};

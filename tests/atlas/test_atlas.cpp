@@ -96,6 +96,79 @@ TEST(Atlas, FlatGridAtOneTexelPerUnitIsFiveByFourTexelsWithExactUvs) {
   EXPECT_DOUBLE_EQ(A.stats.visibleCutRatio, 0.0);  // no interior arc
 }
 
+// MIP level l (§5): sizes solved and packed at level l, the atlas scaled back by 2^l. The 4 x 3
+// grid at 4 texels per unit is 16 x 12 at level 0 (17 x 13 texels: the smallest power-of-two
+// atlas of aspect <= 2 holding it is 32 x 16), 8 x 6 at level 1 (9 x 7 texels in 16 x 8, i.e.
+// 32 x 16 at level 0, the patch 18 x 14 there), 4 x 3 at level 2 (5 x 4 in 8 x 4, 32 x 16 at
+// level 0, the patch 20 x 16). Every grid vertex sits on a level-l texel centre.
+TEST(Atlas, MipLevelSolvesAtLevelLAndScalesTheAtlasBackByTwoToTheL) {
+  const auto b = layoutOf(test::grid(4, 3));
+  const uint32_t levelW[3] = {32, 16, 8}, levelH[3] = {16, 8, 4};
+  const uint32_t rectLong[3] = {17, 18, 20}, rectShort[3] = {13, 14, 16};
+  for (uint32_t l = 0; l <= 2; ++l) {
+    SCOPED_TRACE(l);
+    AtlasOptions o = perUnit(4);
+    o.targets.mipLevel = l;
+    const AtlasResult A = computeAtlas(b->layout, o);
+    ASSERT_EQ(A.validate(), "");
+    EXPECT_EQ(A.mipLevel, l);
+    EXPECT_EQ(A.levelScale(), 1u << l);
+    EXPECT_EQ(A.levelWidth(), levelW[l]);
+    EXPECT_EQ(A.levelHeight(), levelH[l]);
+    EXPECT_EQ(A.width(), 32u);
+    EXPECT_EQ(A.height(), 16u);
+    ASSERT_EQ(A.patchCount(), 1u);
+    const param::PatchMap& P = A.maps.patches[0];
+    EXPECT_EQ(std::max(P.m, P.n), int32_t(16 >> l));
+    EXPECT_EQ(std::min(P.m, P.n), int32_t(12 >> l));
+    const AtlasRect r = A.patchRect(0), r0 = A.patchRect0(0);
+    EXPECT_EQ(r0.x, r.x << l);
+    EXPECT_EQ(r0.y, r.y << l);
+    EXPECT_EQ(std::max(r0.w, r0.h), rectLong[l]);
+    EXPECT_EQ(std::min(r0.w, r0.h), rectShort[l]);
+    EXPECT_EQ(r0.w, uint32_t((r.rotated ? P.n : P.m) + 1) << l);
+    EXPECT_EQ(r0.h, uint32_t((r.rotated ? P.m : P.n) + 1) << l);
+    EXPECT_LE(r0.x + r0.w, A.width());
+    EXPECT_LE(r0.y + r0.h, A.height());
+    // Utilization is the same at both levels: (m+1)(n+1) 4^l / (W_l H_l 4^l).
+    EXPECT_DOUBLE_EQ(A.packing.utilization(),
+                     double(r0.w) * r0.h / (double(A.width()) * A.height()));
+    // Every vertex (corners included) on a level-l texel centre: u W_l - 0.5 is an integer
+    // inside the rectangle, and at level 0 it is the centre of a 2^l x 2^l block of texels.
+    uint32_t corners = 0;
+    for (uint32_t i = 0; i < P.vertexCount; ++i) {
+      const double x = A.uv[i].x * A.levelWidth() - 0.5, y = A.uv[i].y * A.levelHeight() - 0.5;
+      EXPECT_NEAR(x, std::round(x), 1e-9);
+      EXPECT_NEAR(y, std::round(y), 1e-9);
+      EXPECT_GE(std::round(x), double(r.x));
+      EXPECT_LE(std::round(x), double(r.x + r.w - 1));
+      const Vec2d q0 = A.texelUv0(i);
+      EXPECT_NEAR(q0.x, std::ldexp(std::round(x) + 0.5, int(l)) - 0.5, 1e-9);
+      EXPECT_NEAR(q0.y, std::ldexp(std::round(y) + 0.5, int(l)) - 0.5, 1e-9);
+      const bool cornerX = std::round(x) == r.x || std::round(x) == r.x + r.w - 1;
+      const bool cornerY = std::round(y) == r.y || std::round(y) == r.y + r.h - 1;
+      if (cornerX && cornerY) {
+        ++corners;
+        // The corner is the centre of the corner block of the level-0 rectangle.
+        const double half = std::ldexp(0.5, int(l)) - 0.5;
+        EXPECT_TRUE(std::abs(q0.x - (r0.x + half)) < 1e-9 ||
+                    std::abs(q0.x - (r0.x + r0.w - 1 - half)) < 1e-9);
+        EXPECT_TRUE(std::abs(q0.y - (r0.y + half)) < 1e-9 ||
+                    std::abs(q0.y - (r0.y + r0.h - 1 - half)) < 1e-9);
+      }
+    }
+    EXPECT_EQ(corners, 4u);
+    // Distortion is measured at level 0: the isometric grid stays perfect, density 16 / unit^2.
+    EXPECT_NEAR(A.stats.mipsMean, 2.0, 1e-9);
+    EXPECT_NEAR(A.stats.rMedian, 16.0, 1e-9);
+    const nlohmann::json j = atlasReportJson(A);
+    EXPECT_EQ(j["atlas"]["width"].get<uint32_t>(), 32u);
+    EXPECT_EQ(j["atlas"]["height"].get<uint32_t>(), 16u);
+    EXPECT_EQ(j["atlas"]["mip_level"].get<uint32_t>(), l);
+    EXPECT_EQ(j["atlas"]["level_width"].get<uint32_t>(), levelW[l]);
+  }
+}
+
 TEST(Atlas, SubdividedCubeGivesSixSquaresWithoutFlip) {
   const auto b = layoutOf(test::subdividedCube(4));
   ASSERT_EQ(b->layout.patchCount(), 6u);
@@ -204,6 +277,42 @@ TEST(AtlasCli, ReportAgreesWithUvmetrics) {
   EXPECT_TRUE(near(m["R_p10"].get<double>(), r["r_p10"].get<double>()));
   EXPECT_TRUE(near(m["R_p90"].get<double>(), r["r_p90"].get<double>()));
   EXPECT_TRUE(near(m["mips_mean"].get<double>(), r["mips_mean"].get<double>()));
+  fs::remove_all(dir);
+}
+
+// `--mip-level 1` on spot: the report's atlas is level 0 (twice the level-1 packing in each
+// dimension) and still agrees with uvmetrics.py given that level-0 size.
+TEST(AtlasCli, MipLevelOneReportsTheLevelZeroAtlas) {
+  namespace fs = std::filesystem;
+  const fs::path mesh = fs::path(RA_SHARED_DIR) / "corpus" / "spot_quadrangulated.obj";
+  const fs::path checker = fs::path(RA_SHARED_DIR) / "tools" / "uvmetrics.py";
+  if (!fs::exists(mesh) || !fs::exists(checker)) GTEST_SKIP() << "no corpus mesh or checker";
+  if (!fs::exists("/usr/bin/python3")) GTEST_SKIP() << "no /usr/bin/python3";
+  const fs::path dir = fs::temp_directory_path() / "rectatlas_test_atlas_cli_mip";
+  fs::create_directories(dir);
+  const fs::path obj = dir / "spot.obj", report = dir / "spot.json", metrics = dir / "metrics.json";
+  const std::string run = std::string("'") + RA_CLI + "' atlas '" + mesh.string() + "' -o '" +
+                          obj.string() + "' --report '" + report.string() +
+                          "' --texels 262144 --mip-level 1";
+  ASSERT_EQ(std::system(run.c_str()), 0) << run;
+  const nlohmann::json r = readJson(report);
+  EXPECT_TRUE(r["atlas_valid"].get<bool>());
+  const nlohmann::json& a = r["atlas"];
+  EXPECT_EQ(a["mip_level"].get<int>(), 1);
+  EXPECT_EQ(a["width"].get<int>(), 2 * a["level_width"].get<int>());
+  EXPECT_EQ(a["height"].get<int>(), 2 * a["level_height"].get<int>());
+  const std::string size = std::to_string(a["width"].get<int>()) + "x" +
+                           std::to_string(a["height"].get<int>());
+  const std::string check = "/usr/bin/python3 '" + checker.string() + "' '" + obj.string() +
+                            "' --texture-size " + size + " --res 512 --overlap-res 1024 --out '" +
+                            metrics.string() + "' >/dev/null";
+  ASSERT_EQ(std::system(check.c_str()), 0) << check;
+  const nlohmann::json m = readJson(metrics);
+  EXPECT_EQ(m["flipped"].get<int>(), 0);
+  EXPECT_EQ(m["overlap_texels"].get<int>(), r["overlap_texels"].get<int>());
+  auto near = [](double x, double y) { return std::abs(x - y) <= 1e-9 * std::max(1.0, std::abs(y)); };
+  EXPECT_TRUE(near(m["mips_mean"].get<double>(), r["mips_mean"].get<double>()));
+  EXPECT_TRUE(near(m["R_p90"].get<double>(), r["r_p90"].get<double>()));
   fs::remove_all(dir);
 }
 

@@ -8,8 +8,21 @@
 // rotation ((s, t) -> (n - t, s) for a +90 degree turn), so corners and sides sit on texel centres
 // (Fig. 13) and v = 0 is the image's bottom row (OBJ convention).
 //
+// MIP level l (§5 last paragraph, DESIGN.md "MIP level l"): sizes are solved and the rectangles
+// packed at level l (targets divided by 2^l), W_l x H_l = packing.width x packing.height, and the
+// atlas is scaled back by 2^l: the level-0 image is width() x height() = (2^l W_l) x (2^l H_l)
+// texels, patch p occupies the level-0 rectangle patchRect0(p) = 2^l times its level-l placement,
+// (m+1) 2^l x (n+1) 2^l texels (before rotation). The normalised UVs above are the same at every
+// level (u = (x + 0.5 + s') / W_l = (2^l (x + 0.5 + s')) / width()), so every patch corner and
+// every integer patch coordinate sits on a level-l texel centre, i.e. on the centre of a 2^l x 2^l
+// block of level-0 texels: in level-0 texel-centre units (texel (i, j) centred at (i, j)) a patch
+// point (s', t') is at (2^l (x + 0.5 + s') - 0.5, 2^l (y + 0.5 + t') - 0.5) = texelUv0(vertex).
+// Level l's texel (i, j) is the mean of level-0 texels 2^l i .. 2^l i + 2^l - 1 (same for j), the
+// box-filter MIP chain, so cuts stay invisible down to level l. At l = 0 all of this is the
+// identity: width() == packing.width, patchRect0(p) == patchRect(p).
+//
 // Statistics (METHOD-NOTES "Statistics", DESIGN.md), on the triangles of the parametrization in
-// texel space (UV scaled by W x H; triangles of zero 3D area left out):
+// level-0 texel space (UV scaled by width() x height(); triangles of zero 3D area left out):
 //   rho = ln(A_uv / A_3d) per triangle, R_p = exp(pct_p(rho) - median(rho)) (the paper's R10,
 //   R90); r_p10 / r_p90 are the area ratios normalised by the totals instead (uvmetrics.py R_p10);
 //   MIPS = s1/s2 + s2/s1 per triangle (mean and 90th percentile);
@@ -52,6 +65,13 @@ struct AtlasStatistics {
   double cutLength = 0, visibleCutLength = 0;  // 3D length of interior arcs / of visible ones
 };
 
+// A placed patch rectangle in texels (lower-left texel (x, y), y up: row y is image row
+// height - 1 - y when row 0 is the top); w x h as placed, i.e. after the packer's rotation.
+struct AtlasRect {
+  uint32_t x = 0, y = 0, w = 0, h = 0;
+  bool rotated = false;  // patch coordinates (s, t) -> (n - t, s), a +90 degree turn
+};
+
 struct AtlasResult {
   sizing::SizingProblem problem;
   sizing::TargetReport targetReport;
@@ -61,7 +81,23 @@ struct AtlasResult {
   pack::PackResult packing;
   std::vector<Vec2d> uv;              // per local vertex of maps: atlas texture coordinates
   AtlasStatistics stats;
+  uint32_t mipLevel = 0;              // l: sizes solved and packed at level l (§5)
   double seconds = 0, packSeconds = 0;
+
+  // Level-0 geometry (what a bake at full resolution uses; see the header comment).
+  uint32_t levelScale() const { return 1u << mipLevel; }           // 2^l
+  uint32_t width() const { return packing.width << mipLevel; }     // level-0 image width
+  uint32_t height() const { return packing.height << mipLevel; }   // level-0 image height
+  uint32_t levelWidth() const { return packing.width; }            // W_l
+  uint32_t levelHeight() const { return packing.height; }          // H_l
+  uint32_t patchCount() const { return static_cast<uint32_t>(rects.size()); }
+  AtlasRect patchRect(uint32_t p) const;   // patch p at level l (its packing placement)
+  AtlasRect patchRect0(uint32_t p) const;  // patch p at level 0: patchRect(p) times 2^l
+  // Local vertex i (of maps) in level-0 texel-centre units: (u width() - 0.5, v height() - 0.5),
+  // v = 0 at the bottom row.
+  Vec2d texelUv0(uint32_t i) const {
+    return {uv[i].x * width() - 0.5, uv[i].y * height() - 0.5};
+  }
 
   // The first broken invariant: sizing (rectangle constraints, kept arc constraints), the
   // parametrization (UVs inside their rectangle, no flip), packing (inside, no overlap), a UV
@@ -73,8 +109,9 @@ struct AtlasResult {
 // SolverError when packing cannot place the rectangles within packing.maxSize.
 AtlasResult computeAtlas(const LayoutResult& layout, const AtlasOptions& options = {});
 
-// The report's atlas part: flipped, overlap_texels (texels claimed by two patch rectangles),
-// atlas {width, height, utilization, packing_utilization},
+// The report's atlas part: flipped, overlap_texels (level-0 texels claimed by two patch
+// rectangles), atlas {width, height (level 0), mip_level, level_width, level_height (the packing
+// at level l), utilization, packing_utilization},
 // R10, R90, R_median, r_p10, r_p90, mips_mean, mips_p90, visible_cut_ratio, patches by map kind,
 // solver {status, relaxed_arcs, seconds}, seconds per stage.
 nlohmann::json atlasReportJson(const AtlasResult& atlas);
