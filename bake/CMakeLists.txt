@@ -15,6 +15,7 @@ add_library(rectatlas_bake STATIC
   image_io.cpp
   normal_map.cpp
   ray_scene.cpp
+  seam_check.cpp
   tangent_frames.cpp
   texel_grid.cpp
   texel_samples.cpp

@@ -1,0 +1,116 @@
+// The texture-space seam check (DESIGN.md "Verification of seam invisibility", item 1; paper §4.3
+// and Fig. 13): on the STORED 8-bit texels of a baked map, every UV seam edge of the atlas (a 3D
+// edge whose two triangles have different UVs) is sampled on both of its sides at 8 points per
+// level-0 texel along it, with the bilinear arithmetic of a GPU, at MIP levels 0..l; the difference
+// of the two lookups is what a renderer shows as a seam.
+//
+// What is assumed, and why:
+// - Bilinear lookup as Vulkan specifies it for CLAMP_TO_EDGE with normalized coordinates:
+//   x = u_n * size - 0.5, i = floor(x), a = x - i, texels i and i + 1 clamped to the edge (same in
+//   y), with the fractions a rounded to subTexelBits bits (Vulkan's subTexelPrecisionBits; 8 on
+//   lavapipe and on most GPUs; 0 keeps them exact). The sum is evaluated in double on the codes.
+// - UVs of the atlas are texel-centre units (texel_grid.h): u_n = (u + 0.5) / width at level 0,
+//   v likewise with v = 0 at the top row.
+// - MIP level k + 1 is the 2 x 2 box filter of level k's 8-bit codes, rounded to the nearest code
+//   with ties up, (c00 + c10 + c01 + c11 + 2) / 4, which is what a linear blit to exactly half size
+//   stores in UNORM8 (float mean, round to nearest); sizes max(1, floor(size / 2)), odd sizes drop
+//   the last row or column (a blit would resample; render::cpuMipChain does the same box). Verify
+//   uploads exactly this chain, so the check and the renders see the same texels.
+// - Seam edges are found by 3D position (vertices welded by exact equality) on a conforming mesh:
+//   an edge of three or more triangles is a non-manifold seam and uses its first two; T-junctions
+//   along a cut (an edge of one side split on the other) are not seam edges and are not checked.
+//
+// Kind of a seam edge: the cut of the atlas between the two triangles' patches (either order);
+// when several cuts join the same two patches, the one whose relation lists (copies, midpoints)
+// contain the most of the texels nearest to the edge's end points on both sides; no such cut:
+// visible. An invisible cut that no seam edge reaches is itself a failure (a cut placed beside
+// the seam it should cover).
+//
+// Criteria (differences in 8-bit codes, the max over the channels given):
+//   invisible x1: max difference <= kExactTolerance (0 up to double rounding) at every level;
+//   invisible x2: max difference <= 0.5 code at every level (a code is the midpoint of two codes
+//   within half a code, image_io.h);
+//   visible: reported only.
+// At MIP levels above 0 the 2 x 2 boxes of a patch with m + 1 texels per side straddle its
+// boundary (m + 1 is odd for m a multiple of 2^l), so boxes on the two sides of a cut mix in
+// different neighbours; levelTolerance > 0 (codes) relaxes the criterion on those levels, and the
+// report keeps every level's figures so a caller can see what it allowed.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "rectatlas/bake/texel_grid.h"
+
+namespace rectatlas::bake {
+
+inline constexpr double kExactTolerance = 1e-9;  // codes
+
+// 8-bit codes of one map: channels per texel, rows top first (row 0 = image top).
+struct StoredTexels {
+  uint32_t width = 0, height = 0, channels = 0;
+  std::vector<uint8_t> codes;
+  uint8_t at(uint32_t i, uint32_t j, uint32_t c) const { return codes[(size_t(j) * width + i) * channels + c]; }
+};
+
+// Levels 0 .. levels - 1 of the box-filtered chain described above (levels >= 1; clamped to the
+// full chain).
+std::vector<StoredTexels> mipChain8(const StoredTexels& level0, uint32_t levels);
+
+// Bilinear lookup of channel c at texel-centre coordinates of LEVEL 0 (uv, as the atlas stores
+// them) on `level`, one image of the chain of a level-0 size w0 x h0.
+double sampleBilinearCode(const StoredTexels& level, uint32_t w0, uint32_t h0, glm::dvec2 uv, uint32_t channel,
+                          uint32_t subTexelBits);
+
+struct SeamEdge {
+  uint32_t v0 = 0, v1 = 0;                 // welded vertex ids (the first vertex of each position)
+  uint32_t triangleA = 0, triangleB = 0;   // the two triangles
+  glm::vec2 uvA0{0.0f}, uvA1{0.0f};        // texel-centre UVs of v0, v1 in triangle A
+  glm::vec2 uvB0{0.0f}, uvB1{0.0f};        // and in triangle B
+  CutKind kind = CutKind::kVisible;
+  int32_t cut = -1;                        // index into atlas.cuts, -1: no cut (visible)
+  float length3d = 0.0f;
+  float texelsA = 0.0f, texelsB = 0.0f;    // UV length of each side in level-0 texels
+};
+
+// Every seam edge, in ascending (v0, v1) order with v0 < v1; kinds as above.
+std::vector<SeamEdge> findSeamEdges(const BakeAtlas& atlas);
+
+struct SeamCheckOptions {
+  uint32_t mipLevel = 0;         // l: levels 0..l are checked
+  uint32_t samplesPerTexel = 8;  // along the edge, per level-0 texel of its longer side
+  uint32_t subTexelBits = 8;
+  double levelTolerance = 0.0;   // extra codes allowed on levels >= 1 (see above)
+};
+
+struct DifferenceFigures {
+  size_t samples = 0;
+  double max = 0, p99 = 0;  // codes; p99 nearest rank
+};
+
+struct KindCheck {
+  size_t edges = 0;
+  DifferenceFigures all;                 // every level
+  std::vector<DifferenceFigures> levels; // per level 0..l
+  bool passed = true;                    // visible: always true
+};
+
+struct SeamCheckReport {
+  std::vector<SeamEdge> edges;
+  std::array<KindCheck, 3> kinds;        // indexed by CutKind
+  std::vector<uint32_t> unmatchedCuts;   // invisible cuts no seam edge was classified to
+  uint32_t levels = 0;                   // levels checked (may be fewer than l + 1: 1x1 reached)
+  bool passed = true;
+  std::string firstFailure;              // "" when passed
+  const KindCheck& kind(CutKind k) const { return kinds[size_t(k)]; }
+};
+
+// \throw core::InvalidInput when texels does not have the atlas's size or no channel.
+SeamCheckReport checkSeams(const BakeAtlas& atlas, const StoredTexels& texels, const SeamCheckOptions& options = {});
+
+}  // namespace rectatlas::bake

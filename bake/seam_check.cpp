@@ -1,0 +1,270 @@
+// The texture-space seam check (DESIGN.md "Verification of seam invisibility" item 1; paper §4.3,
+// Fig. 13): seam edges of the atlas, their cut kinds, and the two-sided bilinear lookups of the
+// stored 8-bit texels along them at MIP levels 0..l. seam_check.h states every assumption.
+#include "rectatlas/bake/seam_check.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <sstream>
+#include <utility>
+
+#include "rectatlas/core/check.h"
+#include "rectatlas/core/errors.h"
+
+namespace rectatlas::bake {
+
+std::vector<StoredTexels> mipChain8(const StoredTexels& level0, uint32_t levels) {
+  RA_CHECK(level0.width > 0 && level0.height > 0 && level0.channels > 0);
+  RA_CHECK_EQ(level0.codes.size(), size_t(level0.width) * level0.height * level0.channels);
+  std::vector<StoredTexels> chain{level0};
+  while (chain.size() < std::max(1u, levels)) {
+    const StoredTexels& src = chain.back();
+    if (src.width == 1 && src.height == 1) break;
+    StoredTexels dst;
+    dst.width = std::max(1u, src.width / 2);
+    dst.height = std::max(1u, src.height / 2);
+    dst.channels = src.channels;
+    dst.codes.resize(size_t(dst.width) * dst.height * dst.channels);
+    for (uint32_t y = 0; y < dst.height; ++y)
+      for (uint32_t x = 0; x < dst.width; ++x) {
+        const uint32_t xa = std::min(2 * x, src.width - 1), xb = std::min(2 * x + 1, src.width - 1);
+        const uint32_t ya = std::min(2 * y, src.height - 1), yb = std::min(2 * y + 1, src.height - 1);
+        for (uint32_t c = 0; c < dst.channels; ++c) {
+          const uint32_t sum = uint32_t(src.at(xa, ya, c)) + src.at(xb, ya, c) + src.at(xa, yb, c) + src.at(xb, yb, c);
+          dst.codes[(size_t(y) * dst.width + x) * dst.channels + c] = uint8_t((sum + 2) / 4);
+        }
+      }
+    chain.push_back(std::move(dst));
+  }
+  return chain;
+}
+
+namespace {
+
+// Texel index and fraction of one coordinate: x = (uv + 0.5) * size_k / size_0 - 0.5.
+void lookupAxis(double uv, uint32_t size0, uint32_t sizeK, uint32_t bits, int64_t* i, double* a) {
+  const double x = (uv + 0.5) * (double(sizeK) / double(size0)) - 0.5;
+  double f = std::floor(x);
+  double frac = x - f;
+  if (bits > 0) {
+    const double scale = std::ldexp(1.0, int(bits));
+    frac = std::round(frac * scale) / scale;
+    if (frac >= 1.0) f += 1.0, frac = 0.0;
+  }
+  *i = int64_t(f);
+  *a = frac;
+}
+
+uint32_t clampIndex(int64_t i, uint32_t size) { return uint32_t(std::clamp<int64_t>(i, 0, int64_t(size) - 1)); }
+
+}  // namespace
+
+double sampleBilinearCode(const StoredTexels& level, uint32_t w0, uint32_t h0, glm::dvec2 uv, uint32_t channel,
+                          uint32_t subTexelBits) {
+  int64_t i = 0, j = 0;
+  double a = 0, b = 0;
+  lookupAxis(uv.x, w0, level.width, subTexelBits, &i, &a);
+  lookupAxis(uv.y, h0, level.height, subTexelBits, &j, &b);
+  const uint32_t i0 = clampIndex(i, level.width), i1 = clampIndex(i + 1, level.width);
+  const uint32_t j0 = clampIndex(j, level.height), j1 = clampIndex(j + 1, level.height);
+  const double c00 = level.at(i0, j0, channel), c10 = level.at(i1, j0, channel);
+  const double c01 = level.at(i0, j1, channel), c11 = level.at(i1, j1, channel);
+  return (1.0 - a) * (1.0 - b) * c00 + a * (1.0 - b) * c10 + (1.0 - a) * b * c01 + a * b * c11;
+}
+
+namespace {
+
+struct EdgeSide {
+  uint32_t lo = 0, hi = 0;     // welded vertex ids, lo < hi
+  uint32_t triangle = 0;
+  uint32_t cornerLo = 0, cornerHi = 0;  // corner indices 3 t + k
+  bool operator<(const EdgeSide& o) const {
+    return std::tie(lo, hi, triangle) < std::tie(o.lo, o.hi, o.triangle);
+  }
+};
+
+uint32_t nearestTexel(const BakeAtlas& atlas, glm::vec2 uv) {
+  const int64_t i = std::clamp<int64_t>(std::llround(uv.x), 0, int64_t(atlas.width) - 1);
+  const int64_t j = std::clamp<int64_t>(std::llround(uv.y), 0, int64_t(atlas.height) - 1);
+  return atlas.texelIndex(uint32_t(i), uint32_t(j));
+}
+
+}  // namespace
+
+std::vector<SeamEdge> findSeamEdges(const BakeAtlas& atlas) {
+  // Weld vertices by exact position.
+  std::map<std::array<float, 3>, uint32_t> firstOf;
+  std::vector<uint32_t> weld(atlas.positions.size());
+  for (uint32_t v = 0; v < atlas.positions.size(); ++v) {
+    const glm::vec3 p = atlas.positions[v];
+    weld[v] = firstOf.emplace(std::array<float, 3>{p.x, p.y, p.z}, v).first->second;
+  }
+  std::vector<EdgeSide> sides;
+  sides.reserve(3 * size_t(atlas.triangleCount()));
+  for (uint32_t t = 0; t < atlas.triangleCount(); ++t)
+    for (uint32_t k = 0; k < 3; ++k) {
+      const uint32_t ca = 3 * t + k, cb = 3 * t + (k + 1) % 3;
+      const uint32_t a = weld[atlas.triangles[t][k]], b = weld[atlas.triangles[t][(k + 1) % 3]];
+      if (a == b) continue;
+      sides.push_back(a < b ? EdgeSide{a, b, t, ca, cb} : EdgeSide{b, a, t, cb, ca});
+    }
+  std::sort(sides.begin(), sides.end());
+
+  // Cuts by unordered patch pair, and each cut's texels (sorted) for the nearest-texel vote.
+  std::map<std::pair<uint32_t, uint32_t>, std::vector<uint32_t>> cutsOf;
+  std::vector<std::vector<uint32_t>> cutTexels(atlas.cuts.size());
+  for (uint32_t c = 0; c < atlas.cuts.size(); ++c) {
+    const Cut& cut = atlas.cuts[c];
+    cutsOf[std::minmax(cut.patchA, cut.patchB)].push_back(c);
+    for (const TexelCopy& copy : cut.copies) cutTexels[c].insert(cutTexels[c].end(), {copy.a, copy.b});
+    for (const TexelMidpoint& m : cut.midpoints) cutTexels[c].insert(cutTexels[c].end(), {m.texel, m.a, m.b});
+    std::sort(cutTexels[c].begin(), cutTexels[c].end());
+  }
+
+  std::vector<SeamEdge> edges;
+  constexpr float kSameUv = 1e-4f;  // texels
+  for (size_t s = 0; s < sides.size();) {
+    size_t e = s;
+    while (e < sides.size() && sides[e].lo == sides[s].lo && sides[e].hi == sides[s].hi) ++e;
+    if (e - s >= 2) {
+      const EdgeSide& A = sides[s];
+      const EdgeSide& B = sides[s + 1];
+      SeamEdge edge;
+      edge.v0 = A.lo, edge.v1 = A.hi;
+      edge.triangleA = A.triangle, edge.triangleB = B.triangle;
+      edge.uvA0 = atlas.cornerUvs[A.cornerLo], edge.uvA1 = atlas.cornerUvs[A.cornerHi];
+      edge.uvB0 = atlas.cornerUvs[B.cornerLo], edge.uvB1 = atlas.cornerUvs[B.cornerHi];
+      const float d = std::max(glm::length(edge.uvA0 - edge.uvB0), glm::length(edge.uvA1 - edge.uvB1));
+      if (d > kSameUv) {
+        edge.length3d = glm::length(atlas.positions[edge.v1] - atlas.positions[edge.v0]);
+        edge.texelsA = glm::length(edge.uvA1 - edge.uvA0);
+        edge.texelsB = glm::length(edge.uvB1 - edge.uvB0);
+        const uint32_t pa = atlas.trianglePatch[A.triangle], pb = atlas.trianglePatch[B.triangle];
+        const auto found = cutsOf.find(std::minmax(pa, pb));
+        if (found != cutsOf.end()) {
+          const uint32_t nearest[4] = {nearestTexel(atlas, edge.uvA0), nearestTexel(atlas, edge.uvA1),
+                                       nearestTexel(atlas, edge.uvB0), nearestTexel(atlas, edge.uvB1)};
+          int bestScore = -1;
+          for (uint32_t c : found->second) {
+            int score = 0;
+            for (uint32_t texel : nearest)
+              score += std::binary_search(cutTexels[c].begin(), cutTexels[c].end(), texel) ? 1 : 0;
+            if (score > bestScore) bestScore = score, edge.cut = int32_t(c);
+          }
+          edge.kind = atlas.cuts[size_t(edge.cut)].kind;
+        }
+        edges.push_back(edge);
+      }
+    }
+    s = e;
+  }
+  return edges;
+}
+
+namespace {
+
+struct Worst {
+  double value = -1;
+  size_t edge = 0;
+  double t = 0;
+};
+
+DifferenceFigures figures(std::vector<double>& values) {
+  DifferenceFigures f;
+  f.samples = values.size();
+  if (values.empty()) return f;
+  f.max = *std::max_element(values.begin(), values.end());
+  const size_t rank = size_t(std::ceil(0.99 * double(values.size())));  // nearest rank, 1-based
+  std::nth_element(values.begin(), values.begin() + (std::max<size_t>(rank, 1) - 1), values.end());
+  f.p99 = values[std::max<size_t>(rank, 1) - 1];
+  return f;
+}
+
+}  // namespace
+
+SeamCheckReport checkSeams(const BakeAtlas& atlas, const StoredTexels& texels, const SeamCheckOptions& options) {
+  if (texels.width != atlas.width || texels.height != atlas.height || texels.channels == 0 ||
+      texels.codes.size() != size_t(texels.width) * texels.height * texels.channels) {
+    std::ostringstream s;
+    s << "seam check: the map is " << texels.width << " x " << texels.height << " with " << texels.channels
+      << " channels, the atlas " << atlas.width << " x " << atlas.height;
+    throw core::InvalidInput(s.str());
+  }
+  SeamCheckReport report;
+  report.edges = findSeamEdges(atlas);
+  const std::vector<StoredTexels> chain = mipChain8(texels, options.mipLevel + 1);
+  report.levels = uint32_t(chain.size());
+  const uint32_t perTexel = std::max(1u, options.samplesPerTexel);
+
+  // values[kind][level]: the difference of every sample, codes (max over channels).
+  std::array<std::vector<std::vector<double>>, 3> values;
+  std::array<std::vector<Worst>, 3> worst;
+  for (size_t k = 0; k < 3; ++k) {
+    values[k].resize(chain.size());
+    worst[k].resize(chain.size());
+  }
+  std::vector<uint32_t> cutEdges(atlas.cuts.size(), 0);
+  for (size_t e = 0; e < report.edges.size(); ++e) {
+    const SeamEdge& edge = report.edges[e];
+    const size_t kind = size_t(edge.kind);
+    ++report.kinds[kind].edges;
+    if (edge.cut >= 0) ++cutEdges[size_t(edge.cut)];
+    const uint32_t n = std::max(1u, uint32_t(std::ceil(double(perTexel) * std::max(edge.texelsA, edge.texelsB))));
+    for (uint32_t s = 0; s < n; ++s) {
+      const double t = (s + 0.5) / n;
+      const glm::dvec2 a = glm::dvec2(edge.uvA0) + t * (glm::dvec2(edge.uvA1) - glm::dvec2(edge.uvA0));
+      const glm::dvec2 b = glm::dvec2(edge.uvB0) + t * (glm::dvec2(edge.uvB1) - glm::dvec2(edge.uvB0));
+      for (uint32_t level = 0; level < chain.size(); ++level) {
+        double d = 0;
+        for (uint32_t c = 0; c < texels.channels; ++c)
+          d = std::max(d, std::abs(sampleBilinearCode(chain[level], atlas.width, atlas.height, a, c,
+                                                      options.subTexelBits) -
+                                   sampleBilinearCode(chain[level], atlas.width, atlas.height, b, c,
+                                                      options.subTexelBits)));
+        values[kind][level].push_back(d);
+        if (d > worst[kind][level].value) worst[kind][level] = {d, e, t};
+      }
+    }
+  }
+
+  for (size_t k = 0; k < 3; ++k) {
+    KindCheck& check = report.kinds[k];
+    std::vector<double> all;
+    for (uint32_t level = 0; level < chain.size(); ++level) {
+      all.insert(all.end(), values[k][level].begin(), values[k][level].end());
+      check.levels.push_back(figures(values[k][level]));
+      if (CutKind(k) == CutKind::kVisible) continue;
+      const double base = CutKind(k) == CutKind::kInvisibleX1 ? kExactTolerance : 0.5 + kExactTolerance;
+      const double tolerance = base + (level > 0 ? options.levelTolerance : 0.0);
+      if (check.levels.back().max > tolerance) {
+        check.passed = false;
+        if (report.firstFailure.empty()) {
+          const Worst& w = worst[k][level];
+          const SeamEdge& edge = report.edges[w.edge];
+          std::ostringstream s;
+          s << toString(CutKind(k)) << " cut " << edge.cut << ": MIP level " << level << ", seam edge " << edge.v0
+            << "-" << edge.v1 << " at t = " << w.t << " (uv (" << edge.uvA0.x << ", " << edge.uvA0.y << ") -> ("
+            << edge.uvA1.x << ", " << edge.uvA1.y << ") against (" << edge.uvB0.x << ", " << edge.uvB0.y
+            << ") -> (" << edge.uvB1.x << ", " << edge.uvB1.y << ")): the two sides differ by " << w.value
+            << " codes, allowed " << tolerance;
+          report.firstFailure = s.str();
+        }
+      }
+    }
+    check.all = figures(all);
+  }
+  for (uint32_t c = 0; c < atlas.cuts.size(); ++c)
+    if (atlas.cuts[c].kind != CutKind::kVisible && cutEdges[c] == 0) report.unmatchedCuts.push_back(c);
+  if (!report.unmatchedCuts.empty() && report.firstFailure.empty()) {
+    std::ostringstream s;
+    s << toString(atlas.cuts[report.unmatchedCuts[0]].kind) << " cut " << report.unmatchedCuts[0]
+      << " lies on no seam edge between patches " << atlas.cuts[report.unmatchedCuts[0]].patchA << " and "
+      << atlas.cuts[report.unmatchedCuts[0]].patchB;
+    report.firstFailure = s.str();
+  }
+  report.passed = report.kinds[0].passed && report.kinds[1].passed && report.unmatchedCuts.empty();
+  return report;
+}
+
+}  // namespace rectatlas::bake

@@ -1,0 +1,214 @@
+// The texture-space seam check (bake/seam_check.h, DESIGN.md "Verification of seam invisibility"
+// item 1) on conforming two-patch atlases built here: a x1 cut (paper §4.3) and a x2 cut (Fig. 13)
+// pass with the signal baked through the cut relations and quantized to 8 bits, and fail when one
+// copy is changed, when the cut's texels are shifted by one, when a patch's UVs move by half a
+// texel, and when a x2 midpoint is broken. Known answers for the box-filtered chain and the lookup.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "bake_test_util.h"
+#include "rectatlas/bake/bake_image.h"
+#include "rectatlas/bake/image_io.h"
+#include "rectatlas/bake/seam_check.h"
+#include "rectatlas/core/errors.h"
+
+namespace rectatlas::bake {
+namespace {
+
+// A smooth signal with no linear part (so a midpoint baked on its own is not the average) and a
+// gradient of tens of codes per texel on these small patches.
+void signal(const glm::vec3& p, const glm::vec3&, float* out) {
+  out[0] = 0.5f + 0.45f * std::sin(1.3f * p.x * p.x + 2.1f * p.y);
+  out[1] = 0.5f + 0.45f * std::cos(0.7f * p.x - 1.9f * p.y * p.y);
+}
+
+// [0,2] x [0,1] in two 4 x 4 patches (5 x 5 texels) at columns 0..4 and 5..9 of a 10 x 5 image,
+// both meshed 2 x 2 so the shared edge x = 1 has the same two mesh edges on each side.
+BakeAtlas conformingX1Atlas() {
+  BakeAtlas atlas;
+  atlas.width = 10;
+  atlas.height = 5;
+  atlas.patches = {{0, 0, 5, 5}, {5, 0, 5, 5}};
+  test::addGridPatch(atlas, 0, {0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0}, 4, 4, 2, 2);
+  test::addGridPatch(atlas, 1, {1, 0, 0}, {1, 0, 0}, {0, 1, 0}, {5, 0}, 4, 4, 2, 2);
+  return atlas;
+}
+
+// Fig. 13 meshed conformingly: a coarse 3 x 2 patch (4 x 3 texels) for [0,3] x [0,2] and a fine
+// 6 x 2 patch (7 x 3 texels) for [0,3] x [2,3], both with 3 mesh columns; the shared edge y = 2 is
+// coarse row 0 and fine row 5.
+BakeAtlas conformingX2Atlas() {
+  BakeAtlas atlas;
+  atlas.width = 7;
+  atlas.height = 6;
+  atlas.patches = {{0, 0, 4, 3}, {0, 3, 7, 3}};
+  test::addGridPatch(atlas, 0, {0, 0, 0}, {3, 0, 0}, {0, 2, 0}, {0, 0}, 3, 2, 3, 2);
+  test::addGridPatch(atlas, 1, {0, 2, 0}, {3, 0, 0}, {0, 1, 0}, {0, 3}, 6, 2, 3, 1);
+  return atlas;
+}
+
+StoredTexels bake8(const BakeAtlas& atlas) {
+  EXPECT_EQ(atlas.validate(), "");
+  const TexelSamples samples = computeTexelSamples(atlas);
+  const Image image = bakeSurfaceFunction(atlas, samples, 2, signal);
+  const std::vector<uint16_t> codes = quantize(image, 255, &samples);
+  StoredTexels texels{atlas.width, atlas.height, 2, {}};
+  for (uint16_t c : codes) texels.codes.push_back(uint8_t(c));
+  return texels;
+}
+
+TEST(SeamCheck, BoxChainRoundsTiesUpAndHalvesDown) {
+  StoredTexels t{3, 2, 1, {1, 2, 9, 3, 4, 9}};  // odd width: the last column is dropped
+  const std::vector<StoredTexels> chain = mipChain8(t, 5);
+  ASSERT_EQ(chain.size(), 2u);  // 3 x 2 -> 1 x 1, then the chain ends
+  EXPECT_EQ(chain[1].width, 1u);
+  EXPECT_EQ(chain[1].codes, std::vector<uint8_t>{3});  // (1 + 2 + 3 + 4 + 2) / 4
+  StoredTexels tie{2, 2, 1, {0, 0, 1, 1}};             // mean 0.5 -> 1
+  EXPECT_EQ(mipChain8(tie, 2)[1].codes, std::vector<uint8_t>{1});
+}
+
+TEST(SeamCheck, BilinearLookupKnownAnswers) {
+  const StoredTexels t{2, 1, 1, {0, 100}};
+  EXPECT_EQ(sampleBilinearCode(t, 2, 1, {0.5, 0.0}, 0, 8), 50.0);
+  EXPECT_EQ(sampleBilinearCode(t, 2, 1, {0.25, 0.0}, 0, 8), 25.0);
+  EXPECT_EQ(sampleBilinearCode(t, 2, 1, {-3.0, 0.0}, 0, 8), 0.0);  // clamp to edge
+  EXPECT_EQ(sampleBilinearCode(t, 2, 1, {7.0, 0.0}, 0, 8), 100.0);
+  // 8 sub-texel bits: 0.1 -> 26 / 256; exact: 0.1.
+  EXPECT_DOUBLE_EQ(sampleBilinearCode(t, 2, 1, {0.1, 0.0}, 0, 8), 100.0 * 26 / 256);
+  EXPECT_DOUBLE_EQ(sampleBilinearCode(t, 2, 1, {0.1, 0.0}, 0, 0), 10.0);
+  // Level 1 of a 4-texel row is 2 texels: level-0 uv 1.5 is its texel-centre boundary 0.5.
+  const StoredTexels level1{2, 1, 1, {10, 30}};
+  EXPECT_DOUBLE_EQ(sampleBilinearCode(level1, 4, 1, {1.5, 0.0}, 0, 8), 20.0);
+}
+
+TEST(SeamCheck, SeamEdgesOfTheX1AtlasAndTheirKinds) {
+  BakeAtlas atlas = conformingX1Atlas();
+  std::vector<SeamEdge> edges = findSeamEdges(atlas);
+  ASSERT_EQ(edges.size(), 2u);  // x = 1 meshed in two edges
+  for (const SeamEdge& e : edges) {
+    EXPECT_EQ(e.kind, CutKind::kVisible);
+    EXPECT_EQ(e.cut, -1);
+    EXPECT_FLOAT_EQ(e.length3d, 0.5f);
+    EXPECT_FLOAT_EQ(e.texelsA, 2.0f);
+    EXPECT_FLOAT_EQ(e.texelsB, 2.0f);
+    EXPECT_FLOAT_EQ(std::abs(e.uvA0.x - e.uvB0.x), 1.0f);  // columns 4 and 5
+  }
+  atlas.cuts.push_back(makeX1Cut(atlas, 0, {4, 0, 0, 1, 5}, 1, {5, 0, 0, 1, 5}));
+  edges = findSeamEdges(atlas);
+  ASSERT_EQ(edges.size(), 2u);
+  for (const SeamEdge& e : edges) {
+    EXPECT_EQ(e.kind, CutKind::kInvisibleX1);
+    EXPECT_EQ(e.cut, 0);
+  }
+}
+
+TEST(SeamCheck, X1CutPassesAndEachDefectFails) {
+  BakeAtlas atlas = conformingX1Atlas();
+  atlas.cuts.push_back(makeX1Cut(atlas, 0, {4, 0, 0, 1, 5}, 1, {5, 0, 0, 1, 5}));
+  const StoredTexels texels = bake8(atlas);
+  const SeamCheckReport ok = checkSeams(atlas, texels);
+  EXPECT_TRUE(ok.passed) << ok.firstFailure;
+  EXPECT_EQ(ok.firstFailure, "");
+  EXPECT_EQ(ok.kind(CutKind::kInvisibleX1).edges, 2u);
+  EXPECT_EQ(ok.kind(CutKind::kInvisibleX1).all.samples, 32u);  // 2 edges x 2 texels x 8
+  EXPECT_EQ(ok.kind(CutKind::kInvisibleX1).all.max, 0.0);
+  EXPECT_EQ(ok.kind(CutKind::kVisible).edges, 0u);
+
+  // Must-fail 1: one copy changed by 3 codes.
+  {
+    StoredTexels broken = texels;
+    broken.codes[(size_t(2) * 10 + 5) * 2] += 3;
+    const SeamCheckReport r = checkSeams(atlas, broken);
+    EXPECT_FALSE(r.passed);
+    // Samples sit at (s + 0.5) / 8 texels: the nearest to the changed texel has weight 15 / 16.
+    EXPECT_EQ(r.kind(CutKind::kInvisibleX1).all.max, 3.0 * 15 / 16);
+    EXPECT_NE(r.firstFailure.find("invisible x1 cut 0: MIP level 0"), std::string::npos) << r.firstFailure;
+  }
+  // Must-fail 2: the cut's texels shifted by one along the cut (texel j of column 4 paired with
+  // texel j + 1 of column 5), baked through the shifted relation.
+  {
+    BakeAtlas shifted = conformingX1Atlas();
+    shifted.cuts.push_back(makeX1Cut(shifted, 0, {4, 0, 0, 1, 4}, 1, {5, 1, 0, 1, 4}));
+    const SeamCheckReport r = checkSeams(shifted, bake8(shifted));
+    EXPECT_FALSE(r.passed);
+    EXPECT_EQ(r.kind(CutKind::kInvisibleX1).edges, 2u);
+    EXPECT_GT(r.kind(CutKind::kInvisibleX1).all.max, 1.0);
+  }
+  // Must-fail 3: patch 1's UVs moved by half a texel (into the patch) after the bake.
+  {
+    BakeAtlas moved = atlas;
+    for (uint32_t t = 0; t < moved.triangleCount(); ++t)
+      if (moved.trianglePatch[t] == 1)
+        for (int k = 0; k < 3; ++k) moved.cornerUvs[3 * t + k].x += 0.5f;
+    const SeamCheckReport r = checkSeams(moved, texels);
+    EXPECT_FALSE(r.passed);
+    EXPECT_EQ(r.kind(CutKind::kInvisibleX1).edges, 2u);
+    EXPECT_GT(r.kind(CutKind::kInvisibleX1).all.max, 1.0);
+  }
+  // Without the cut the same seam is visible: reported, never failed.
+  {
+    const BakeAtlas plain = conformingX1Atlas();
+    const SeamCheckReport r = checkSeams(plain, bake8(plain));
+    EXPECT_TRUE(r.passed);
+    EXPECT_EQ(r.kind(CutKind::kVisible).edges, 2u);
+    EXPECT_EQ(r.kind(CutKind::kVisible).all.samples, 32u);
+  }
+}
+
+TEST(SeamCheck, CutBesideItsSeamIsUnmatchedAndFails) {
+  BakeAtlas atlas = conformingX1Atlas();
+  // A cut between patch 0 and a patch that shares no edge with it.
+  atlas.patches.push_back({9, 4, 1, 1});
+  atlas.cuts.push_back(makeX1Cut(atlas, 0, {0, 0, 0, 1, 1}, 2, {9, 4, 0, 1, 1}));
+  const SeamCheckReport r = checkSeams(atlas, bake8(atlas));
+  EXPECT_FALSE(r.passed);
+  EXPECT_EQ(r.unmatchedCuts, std::vector<uint32_t>{0});
+}
+
+TEST(SeamCheck, X2CutWithinHalfACodeAndABrokenMidpointFails) {
+  BakeAtlas atlas = conformingX2Atlas();
+  atlas.cuts.push_back(makeX2Cut(atlas, 0, {0, 0, 1, 0, 4}, 1, {0, 5, 1, 0, 7}));
+  const StoredTexels texels = bake8(atlas);
+  const SeamCheckReport ok = checkSeams(atlas, texels);
+  EXPECT_TRUE(ok.passed) << ok.firstFailure;
+  const KindCheck& x2 = ok.kind(CutKind::kInvisibleX2);
+  EXPECT_EQ(x2.edges, 3u);
+  EXPECT_EQ(x2.all.samples, 3u * 16u);  // the fine side's 2 texels per edge, 8 samples each
+  EXPECT_LE(x2.all.max, 0.5);
+  EXPECT_GT(x2.all.max, 0.0);  // some neighbour sums are odd
+  // Must-fail: one in-between texel one code above its rounded average.
+  StoredTexels broken = texels;
+  broken.codes[(size_t(5) * 7 + 3) * 2 + 1] += 1;
+  const SeamCheckReport r = checkSeams(atlas, broken);
+  EXPECT_FALSE(r.passed);
+  EXPECT_GE(r.kind(CutKind::kInvisibleX2).all.max, 1.0);
+  EXPECT_NE(r.firstFailure.find("invisible x2"), std::string::npos) << r.firstFailure;
+}
+
+TEST(SeamCheck, EveryLevelIsReportedAndTheToleranceAppliesAboveLevelZero) {
+  BakeAtlas atlas = conformingX1Atlas();
+  atlas.cuts.push_back(makeX1Cut(atlas, 0, {4, 0, 0, 1, 5}, 1, {5, 0, 0, 1, 5}));
+  const StoredTexels texels = bake8(atlas);
+  SeamCheckOptions options;
+  options.mipLevel = 2;
+  const SeamCheckReport strict = checkSeams(atlas, texels, options);
+  ASSERT_EQ(strict.levels, 3u);  // 10 x 5, 5 x 2, 2 x 1
+  const KindCheck& x1 = strict.kind(CutKind::kInvisibleX1);
+  ASSERT_EQ(x1.levels.size(), 3u);
+  EXPECT_EQ(x1.levels[0].max, 0.0);
+  // Level 1 boxes pair columns (4, 5): the box over the cut is shared, but bilinear lookups at
+  // columns 4 and 5 reach the boxes (2, 3) and (6, 7) with weight 1/4: not exact.
+  EXPECT_GT(x1.levels[1].max, 0.0);
+  EXPECT_FALSE(strict.passed);
+  options.levelTolerance = x1.levels[1].max > x1.levels[2].max ? x1.levels[1].max : x1.levels[2].max;
+  EXPECT_TRUE(checkSeams(atlas, texels, options).passed);
+}
+
+TEST(SeamCheck, WrongSizeIsInvalidInput) {
+  const BakeAtlas atlas = conformingX1Atlas();
+  EXPECT_THROW(checkSeams(atlas, StoredTexels{4, 4, 1, std::vector<uint8_t>(16)}), core::InvalidInput);
+}
+
+}  // namespace
+}  // namespace rectatlas::bake
