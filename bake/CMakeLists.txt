@@ -19,6 +19,7 @@ add_library(rectatlas_bake STATIC
   tangent_frames.cpp
   texel_grid.cpp
   texel_samples.cpp
+  texture_transfer.cpp
 )
 add_library(rectatlas::bake ALIAS rectatlas_bake)
 target_include_directories(rectatlas_bake PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -174,6 +174,84 @@ RayHit RayScene::intersect(const glm::vec3& origin, const glm::vec3& dir, float 
   return hit;
 }
 
+namespace {
+
+// The point of triangle abc nearest to p, as barycentrics (Ericson, Real-Time Collision Detection,
+// 5.1.5: Voronoi regions of the vertices, then the edges, then the face).
+glm::vec3 closestBarycentric(const glm::vec3& p, const glm::vec3& a, const glm::vec3& b, const glm::vec3& c) {
+  const glm::vec3 ab = b - a, ac = c - a, ap = p - a;
+  const float d1 = glm::dot(ab, ap), d2 = glm::dot(ac, ap);
+  if (d1 <= 0 && d2 <= 0) return {1, 0, 0};
+  const glm::vec3 bp = p - b;
+  const float d3 = glm::dot(ab, bp), d4 = glm::dot(ac, bp);
+  if (d3 >= 0 && d4 <= d3) return {0, 1, 0};
+  const float vc = d1 * d4 - d3 * d2;
+  if (vc <= 0 && d1 >= 0 && d3 <= 0) {
+    const float v = d1 / (d1 - d3);
+    return {1 - v, v, 0};
+  }
+  const glm::vec3 cp = p - c;
+  const float d5 = glm::dot(ab, cp), d6 = glm::dot(ac, cp);
+  if (d6 >= 0 && d5 <= d6) return {0, 0, 1};
+  const float vb = d5 * d2 - d1 * d6;
+  if (vb <= 0 && d2 >= 0 && d6 <= 0) {
+    const float w = d2 / (d2 - d6);
+    return {1 - w, 0, w};
+  }
+  const float va = d3 * d6 - d5 * d4;
+  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) {
+    const float w = (d4 - d3) / ((d4 - d3) + (d5 - d6));
+    return {0, 1 - w, w};
+  }
+  const float denom = va + vb + vc;
+  if (!(denom > 0)) return {1, 0, 0};  // degenerate triangle: its first corner
+  const float v = vb / denom, w = vc / denom;
+  return {1 - v - w, v, w};
+}
+
+struct ClosestQuery {
+  const TriangleMesh* mesh = nullptr;
+  glm::vec3 p{0};
+  RayHit best;
+};
+
+bool closestCallback(RTCPointQueryFunctionArguments* args) {
+  auto* q = static_cast<ClosestQuery*>(args->userPtr);
+  const auto& tri = q->mesh->triangles[args->primID];
+  const glm::vec3& a = q->mesh->positions[tri[0]];
+  const glm::vec3& b = q->mesh->positions[tri[1]];
+  const glm::vec3& c = q->mesh->positions[tri[2]];
+  const glm::vec3 w = closestBarycentric(q->p, a, b, c);
+  const float d = glm::length(q->p - (w.x * a + w.y * b + w.z * c));
+  if (d > args->query->radius) return false;
+  if (q->best.hit && (d > q->best.t || (d == q->best.t && args->primID > q->best.triangle))) return false;
+  q->best.hit = true;
+  q->best.t = d;
+  q->best.triangle = args->primID;
+  q->best.barycentric = w;
+  if (d < args->query->radius) {
+    args->query->radius = d;
+    return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+RayHit RayScene::closestPoint(const glm::vec3& p, float maxRadius) const {
+  RTCPointQuery query;
+  query.x = p.x, query.y = p.y, query.z = p.z;
+  query.time = 0;
+  query.radius = maxRadius;
+  RTCPointQueryContext context;
+  rtcInitPointQueryContext(&context);
+  ClosestQuery q;
+  q.mesh = &mesh_;
+  q.p = p;
+  rtcPointQuery(embree_->scene, &query, &context, closestCallback, &q);
+  return q.best;
+}
+
 glm::vec3 RayScene::normalAt(const RayHit& hit) const {
   const auto& t = mesh_.triangles[hit.triangle];
   const glm::vec3 n = hit.barycentric.x * mesh_.normals[t[0]] + hit.barycentric.y * mesh_.normals[t[1]] +

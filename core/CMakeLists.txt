@@ -9,6 +9,7 @@ add_library(rectatlas_core STATIC
   io/gltf_reader.cpp
   io/gltf_writer.cpp
   io/obj_reader.cpp
+  io/mtl_reader.cpp
   io/obj_writer.cpp
   io/ply_reader.cpp
   io/read_mesh.cpp

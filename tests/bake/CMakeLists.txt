@@ -1,5 +1,6 @@
 # Bake tests: texel sample points, seam relations and dilation, and the known answers of
-# ambient occlusion and normal maps on small hand-built atlases (a few thousand texels at most).
+# ambient occlusion, normal maps and texture transfer on small hand-built atlases (a few
+# thousand texels at most).
 find_package(TBB REQUIRED)
 
 function(ra_add_bake_test name)
@@ -14,3 +15,4 @@ ra_add_bake_test(test_bake_seams test_seams.cpp)
 ra_add_bake_test(test_bake_cli test_bake_cli.cpp)
 add_dependencies(test_bake_cli rectatlas)
 ra_add_bake_test(test_bake_seam_check test_seam_check.cpp)
+ra_add_bake_test(test_bake_transfer test_texture_transfer.cpp)

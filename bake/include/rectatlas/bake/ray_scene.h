@@ -50,6 +50,12 @@ class RayScene {
   // The nearest hit with tnear <= t <= tfar.
   RayHit intersect(const glm::vec3& origin, const glm::vec3& dir, float tnear, float tfar) const;
 
+  // The point of the mesh nearest to p within maxRadius (rtcPointQuery over the BVH, exact
+  // point-triangle distance per candidate): hit = false when no triangle is that close. t is the
+  // distance; among triangles at the same distance the smallest index wins, so the answer does not
+  // depend on the traversal order.
+  RayHit closestPoint(const glm::vec3& p, float maxRadius) const;
+
   // The unit vertex normal interpolated at a hit.
   glm::vec3 normalAt(const RayHit& hit) const;
 

@@ -6,6 +6,7 @@
 
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "rectatlas/core/polygon_soup.h"
 
@@ -30,6 +31,18 @@ PolygonSoup parseGltf(std::string_view bytes, const std::string& source, bool bi
 
 // Chooses the reader by file extension (case-insensitive): .obj, .ply, .gltf, .glb.
 PolygonSoup readMesh(const std::string& path);
+
+// Wavefront MTL, only what the texture transfer needs (bake/texture_transfer.h): each material's
+// name (newmtl) and base-colour texture (map_Kd, the file name as written, relative to the MTL's
+// folder, options such as -s / -o skipped, -clamp on kept). Other statements are skipped.
+// \throw IoError naming the file and line (map_Kd before newmtl, map_Kd without a file name).
+struct MtlMaterial {
+  std::string name;
+  std::string diffuseMap;     // empty when the material has no map_Kd
+  bool diffuseClamp = false;  // map_Kd -clamp on: texture coordinates clamp instead of repeating
+};
+std::vector<MtlMaterial> readMtl(const std::string& path);
+std::vector<MtlMaterial> parseMtl(std::string_view text, const std::string& source);
 
 // Writes OBJ with v, vt (when present), vn (when present) and polygon faces, plus an MTL file
 // next to it when mtlName is not empty (material "rectatlas" with map_Kd / map_Ka set to the
