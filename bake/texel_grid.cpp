@@ -203,6 +203,7 @@ BakeAtlas atlasFromSoup(const core::PolygonSoup& soup, const AtlasDescription& d
     }
   }
   atlas.cuts = description.cuts;
+  atlas.mipLevel = description.mipLevel;
   return atlas;
 }
 

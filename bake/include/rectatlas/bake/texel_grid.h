@@ -63,7 +63,11 @@ struct Cut {
 };
 
 struct BakeAtlas {
-  uint32_t width = 0, height = 0;  // texels
+  uint32_t width = 0, height = 0;  // texels (MIP level 0)
+  // The MIP level l the atlas was sized at (paper §5; atlas_bake.h): width and height are
+  // multiples of 2^l and every patch rectangle is aligned to 2^l texels. 0 for atlases built
+  // from other UVs.
+  uint32_t mipLevel = 0;
 
   // The triangulated low mesh. Corner c = 3 * t + k of triangle t.
   std::vector<glm::vec3> positions;                 // per vertex, object space
@@ -104,6 +108,7 @@ struct AtlasDescription {
   uint32_t width = 0, height = 0;   // texels
   std::vector<PatchRect> patches;   // empty: one patch covering the whole image
   std::vector<Cut> cuts;            // built with makeX1Cut / makeX2Cut against the result
+  uint32_t mipLevel = 0;            // copied to BakeAtlas::mipLevel
 };
 
 // Builds a BakeAtlas from a mesh with OBJ texture coordinates (vt in [0, 1], v = 0 at the image's
