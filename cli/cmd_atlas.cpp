@@ -1,5 +1,5 @@
 // `rectatlas atlas IN -o OUT.obj [--report R.json] [--texels N | --texels-per-unit X]
-// [--mip-level l] [--layout gmcg|mcg] [--png ATLAS.png] [-v]`: the T-layout (paper §3), integer sizes (§4),
+// [--atlas WxH] [--max-size N] [--mip-level l] [--layout gmcg|mcg] [--png ATLAS.png] [-v]`: the T-layout (paper §3), integer sizes (§4),
 // parametrization and packing (§5) of a mesh. Writes the layout mesh split into the atlas's
 // triangles (each quad by its recorded diagonal) with one texture coordinate per patch vertex,
 // v = 0 at the image's bottom row, and the JSON report (the layout keys plus the atlas's);
@@ -10,6 +10,8 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <tuple>
+#include <utility>
 
 #include "cli/commands.h"
 #include "rectatlas/bake/bake_image.h"
@@ -33,8 +35,23 @@ struct AtlasCommandOptions {
   double texels = 0;         // N_T; 0: the default of sizing::TargetOptions
   double texelsPerUnit = 0;  // 0: use texels
   uint32_t mipLevel = 0;
+  std::string atlasSize;     // "WxH": fill exactly this level-0 atlas; empty: budget mode
+  uint32_t maxSize = 0;      // largest atlas side (level 0); 0: pack::PackOptions' default
   bool verbose = false;
 };
+
+// "WxH" with decimal W, H (0 and too large are rejected by computeAtlas with the reason).
+std::pair<uint32_t, uint32_t> parseAtlasSize(const std::string& text) {
+  const size_t x = text.find_first_of("xX");
+  auto number = [&](const std::string& part) {
+    if (part.empty() || part.size() > 9 || part.find_first_not_of("0123456789") != std::string::npos)
+      throw core::InvalidInput("--atlas " + text + ": expected WxH with decimal W and H, e.g. 2048x1024");
+    return uint32_t(std::stoul(part));
+  };
+  if (x == std::string::npos)
+    throw core::InvalidInput("--atlas " + text + ": expected WxH with decimal W and H, e.g. 2048x1024");
+  return {number(text.substr(0, x)), number(text.substr(x + 1))};
+}
 
 // The layout mesh as triangles of the atlas, texture coordinates per local vertex.
 core::PolygonSoup atlasMesh(const core::LayoutResult& layout, const core::AtlasResult& atlas) {
@@ -89,12 +106,18 @@ int runAtlas(const AtlasCommandOptions& o) {
   using namespace core;
   if (o.texels > 0 && o.texelsPerUnit > 0)
     throw InvalidInput("--texels and --texels-per-unit exclude each other");
+  if (!o.atlasSize.empty() && (o.texels > 0 || o.texelsPerUnit > 0))
+    throw InvalidInput("--atlas fixes the atlas size and chooses the texel scale to fill it: it "
+                       "excludes --texels and --texels-per-unit");
   LayoutOptions layoutOptions;
   layoutOptions.mode = o.mode == "mcg" ? LayoutMode::Mcg : LayoutMode::Gmcg;
   AtlasOptions options;
   if (o.texels > 0) options.targets.texels = o.texels;
   options.targets.texelsPerUnit = o.texelsPerUnit;
   options.targets.mipLevel = o.mipLevel;
+  if (!o.atlasSize.empty())
+    std::tie(options.fill.width, options.fill.height) = parseAtlasSize(o.atlasSize);
+  if (o.maxSize > 0) options.packing.maxSize = o.maxSize;
 
   const PolygonSoup soup = readMesh(o.input);
   const HalfedgeMesh mesh = HalfedgeMesh::build(soup);
@@ -116,10 +139,11 @@ int runAtlas(const AtlasCommandOptions& o) {
   if (o.verbose)
     std::fprintf(stderr,
                  "atlas %u x %u, utilization %.3f, flipped %u, R10 %.3f R90 %.3f, MIPS %.3f; "
-                 "sizing %.3f s, param %.3f s, pack %.3f s\n",
+                 "sizing %.3f s, param %.3f s, pack %.3f s; fill %s, %u rounds, %.3f s\n",
                  atlas.width(), atlas.height(), atlas.packing.utilization(),
                  atlas.stats.flipped, atlas.stats.r10, atlas.stats.r90, atlas.stats.mipsMean,
-                 atlas.sizes.seconds, atlas.maps.seconds, atlas.packSeconds);
+                 atlas.sizes.seconds, atlas.maps.seconds, atlas.packSeconds,
+                 core::toString(atlas.fill.mode), atlas.fill.rounds, atlas.fill.seconds);
   ObjWriteOptions objOptions;
   objOptions.precision = 0;  // shortest round-trip text: the checker sees our exact UVs
   writeObj(atlasMesh(layout, atlas), o.output, objOptions);
@@ -151,7 +175,15 @@ Command addAtlasCommand(CLI::App& app) {
   cmd->add_option("-o,--output", options->output, "the OBJ with texture coordinates")->required();
   cmd->add_option("--report", options->report,
                   "write the JSON report here (default: print it to stdout)");
-  cmd->add_option("--texels", options->texels, "texel count N_T at MIP level 0 (default 2^20)")
+  cmd->add_option("--texels", options->texels,
+                  "texel budget N_T: the texel scale fills the largest power-of-two atlas of at "
+                  "most N_T texels at MIP level 0 (default 2^20)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--atlas", options->atlasSize,
+                  "WxH: fill exactly this atlas (level 0; powers of two or not), the texel scale "
+                  "chosen to fill it");
+  cmd->add_option("--max-size", options->maxSize,
+                  "largest atlas side in texels at MIP level 0 (default 16384)")
       ->check(CLI::PositiveNumber);
   cmd->add_option("--texels-per-unit", options->texelsPerUnit,
                   "texels per unit of 3D length at MIP level 0 (instead of --texels)")

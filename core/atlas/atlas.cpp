@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <tuple>
+#include <utility>
 #include <nlohmann/json.hpp>
 
 #include "rectatlas/core/check.h"
@@ -128,29 +130,251 @@ uint64_t overlapTexels(const AtlasResult& A) {
 
 }  // namespace
 
+const char* toString(AtlasFillMode mode) {
+  switch (mode) {
+    case AtlasFillMode::Scale: return "scale";
+    case AtlasFillMode::Budget: return "budget";
+    case AtlasFillMode::Fixed: return "fixed";
+  }
+  return "?";
+}
+
+namespace {
+
+// One solve at a texel scale: sizes (§4), maps (§5), the patch rectangles at level l.
+struct Round {
+  double texelsPerUnit = 0;  // level 0; 0: from targets.texels
+  sizing::SizingProblem problem;
+  sizing::TargetReport targetReport;
+  sizing::SizingResult sizes;
+  param::RectangleMaps maps;
+  std::vector<pack::RectSize> rects;
+  uint64_t rectTexels = 0;
+};
+
+Round solveRound(const LayoutResult& layout, const AtlasOptions& options, double texelsPerUnit,
+                 double texels) {
+  Round R;
+  sizing::TargetOptions targets = options.targets;
+  targets.texelsPerUnit = texelsPerUnit;
+  if (texelsPerUnit == 0) targets.texels = texels;
+  R.problem = sizing::buildSizingProblem(layout, targets, &R.targetReport);
+  R.texelsPerUnit = R.targetReport.texelsPerUnit;
+  R.sizes = sizing::solveIntegerSizes(R.problem, options.sizes);
+  param::RectangleMapOptions po = options.param;
+  po.texelsPerUnit = R.texelsPerUnit / std::ldexp(1.0, int(options.targets.mipLevel));
+  R.maps = param::mapPatches(layout, R.sizes, po);
+  R.rects.reserve(R.maps.patches.size());
+  for (const param::PatchMap& P : R.maps.patches) {
+    R.rects.push_back({uint32_t(P.m) + 1, uint32_t(P.n) + 1});
+    R.rectTexels += uint64_t(P.m + 1) * uint64_t(P.n + 1);
+  }
+  return R;
+}
+
+// The largest level-0 atlas of the packing options' shape with at most `texels` texels whose
+// sides are multiples of 2^l (budget mode).
+std::pair<uint32_t, uint32_t> budgetAtlas(double texels, const pack::PackOptions& o, uint32_t l) {
+  const uint32_t unit = 1u << l, maxSide = std::max(o.maxSize, unit);
+  if (!o.powerOfTwo) {
+    uint32_t side = uint32_t(std::floor(std::sqrt(std::max(texels, 1.0))));
+    side = std::clamp(side / unit * unit, unit, maxSide / unit * unit);
+    return {side, side};
+  }
+  std::pair<uint32_t, uint32_t> best{unit, unit};
+  uint64_t bestArea = 0;
+  for (uint32_t w = unit; w <= maxSide && w != 0; w *= 2)
+    for (uint32_t h = unit; h <= maxSide && h != 0; h *= 2) {
+      if (std::max(w, h) > uint64_t(o.maxAspect) * std::min(w, h)) continue;
+      const uint64_t area = uint64_t(w) * h;
+      if (double(area) > texels) continue;
+      if (area > bestArea || (area == bestArea && w > best.first)) best = {w, h}, bestArea = area;
+    }
+  return best;
+}
+
+// Lower bounds of the patch rectangles (level l): every half-arc at least 1 texel, so a
+// rectangular patch is at least (max(arcs of sides 0, 2) + 1) x (max(arcs of sides 1, 3) + 1);
+// any other patch 2 x 2 (a bounding square of side >= 1).
+std::vector<pack::RectSize> minimumRects(const LayoutResult& layout) {
+  const layout::PatchLayout& L = layout.patches;
+  std::vector<pack::RectSize> rects;
+  for (const layout::Patch& P : L.patches) {
+    if (!P.rectangular() || P.sideCount != 4) {
+      rects.push_back({2, 2});
+      continue;
+    }
+    uint32_t c[4];
+    for (int k = 0; k < 4; ++k) c[k] = L.sides[P.firstSide + k].arcCount;
+    rects.push_back({std::max(c[0], c[2]) + 1, std::max(c[1], c[3]) + 1});
+  }
+  return rects;
+}
+
+// The factor r on the scale that brings the rectangles (m r + 1) x (n r + 1) to `goal` texels in
+// total and their longest / shortest sides within the atlas' longest / shortest sides.
+double fillFactor(const std::vector<pack::RectSize>& rects, double goal, uint32_t W, uint32_t H) {
+  double a = 0, b = 0, c = 0, longest = 0, shortest = 0;
+  for (const pack::RectSize& r : rects) {
+    const double m = double(r.w) - 1, n = double(r.h) - 1;
+    a += m * n, b += m + n, c += 1;
+    longest = std::max(longest, std::max(m, n));
+    shortest = std::max(shortest, std::min(m, n));
+  }
+  double factor = 0.5;
+  if (goal > c) {
+    if (a > 0)
+      factor = (-b + std::sqrt(b * b + 4 * a * (goal - c))) / (2 * a);
+    else if (b > 0)
+      factor = (goal - c) / b;
+    else
+      factor = 2;
+  }
+  const double binLong = std::max(W, H), binShort = std::min(W, H);
+  if (longest > 0) factor = std::min(factor, (binLong - 1) / longest);
+  if (shortest > 0) factor = std::min(factor, (binShort - 1) / shortest);
+  return std::clamp(factor, 0.05, 20.0);
+}
+
+}  // namespace
+
 AtlasResult computeAtlas(const LayoutResult& layout, const AtlasOptions& options) {
   const auto t0 = Clock::now();
   AtlasResult A;
   A.mipLevel = options.targets.mipLevel;
-  A.problem = sizing::buildSizingProblem(layout, options.targets, &A.targetReport);
-  A.sizes = sizing::solveIntegerSizes(A.problem, options.sizes);
-
-  param::RectangleMapOptions po = options.param;
-  po.texelsPerUnit = A.targetReport.texelsPerUnit / std::ldexp(1.0, int(options.targets.mipLevel));
-  A.maps = param::mapPatches(layout, A.sizes, po);
-
-  const auto tp = Clock::now();
-  A.rects.reserve(A.maps.patches.size());
-  for (const param::PatchMap& P : A.maps.patches)
-    A.rects.push_back({uint32_t(P.m) + 1, uint32_t(P.n) + 1});
+  if (A.mipLevel > 16)
+    throw InvalidInput("MIP level must be at most 16, got " + std::to_string(A.mipLevel));
+  const uint32_t l = A.mipLevel, unit = 1u << l;
+  const AtlasFillOptions& F = options.fill;
   pack::PackOptions packOptions = options.packing;  // maxSize is a level-0 side
-  packOptions.maxSize = std::max<uint32_t>(1, options.packing.maxSize >> A.mipLevel);
-  A.packing = pack::packAuto(A.rects, packOptions);
-  A.packSeconds = secondsSince(tp);
+  packOptions.maxSize = std::max<uint32_t>(1, options.packing.maxSize >> l);
+  if (options.packing.maxSize < unit)
+    throw InvalidInput("maximum atlas side " + std::to_string(options.packing.maxSize) +
+                       " is below 2^l = " + std::to_string(unit) + " for MIP level " +
+                       std::to_string(l));
+
+  AtlasFillReport& report = A.fill;
+  if (F.width > 0 || F.height > 0) {
+    const std::string size = std::to_string(F.width) + " x " + std::to_string(F.height);
+    if (F.width == 0 || F.height == 0) throw InvalidInput("atlas size " + size + ": a side is 0");
+    if (std::max(F.width, F.height) > options.packing.maxSize)
+      throw InvalidInput("atlas size " + size + ": a side exceeds the maximum atlas side " +
+                         std::to_string(options.packing.maxSize) + " (--max-size)");
+    if (F.width % unit || F.height % unit)
+      throw InvalidInput("atlas size " + size + ": sides must be multiples of 2^l = " +
+                         std::to_string(unit) + " for MIP level " + std::to_string(l));
+    if (options.targets.texelsPerUnit > 0)
+      throw InvalidInput("a fixed atlas size and a texel scale (texels per unit) exclude each other");
+    report.mode = AtlasFillMode::Fixed;
+    report.targetWidth = F.width, report.targetHeight = F.height;
+  } else if (options.targets.texelsPerUnit > 0) {
+    report.mode = AtlasFillMode::Scale;
+  } else {
+    report.mode = AtlasFillMode::Budget;
+    if (!(options.targets.texels >= 1 && std::isfinite(options.targets.texels)))
+      throw InvalidInput("texel count must be finite and >= 1, got " +
+                         std::to_string(options.targets.texels));
+    std::tie(report.targetWidth, report.targetHeight) =
+        budgetAtlas(options.targets.texels, options.packing, l);
+  }
+
+  Round chosen;
+  double packSeconds = 0;
+  auto timedPack = [&](auto&& pack) {
+    const auto tp = Clock::now();
+    pack::PackResult result = pack();
+    packSeconds += secondsSince(tp);
+    return result;
+  };
+  if (report.mode == AtlasFillMode::Scale) {
+    chosen = solveRound(layout, options, options.targets.texelsPerUnit, 0);
+    report.rounds = 1;
+    A.packing = timedPack([&] { return pack::packAuto(chosen.rects, packOptions); });
+  } else {
+    const uint32_t W = report.targetWidth >> l, H = report.targetHeight >> l;  // level l
+    const double binTexels = double(W) * H;
+    const bool minimumFits = pack::packInto(minimumRects(layout), W, H, packOptions).packed;
+    // No larger atlas to fall back to: a fixed one, or a budget atlas already at maxSize.
+    const bool strict = report.mode == AtlasFillMode::Fixed ||
+                        budgetAtlas(HUGE_VAL, options.packing, l) ==
+                            std::make_pair(report.targetWidth, report.targetHeight);
+    if (strict && !minimumFits)
+      throw SolverError("atlas " + std::to_string(report.targetWidth) + " x " +
+                        std::to_string(report.targetHeight) + " at MIP level 0 (the largest " +
+                        (report.mode == AtlasFillMode::Fixed ? "given" : "within --max-size") +
+                        "): the " + std::to_string(layout.patches.patches.size()) +
+                        " patches do not fit even at their minimum sizes (every half-arc 1 texel)");
+    // Scales and coverages (patch texels / atlas texels) of the best fitting round and of the
+    // smallest failing one bracket the next round's goal.
+    double lo = 0, hi = HUGE_VAL, coverLo = 0, coverHi = HUGE_VAL;
+    bool haveBest = false;
+    pack::PackResult bestPacking;
+    Round last;
+    double scale = 0;  // first round: sqrt(fillTarget W H / area)
+    // Too small a budget for the patch count: one round, then the fallback.
+    const uint32_t rounds = !minimumFits ? 1 : std::max<uint32_t>(1, F.maxRounds) * (strict ? 2 : 1);
+    const double binTexels0 = double(report.targetWidth) * report.targetHeight;
+    for (uint32_t round = 0; round < rounds; ++round) {
+      Round R = solveRound(layout, options, scale, F.fillTarget * binTexels0);
+      ++report.rounds;
+      scale = R.texelsPerUnit;
+      pack::PackResult packing = timedPack([&] { return pack::packInto(R.rects, W, H, packOptions); });
+      report.history.push_back({scale, R.rectTexels, packing.packed});
+      const double cover = double(R.rectTexels) / binTexels;
+      if (packing.packed) {
+        if (scale > lo) lo = scale, coverLo = cover;
+      } else if (scale < hi) {
+        hi = scale, coverHi = cover;
+      }
+      // The goal: fillTarget until a round fails; below the failing coverage until one fits;
+      // then halfway between the two.
+      double goal = F.fillTarget;
+      if (coverHi < HUGE_VAL) goal = lo > 0 ? 0.5 * (coverLo + coverHi) : 0.96 * coverHi;
+      if (!haveBest && strict && round + 1 >= F.maxRounds) goal = 0.5 * cover;  // shrink harder
+      double next = scale * fillFactor(R.rects, goal * binTexels, W, H);
+      bool stop = false;
+      if (packing.packed) {
+        stop = cover >= F.goodEnough || coverHi - coverLo < 0.02;
+        // The model cannot grow it (a side of the atlas, not its area, is the limit): bisect
+        // towards the smallest failing scale, where integer rounding may still leave room.
+        if (next <= scale * 1.001) {
+          if (hi == HUGE_VAL) stop = true;
+          next = std::sqrt(lo * hi);
+        }
+        if (!haveBest || R.rectTexels > chosen.rectTexels)
+          chosen = std::move(R), bestPacking = std::move(packing), haveBest = true;
+      } else {
+        last = std::move(R);
+      }
+      if (!(next > lo && next < hi)) next = lo > 0 ? std::sqrt(lo * hi) : 0.9 * hi;
+      if (stop || (lo > 0 && hi / lo < 1.002) || (haveBest && round + 1 >= F.maxRounds)) break;
+      scale = next;
+    }
+    if (haveBest) {
+      A.packing = std::move(bestPacking);
+    } else if (strict) {
+      throw SolverError("atlas " + std::to_string(report.targetWidth) + " x " +
+                        std::to_string(report.targetHeight) + " at MIP level 0: the " +
+                        std::to_string(last.rects.size()) + " patch rectangles did not fit after " +
+                        std::to_string(report.rounds) + " rounds of smaller texel scales (last " +
+                        std::to_string(last.texelsPerUnit) + " texels per unit)");
+    } else {
+      chosen = std::move(last);
+      report.fallback = true;
+      A.packing = timedPack([&] { return pack::packAuto(chosen.rects, packOptions); });
+    }
+  }
+  A.packSeconds = packSeconds;
   if (!A.packing.packed)
-    throw SolverError("packing: " + std::to_string(A.rects.size()) +
+    throw SolverError("packing: " + std::to_string(chosen.rects.size()) +
                       " patch rectangles do not fit in " + std::to_string(options.packing.maxSize) +
                       " x " + std::to_string(options.packing.maxSize) + " texels at MIP level 0");
+  A.problem = std::move(chosen.problem);
+  A.targetReport = chosen.targetReport;
+  A.sizes = std::move(chosen.sizes);
+  A.maps = std::move(chosen.maps);
+  A.rects = std::move(chosen.rects);
+  report.seconds = secondsSince(t0);
 
   const double W = A.packing.width, H = A.packing.height;
   A.uv.resize(A.maps.uv.size());
@@ -213,6 +437,11 @@ nlohmann::json atlasReportJson(const AtlasResult& A) {
   j["flipped"] = S.flipped;
   j["overlap_texels"] = overlapTexels(A);
   j["triangles"] = S.triangles;
+  nlohmann::json history = nlohmann::json::array();
+  for (const AtlasFillRound& r : A.fill.history)
+    history.push_back({{"texels_per_unit", r.texelsPerUnit},
+                       {"patch_texels", r.patchTexels},
+                       {"packed", r.packed}});
   j["atlas"] = {{"width", A.width()},
                 {"height", A.height()},
                 {"mip_level", A.mipLevel},
@@ -220,7 +449,14 @@ nlohmann::json atlasReportJson(const AtlasResult& A) {
                 {"level_height", A.levelHeight()},
                 {"utilization", A.packing.utilization()},
                 {"packing_utilization", A.packing.packingUtilization()},
-                {"texels_per_unit", A.targetReport.texelsPerUnit}};
+                {"texels_per_unit", A.targetReport.texelsPerUnit},
+                {"fill", {{"mode", toString(A.fill.mode)},
+                          {"rounds", A.fill.rounds},
+                          {"target_width", A.fill.targetWidth},
+                          {"target_height", A.fill.targetHeight},
+                          {"fallback", A.fill.fallback},
+                          {"seconds", A.fill.seconds},
+                          {"history", history}}}};
   j["R10"] = S.r10;
   j["R90"] = S.r90;
   j["R_median"] = S.rMedian;

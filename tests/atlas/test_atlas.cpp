@@ -1,6 +1,7 @@
 // The atlas (paper §4-5): sizing -> parametrization -> packing. Exact UVs on a flat grid, six
 // squares on a subdivided cube, validate() and no flip on small corpus meshes, must-fail cases.
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 
 #include <cmath>
 #include <cstdlib>
@@ -12,6 +13,7 @@
 
 #include "../mesh_builders.h"
 #include "rectatlas/core/atlas.h"
+#include "rectatlas/core/errors.h"
 #include "rectatlas/core/halfedge_mesh.h"
 #include "rectatlas/core/io.h"
 #include "rectatlas/core/layout.h"
@@ -169,6 +171,111 @@ TEST(Atlas, MipLevelSolvesAtLevelLAndScalesTheAtlasBackByTwoToTheL) {
   }
 }
 
+// Filling the atlas (§5 packing; AtlasFillOptions). Budget mode: an atlas of at most N_T = 1024
+// texels is 32 x 32; the 4 x 3 grid keeps its aspect, so its longest side is the limit: 31 x 24
+// at best (scale in [7.83, 7.875): 3 s rounds to 24 while 4 s still rounds to 31; 32 x 25 texels,
+// 0.78 of the atlas), found in a bounded number of rounds.
+TEST(AtlasFill, BudgetFillsTheLargestPowerOfTwoAtlasWithinTheBudget) {
+  const auto b = layoutOf(test::grid(4, 3));
+  AtlasOptions o;
+  o.targets.texels = 1024;
+  const AtlasResult A = computeAtlas(b->layout, o);
+  ASSERT_EQ(A.validate(), "");
+  EXPECT_EQ(A.fill.mode, AtlasFillMode::Budget);
+  EXPECT_EQ(A.fill.targetWidth, 32u);
+  EXPECT_EQ(A.fill.targetHeight, 32u);
+  EXPECT_EQ(A.width(), 32u);
+  EXPECT_EQ(A.height(), 32u);
+  EXPECT_FALSE(A.fill.fallback);
+  EXPECT_GE(A.fill.rounds, 2u);  // the first scale, sqrt(0.97 N_T / area), does not fit
+  EXPECT_LE(A.fill.rounds, o.fill.maxRounds);
+  EXPECT_EQ(A.fill.history.size(), A.fill.rounds);
+  EXPECT_FALSE(A.fill.history[0].packed);
+  const AtlasRect r = A.patchRect0(0);
+  EXPECT_EQ(std::max(r.w, r.h), 32u);
+  EXPECT_EQ(std::min(r.w, r.h), 25u);
+  EXPECT_DOUBLE_EQ(A.packing.utilization(), 800.0 / 1024.0);
+  EXPECT_NEAR(A.stats.mipsMean, 2.0, 0.01);  // 31 / 4 vs 24 / 3 texels per unit: 2.001
+  // 2^11 texels: the largest power-of-two atlas of aspect <= 2 within it is 64 x 32.
+  o.targets.texels = 2048;
+  const AtlasResult B = computeAtlas(b->layout, o);
+  EXPECT_EQ(B.validate(), "");
+  EXPECT_EQ(B.width(), 64u);
+  EXPECT_EQ(B.height(), 32u);
+  // The texel scale of the old default (sqrt(N_T / area)) gives 37 x 28 texels: a 64 x 32 atlas
+  // for a 1024-texel budget, the doubling the fill avoids.
+  EXPECT_GT(A.targetReport.texelsPerUnit, 7.5);
+  EXPECT_LT(A.targetReport.texelsPerUnit, std::sqrt(1024.0 / 12.0));
+}
+
+// Fixed mode: --atlas 40x30 is filled exactly by the 4 x 3 grid at 39 x 29 (40 x 30 texels), at
+// level 0 and at MIP level 1 (19 x 14 at level 1: 20 x 15 texels, 40 x 30 at level 0).
+TEST(AtlasFill, FixedAtlasIsFilledExactly) {
+  const auto b = layoutOf(test::grid(4, 3));
+  for (uint32_t l = 0; l <= 1; ++l) {
+    SCOPED_TRACE(l);
+    AtlasOptions o;
+    o.fill.width = 40, o.fill.height = 30;
+    o.fill.goodEnough = 1;  // only the exact fill stops the rounds early
+    o.targets.mipLevel = l;
+    const AtlasResult A = computeAtlas(b->layout, o);
+    ASSERT_EQ(A.validate(), "");
+    EXPECT_EQ(A.fill.mode, AtlasFillMode::Fixed);
+    EXPECT_EQ(A.width(), 40u);
+    EXPECT_EQ(A.height(), 30u);
+    EXPECT_EQ(A.levelWidth(), 40u >> l);
+    const AtlasRect r = A.patchRect0(0);
+    EXPECT_EQ(r.w, 40u);
+    EXPECT_EQ(r.h, 30u);
+    EXPECT_DOUBLE_EQ(A.packing.utilization(), 1.0);
+    EXPECT_LE(A.fill.rounds, o.fill.maxRounds);
+  }
+}
+
+// The subdivided cube's six faces at their minimum size (1 x 1, 2 x 2 texels) tile a 6 x 4
+// atlas exactly; a 4 x 4 atlas cannot hold them at any scale (SolverError), and malformed fixed
+// sizes are InvalidInput.
+TEST(AtlasFill, FixedAtlasAtMinimumSizesAndItsFailures) {
+  const auto b = layoutOf(test::subdividedCube(4));
+  AtlasOptions o;
+  o.fill.width = 6, o.fill.height = 4;
+  const AtlasResult A = computeAtlas(b->layout, o);
+  ASSERT_EQ(A.validate(), "");
+  EXPECT_EQ(A.width(), 6u);
+  EXPECT_EQ(A.height(), 4u);
+  EXPECT_DOUBLE_EQ(A.packing.utilization(), 1.0);
+  for (const param::PatchMap& P : A.maps.patches) {
+    EXPECT_EQ(P.m, 1);
+    EXPECT_EQ(P.n, 1);
+  }
+  o.fill.width = 4;
+  EXPECT_THROW(computeAtlas(b->layout, o), SolverError);
+  o.fill.width = 0;
+  EXPECT_THROW(computeAtlas(b->layout, o), InvalidInput);
+  o.fill.width = 1 << 15;  // above packing.maxSize (16384)
+  EXPECT_THROW(computeAtlas(b->layout, o), InvalidInput);
+  o.fill.width = 6, o.fill.height = 6, o.targets.mipLevel = 2;  // not multiples of 4
+  EXPECT_THROW(computeAtlas(b->layout, o), InvalidInput);
+  AtlasOptions s;
+  s.fill.width = 64, s.fill.height = 64, s.targets.texelsPerUnit = 1;
+  EXPECT_THROW(computeAtlas(b->layout, s), InvalidInput);
+}
+
+// --max-size bounds the budget atlas: at most 16 x 16 even with the default 2^20 texels, and
+// SolverError when the patches cannot fit even at their minimum sizes (six 2 x 2 in 2 x 2).
+TEST(AtlasFill, MaxSizeBoundsTheBudgetAtlas) {
+  const auto b = layoutOf(test::subdividedCube(4));
+  AtlasOptions o;
+  o.packing.maxSize = 16;
+  const AtlasResult A = computeAtlas(b->layout, o);
+  ASSERT_EQ(A.validate(), "");
+  EXPECT_EQ(A.width(), 16u);
+  EXPECT_EQ(A.height(), 16u);
+  EXPECT_GE(A.packing.utilization(), 0.5);  // six equal squares: 6 x 5^2 / 16^2 at best 0.59
+  o.packing.maxSize = 2;
+  EXPECT_THROW(computeAtlas(b->layout, o), SolverError);
+}
+
 TEST(Atlas, SubdividedCubeGivesSixSquaresWithoutFlip) {
   const auto b = layoutOf(test::subdividedCube(4));
   ASSERT_EQ(b->layout.patchCount(), 6u);
@@ -220,7 +327,13 @@ TEST_P(AtlasCorpus, ValidWithoutFlip) {
   if (std::string(GetParam()) == "qf_stanford_bunny_holes_4k") {
     EXPECT_GT(A.maps.boundingSquare, 0u);  // open patches that are not rectangles: no flip either
   }
-  EXPECT_GT(A.packing.utilization(), 0.3);
+  // The budget fills the largest power-of-two atlas of at most N_T texels (2^18: 512 x 512).
+  EXPECT_EQ(A.fill.mode, AtlasFillMode::Budget);
+  EXPECT_EQ(A.width(), 512u);
+  EXPECT_EQ(A.height(), 512u);
+  EXPECT_FALSE(A.fill.fallback);
+  EXPECT_LE(A.fill.rounds, o.fill.maxRounds);
+  EXPECT_GE(A.packing.utilization(), 0.8);
   EXPECT_GE(A.stats.r10, 0.0);
   EXPECT_LE(A.stats.r10, 1.0);
   EXPECT_GE(A.stats.r90, 1.0);
@@ -313,6 +426,49 @@ TEST(AtlasCli, MipLevelOneReportsTheLevelZeroAtlas) {
   auto near = [](double x, double y) { return std::abs(x - y) <= 1e-9 * std::max(1.0, std::abs(y)); };
   EXPECT_TRUE(near(m["mips_mean"].get<double>(), r["mips_mean"].get<double>()));
   EXPECT_TRUE(near(m["R_p90"].get<double>(), r["r_p90"].get<double>()));
+  fs::remove_all(dir);
+}
+
+// `--atlas 1000x700` on spot: exactly that (non-power-of-two) atlas, filled, and the report agrees
+// with uvmetrics.py given that size (distortion in texel space of a non-square atlas); bad sizes
+// and an impossible --max-size exit 1.
+TEST(AtlasCli, FixedAtlasSizeIsFilledAndBadSizesExitOne) {
+  namespace fs = std::filesystem;
+  const fs::path mesh = fs::path(RA_SHARED_DIR) / "corpus" / "spot_quadrangulated.obj";
+  const fs::path checker = fs::path(RA_SHARED_DIR) / "tools" / "uvmetrics.py";
+  if (!fs::exists(mesh) || !fs::exists(checker)) GTEST_SKIP() << "no corpus mesh or checker";
+  if (!fs::exists("/usr/bin/python3")) GTEST_SKIP() << "no /usr/bin/python3";
+  const fs::path dir = fs::temp_directory_path() / "rectatlas_test_atlas_cli_fixed";
+  fs::create_directories(dir);
+  const fs::path obj = dir / "spot.obj", report = dir / "spot.json", metrics = dir / "metrics.json";
+  const std::string base = std::string("'") + RA_CLI + "' atlas '" + mesh.string() + "' -o '" +
+                           obj.string() + "' --report '" + report.string() + "' ";
+  const std::string run = base + "--atlas 1000x700";
+  ASSERT_EQ(std::system(run.c_str()), 0) << run;
+  const nlohmann::json r = readJson(report);
+  EXPECT_TRUE(r["atlas_valid"].get<bool>());
+  const nlohmann::json& a = r["atlas"];
+  EXPECT_EQ(a["width"].get<int>(), 1000);
+  EXPECT_EQ(a["height"].get<int>(), 700);
+  EXPECT_EQ(a["fill"]["mode"].get<std::string>(), "fixed");
+  EXPECT_GE(a["utilization"].get<double>(), 0.8);
+  EXPECT_LE(a["fill"]["rounds"].get<int>(), 10);
+  const std::string check = "/usr/bin/python3 '" + checker.string() + "' '" + obj.string() +
+                            "' --texture-size 1000x700 --res 512 --overlap-res 1024 --out '" +
+                            metrics.string() + "' >/dev/null";
+  ASSERT_EQ(std::system(check.c_str()), 0) << check;
+  const nlohmann::json m = readJson(metrics);
+  EXPECT_EQ(m["flipped"].get<int>(), 0);
+  EXPECT_EQ(m["overlap_texels"].get<int>(), r["overlap_texels"].get<int>());
+  auto near = [](double x, double y) { return std::abs(x - y) <= 1e-9 * std::max(1.0, std::abs(y)); };
+  EXPECT_TRUE(near(m["mips_mean"].get<double>(), r["mips_mean"].get<double>()));
+  EXPECT_TRUE(near(m["R_p10"].get<double>(), r["r_p10"].get<double>()));
+  for (const char* bad : {"--atlas 0x512", "--atlas 40000x512", "--atlas 512", "--max-size 4",
+                          "--atlas 512x512 --texels 1000"}) {
+    const std::string failing = base + bad + " 2>/dev/null";
+    const int status = std::system(failing.c_str());
+    EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 1) << bad;
+  }
   fs::remove_all(dir);
 }
 

@@ -47,11 +47,59 @@
 
 namespace rectatlas::core {
 
+// The texel scale that fills the atlas (§5 packing; issue 4: "--atlas WxH fixes the size and
+// scales the texel budget to fill it; --max-size bounds it").
+//
+// Three modes:
+// - Scale: targets.texelsPerUnit > 0 and no fixed size: that scale, packed into the smallest
+//   atlas of packing's shape (powers of two, aspect <= maxAspect, sides <= maxSize).
+// - Budget (the default): targets.texels = N_T means "an atlas of at most N_T level-0 texels".
+//   The target atlas is the largest of packing's shape with area <= N_T (powers of two: the
+//   largest 2^a x 2^b, |a - b| <= log2 maxAspect, sides <= maxSize; wider first on ties).
+// - Fixed: width x height > 0 (level 0, any integers, multiples of 2^l): exactly that atlas.
+// Budget and fixed fill their target atlas: solve the sizes at a scale (first round
+// sqrt(fillTarget * W H / area)), pack into the target (at level l: W / 2^l x H / 2^l), and, when
+// the rectangles do not fit or cover less than goodEnough of it, re-solve at a new scale: the
+// measured rectangles (m+1) x (n+1) scaled by r, (m r + 1)(n r + 1), are solved for a total of
+// fillTarget x the atlas area and for their longest and shortest sides to fit the atlas' sides;
+// the scale is bracketed between the largest one that fitted and the smallest one that did not
+// (the geometric mean when the model leaves the bracket). At most maxRounds solves; the fitting
+// round of most patch texels wins. When none fits and no larger atlas is allowed (fixed, or a
+// budget atlas already at maxSize), shrink further (up to maxRounds more rounds) and throw
+// SolverError if still nothing fits (at once when even the minimum sizes, every half-arc 1
+// texel, do not fit); budget otherwise packs the last round (the only one when the minimum
+// sizes do not fit the budget) into the smallest larger atlas (counted: AtlasFillReport::fallback).
+struct AtlasFillOptions {
+  uint32_t width = 0, height = 0;  // level-0 atlas to fill (--atlas WxH); 0 x 0: budget mode
+  uint32_t maxRounds = 5;          // solves at most (>= 1)
+  double fillTarget = 0.97;        // patch texels aimed at, as a fraction of the atlas
+  double goodEnough = 0.90;        // a fitting round covering this fraction stops the rounds
+};
+
 struct AtlasOptions {
   sizing::TargetOptions targets;       // texel scale and MIP level (§4.1, §5)
   sizing::SizeOptions sizes;           // integer sizes and relaxations (§4.2-4.4)
   param::RectangleMapOptions param;    // texelsPerUnit is set from the sizing scale
-  pack::PackOptions packing;           // §5
+  pack::PackOptions packing;           // §5; maxSize is a level-0 side
+  AtlasFillOptions fill;
+};
+
+enum class AtlasFillMode : uint8_t { Scale = 0, Budget = 1, Fixed = 2 };
+const char* toString(AtlasFillMode mode);
+
+struct AtlasFillRound {
+  double texelsPerUnit = 0;  // level 0
+  uint64_t patchTexels = 0;  // sum of (m+1)(n+1) at level l
+  bool packed = false;       // fitted the target atlas
+};
+
+struct AtlasFillReport {
+  AtlasFillMode mode = AtlasFillMode::Budget;
+  uint32_t rounds = 0;                       // sizing solves (1 in scale mode)
+  uint32_t targetWidth = 0, targetHeight = 0;  // level-0 atlas aimed at (0 in scale mode)
+  bool fallback = false;   // budget mode: no round fitted, packed into a larger atlas
+  double seconds = 0;      // all rounds (sizing, parametrization, packing)
+  std::vector<AtlasFillRound> history;  // per round, in order
 };
 
 struct AtlasStatistics {
@@ -81,6 +129,7 @@ struct AtlasResult {
   pack::PackResult packing;
   std::vector<Vec2d> uv;              // per local vertex of maps: atlas texture coordinates
   AtlasStatistics stats;
+  AtlasFillReport fill;
   uint32_t mipLevel = 0;              // l: sizes solved and packed at level l (§5)
   double seconds = 0, packSeconds = 0;
 
@@ -105,15 +154,18 @@ struct AtlasResult {
   std::string validate() const;
 };
 
-// \pre layout.validate() is empty. \throw InvalidInput for scale options out of range,
-// SolverError when packing cannot place the rectangles within packing.maxSize.
+// \pre layout.validate() is empty. \throw InvalidInput for scale options out of range (a fixed
+// size of zero, above packing.maxSize, or not a multiple of 2^l; a fixed size together with
+// targets.texelsPerUnit), SolverError when the rectangles cannot be placed: within
+// packing.maxSize, or in the fixed atlas even at the minimum sizes (each half-arc 1 texel).
 AtlasResult computeAtlas(const LayoutResult& layout, const AtlasOptions& options = {});
 
 // The report's atlas part: flipped, overlap_texels (level-0 texels claimed by two patch
 // rectangles), atlas {width, height (level 0), mip_level, level_width, level_height (the packing
 // at level l), utilization, packing_utilization},
 // R10, R90, R_median, r_p10, r_p90, mips_mean, mips_p90, visible_cut_ratio, patches by map kind,
-// solver {status, relaxed_arcs, seconds}, seconds per stage.
+// solver {status, relaxed_arcs, seconds}, seconds per stage, atlas.fill {mode, rounds,
+// target_width, target_height, fallback, seconds}.
 nlohmann::json atlasReportJson(const AtlasResult& atlas);
 
 }  // namespace rectatlas::core
