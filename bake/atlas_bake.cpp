@@ -1,0 +1,247 @@
+// The GMCG atlas as the bake's input: triangles, normals, level-0 texel-centre UVs, patch
+// rectangles and the texel copies of every kept arc (atlas_bake.h; paper §4.2-4.3, §5, Fig. 13).
+#include "rectatlas/bake/atlas_bake.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "rectatlas/core/check.h"
+
+namespace rectatlas::bake {
+
+namespace {
+
+// One half-arc as its patch sees it: side `side` of patch `patch`, the interval
+// [offset, offset + length] of that side (level-l texels, side order).
+struct HalfArc {
+  uint32_t patch = 0, side = 0;
+  int32_t offset = 0, length = 0;
+  bool reversed = false;  // the side runs against the arc's direction
+  uint32_t firstHalfedge = 0, edges = 0;  // its loop halfedges (PatchLayout::loopHalfedges)
+};
+
+// Side-vertex positions along kept arcs are snapped to multiples of the float spacing at the
+// image's largest coordinate, 2^(e - 23) level-0 texels for a side below 2^e (atlas_bake.h).
+double snapStep0(uint32_t width, uint32_t height) {
+  int e = 0;
+  while ((1u << e) < std::max(width, height)) ++e;
+  return std::ldexp(1.0, e - 23);
+}
+
+class AtlasTexels {
+ public:
+  explicit AtlasTexels(const core::AtlasResult& A)
+      : A_(A), scale_(double(A.levelScale())), width_(A.width()), height_(A.height()) {}
+
+  // The level-0 texel at patch coordinates (s, t) of patch p (level-l units, before rotation);
+  // (s, t) must be a level-0 texel centre inside the patch's rectangle.
+  uint32_t texel(uint32_t p, double s, double t) const {
+    const glm::dvec2 q = point(p, s, t);
+    const double i = std::round(q.x), j = std::round(q.y);
+    RA_CHECK(std::abs(q.x - i) < 1e-6 && std::abs(q.y - j) < 1e-6);
+    RA_CHECK(i >= 0 && j >= 0 && i < width_ && j < height_);
+    return uint32_t(j) * width_ + uint32_t(i);
+  }
+
+  // Level-0 texel-centre coordinates (row 0 at the top) of patch coordinates (s, t).
+  glm::dvec2 point(uint32_t p, double s, double t) const {
+    const core::pack::Placement& at = A_.packing.placements[p];
+    const core::param::PatchMap& P = A_.maps.patches[p];
+    const double s2 = at.rotated ? double(P.n) - t : s, t2 = at.rotated ? s : t;
+    const double x = scale_ * (at.x + 0.5 + s2) - 0.5, y = scale_ * (at.y + 0.5 + t2) - 0.5;
+    return {x, double(height_) - 1 - y};
+  }
+
+  PatchRect rect(uint32_t p) const {
+    const core::AtlasRect r = A_.patchRect0(p);  // lower-left texel, y up
+    return {r.x, height_ - r.y - r.h, r.w, r.h};
+  }
+
+ private:
+  const core::AtlasResult& A_;
+  double scale_;
+  uint32_t width_, height_;
+};
+
+}  // namespace
+
+BakeAtlas bakeAtlasOf(const core::LayoutResult& layout, const core::AtlasResult& A,
+                      AtlasBakeReport* report) {
+  const uint32_t mipLevel = A.mipLevel;
+  RA_CHECK_LT(mipLevel, 16u);
+  const core::HalfedgeMesh& mesh = layout.layoutMesh.mesh();
+  const core::layout::PatchLayout& L = layout.patches;
+  const core::param::RectangleMaps& maps = A.maps;
+  RA_CHECK_EQ(maps.patches.size(), L.patches.size());
+  RA_CHECK_EQ(A.packing.placements.size(), L.patches.size());
+  const uint32_t S = 1u << mipLevel;
+  BakeAtlas atlas;
+  atlas.mipLevel = mipLevel;
+  atlas.width = A.width();
+  atlas.height = A.height();
+  const AtlasTexels texels(A);
+
+  // Triangles, positions, smooth normals, UVs.
+  atlas.positions.reserve(mesh.vertexCount());
+  for (const core::Vec3d& p : mesh.positions())
+    atlas.positions.emplace_back(float(p.x), float(p.y), float(p.z));
+  atlas.triangles.reserve(maps.triangles.size());
+  for (const auto& tri : maps.triangles)
+    atlas.triangles.push_back({maps.vertexOf[tri[0]], maps.vertexOf[tri[1]], maps.vertexOf[tri[2]]});
+  const std::vector<glm::vec3> normals = vertexNormals(atlas.positions, atlas.triangles);
+  atlas.trianglePatch.assign(maps.triangles.size(), kNoPatch);
+  for (uint32_t p = 0; p < maps.patches.size(); ++p) {
+    const core::param::PatchMap& P = maps.patches[p];
+    for (uint32_t t = P.firstTriangle; t < P.firstTriangle + P.triangleCount; ++t) atlas.trianglePatch[t] = p;
+    atlas.patches.push_back(texels.rect(p));
+  }
+  // UVs from the patch coordinates (the same point as the atlas's normalized UVs, but exact for
+  // corners and T-nodes, whose patch coordinates are integers).
+  std::vector<glm::vec2> localUv(maps.uv.size());
+  for (uint32_t p = 0; p < maps.patches.size(); ++p) {
+    const core::param::PatchMap& P = maps.patches[p];
+    for (uint32_t i = P.firstVertex; i < P.firstVertex + P.vertexCount; ++i)
+      localUv[i] = glm::vec2(texels.point(p, maps.uv[i].x, maps.uv[i].y));
+  }
+
+  AtlasBakeReport R;
+  // Half-arcs by side and arc.
+  std::vector<HalfArc> halfArcs(L.sideArcs.size());
+  std::vector<std::vector<uint32_t>> arcHalfArcs(L.arcs.size());
+  for (uint32_t p = 0; p < L.patches.size(); ++p) {
+    const core::layout::Patch& patch = L.patches[p];
+    for (uint32_t s = 0; s < patch.sideCount; ++s) {
+      const core::layout::PatchSide& side = L.sides[patch.firstSide + s];
+      int32_t offset = 0;
+      uint32_t k = side.first;
+      for (uint32_t i = side.firstArc; i < side.firstArc + side.arcCount; ++i) {
+        const uint32_t edges = L.arcs[L.sideArcs[i] / 2].count;
+        halfArcs[i] = {p, s, offset, A.sizes.length[i], (L.sideArcs[i] & 1u) != 0, k, edges};
+        offset += A.sizes.length[i];
+        k += edges;
+        arcHalfArcs[L.sideArcs[i] / 2].push_back(i);
+      }
+    }
+  }
+  std::vector<uint8_t> kept(L.arcs.size(), 0);
+  for (size_t c = 0; c < A.problem.arcConstraints.size(); ++c) {
+    const core::sizing::ArcConstraint& constraint = A.problem.arcConstraints[c];
+    if (constraint.arc < kept.size() && constraint.multiplier == 1 &&
+        A.sizes.drop[c] == core::sizing::ArcDrop::Kept)
+      kept[constraint.arc] = 1;
+  }
+
+  // Patch coordinates of a point at side parameter q and inward distance e (level-l units).
+  const auto patchPoint = [&](const HalfArc& h, double q, double e, double& s, double& t) {
+    const core::param::PatchMap& P = maps.patches[h.patch];
+    const double cornerS[4] = {0, double(P.m), double(P.m), 0};
+    const double cornerT[4] = {0, 0, double(P.n), double(P.n)};
+    const int dirS[4] = {1, 0, -1, 0}, dirT[4] = {0, 1, 0, -1};
+    // Inward = the side direction turned by +90 degrees (the patch is on the side's left).
+    s = cornerS[h.side] + dirS[h.side] * q - dirT[h.side] * e;
+    t = cornerT[h.side] + dirT[h.side] * q + dirS[h.side] * e;
+  };
+  // The texel of half-arc h at arc position a (of n positions) and inward offset e.
+  const auto texelOn = [&](const HalfArc& h, uint32_t a, uint32_t n, double e) {
+    const uint32_t k = h.reversed ? n - 1 - a : a;
+    const double q = mipLevel == 0 ? double(h.offset + int32_t(k)) : h.offset + (k + 0.5) / S;
+    double s = 0, t = 0;
+    patchPoint(h, q, e, s, t);
+    return texels.texel(h.patch, s, t);
+  };
+
+  // The local vertex at the tail of loop halfedge k (the patch's face is on its left).
+  const auto localOfTail = [&](uint32_t k) {
+    const core::HalfedgeId h(L.loopHalfedges[k]);
+    const core::FaceId f = mesh.face(h);
+    uint32_t c = 0;
+    for (core::HalfedgeId g = mesh.halfedge(f); g != h; g = mesh.next(g)) ++c;
+    RA_CHECK_LT(c, 4u);
+    return maps.faceCornerVertex[f.idx][c];
+  };
+  // Side parameter of patch coordinates on side `side` of a m x n patch.
+  const auto sideParam = [&](const HalfArc& h, core::Vec2d st) {
+    const core::param::PatchMap& P = maps.patches[h.patch];
+    const double q[4] = {st.x, st.y, P.m - st.x, P.n - st.y};
+    return q[h.side];
+  };
+  // Kept arc: the vertices inside it get positions along it that are exact mirror images on the
+  // two sides (odd multiples of the float spacing, atlas_bake.h), so a lookup at one 3D point of
+  // the cut reads the same sub-texel position on both sides.
+  const double step = snapStep0(atlas.width, atlas.height) / S;  // level-l units
+  const auto mirrorArcVertices = [&](const HalfArc& ha, const HalfArc& hb) {
+    for (uint32_t j = 1; j < ha.edges; ++j) {
+      const uint32_t va = localOfTail(ha.firstHalfedge + j);
+      const uint32_t vb = localOfTail(hb.firstHalfedge + hb.edges - j);
+      RA_CHECK_EQ(maps.vertexOf[va], maps.vertexOf[vb]);
+      const double r = sideParam(ha, maps.uv[va]) - ha.offset;
+      // The nearest ODD multiple of the step: strictly inside the arc, and with a node at one end
+      // of an edge no lookup at the edge's sample points (t = (i + 1/2) / n) is a sub-texel tie.
+      const double snapped = (2 * std::round((r / step - 1) / 2) + 1) * step;
+      RA_CHECK(snapped > 0 && snapped < ha.length);
+      double s = 0, t = 0;
+      patchPoint(ha, ha.offset + snapped, 0, s, t);
+      localUv[va] = glm::vec2(texels.point(ha.patch, s, t));
+      patchPoint(hb, hb.offset + (ha.length - snapped), 0, s, t);
+      localUv[vb] = glm::vec2(texels.point(hb.patch, s, t));
+      ++R.snappedVertices;
+    }
+  };
+
+  for (uint32_t arc = 0; arc < L.arcs.size(); ++arc) {
+    const core::layout::Arc& a = L.arcs[arc];
+    if (a.count == 0) continue;
+    if (mesh.isBoundary(core::HalfedgeMesh::edge(core::HalfedgeId(L.arcHalfedges[a.first])))) continue;
+    const std::vector<uint32_t>& halves = arcHalfArcs[arc];
+    if (halves.size() != 2) {  // cannot happen on a valid layout; counted, visible
+      ++R.unpairedArcs;
+      if (!halves.empty()) {
+        const uint32_t p = halfArcs[halves[0]].patch;
+        atlas.cuts.push_back({CutKind::kVisible, p, p, {}, {}});
+      }
+      continue;
+    }
+    const HalfArc& ha = halfArcs[halves[0]];
+    const HalfArc& hb = halfArcs[halves[1]];
+    Cut cut{CutKind::kVisible, ha.patch, hb.patch, {}, {}};
+    const bool rectangles = maps.patches[ha.patch].kind == core::param::PatchMapKind::Rectangle &&
+                            maps.patches[hb.patch].kind == core::param::PatchMapKind::Rectangle &&
+                            ha.side < 4 && hb.side < 4;
+    if (kept[arc] && rectangles && ha.length != hb.length) ++R.lengthMismatches;
+    if (kept[arc] && rectangles && ha.length == hb.length) {
+      cut.kind = CutKind::kInvisibleX1;
+      RA_CHECK_EQ(ha.edges, hb.edges);
+      mirrorArcVertices(ha, hb);
+      if (mipLevel == 0) {
+        const uint32_t n = uint32_t(ha.length) + 1;
+        for (uint32_t k = 0; k < n; ++k) cut.copies.push_back({texelOn(ha, k, n, 0), texelOn(hb, k, n, 0)});
+      } else {
+        const uint32_t n = uint32_t(ha.length) * S;
+        for (uint32_t k = 0; k < n; ++k)
+          for (uint32_t d = 0; d < S / 2; ++d) {
+            const double e = (d + 0.5) / S;
+            cut.copies.push_back({texelOn(ha, k, n, -e), texelOn(hb, k, n, e)});
+            cut.copies.push_back({texelOn(ha, k, n, e), texelOn(hb, k, n, -e)});
+          }
+      }
+      R.copies += uint32_t(cut.copies.size());
+      ++R.x1Cuts;
+    } else {
+      ++R.visibleCuts;
+    }
+    atlas.cuts.push_back(std::move(cut));
+  }
+  atlas.cornerUvs.reserve(3 * maps.triangles.size());
+  atlas.cornerNormals.reserve(3 * maps.triangles.size());
+  for (uint32_t t = 0; t < maps.triangles.size(); ++t)
+    for (int k = 0; k < 3; ++k) {
+      atlas.cornerUvs.push_back(localUv[maps.triangles[t][k]]);
+      atlas.cornerNormals.push_back(normals[atlas.triangles[t][k]]);
+    }
+  if (report) *report = R;
+  RA_CHECK_EQ(atlas.validate(), std::string());
+  return atlas;
+}
+
+
+}  // namespace rectatlas::bake

@@ -1,0 +1,96 @@
+// The GMCG atlas (core/atlas.h: sizing §4, parametrization and packing §5) as the input of the
+// bake (texel_grid.h): triangles, positions, smooth normals, texel-centre UVs at MIP level 0, one
+// texel rectangle per patch and one Cut per interior layout arc, with the texel copies that make
+// the cuts whose arc constraint was kept invisible (§4.2-4.3, Fig. 13).
+//
+// Triangles are the atlas's (each layout face split once by RectangleMaps::faceDiagonal), in
+// RectangleMaps::triangles order, over the layout mesh's vertices. Corner normals: one
+// area-weighted normal per layout vertex (vertexNormals), shared by every copy of the vertex, so
+// both sides of a cut interpolate the same normal along it. UV of local vertex i:
+// (u W - 0.5, (1 - v) H - 0.5) with W x H the level-0 image (row 0 at the top), except the
+// vertices inside kept arcs: the parametrization puts them at the same 3D arc length on both
+// sides, but computed from opposite ends and rounded to float at different magnitudes, so a
+// lookup at one 3D point would read sub-texel positions a few 1e-6 texels apart (enough to change
+// an 8-bit bilinear fraction). Their position along the arc is snapped to the nearest ODD
+// multiple of g = the float spacing at the image's size (2^(e - 23) level-0 texels for sides up to
+// 2^e, so 2^-13 at 1024; monotone, so no two vertices swap) and the other side gets the exact
+// mirror image: both float UVs are exact and mirror each other to the bit. Odd multiples because
+// of sub-texel ties: a lookup whose 8-bit fraction is exactly k + 1/2 rounds to k + 1 on one side
+// and to 256 - k on the other in a round-half-away filter (1/256 of a texel step). On an edge from
+// a node (integer) to such a vertex, the point at t = (2i + 1) / (2n) has 512 x = even +
+// odd / (n 2^(q - 8)) with g = 2^-q, q >= 9 (sides up to 16384): never the odd integer of a tie. Between two inside
+// vertices ties remain possible (rare).
+//
+// MIP level l (§5 last paragraph; DESIGN.md "sizes are solved at level l and scaled by 2^l").
+// Let S = 2^l. The level-0 image is S times the level-l packing in each dimension, patch p's
+// level-0 rectangle is S times its placement ((m+1) S x (n+1) S texels) and a patch point
+// (s', t') (level-l units, after the packer's rotation) sits at level-0 texel-centre coordinates
+// (S (x + 0.5 + s') - 0.5, S (y + 0.5 + t') - 0.5). For l = 0 the patch boundary runs through the
+// centres of the rectangle's outermost texels. For l >= 1 it runs along level-0 texel EDGES, with
+// P = S / 2 layers of padding texels outside it (no triangle covers them) on every side.
+//
+// Copies of a kept arc (kind x1). The two half-arcs have the same integer length L (level l) and
+// run in opposite directions (sides run counter-clockwise, patch on their left); texels are paired
+// by their position along the ARC, so A's k-th texel from its side's start pairs with B's k-th
+// from the other end.
+//  - l = 0: the L + 1 texels on each half-arc (nodes included): A's boundary texel at arc position
+//    k and B's are copies of one 3D point.
+//  - l >= 1: along the arc, L S level-0 texel columns per side; across it, layer d = 0 .. P - 1
+//    counted from the boundary. The d-th padding layer outside A copies B's d-th layer inside, and
+//    B's d-th padding layer copies A's d-th layer inside: pad_A(k, d) = in_B(k, d),
+//    pad_B(k, d) = in_A(k, d). Inside texels are covered, so each group of copies is baked once at
+//    its covered texel and the padding takes its value (computeTexelSamples, finishTexels).
+// Why every MIP level 0..l is then continuous across the cut (box filter, level j texel = mean of
+// its 2 x 2 level-(j-1) texels; the image, every rectangle and every half-arc start are aligned to
+// S = 2^l level-0 texels, the boundary sits P = 2^(l-1) texels inside the rectangle):
+//  - level j <= l - 1: 2^j divides P and L S, so level-j blocks never straddle the boundary nor a
+//    half-arc's end, and the pairing (k -> k or L S - 1 - k, d -> d) maps blocks onto blocks. A's
+//    level-j padding layer d' (< P / 2^j) is the mean of the same values as B's inside layer d':
+//    the same relation with P / 2^j layers. A bilinear lookup at a point on the cut (on a texel
+//    edge) weighs A's nearest inside and padding layers 1/2 each, and from B the same two values.
+//  - level j = l: the boundary passes through level-l texel centres; A's boundary texel at arc
+//    position k' (1 <= k' <= L - 1) averages P padding layers (= in_B) and P inside layers
+//    (= pad_B) over S columns: the same values as B's boundary texel at k'. An x1 copy at level l,
+//    like level 0 at l = 0.
+//  - l = 1 (S = 2, P = 1): level 0 pad_A = in_B (one layer); level 1: A's boundary texel is
+//    {in_B(2k'-1), in_B(2k'), in_A(2k'-1), in_A(2k')}, B's {in_A(...), in_B(...)}: equal sets.
+//  - l = 2 (S = 4, P = 2): level 0 two layers; level 1: A's padding (one level-1 layer) averages
+//    pad_A layers {0, 1} = in_B layers {0, 1} = B's level-1 inside layer 0; level 2: 4 x 4 blocks
+//    of 2 padding + 2 inside layers on each side, equal sets.
+//  Equal sets give bit-identical means when the filter's sum does not depend on the order (tests
+//  sort the four values); a fixed-order GPU filter agrees to float rounding. Above level l no
+//  claim: blocks straddle patches.
+// Corners and T-nodes: the padding square outside a patch corner and (at level l) the node texels
+// belong to more than two patches (or to a visible cut) and have no well-defined partner: they get
+// no copy; dilation fills them (bake_image.h). At l = 0 the node texels themselves are copied
+// (every patch's texel at a node is that node's 3D point).
+//
+// Visible cuts (interior arcs whose constraint sizing dropped, §4.4, or that have none: arcs of
+// non-rectangular patches) list no relation; patchA / patchB are the patches of its two half-arcs.
+// No x2 cut exists: patch splitting (§4.3) is not implemented. Arcs on the mesh boundary are no
+// cut.
+#pragma once
+
+#include <cstdint>
+
+#include "rectatlas/bake/texel_grid.h"
+#include "rectatlas/core/atlas.h"
+#include "rectatlas/core/layout.h"
+
+namespace rectatlas::bake {
+
+struct AtlasBakeReport {
+  uint32_t x1Cuts = 0, visibleCuts = 0;
+  uint32_t copies = 0;             // texel pairs over all x1 cuts
+  uint32_t unpairedArcs = 0;       // interior arcs without exactly two half-arcs (a visible cut
+                                   // when they have one; not in visibleCuts)
+  uint32_t lengthMismatches = 0;   // kept arcs whose half-arcs differ in length (visible, counted)
+  uint32_t snappedVertices = 0;    // vertices inside kept arcs given mirrored positions (below)
+};
+
+// At the atlas's MIP level (AtlasResult::mipLevel): level-0 image atlas.width() x height().
+// \pre layout.validate() and atlas.validate() are empty. The result passes validate().
+BakeAtlas bakeAtlasOf(const core::LayoutResult& layout, const core::AtlasResult& atlas,
+                      AtlasBakeReport* report = nullptr);
+
+}  // namespace rectatlas::bake

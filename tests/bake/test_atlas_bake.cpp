@@ -1,0 +1,370 @@
+// The GMCG atlas as the bake's input (atlas_bake.h; paper §4-5, Fig. 13) on real atlases: a
+// subdivided cube (exact cut and copy counts) and spot's control mesh at MIP levels 0, 1, 2.
+// Invariants: validate() is empty; every kept interior arc is an x1 cut with (L + 1) copies at
+// l = 0 and L 2^l x 2^l at l >= 1, every other interior arc a visible cut; at l = 0 the two texels
+// of a copy are one 3D point; a baked smooth function is bit-identical across every copy at every
+// MIP level 0..l of an order-independent 2 x 2 box chain. Must-fail: a moved copy texel, one
+// changed texel value, and the bake without the cut relations are all detected. The seam check
+// (seam_check.h) passes with 0 code difference on every x1 seam edge at l = 0.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <memory>
+
+#include "../mesh_builders.h"
+#include "rectatlas/bake/atlas_bake.h"
+#include "rectatlas/bake/atlas_json.h"
+#include "rectatlas/bake/bake_image.h"
+#include "rectatlas/bake/image_io.h"
+#include "rectatlas/bake/seam_check.h"
+#include "rectatlas/bake/texel_samples.h"
+#include "rectatlas/core/halfedge_mesh.h"
+#include "rectatlas/core/io.h"
+#include "rectatlas/core/layout.h"
+
+namespace rectatlas::bake {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Built {
+  core::HalfedgeMesh mesh;
+  core::LayoutResult layout;
+  core::AtlasResult atlas;
+  BakeAtlas bake;
+  AtlasBakeReport report;
+};
+
+std::unique_ptr<Built> build(const core::PolygonSoup& soup, core::AtlasOptions options) {
+  auto b = std::make_unique<Built>();
+  b->mesh = core::HalfedgeMesh::build(soup);
+  b->layout = core::computeLayout(b->mesh);
+  EXPECT_EQ(b->layout.validate(), "");
+  b->atlas = core::computeAtlas(b->layout, options);
+  EXPECT_EQ(b->atlas.validate(), "");
+  b->bake = bakeAtlasOf(b->layout, b->atlas, &b->report);
+  return b;
+}
+
+core::AtlasOptions perUnit(double texelsPerUnit, uint32_t mipLevel) {
+  core::AtlasOptions o;
+  o.targets.texelsPerUnit = texelsPerUnit;
+  o.targets.mipLevel = mipLevel;
+  return o;
+}
+
+core::AtlasOptions texels(double count, uint32_t mipLevel) {
+  core::AtlasOptions o;
+  o.targets.texels = count;
+  o.targets.mipLevel = mipLevel;
+  return o;
+}
+
+core::PolygonSoup spot() { return core::readMesh(std::string(RA_SOURCE_DIR) + "/scenes/spot_control_mesh.obj"); }
+
+// Interior arcs, those whose arc constraint sizing kept, and the copies those should give
+// ((L + 1) at l = 0, L 2^l x 2^l at l >= 1, with L the kept half-arc length), from the layout and
+// the sizing alone.
+struct ArcCounts {
+  uint32_t interior = 0, kept = 0;
+  uint64_t copies = 0;
+};
+
+ArcCounts arcCounts(const Built& b, uint32_t mipLevel) {
+  const core::HalfedgeMesh& mesh = b.layout.layoutMesh.mesh();
+  const auto& L = b.layout.patches;
+  const uint32_t S = 1u << mipLevel;
+  std::vector<int32_t> keptLength(L.arcs.size(), 0);
+  for (size_t c = 0; c < b.atlas.problem.arcConstraints.size(); ++c)
+    if (b.atlas.sizes.drop[c] == core::sizing::ArcDrop::Kept)
+      keptLength[b.atlas.problem.arcConstraints[c].arc] = b.atlas.sizes.length[b.atlas.problem.arcConstraints[c].a];
+  ArcCounts n;
+  for (uint32_t a = 0; a < L.arcs.size(); ++a) {
+    if (mesh.isBoundary(core::HalfedgeMesh::edge(core::HalfedgeId(L.arcHalfedges[L.arcs[a].first])))) continue;
+    ++n.interior;
+    if (keptLength[a] == 0) continue;
+    ++n.kept;
+    n.copies += mipLevel == 0 ? uint64_t(keptLength[a]) + 1 : uint64_t(keptLength[a]) * S * S;
+  }
+  return n;
+}
+
+void signal(const glm::vec3& p, const glm::vec3& n, float* out) {
+  out[0] = 0.5f + 0.4f * std::sin(2.1f * p.x + 0.7f * p.y * p.z) * std::cos(1.3f * p.z);
+  out[1] = 0.5f + 0.45f * n.x * std::cos(1.7f * p.y);
+}
+
+// The box chain, each texel the mean of its 2 x 2 block summed in sorted order (independent of
+// the block's orientation, so equal sets of values give bit-identical means).
+std::vector<Image> mipChain(const Image& level0, uint32_t levels) {
+  std::vector<Image> chain{level0};
+  for (uint32_t j = 1; j < levels; ++j) {
+    const Image& f = chain.back();
+    Image c(f.width / 2, f.height / 2, f.channels);
+    for (uint32_t y = 0; y < c.height; ++y)
+      for (uint32_t x = 0; x < c.width; ++x)
+        for (uint32_t ch = 0; ch < c.channels; ++ch) {
+          float v[4] = {f.texel((2 * y) * f.width + 2 * x)[ch], f.texel((2 * y) * f.width + 2 * x + 1)[ch],
+                        f.texel((2 * y + 1) * f.width + 2 * x)[ch], f.texel((2 * y + 1) * f.width + 2 * x + 1)[ch]};
+          std::sort(v, v + 4);
+          c.texel(y * c.width + x)[ch] = ((v[0] + v[1]) + (v[2] + v[3])) * 0.25f;
+        }
+    chain.push_back(std::move(c));
+  }
+  return chain;
+}
+
+// Per MIP level j: how many level-j texel pairs the x1 copies relate completely (all 4^j level-0
+// texels of one block copied into one block of the other side) and how many of those differ.
+struct LevelCheck {
+  std::vector<uint64_t> pairs, mismatches;
+};
+
+LevelCheck checkCopies(const BakeAtlas& atlas, const std::vector<Image>& chain) {
+  LevelCheck r;
+  for (uint32_t j = 0; j < chain.size(); ++j) {
+    const uint32_t w = atlas.width, bw = w >> j;
+    const auto block = [&](uint32_t t) { return uint64_t((t / w) >> j) * bw + ((t % w) >> j); };
+    uint64_t pairs = 0, mismatches = 0;
+    for (const Cut& cut : atlas.cuts) {
+      if (cut.kind != CutKind::kInvisibleX1) continue;
+      std::map<std::pair<uint64_t, uint64_t>, uint32_t> count;
+      for (const TexelCopy& c : cut.copies) ++count[{block(c.a), block(c.b)}];
+      for (const auto& [key, n] : count) {
+        if (n != (1u << (2 * j))) continue;
+        ++pairs;
+        const float* a = chain[j].texel(uint32_t(key.first));
+        const float* b = chain[j].texel(uint32_t(key.second));
+        for (uint32_t ch = 0; ch < chain[j].channels; ++ch)
+          if (a[ch] != b[ch]) {
+            ++mismatches;
+            break;
+          }
+      }
+    }
+    r.pairs.push_back(pairs);
+    r.mismatches.push_back(mismatches);
+  }
+  return r;
+}
+
+// The half-arc length of each x1 cut, from its copy count.
+uint32_t cutLength(const Cut& cut, uint32_t mipLevel) {
+  const uint32_t S = 1u << mipLevel;
+  return mipLevel == 0 ? uint32_t(cut.copies.size()) - 1 : uint32_t(cut.copies.size()) / (S * S);
+}
+
+TEST(AtlasBake, CubeHasTwelveX1CutsWithExactCopyCounts) {
+  // The cube [0,3]^3: six 3 x 3 squares; at 2 texels per unit each patch is 6 x 6 at level l
+  // when the level-0 scale is 2 * 2^l.
+  for (uint32_t l : {0u, 1u, 2u}) {
+    const auto b = build(test::subdividedCube(3), perUnit(2.0 * (1u << l), l));
+    EXPECT_EQ(b->bake.validate(), "");
+    EXPECT_EQ(b->bake.mipLevel, l);
+    EXPECT_EQ(b->bake.patches.size(), 6u);
+    const uint32_t S = 1u << l;
+    for (const PatchRect& r : b->bake.patches) {
+      EXPECT_EQ(r.w, 7 * S);
+      EXPECT_EQ(r.h, 7 * S);
+      EXPECT_EQ(r.x % S, 0u);
+      EXPECT_EQ(r.y % S, 0u);
+    }
+    EXPECT_EQ(b->report.x1Cuts, 12u) << "l = " << l;
+    EXPECT_EQ(b->report.visibleCuts, 0u);
+    EXPECT_EQ(b->report.unpairedArcs + b->report.lengthMismatches, 0u);
+    ASSERT_EQ(b->bake.cuts.size(), 12u);
+    // l = 0: 7 texels per arc; l >= 1: 6 S columns x S / 2 layers x 2 directions.
+    const uint32_t perCut = l == 0 ? 7 : 6 * S * S;
+    for (const Cut& cut : b->bake.cuts) EXPECT_EQ(cut.copies.size(), perCut);
+    EXPECT_EQ(b->report.copies, 12 * perCut);
+    EXPECT_EQ(b->bake.triangleCount(), 6u * 9 * 2);
+  }
+}
+
+TEST(AtlasBake, SpotCutsAreTheKeptAndDroppedInteriorArcs) {
+  for (uint32_t l : {0u, 1u, 2u}) {
+    const auto b = build(spot(), texels(1 << 16, l));
+    EXPECT_EQ(b->bake.validate(), "") << "l = " << l;
+    EXPECT_EQ(b->bake.width, b->atlas.width());
+    EXPECT_EQ(b->bake.height, b->atlas.height());
+    EXPECT_EQ(b->bake.patches.size(), b->layout.patchCount());
+    const ArcCounts n = arcCounts(*b, l);
+    EXPECT_GT(n.kept, 0u);
+    EXPECT_EQ(b->report.x1Cuts, n.kept) << "l = " << l;
+    EXPECT_EQ(b->report.unpairedArcs, 0u);
+    EXPECT_EQ(b->report.lengthMismatches, 0u);
+    EXPECT_EQ(b->report.x1Cuts + b->report.visibleCuts, n.interior);
+    EXPECT_EQ(b->bake.cuts.size(), n.interior);
+    EXPECT_EQ(b->report.copies, n.copies);
+    uint64_t copies = 0;
+    for (const Cut& cut : b->bake.cuts) {
+      EXPECT_NE(cut.patchA, kNoPatch);
+      EXPECT_NE(cut.patchB, kNoPatch);
+      if (cut.kind == CutKind::kVisible) EXPECT_TRUE(cut.copies.empty());
+      else EXPECT_EQ(cut.kind, CutKind::kInvisibleX1);
+      copies += cut.copies.size();
+    }
+    EXPECT_EQ(copies, n.copies);
+  }
+}
+
+// l = 0: both texels of a copy sit on one 3D point (from the samples' positions). Must-fail: a
+// copy moved by one texel along its patch is caught.
+TEST(AtlasBake, X1CopiesAreOneThreeDPoint) {
+  for (const bool cube : {true, false}) {
+    const auto b = cube ? build(test::subdividedCube(3), perUnit(3, 0)) : build(spot(), texels(1 << 16, 0));
+    const TexelSamples s = computeTexelSamples(b->bake);
+    glm::vec3 lo(1e30f), hi(-1e30f);
+    for (const glm::vec3& p : b->bake.positions) lo = glm::min(lo, p), hi = glm::max(hi, p);
+    const float tolerance = 1e-4f * glm::length(hi - lo);
+    const auto far = [&](const TexelCopy& c) {
+      return s.triangle[c.a] == kNoTriangle || s.triangle[c.b] == kNoTriangle ||
+             glm::length(s.position[c.a] - s.position[c.b]) > tolerance;
+    };
+    uint32_t checked = 0, bad = 0;
+    for (const Cut& cut : b->bake.cuts)
+      for (const TexelCopy& c : cut.copies) {
+        ++checked;
+        bad += far(c);
+      }
+    EXPECT_GT(checked, 0u);
+    EXPECT_EQ(bad, 0u) << (cube ? "cube" : "spot");
+    // Must-fail: the first copy of the longest cut, its b texel one step along the cut.
+    const Cut* longest = nullptr;
+    for (const Cut& cut : b->bake.cuts)
+      if (!longest || cut.copies.size() > longest->copies.size()) longest = &cut;
+    ASSERT_NE(longest, nullptr);
+    ASSERT_GE(longest->copies.size(), 3u);
+    const TexelCopy moved{longest->copies[0].a, longest->copies[1].b};
+    EXPECT_TRUE(far(moved)) << "must-fail: a copy one texel off is not one 3D point";
+  }
+}
+
+// A smooth function baked through the relations: bit-identical across every complete copy pair at
+// every MIP level 0..l. Expected pair counts per level (from the cut lengths L, S = 2^l):
+// l = 0: L + 1 per cut; level j < l: 2 (L S / 2^j) (S / 2 / 2^j); level l: L - 1.
+TEST(AtlasBake, BakedCopiesAreBitIdenticalAtEveryMipLevel) {
+  for (const bool cube : {true, false})
+    for (uint32_t l : {0u, 1u, 2u}) {
+      const auto b = cube ? build(test::subdividedCube(3), perUnit(3.0 * (1u << l), l))
+                          : build(spot(), texels(1 << 16, l));
+      const BakeAtlas& atlas = b->bake;
+      const TexelSamples s = computeTexelSamples(atlas);
+      const Image image = bakeSurfaceFunction(atlas, s, 2, signal);
+      const std::vector<Image> chain = mipChain(image, l + 1);
+      const LevelCheck r = checkCopies(atlas, chain);
+      const uint32_t S = 1u << l;
+      for (uint32_t j = 0; j <= l; ++j) {
+        uint64_t expected = 0;
+        for (const Cut& cut : atlas.cuts) {
+          if (cut.kind != CutKind::kInvisibleX1) continue;
+          const uint64_t L = cutLength(cut, l);
+          if (l == 0) expected += L + 1;
+          else if (j < l) expected += 2 * (L * S >> j) * ((S / 2) >> j);
+          else expected += L - 1;
+        }
+        EXPECT_EQ(r.pairs[j], expected) << (cube ? "cube" : "spot") << " l = " << l << " level " << j;
+        EXPECT_EQ(r.mismatches[j], 0u) << (cube ? "cube" : "spot") << " l = " << l << " level " << j;
+      }
+
+      // Must-fail 1: one copied texel changed after the bake.
+      Image broken = image;
+      const Cut* cut = nullptr;
+      for (const Cut& c : atlas.cuts)
+        if (c.kind == CutKind::kInvisibleX1) cut = &c;
+      ASSERT_NE(cut, nullptr);
+      broken.texel(cut->copies[cut->copies.size() / 2].b)[0] += 1.0f / 64;
+      const LevelCheck rb = checkCopies(atlas, mipChain(broken, l + 1));
+      EXPECT_GT(rb.mismatches[0], 0u) << "must-fail: a changed copy";
+      // Must-fail 2 (l >= 1): the same bake without the cut relations leaves the padding to
+      // dilation. (At l = 0 both sides evaluate the function at the same 3D point and may agree
+      // even without relations: the cube's do.)
+      if (l == 0) continue;
+      BakeAtlas plain = atlas;
+      for (Cut& c : plain.cuts) c.copies.clear();
+      const TexelSamples ps = computeTexelSamples(plain);
+      const LevelCheck rp = checkCopies(atlas, mipChain(bakeSurfaceFunction(plain, ps, 2, signal), l + 1));
+      for (uint32_t j = 0; j <= l; ++j)
+        EXPECT_GT(rp.mismatches[j], 0u) << "must-fail: without relations, level " << j;
+    }
+}
+
+// mesh.obj + atlas.json rebuild the same atlas: triangles' patches, cuts and copies.
+TEST(AtlasBake, SpotRoundTripThroughAtlasJson) {
+  for (uint32_t l : {0u, 2u}) {
+    const auto b = build(spot(), texels(1 << 16, l));
+    const fs::path dir = fs::temp_directory_path() / ("rectatlas_test_atlas_bake_rt" + std::to_string(l));
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    core::ObjWriteOptions obj;
+    obj.precision = 0;
+    core::writeObj(atlasSoup(b->bake), (dir / "mesh.obj").string(), obj);
+    writeAtlasJson(describeAtlas(b->bake), "mesh.obj", (dir / "atlas.json").string());
+    const BakeAtlas back = loadAtlas((dir / "atlas.json").string());
+    EXPECT_EQ(back.validate(), "");
+    EXPECT_EQ(back.mipLevel, l);
+    EXPECT_EQ(back.width, b->bake.width);
+    EXPECT_EQ(back.trianglePatch, b->bake.trianglePatch);
+    ASSERT_EQ(back.cuts.size(), b->bake.cuts.size());
+    for (size_t c = 0; c < back.cuts.size(); ++c) {
+      EXPECT_EQ(back.cuts[c].kind, b->bake.cuts[c].kind);
+      EXPECT_EQ(back.cuts[c].patchA, b->bake.cuts[c].patchA);
+      EXPECT_EQ(back.cuts[c].patchB, b->bake.cuts[c].patchB);
+      ASSERT_EQ(back.cuts[c].copies.size(), b->bake.cuts[c].copies.size());
+      for (size_t k = 0; k < back.cuts[c].copies.size(); ++k) {
+        EXPECT_EQ(back.cuts[c].copies[k].a, b->bake.cuts[c].copies[k].a);
+        EXPECT_EQ(back.cuts[c].copies[k].b, b->bake.cuts[c].copies[k].b);
+      }
+    }
+    float maxUv = 0;
+    for (size_t c = 0; c < back.cornerUvs.size(); ++c)
+      maxUv = std::max(maxUv, glm::length(back.cornerUvs[c] - b->bake.cornerUvs[c]));
+    EXPECT_LT(maxUv, 1e-3f);
+  }
+}
+
+}  // namespace
+}  // namespace rectatlas::bake
+
+namespace rectatlas::bake {
+namespace {
+
+// The texture-space seam check (seam_check.h) on the stored 8-bit codes of real-atlas bakes at
+// l = 0: every x1 seam edge passes with 0 difference. (At l >= 1 the corner padding squares have
+// no copy, atlas_bake.h, and lookups within half a texel of a node differ.)
+StoredTexels bake8(const BakeAtlas& atlas) {
+  const TexelSamples s = computeTexelSamples(atlas);
+  const Image image = bakeSurfaceFunction(atlas, s, 2, signal);
+  const std::vector<uint16_t> codes = quantize(image, 255, &s);
+  StoredTexels stored{atlas.width, atlas.height, 2, {}};
+  for (uint16_t c : codes) stored.codes.push_back(uint8_t(c));
+  return stored;
+}
+
+TEST(AtlasBake, RealAtlasBakesPassTheSeamCheck) {
+  for (const bool cube : {true, false}) {
+    const auto b = cube ? build(test::subdividedCube(3), perUnit(3.0, 0)) : build(spot(), texels(1 << 16, 0));
+    const StoredTexels stored = bake8(b->bake);
+    const SeamCheckReport r = checkSeams(b->bake, stored);
+    const KindCheck& x1 = r.kind(CutKind::kInvisibleX1);
+    EXPECT_GT(x1.edges, 0u);
+    EXPECT_EQ(x1.all.max, 0.0) << (cube ? "cube" : "spot") << ": " << r.firstFailure;
+    EXPECT_TRUE(x1.passed) << r.firstFailure;
+    EXPECT_TRUE(r.unmatchedCuts.empty());
+    // Must-fail: one copied texel's stored code changed.
+    StoredTexels broken = stored;
+    const Cut* cut = nullptr;
+    for (const Cut& c : b->bake.cuts)
+      if (c.kind == CutKind::kInvisibleX1) cut = &c;
+    ASSERT_NE(cut, nullptr);
+    uint8_t& code = broken.codes[size_t(cut->copies[cut->copies.size() / 2].b) * 2];
+    code = uint8_t(code < 128 ? code + 20 : code - 20);
+    EXPECT_FALSE(checkSeams(b->bake, broken).kind(CutKind::kInvisibleX1).passed) << "must-fail";
+  }
+}
+
+}  // namespace
+}  // namespace rectatlas::bake
