@@ -11,6 +11,7 @@
 
 #include "rectatlas/core/check.h"
 #include "rectatlas/core/errors.h"
+#include "rectatlas/core/union_find.h"
 
 namespace rectatlas::bake {
 
@@ -90,10 +91,8 @@ uint32_t nearestTexel(const BakeAtlas& atlas, glm::vec2 uv) {
   return atlas.texelIndex(uint32_t(i), uint32_t(j));
 }
 
-}  // namespace
-
-std::vector<SeamEdge> findSeamEdges(const BakeAtlas& atlas) {
-  // Weld vertices by exact position.
+// Every triangle side by welded edge (lo, hi, triangle), sorted.
+std::vector<EdgeSide> sortedSides(const BakeAtlas& atlas) {
   std::map<std::array<float, 3>, uint32_t> firstOf;
   std::vector<uint32_t> weld(atlas.positions.size());
   for (uint32_t v = 0; v < atlas.positions.size(); ++v) {
@@ -110,6 +109,33 @@ std::vector<SeamEdge> findSeamEdges(const BakeAtlas& atlas) {
       sides.push_back(a < b ? EdgeSide{a, b, t, ca, cb} : EdgeSide{b, a, t, cb, ca});
     }
   std::sort(sides.begin(), sides.end());
+  return sides;
+}
+
+constexpr float kSameUv = 1e-4f;  // texels
+
+bool sameUvs(const BakeAtlas& atlas, const EdgeSide& a, const EdgeSide& b) {
+  return std::max(glm::length(atlas.cornerUvs[a.cornerLo] - atlas.cornerUvs[b.cornerLo]),
+                  glm::length(atlas.cornerUvs[a.cornerHi] - atlas.cornerUvs[b.cornerHi])) <= kSameUv;
+}
+
+}  // namespace
+
+std::vector<uint32_t> uvCharts(const BakeAtlas& atlas) {
+  const std::vector<EdgeSide> sides = sortedSides(atlas);
+  core::UnionFind sets(atlas.triangleCount());
+  size_t start = 0;  // the first side of the current edge
+  for (size_t k = 0; k < sides.size(); ++k) {
+    if (k == 0 || sides[k].lo != sides[start].lo || sides[k].hi != sides[start].hi) start = k;
+    else if (sameUvs(atlas, sides[start], sides[k])) sets.unite(sides[start].triangle, sides[k].triangle);
+  }
+  std::vector<uint32_t> chart(atlas.triangleCount());
+  for (uint32_t t = 0; t < atlas.triangleCount(); ++t) chart[t] = sets.find(t);
+  return chart;
+}
+
+std::vector<SeamEdge> findSeamEdges(const BakeAtlas& atlas) {
+  const std::vector<EdgeSide> sides = sortedSides(atlas);
 
   // Cuts by unordered patch pair, and each cut's texels (sorted) for the nearest-texel vote.
   std::map<std::pair<uint32_t, uint32_t>, std::vector<uint32_t>> cutsOf;
@@ -123,7 +149,6 @@ std::vector<SeamEdge> findSeamEdges(const BakeAtlas& atlas) {
   }
 
   std::vector<SeamEdge> edges;
-  constexpr float kSameUv = 1e-4f;  // texels
   for (size_t s = 0; s < sides.size();) {
     size_t e = s;
     while (e < sides.size() && sides[e].lo == sides[s].lo && sides[e].hi == sides[s].hi) ++e;
@@ -135,8 +160,7 @@ std::vector<SeamEdge> findSeamEdges(const BakeAtlas& atlas) {
       edge.triangleA = A.triangle, edge.triangleB = B.triangle;
       edge.uvA0 = atlas.cornerUvs[A.cornerLo], edge.uvA1 = atlas.cornerUvs[A.cornerHi];
       edge.uvB0 = atlas.cornerUvs[B.cornerLo], edge.uvB1 = atlas.cornerUvs[B.cornerHi];
-      const float d = std::max(glm::length(edge.uvA0 - edge.uvB0), glm::length(edge.uvA1 - edge.uvB1));
-      if (d > kSameUv) {
+      if (!sameUvs(atlas, A, B)) {
         edge.length3d = glm::length(atlas.positions[edge.v1] - atlas.positions[edge.v0]);
         edge.texelsA = glm::length(edge.uvA1 - edge.uvA0);
         edge.texelsB = glm::length(edge.uvB1 - edge.uvB0);
@@ -145,14 +169,18 @@ std::vector<SeamEdge> findSeamEdges(const BakeAtlas& atlas) {
         if (found != cutsOf.end()) {
           const uint32_t nearest[4] = {nearestTexel(atlas, edge.uvA0), nearestTexel(atlas, edge.uvA1),
                                        nearestTexel(atlas, edge.uvB0), nearestTexel(atlas, edge.uvB1)};
-          int bestScore = -1;
+          int bestScore = -1, best = -1;
           for (uint32_t c : found->second) {
             int score = 0;
             for (uint32_t texel : nearest)
               score += std::binary_search(cutTexels[c].begin(), cutTexels[c].end(), texel) ? 1 : 0;
-            if (score > bestScore) bestScore = score, edge.cut = int32_t(c);
+            if (score > bestScore) bestScore = score, best = int32_t(c);
           }
-          edge.kind = atlas.cuts[size_t(edge.cut)].kind;
+          // The only cut between two different patches is the edge's; otherwise the texels decide.
+          if ((pa != pb && found->second.size() == 1) || bestScore >= 3) {
+            edge.cut = best;
+            edge.kind = atlas.cuts[size_t(best)].kind;
+          }
         }
         edges.push_back(edge);
       }

@@ -10,6 +10,7 @@ add_executable(rectatlas
   cmd_layout.cpp
   cmd_render.cpp
   cmd_stats.cpp
+  cmd_verify.cpp
 )
 target_include_directories(rectatlas PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(rectatlas PRIVATE rectatlas::core rectatlas::bake rectatlas::render CLI11::CLI11 ra_warnings ra_sanitizers)

@@ -25,5 +25,6 @@ Command addBakeCommand(CLI::App& app);
 Command addExportCommand(CLI::App& app);
 Command addRenderCommand(CLI::App& app);
 Command addAtlasCommand(CLI::App& app);
+Command addVerifyCommand(CLI::App& app);
 
 }  // namespace rectatlas::cli

@@ -25,6 +25,7 @@ int main(int argc, char** argv) {
       cli::addBakeCommand(app),
       cli::addExportCommand(app),
       cli::addRenderCommand(app),
+      cli::addVerifyCommand(app),
   };
 
   std::string helpTopic;

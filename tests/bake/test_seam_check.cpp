@@ -94,6 +94,10 @@ TEST(SeamCheck, SeamEdgesOfTheX1AtlasAndTheirKinds) {
     EXPECT_FLOAT_EQ(e.texelsB, 2.0f);
     EXPECT_FLOAT_EQ(std::abs(e.uvA0.x - e.uvB0.x), 1.0f);  // columns 4 and 5
   }
+  // Two charts: the triangles of each patch (8 each), rooted at their first triangle.
+  const std::vector<uint32_t> charts = uvCharts(atlas);
+  ASSERT_EQ(charts.size(), 16u);
+  for (uint32_t t = 0; t < 16; ++t) EXPECT_EQ(charts[t], t < 8 ? 0u : 8u) << t;
   atlas.cuts.push_back(makeX1Cut(atlas, 0, {4, 0, 0, 1, 5}, 1, {5, 0, 0, 1, 5}));
   edges = findSeamEdges(atlas);
   ASSERT_EQ(edges.size(), 2u);

@@ -20,10 +20,11 @@
 //   an edge of three or more triangles is a non-manifold seam and uses its first two; T-junctions
 //   along a cut (an edge of one side split on the other) are not seam edges and are not checked.
 //
-// Kind of a seam edge: the cut of the atlas between the two triangles' patches (either order);
-// when several cuts join the same two patches, the one whose relation lists (copies, midpoints)
-// contain the most of the texels nearest to the edge's end points on both sides; no such cut:
-// visible. An invisible cut that no seam edge reaches is itself a failure (a cut placed beside
+// Kind of a seam edge: the cut of the atlas between the two triangles' patches (either order) when
+// it is the only one; when several cuts join the same two patches, or the seam runs inside one
+// patch, the cut whose relation lists (copies, midpoints) contain the most of the four texels
+// nearest to the edge's end points on its two sides, at least three of them (a seam that only
+// touches a cut at a corner is not on it); no such cut: visible. An invisible cut that no seam edge reaches is itself a failure (a cut placed beside
 // the seam it should cover).
 //
 // Criteria (differences in 8-bit codes, the max over the channels given):
@@ -80,6 +81,10 @@ struct SeamEdge {
 
 // Every seam edge, in ascending (v0, v1) order with v0 < v1; kinds as above.
 std::vector<SeamEdge> findSeamEdges(const BakeAtlas& atlas);
+
+// UV charts: per triangle, the smallest triangle index of its component when triangles that
+// share a welded 3D edge with the same UVs on both sides are joined (seam edges separate charts).
+std::vector<uint32_t> uvCharts(const BakeAtlas& atlas);
 
 struct SeamCheckOptions {
   uint32_t mipLevel = 0;         // l: levels 0..l are checked

@@ -1,0 +1,851 @@
+// `rectatlas verify MESH [--atlas atlas.json] [--maps DIR] -o DIR` (issue 6; DESIGN.md
+// "Verification of seam invisibility"; paper §4.3, §5, Fig. 13): bakes the analytic signal
+// (render/analytic.h, the function the shader evaluates) into the atlas at 8 bits, runs the
+// texture-space seam check (bake/seam_check.h) on it and on the maps of --maps, and renders cameras
+// placed on seams of every kind (invisible x1, x2, visible, T-nodes) at 32, 256 and 1024 pixels per
+// texel at every MIP level 0..l, plus one whole-object view at free MIP level, comparing the
+// textured lookup with the analytic reference in a 2-pixel band around cuts and inside patches.
+//
+// Invisible means band p99 <= interior p99 + 1/255 (render/seam_errors.h). Cuts come from the atlas
+// description (--atlas; the format of bake/atlas_json.h); without it the whole image is one patch,
+// seams are the mesh's UV discontinuities, and a seam counts as invisible x1 only when its two sides
+// have equal texel length along texel-centre lines (then its texels are paired as copies), else as
+// visible. Exit 0 when every invisible cut passes, 2 when one fails, 1 on bad input.
+#include "cli/cmd_verify.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <map>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "cli/commands.h"
+#include "rectatlas/bake/image_io.h"
+#include "rectatlas/bake/seam_check.h"
+#include "rectatlas/bake/texel_samples.h"
+#include "rectatlas/core/errors.h"
+#include "rectatlas/core/io.h"
+#include "rectatlas/render/analytic.h"
+#include "rectatlas/render/camera.h"
+#include "rectatlas/render/context.h"
+#include "rectatlas/render/image_diff.h"
+#include "rectatlas/render/renderer.h"
+#include "rectatlas/render/resources.h"
+#include "rectatlas/render/seam_errors.h"
+#include "rectatlas/render/texture.h"
+#include "rectatlas/render/vk_check.h"
+
+namespace rectatlas::cli {
+
+glm::vec3 analyticWave(const bake::BakeAtlas& atlas, float texelsPerPeriod) {
+  std::vector<float> sizes;
+  for (uint32_t t = 0; t < atlas.triangleCount(); ++t) {
+    const std::array<uint32_t, 3>& v = atlas.triangles[t];
+    const glm::vec2 a = atlas.cornerUvs[3 * t], b = atlas.cornerUvs[3 * t + 1], c = atlas.cornerUvs[3 * t + 2];
+    const float uvArea = std::abs((b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x));
+    const float area = glm::length(glm::cross(atlas.positions[v[1]] - atlas.positions[v[0]],
+                                              atlas.positions[v[2]] - atlas.positions[v[0]]));
+    if (uvArea > 0 && area > 0) sizes.push_back(std::sqrt(area / uvArea));
+  }
+  float texel = 1.0f;
+  if (!sizes.empty()) {
+    std::nth_element(sizes.begin(), sizes.begin() + sizes.size() / 2, sizes.end());
+    texel = sizes[sizes.size() / 2];
+  }
+  return glm::normalize(glm::vec3(1.0f, 0.8f, 0.6f)) * (6.2831853f / (std::max(texelsPerPeriod, 1e-3f) * texel));
+}
+
+bake::Image bakeAnalytic(const bake::BakeAtlas& atlas, const bake::TexelSamples& samples, glm::vec3 wave) {
+  return bake::bakeSurfaceFunction(atlas, samples, 3, [wave](const glm::vec3& p, const glm::vec3&, float* out) {
+    const glm::vec4 v = render::analyticSignal(p, wave);
+    out[0] = v.x, out[1] = v.y, out[2] = v.z;
+  });
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double secondsSince(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+// ---- atlas.json (the format of bake/atlas_json.h; parsed here until that reader lands) ----
+
+struct AtlasFile {
+  bake::AtlasDescription description;
+  uint32_t mipLevel = 0;
+  std::string meshPath;  // resolved against the JSON's folder
+};
+
+uint32_t jsonIndex(const nlohmann::json& j, const std::string& what, const std::string& source) {
+  if (!j.is_number_unsigned() && !(j.is_number_integer() && j.get<int64_t>() >= 0))
+    throw core::InvalidInput(source + ": " + what + " must be a non-negative integer");
+  const uint64_t v = j.get<uint64_t>();
+  if (v > 0xffffffffull) throw core::InvalidInput(source + ": " + what + " is out of range");
+  return uint32_t(v);
+}
+
+AtlasFile readAtlasFile(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw core::IoError(path + ": cannot open the atlas description");
+  nlohmann::json j;
+  try {
+    in >> j;
+  } catch (const nlohmann::json::exception& e) {
+    throw core::InvalidInput(path + ": not valid JSON: " + e.what());
+  }
+  if (!j.is_object() || j.value("format", "") != "rectatlas-atlas")
+    throw core::InvalidInput(path + ": not a rectatlas-atlas description (\"format\")");
+  if (!j.contains("version") || jsonIndex(j["version"], "version", path) != 1)
+    throw core::InvalidInput(path + ": only version 1 of the atlas format is known");
+  AtlasFile f;
+  for (const char* key : {"width", "height", "patches"})
+    if (!j.contains(key)) throw core::InvalidInput(path + ": missing \"" + key + "\"");
+  f.description.width = jsonIndex(j["width"], "width", path);
+  f.description.height = jsonIndex(j["height"], "height", path);
+  if (f.description.width == 0 || f.description.height == 0 || f.description.width > 32768 ||
+      f.description.height > 32768)
+    throw core::InvalidInput(path + ": width and height must be in 1..32768");
+  f.mipLevel = j.contains("mip_level") ? jsonIndex(j["mip_level"], "mip_level", path) : 0;
+  if (f.mipLevel > 15) throw core::InvalidInput(path + ": mip_level above 15");
+  if (j.contains("mesh") && j["mesh"].is_string()) {
+    const std::filesystem::path mesh(j["mesh"].get<std::string>());
+    f.meshPath = mesh.is_absolute() ? mesh.string() : (std::filesystem::path(path).parent_path() / mesh).string();
+  }
+  if (!j["patches"].is_array()) throw core::InvalidInput(path + ": \"patches\" must be an array");
+  const uint64_t W = f.description.width, H = f.description.height;
+  for (size_t p = 0; p < j["patches"].size(); ++p) {
+    const nlohmann::json& r = j["patches"][p];
+    const std::string what = "patch " + std::to_string(p);
+    if (!r.is_object() || !r.contains("x") || !r.contains("y") || !r.contains("w") || !r.contains("h"))
+      throw core::InvalidInput(path + ": " + what + " needs x, y, w, h");
+    bake::PatchRect rect{jsonIndex(r["x"], what + " x", path), jsonIndex(r["y"], what + " y", path),
+                         jsonIndex(r["w"], what + " w", path), jsonIndex(r["h"], what + " h", path)};
+    if (rect.w == 0 || rect.h == 0 || rect.x + uint64_t(rect.w) > W || rect.y + uint64_t(rect.h) > H)
+      throw core::InvalidInput(path + ": " + what + " is empty or leaves the image");
+    f.description.patches.push_back(rect);
+  }
+  const nlohmann::json cuts = j.value("cuts", nlohmann::json::array());
+  if (!cuts.is_array()) throw core::InvalidInput(path + ": \"cuts\" must be an array");
+  const size_t patchCount = f.description.patches.size();
+  const auto texel = [&](const nlohmann::json& t, const std::string& what) {
+    const uint32_t v = jsonIndex(t, what, path);
+    if (v >= W * H) throw core::InvalidInput(path + ": " + what + " is outside the image");
+    return v;
+  };
+  for (size_t c = 0; c < cuts.size(); ++c) {
+    const nlohmann::json& cj = cuts[c];
+    const std::string what = "cut " + std::to_string(c);
+    if (!cj.is_object() || !cj.contains("kind") || !cj.contains("patch_a") || !cj.contains("patch_b"))
+      throw core::InvalidInput(path + ": " + what + " needs kind, patch_a, patch_b");
+    bake::Cut cut;
+    const std::string kind = cj["kind"].is_string() ? cj["kind"].get<std::string>() : "";
+    if (kind == "x1") cut.kind = bake::CutKind::kInvisibleX1;
+    else if (kind == "x2") cut.kind = bake::CutKind::kInvisibleX2;
+    else if (kind == "visible") cut.kind = bake::CutKind::kVisible;
+    else throw core::InvalidInput(path + ": " + what + " kind must be x1, x2 or visible");
+    cut.patchA = jsonIndex(cj["patch_a"], what + " patch_a", path);
+    cut.patchB = jsonIndex(cj["patch_b"], what + " patch_b", path);
+    if (cut.patchA >= patchCount || cut.patchB >= patchCount)
+      throw core::InvalidInput(path + ": " + what + " names a patch that does not exist");
+    for (const nlohmann::json& pair : cj.value("copies", nlohmann::json::array())) {
+      if (!pair.is_array() || pair.size() != 2) throw core::InvalidInput(path + ": " + what + " copies must be [a, b]");
+      cut.copies.push_back({texel(pair[0], what + " copy"), texel(pair[1], what + " copy")});
+    }
+    for (const nlohmann::json& m : cj.value("midpoints", nlohmann::json::array())) {
+      if (!m.is_array() || m.size() != 3) throw core::InvalidInput(path + ": " + what + " midpoints must be [t, a, b]");
+      cut.midpoints.push_back({texel(m[0], what + " midpoint"), texel(m[1], what + " midpoint"),
+                               texel(m[2], what + " midpoint")});
+    }
+    if (cut.kind == bake::CutKind::kVisible && (!cut.copies.empty() || !cut.midpoints.empty()))
+      throw core::InvalidInput(path + ": " + what + " is visible but lists texel relations");
+    f.description.cuts.push_back(std::move(cut));
+  }
+  return f;
+}
+
+void parseSize(const std::string& text, uint32_t* w, uint32_t* h) {
+  unsigned a = 0, b = 0;
+  char x = 0, extra = 0;
+  if (std::sscanf(text.c_str(), "%u%c%u%c", &a, &x, &b, &extra) != 3 || (x != 'x' && x != 'X') || a == 0 || b == 0 ||
+      a > 32768 || b > 32768)
+    throw core::InvalidInput("verify: --size '" + text + "' is not WxH with 1 <= W, H <= 32768");
+  *w = a, *h = b;
+}
+
+// Triangles whose UVs leave their patch rectangle (a patch moved against the description): the
+// rectangle is grown over them so the bake can go on, and the defect fails the verification.
+uint32_t growPatchesOverTheirUvs(bake::BakeAtlas& atlas, std::string* first) {
+  constexpr float kSlack = 1e-3f;
+  uint32_t outside = 0;
+  for (uint32_t t = 0; t < atlas.triangleCount(); ++t) {
+    const uint32_t p = atlas.trianglePatch[t];
+    if (p == bake::kNoPatch) continue;
+    bake::PatchRect& r = atlas.patches[p];
+    glm::vec2 lo(1e30f), hi(-1e30f);
+    for (int k = 0; k < 3; ++k) lo = glm::min(lo, atlas.cornerUvs[3 * t + k]), hi = glm::max(hi, atlas.cornerUvs[3 * t + k]);
+    if (lo.x >= float(r.x) - kSlack && hi.x <= float(r.x + r.w - 1) + kSlack && lo.y >= float(r.y) - kSlack &&
+        hi.y <= float(r.y + r.h - 1) + kSlack)
+      continue;
+    if (outside++ == 0 && first) {
+      std::ostringstream s;
+      s << "triangle " << t << " has UVs (" << lo.x << ", " << lo.y << ") .. (" << hi.x << ", " << hi.y
+        << ") outside patch " << p << " (" << r.x << ", " << r.y << ", " << r.w << " x " << r.h << ")";
+      *first = s.str();
+    }
+    const int64_t x0 = std::clamp<int64_t>(int64_t(std::floor(lo.x)), 0, atlas.width - 1);
+    const int64_t y0 = std::clamp<int64_t>(int64_t(std::floor(lo.y)), 0, atlas.height - 1);
+    const int64_t x1 = std::clamp<int64_t>(int64_t(std::ceil(hi.x)), 0, atlas.width - 1);
+    const int64_t y1 = std::clamp<int64_t>(int64_t(std::ceil(hi.y)), 0, atlas.height - 1);
+    const int64_t nx0 = std::min<int64_t>(r.x, x0), ny0 = std::min<int64_t>(r.y, y0);
+    const int64_t nx1 = std::max<int64_t>(r.x + r.w - 1, x1), ny1 = std::max<int64_t>(r.y + r.h - 1, y1);
+    r = {uint32_t(nx0), uint32_t(ny0), uint32_t(nx1 - nx0 + 1), uint32_t(ny1 - ny0 + 1)};
+  }
+  return outside;
+}
+
+// Without a description: seams with equal texel length on both sides whose end points sit on
+// texel centres along one row or column are invisible x1 cuts, their texels paired as copies.
+void inferX1Cuts(bake::BakeAtlas& atlas) {
+  const std::vector<bake::SeamEdge> edges = bake::findSeamEdges(atlas);
+  bake::Cut cut{bake::CutKind::kInvisibleX1, 0, 0, {}, {}};
+  std::set<std::pair<uint32_t, uint32_t>> seen;
+  const auto onCentre = [](glm::vec2 uv) {
+    return std::abs(uv.x - std::round(uv.x)) < 1e-3f && std::abs(uv.y - std::round(uv.y)) < 1e-3f;
+  };
+  for (const bake::SeamEdge& e : edges) {
+    if (std::abs(e.texelsA - e.texelsB) > 1e-3f || !onCentre(e.uvA0) || !onCentre(e.uvA1) || !onCentre(e.uvB0) ||
+        !onCentre(e.uvB1))
+      continue;
+    const glm::ivec2 a0(glm::round(e.uvA0)), a1(glm::round(e.uvA1)), b0(glm::round(e.uvB0)), b1(glm::round(e.uvB1));
+    const glm::ivec2 da = a1 - a0, db = b1 - b0;
+    if ((da.x != 0 && da.y != 0) || (db.x != 0 && db.y != 0)) continue;  // not along a row or column
+    const int n = std::max(std::abs(da.x), std::abs(da.y));
+    if (n != std::max(std::abs(db.x), std::abs(db.y)) || n == 0) continue;
+    const glm::ivec2 sa = da / n, sb = db / n;
+    for (int k = 0; k <= n; ++k) {
+      const glm::ivec2 ta = a0 + k * sa, tb = b0 + k * sb;
+      if (ta.x < 0 || ta.y < 0 || tb.x < 0 || tb.y < 0 || ta.x >= int(atlas.width) || tb.x >= int(atlas.width) ||
+          ta.y >= int(atlas.height) || tb.y >= int(atlas.height))
+        continue;
+      const uint32_t ia = atlas.texelIndex(uint32_t(ta.x), uint32_t(ta.y));
+      const uint32_t ib = atlas.texelIndex(uint32_t(tb.x), uint32_t(tb.y));
+      if (ia != ib && seen.insert(std::minmax(ia, ib)).second) cut.copies.push_back({ia, ib});
+    }
+  }
+  if (!cut.copies.empty()) atlas.cuts.push_back(std::move(cut));
+}
+
+// ---- cameras (issue 6 item 3) ----
+
+enum class CameraKind : uint8_t { kX1, kX2, kVisible, kTNode, kWhole };
+constexpr const char* kKindNames[] = {"x1", "x2", "visible", "t_node", "whole"};
+
+CameraKind cameraKind(bake::CutKind k) {
+  switch (k) {
+    case bake::CutKind::kInvisibleX1: return CameraKind::kX1;
+    case bake::CutKind::kInvisibleX2: return CameraKind::kX2;
+    case bake::CutKind::kVisible: return CameraKind::kVisible;
+  }
+  return CameraKind::kVisible;
+}
+
+struct SeamPoint {
+  CameraKind kind = CameraKind::kVisible;
+  bool gated = false;        // an invisible cut (or a T-node of invisible cuts only)
+  std::string name;
+  glm::vec3 point{0.0f}, normal{0.0f, 0.0f, 1.0f}, up{0.0f, 1.0f, 0.0f};
+  float texelWorld = 0.0f;   // world length of one level-0 texel (the finer side)
+  nlohmann::json where;      // edge or vertex, for the report
+};
+
+glm::vec3 triangleNormal(const bake::BakeAtlas& atlas, uint32_t t) {
+  const glm::vec3 a = atlas.positions[atlas.triangles[t][0]], b = atlas.positions[atlas.triangles[t][1]],
+                  c = atlas.positions[atlas.triangles[t][2]];
+  return glm::cross(b - a, c - a);  // length = 2 x area
+}
+
+// World length of a texel: sqrt(3D area / UV area) of the triangle (its UV Jacobian's scale).
+float texelWorldSize(const bake::BakeAtlas& atlas, uint32_t t) {
+  const glm::vec2 a = atlas.cornerUvs[3 * t], b = atlas.cornerUvs[3 * t + 1], c = atlas.cornerUvs[3 * t + 2];
+  const float uvArea = std::abs((b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x));
+  const float area = glm::length(triangleNormal(atlas, t));
+  return uvArea > 0 ? std::sqrt(area / uvArea) : 0.0f;
+}
+
+glm::vec3 perpendicularUp(glm::vec3 normal, glm::vec3 along) {
+  glm::vec3 up = along - glm::dot(along, normal) * normal;
+  if (glm::length(up) < 1e-6f) up = std::abs(normal.y) < 0.9f ? glm::vec3(0, 1, 0) : glm::vec3(1, 0, 0);
+  up -= glm::dot(up, normal) * normal;
+  return glm::normalize(up);
+}
+
+std::vector<SeamPoint> placeCameras(const bake::BakeAtlas& atlas, const std::vector<bake::SeamEdge>& edges,
+                                    const std::vector<uint32_t>& charts, uint32_t perKind) {
+  std::vector<SeamPoint> points;
+  // Edges: the longest of each kind, distinct cuts first.
+  for (bake::CutKind kind : {bake::CutKind::kInvisibleX1, bake::CutKind::kInvisibleX2, bake::CutKind::kVisible}) {
+    std::vector<size_t> order;
+    for (size_t e = 0; e < edges.size(); ++e)
+      if (edges[e].kind == kind) order.push_back(e);
+    std::stable_sort(order.begin(), order.end(),
+                     [&](size_t a, size_t b) { return edges[a].length3d > edges[b].length3d; });
+    std::vector<size_t> chosen;
+    std::set<int32_t> cutsUsed;
+    for (size_t e : order)
+      if (chosen.size() < perKind && (edges[e].cut < 0 || cutsUsed.insert(edges[e].cut).second)) chosen.push_back(e);
+    for (size_t e : order)
+      if (chosen.size() < perKind && std::find(chosen.begin(), chosen.end(), e) == chosen.end()) chosen.push_back(e);
+    for (size_t e : chosen) {
+      const bake::SeamEdge& edge = edges[e];
+      SeamPoint p;
+      p.kind = cameraKind(kind);
+      p.gated = kind != bake::CutKind::kVisible;
+      p.name = std::string(kKindNames[size_t(p.kind)]) + "_" + std::to_string(points.size());
+      const glm::vec3 a = atlas.positions[edge.v0], b = atlas.positions[edge.v1];
+      p.point = 0.5f * (a + b);
+      glm::vec3 n = glm::normalize(triangleNormal(atlas, edge.triangleA)) + glm::normalize(triangleNormal(atlas, edge.triangleB));
+      if (glm::length(n) < 1e-6f) n = triangleNormal(atlas, edge.triangleA);
+      p.normal = glm::normalize(n);
+      p.up = perpendicularUp(p.normal, b - a);
+      const float sa = texelWorldSize(atlas, edge.triangleA), sb = texelWorldSize(atlas, edge.triangleB);
+      p.texelWorld = sa > 0 && sb > 0 ? std::min(sa, sb) : std::max(sa, sb);
+      p.where = {{"edge", {edge.v0, edge.v1}}, {"cut", edge.cut}, {"length", edge.length3d},
+                 {"texels_a", edge.texelsA}, {"texels_b", edge.texelsB}};
+      if (p.texelWorld > 0) points.push_back(p);
+    }
+  }
+  // T-nodes: seam vertices where three or more charts meet; most charts first, then vertex id.
+  std::map<std::array<float, 3>, uint32_t> weldOf;
+  std::vector<uint32_t> weld(atlas.positions.size());
+  for (uint32_t v = 0; v < atlas.positions.size(); ++v) {
+    const glm::vec3 q = atlas.positions[v];
+    weld[v] = weldOf.emplace(std::array<float, 3>{q.x, q.y, q.z}, v).first->second;
+  }
+  std::map<uint32_t, std::set<uint32_t>> chartsAt;  // seam vertex -> charts
+  std::map<uint32_t, bool> allInvisible;
+  for (const bake::SeamEdge& e : edges)
+    for (uint32_t v : {e.v0, e.v1}) {
+      chartsAt[v];
+      auto [it, fresh] = allInvisible.emplace(v, true);
+      (void)fresh;
+      it->second = it->second && e.kind != bake::CutKind::kVisible;
+    }
+  std::map<uint32_t, std::vector<uint32_t>> trianglesAt;
+  for (uint32_t t = 0; t < atlas.triangleCount(); ++t)
+    for (uint32_t v : atlas.triangles[t]) {
+      const auto it = chartsAt.find(weld[v]);
+      if (it == chartsAt.end()) continue;
+      it->second.insert(charts[t]);
+      trianglesAt[weld[v]].push_back(t);
+    }
+  std::vector<std::pair<size_t, uint32_t>> nodes;  // (charts, vertex)
+  for (const auto& [v, cs] : chartsAt)
+    if (cs.size() >= 3) nodes.push_back({cs.size(), v});
+  std::stable_sort(nodes.begin(), nodes.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+  for (size_t k = 0; k < nodes.size() && k < perKind; ++k) {
+    const uint32_t v = nodes[k].second;
+    SeamPoint p;
+    p.kind = CameraKind::kTNode;
+    p.gated = allInvisible[v];
+    p.name = "t_node_" + std::to_string(points.size());
+    p.point = atlas.positions[v];
+    glm::vec3 n(0.0f);
+    float texel = 0;
+    for (uint32_t t : trianglesAt[v]) {
+      const glm::vec3 tn = triangleNormal(atlas, t);
+      if (glm::length(tn) > 0) n += glm::normalize(tn);
+      const float s = texelWorldSize(atlas, t);
+      if (s > 0) texel = texel > 0 ? std::min(texel, s) : s;
+    }
+    if (glm::length(n) < 1e-6f || texel <= 0) continue;
+    p.normal = glm::normalize(n);
+    p.up = perpendicularUp(p.normal, glm::vec3(0, 1, 0));
+    p.texelWorld = texel;
+    p.where = {{"vertex", v}, {"charts", nodes[k].first}};
+    points.push_back(p);
+  }
+  return points;
+}
+
+// ---- frame analysis ----
+
+// Squared Euclidean distance transform of one row/column (Felzenszwalb and Huttenlocher).
+void edt1d(const std::vector<float>& f, std::vector<float>& d, std::vector<int>& v, std::vector<float>& z) {
+  const int n = int(f.size());
+  constexpr float kInf = std::numeric_limits<float>::infinity();
+  int k = 0;
+  v[0] = 0;
+  z[0] = -kInf, z[1] = kInf;
+  for (int q = 1; q < n; ++q) {
+    if (f[q] == kInf) continue;
+    if (f[v[0]] == kInf) {
+      v[0] = q;
+      continue;
+    }
+    float s = ((f[q] + float(q) * q) - (f[v[k]] + float(v[k]) * v[k])) / (2.0f * (q - v[k]));
+    while (k > 0 && s <= z[k]) {
+      --k;
+      s = ((f[q] + float(q) * q) - (f[v[k]] + float(v[k]) * v[k])) / (2.0f * (q - v[k]));
+    }
+    ++k;
+    v[k] = q, z[k] = s, z[k + 1] = kInf;
+  }
+  k = 0;
+  for (int q = 0; q < n; ++q) {
+    while (z[k + 1] < float(q)) ++k;
+    const float dq = float(q - v[k]);
+    d[q] = f[v[k]] == kInf ? kInf : dq * dq + f[v[k]];
+  }
+}
+
+// Distance from every pixel to the nearest covered pixel with a covered 4-neighbour of another
+// patch id. The distance to the nearest pixel of another id is within one pixel of it.
+std::vector<float> distanceToCutPixels(const render::HostImage& patch) {
+  const uint32_t w = patch.width, h = patch.height;
+  constexpr float kInf = std::numeric_limits<float>::infinity();
+  const auto covered = [&](uint32_t x, uint32_t y) { return patch.texels[(size_t(y) * w + x) * 4 + 3] > 0.5f; };
+  const auto id = [&](uint32_t x, uint32_t y) { return patch.texels[(size_t(y) * w + x) * 4]; };
+  std::vector<float> grid(size_t(w) * h, kInf);
+  for (uint32_t y = 0; y < h; ++y)
+    for (uint32_t x = 0; x < w; ++x) {
+      if (!covered(x, y)) continue;
+      const bool cut = (x + 1 < w && covered(x + 1, y) && id(x + 1, y) != id(x, y)) ||
+                       (x > 0 && covered(x - 1, y) && id(x - 1, y) != id(x, y)) ||
+                       (y + 1 < h && covered(x, y + 1) && id(x, y + 1) != id(x, y)) ||
+                       (y > 0 && covered(x, y - 1) && id(x, y - 1) != id(x, y));
+      if (cut) grid[size_t(y) * w + x] = 0.0f;
+    }
+  const uint32_t n = std::max(w, h);
+  std::vector<float> f(n), d(n), z(n + 1);
+  std::vector<int> v(n);
+  for (uint32_t x = 0; x < w; ++x) {
+    f.resize(h), d.resize(h);
+    for (uint32_t y = 0; y < h; ++y) f[y] = grid[size_t(y) * w + x];
+    edt1d(f, d, v, z);
+    for (uint32_t y = 0; y < h; ++y) grid[size_t(y) * w + x] = d[y];
+  }
+  for (uint32_t y = 0; y < h; ++y) {
+    f.resize(w), d.resize(w);
+    for (uint32_t x = 0; x < w; ++x) f[x] = grid[size_t(y) * w + x];
+    edt1d(f, d, v, z);
+    for (uint32_t x = 0; x < w; ++x) grid[size_t(y) * w + x] = std::sqrt(d[x]);
+  }
+  return grid;
+}
+
+struct FrameFigures {
+  render::ErrorStats band, interior, jump, interiorDifference;
+  bool invisible = false;
+  double seconds = 0;
+};
+
+render::ErrorStats statsOf(std::vector<float> values) {
+  render::ScalarImage image{uint32_t(values.size()), 1, std::move(values)};
+  return render::errorStats(image);
+}
+
+// Band = covered pixels within bandPixels of a pixel of another id (render::distanceToCut, exact);
+// interior = covered pixels more than interiorFrom + 1 pixels from every cut pixel (so more than
+// interiorFrom from any pixel of another id). Jump = max over R, G, B of the textured difference
+// of 4-adjacent pixels of different ids; interior differences = the same over interior pairs.
+FrameFigures analyse(const render::Frame& frame, float bandPixels, float interiorFrom, render::ScalarImage* errorOut) {
+  const render::ScalarImage error = render::absDifference(frame.textured, frame.analytic);
+  const render::ScalarImage near = render::distanceToCut(frame.patch, bandPixels);
+  const std::vector<float> far = distanceToCutPixels(frame.patch);
+  const uint32_t w = frame.patch.width, h = frame.patch.height;
+  std::vector<uint8_t> band(error.values.size()), interior(error.values.size());
+  for (size_t i = 0; i < band.size(); ++i) {
+    const bool covered = frame.patch.texels[i * 4 + 3] > 0.5f;
+    band[i] = covered && near.values[i] <= bandPixels;
+    interior[i] = covered && far[i] > std::max(bandPixels, interiorFrom) + 1.0f;
+  }
+  FrameFigures f;
+  f.band = render::errorStats(error, band);
+  f.interior = render::errorStats(error, interior);
+  std::vector<float> jumps, diffs;
+  const auto diff = [&](size_t a, size_t b) {
+    float m = 0;
+    for (int c = 0; c < 3; ++c) m = std::max(m, std::abs(frame.textured.texels[a * 4 + c] - frame.textured.texels[b * 4 + c]));
+    return m;
+  };
+  for (uint32_t y = 0; y < h; ++y)
+    for (uint32_t x = 0; x < w; ++x) {
+      const size_t i = size_t(y) * w + x;
+      if (frame.patch.texels[i * 4 + 3] <= 0.5f) continue;
+      for (size_t j : {x + 1 < w ? i + 1 : i, y + 1 < h ? i + w : i}) {
+        if (j == i || frame.patch.texels[j * 4 + 3] <= 0.5f) continue;
+        if (frame.patch.texels[i * 4] != frame.patch.texels[j * 4]) jumps.push_back(diff(i, j));
+        else if (interior[i] && interior[j]) diffs.push_back(diff(i, j));
+      }
+    }
+  f.jump = statsOf(std::move(jumps));
+  f.interiorDifference = statsOf(std::move(diffs));
+  f.invisible = f.band.count > 0 && f.band.p99 <= f.interior.p99 + render::kInvisibleTolerance;
+  if (errorOut) *errorOut = error;
+  return f;
+}
+
+nlohmann::json statsJson(const render::ErrorStats& s) {
+  return {{"count", s.count}, {"p99", s.p99}, {"max", s.max}, {"mean", s.mean}};
+}
+
+// Per-kind running maxima of the frame figures.
+struct KindSummary {
+  size_t cameras = 0, frames = 0, framesWithBand = 0, failedFrames = 0;
+  bool gated = false;
+  double bandP99 = 0, bandMax = 0, interiorP99 = 0, interiorMax = 0, jumpP99 = 0, jumpMax = 0;
+  double interiorDiffP99 = 0, interiorDiffMax = 0, seconds = 0;
+  void add(const FrameFigures& f) {
+    ++frames;
+    if (f.band.count > 0) ++framesWithBand;
+    bandP99 = std::max(bandP99, f.band.p99), bandMax = std::max(bandMax, f.band.max);
+    interiorP99 = std::max(interiorP99, f.interior.p99), interiorMax = std::max(interiorMax, f.interior.max);
+    jumpP99 = std::max(jumpP99, f.jump.p99), jumpMax = std::max(jumpMax, f.jump.max);
+    interiorDiffP99 = std::max(interiorDiffP99, f.interiorDifference.p99);
+    interiorDiffMax = std::max(interiorDiffMax, f.interiorDifference.max);
+  }
+};
+
+nlohmann::json textureSpaceJson(const bake::KindCheck& k) {
+  nlohmann::json levels = nlohmann::json::array();
+  for (size_t l = 0; l < k.levels.size(); ++l)
+    levels.push_back({{"level", l}, {"max", k.levels[l].max}, {"p99", k.levels[l].p99}, {"samples", k.levels[l].samples}});
+  return {{"edges", k.edges}, {"samples", k.all.samples}, {"max", k.all.max}, {"p99", k.all.p99},
+          {"unit", "8-bit codes"}, {"levels", levels}, {"passed", k.passed}};
+}
+
+nlohmann::json seamCheckJson(const bake::SeamCheckReport& r) {
+  return {{"passed", r.passed},
+          {"levels", r.levels},
+          {"first_failure", r.firstFailure},
+          {"unmatched_cuts", r.unmatchedCuts},
+          {"x1", textureSpaceJson(r.kind(bake::CutKind::kInvisibleX1))},
+          {"x2", textureSpaceJson(r.kind(bake::CutKind::kInvisibleX2))},
+          {"visible", textureSpaceJson(r.kind(bake::CutKind::kVisible))}};
+}
+
+render::HostImage onBackground(const render::HostImage& image, const render::HostImage& patch) {
+  render::HostImage out(image.width, image.height);
+  for (uint32_t y = 0; y < image.height; ++y)
+    for (uint32_t x = 0; x < image.width; ++x)
+      out.set(x, y, patch.at(x, y).w > 0.5f ? glm::vec4(glm::vec3(image.at(x, y)), 1.0f) : glm::vec4(0.18f, 0.18f, 0.18f, 1.0f));
+  return out;
+}
+
+bake::StoredTexels storedFrom(const std::vector<uint16_t>& codes, uint32_t w, uint32_t h, uint32_t channels) {
+  bake::StoredTexels t{w, h, channels, {}};
+  t.codes.reserve(codes.size());
+  for (uint16_t c : codes) t.codes.push_back(uint8_t(std::min<uint16_t>(c, 255)));
+  return t;
+}
+
+}  // namespace
+
+int runVerify(const VerifyOptions& o) {
+  using namespace render;
+  if (o.outDir.empty()) throw core::InvalidInput("verify: give the output folder (-o DIR)");
+  if (o.viewport < 16 || o.viewport > 4096) throw core::InvalidInput("verify: --viewport must be in 16..4096");
+  if (o.pixelsPerTexel.empty()) throw core::InvalidInput("verify: --pixels-per-texel needs at least one value");
+  for (uint32_t p : o.pixelsPerTexel)
+    if (p == 0) throw core::InvalidInput("verify: --pixels-per-texel values must be positive");
+  if (!(o.texelsPerPeriod >= 2.0f)) throw core::InvalidInput("verify: --texels-per-period must be at least 2");
+  const auto tStart = Clock::now();
+
+  // The atlas: the mesh's UVs plus the description (or the whole image as one patch).
+  const core::PolygonSoup soup = core::readMesh(o.mesh);
+  bake::AtlasDescription description;
+  uint32_t mipLevel = o.mipLevel;
+  if (!o.atlas.empty()) {
+    AtlasFile file = readAtlasFile(o.atlas);
+    description = std::move(file.description);
+    mipLevel = file.mipLevel;
+  } else {
+    parseSize(o.size, &description.width, &description.height);
+  }
+  bake::BakeAtlas atlas = bake::atlasFromSoup(soup, description);
+  std::string atlasProblem;
+  const uint32_t outside = growPatchesOverTheirUvs(atlas, &atlasProblem);
+  if (o.atlas.empty()) inferX1Cuts(atlas);
+  if (const std::string problem = atlas.validate(); !problem.empty())
+    throw core::InvalidInput(o.mesh + ": the atlas is not usable: " + problem);
+
+  // Bake the analytic signal and store it at 8 bits, relations re-applied on the codes.
+  const auto tBake = Clock::now();
+  const bake::TexelSamples samples = bake::computeTexelSamples(atlas);
+  const glm::vec3 wave = analyticWave(atlas, o.texelsPerPeriod);
+  const bake::Image baked = bakeAnalytic(atlas, samples, wave);
+  const bake::StoredTexels stored = storedFrom(bake::quantize(baked, 255, &samples), atlas.width, atlas.height, 3);
+  const double bakeSeconds = secondsSince(tBake);
+
+  // Texture space, on the analytic map and on every 8-bit PNG of --maps of the atlas's size.
+  const auto tCheck = Clock::now();
+  bake::SeamCheckOptions checkOptions;
+  checkOptions.mipLevel = mipLevel;
+  const bake::SeamCheckReport check = bake::checkSeams(atlas, stored, checkOptions);
+  const double checkSeconds = secondsSince(tCheck);
+  nlohmann::json report;
+  report["mesh"] = o.mesh;
+  report["atlas"] = o.atlas.empty() ? nlohmann::json() : nlohmann::json(o.atlas);
+  report["width"] = atlas.width;
+  report["height"] = atlas.height;
+  report["mip_level"] = mipLevel;
+  report["patches"] = atlas.patches.size();
+  report["cuts"] = atlas.cuts.size();
+  report["seam_edges"] = check.edges.size();
+  report["uv_outside_patch_triangles"] = outside;
+  if (outside > 0) report["atlas_problem"] = atlasProblem;
+  report["analytic_wave"] = {wave.x, wave.y, wave.z};
+  report["texture_space"] = seamCheckJson(check);
+  bool passed = check.passed && outside == 0;
+  std::string firstFailure = outside > 0 ? atlasProblem : check.firstFailure;
+  if (!o.maps.empty()) {
+    nlohmann::json maps = nlohmann::json::object();
+    std::vector<std::filesystem::path> files;
+    if (!std::filesystem::is_directory(o.maps)) throw core::InvalidInput("verify: --maps " + o.maps + " is not a folder");
+    for (const auto& entry : std::filesystem::directory_iterator(o.maps))
+      if (entry.path().extension() == ".png") files.push_back(entry.path());
+    std::sort(files.begin(), files.end());
+    for (const std::filesystem::path& file : files) {
+      const bake::Image image = bake::readImage(file.string());
+      if (image.width != atlas.width || image.height != atlas.height) {
+        maps[file.filename().string()] = {{"skipped", "size differs from the atlas"}};
+        continue;
+      }
+      std::vector<uint16_t> codes(image.pixels.size());
+      for (size_t i = 0; i < codes.size(); ++i) codes[i] = uint16_t(std::lround(std::clamp(image.pixels[i], 0.0f, 1.0f) * 255.0f));
+      const bake::SeamCheckReport r =
+          bake::checkSeams(atlas, storedFrom(codes, image.width, image.height, image.channels), checkOptions);
+      maps[file.filename().string()] = seamCheckJson(r);
+      if (!r.passed && passed) firstFailure = file.filename().string() + ": " + r.firstFailure;
+      passed = passed && r.passed;
+    }
+    report["maps"] = maps;
+  }
+
+  // Cameras.
+  const std::vector<uint32_t> charts = bake::uvCharts(atlas);
+  const std::vector<SeamPoint> points = placeCameras(atlas, check.edges, charts, o.camerasPerKind);
+
+  std::filesystem::create_directories(o.outDir);
+  const std::filesystem::path dir(o.outDir);
+  Context ctx;
+  ContextOptions contextOptions;
+  contextOptions.validation = o.validation;
+  contextOptions.deviceName = o.device;
+  std::string message;
+  const Status status = createContext(ctx, contextOptions, &message);
+  if (status != Status::Ok) {
+    std::fprintf(stderr, "rectatlas: verify: %s\n", message.c_str());
+    return kExitBadInput;
+  }
+  std::array<KindSummary, 5> kinds;
+  nlohmann::json cameras = nlohmann::json::array();
+  double renderSeconds = 0;
+  int exitCode = kExitOk;
+  try {
+    Renderer renderer = createRenderer(ctx);
+    RenderTarget target = createRenderTarget(ctx, renderer, o.viewport, o.viewport);
+    // The display mesh: one vertex per corner, texture-space UVs, the UV chart as the patch id.
+    std::vector<MeshVertex> vertices;
+    std::vector<uint32_t> indices;
+    std::map<uint32_t, uint32_t> chartIndex;
+    for (uint32_t t = 0; t < atlas.triangleCount(); ++t) {
+      const uint32_t chart = chartIndex.emplace(charts[t], uint32_t(chartIndex.size())).first->second;
+      for (int k = 0; k < 3; ++k) {
+        const glm::vec2 uv = atlas.cornerUvs[3 * t + k];
+        indices.push_back(uint32_t(vertices.size()));
+        vertices.push_back({atlas.positions[atlas.triangles[t][k]],
+                            glm::vec2((uv.x + 0.5f) / float(atlas.width), (uv.y + 0.5f) / float(atlas.height)), chart});
+      }
+    }
+    GpuMesh mesh = uploadMesh(ctx, vertices, indices);
+    // The stored texels and exactly the chain the texture-space check used (full, for free MIP).
+    std::vector<HostImage> chain;
+    for (const bake::StoredTexels& level : bake::mipChain8(stored, mipLevelCount(atlas.width, atlas.height))) {
+      HostImage image(level.width, level.height, glm::vec4(1.0f));
+      for (uint32_t j = 0; j < level.height; ++j)
+        for (uint32_t i = 0; i < level.width; ++i)
+          image.set(i, j, glm::vec4(level.at(i, j, 0) / 255.0f, level.at(i, j, 1) / 255.0f, level.at(i, j, 2) / 255.0f, 1.0f));
+      chain.push_back(std::move(image));
+    }
+    Image texture = createTextureFromChain(ctx, chain, VK_FORMAT_R8G8B8A8_UNORM);
+    const uint32_t levels = std::min<uint32_t>(mipLevel + 1, uint32_t(chain.size()));
+
+    const auto renderOne = [&](const std::string& name, const DrawParams& params, float interiorFrom) {
+      const Frame frame = renderFrame(ctx, renderer, target, mesh, texture, params);
+      const auto t0 = Clock::now();
+      ScalarImage error;
+      FrameFigures f = analyse(frame, 2.0f, interiorFrom, &error);
+      if (o.writeImages) {
+        writePng((dir / (name + "_render.png")).string(), onBackground(frame.textured, frame.patch));
+        writePng((dir / (name + "_reference.png")).string(), onBackground(frame.analytic, frame.patch));
+        writePng((dir / (name + "_heat.png")).string(), heatMap(error, 4.0f / 255.0f));
+      }
+      f.seconds = frame.seconds + secondsSince(t0);
+      return f;
+    };
+
+    for (const SeamPoint& p : points) {
+      KindSummary& summary = kinds[size_t(p.kind)];
+      summary.gated = summary.gated || p.gated;
+      ++summary.cameras;
+      nlohmann::json frames = nlohmann::json::array();
+      double cameraSeconds = 0;
+      bool cameraPassed = true;
+      for (uint32_t ppt : o.pixelsPerTexel) {
+        const float half = 0.5f * float(o.viewport) / float(ppt) * p.texelWorld;
+        const float distance = 16.0f * half;
+        const glm::vec3 eye = p.point + distance * p.normal;
+        DrawParams params;
+        params.viewProjection = orthographicViewProjection(-half, half, -half, half, 0.5f * distance, 1.5f * distance) *
+                                glm::lookAtRH(eye, p.point, p.up);
+        params.analyticK = wave;
+        // The interior starts one texel from the cut, or a quarter of the view when a texel is larger.
+        const float interiorFrom = std::min(float(ppt), 0.25f * float(o.viewport));
+        for (uint32_t level = 0; level < levels; ++level) {
+          params.mipLevel = float(level);
+          const std::string name = p.name + "_ppt" + std::to_string(ppt) + "_L" + std::to_string(level);
+          const FrameFigures f = renderOne(name, params, interiorFrom);
+          summary.add(f);
+          const bool failed = p.gated && f.band.count > 0 && !f.invisible;
+          if (failed) {
+            ++summary.failedFrames;
+            cameraPassed = false;
+            if (passed) {
+              std::ostringstream s;
+              s << name << ": band p99 " << f.band.p99 << " > interior p99 " << f.interior.p99 << " + 1/255";
+              firstFailure = s.str();
+            }
+            passed = false;
+          }
+          cameraSeconds += f.seconds;
+          frames.push_back({{"name", name}, {"pixels_per_texel", ppt}, {"level", level}, {"band", statsJson(f.band)},
+                            {"interior", statsJson(f.interior)}, {"jump", statsJson(f.jump)},
+                            {"interior_difference", statsJson(f.interiorDifference)}, {"invisible", f.invisible},
+                            {"seconds", f.seconds}});
+        }
+      }
+      summary.seconds += cameraSeconds;
+      renderSeconds += cameraSeconds;
+      cameras.push_back({{"name", p.name}, {"kind", kKindNames[size_t(p.kind)]}, {"gated", p.gated},
+                         {"point", {p.point.x, p.point.y, p.point.z}}, {"normal", {p.normal.x, p.normal.y, p.normal.z}},
+                         {"texel_world_size", p.texelWorld}, {"where", p.where}, {"passed", cameraPassed},
+                         {"seconds", cameraSeconds}, {"frames", frames}});
+      if (o.verbose)
+        std::fprintf(stderr, "verify: camera %s (%s) %.3f s%s\n", p.name.c_str(), kKindNames[size_t(p.kind)],
+                     cameraSeconds, cameraPassed ? "" : " FAILED");
+    }
+    {  // The whole object at free MIP level (reported, not gated).
+      glm::vec3 lo(std::numeric_limits<float>::max()), hi(-std::numeric_limits<float>::max());
+      for (const glm::vec3& q : atlas.positions) lo = glm::min(lo, q), hi = glm::max(hi, q);
+      const Camera camera = frameBoundingBox(lo, hi);
+      float nearPlane = 0, farPlane = 0;
+      clipPlanesFor(camera, lo, hi, &nearPlane, &farPlane);
+      DrawParams params;
+      params.viewProjection = perspectiveViewProjection(camera, 1.0f, nearPlane, farPlane);
+      params.mipLevel = -1.0f;
+      params.analyticK = wave;
+      const FrameFigures f = renderOne("whole", params, 2.0f);
+      kinds[size_t(CameraKind::kWhole)].add(f);
+      kinds[size_t(CameraKind::kWhole)].cameras = 1;
+      kinds[size_t(CameraKind::kWhole)].seconds = f.seconds;
+      renderSeconds += f.seconds;
+      cameras.push_back({{"name", "whole"}, {"kind", "whole"}, {"gated", false}, {"seconds", f.seconds},
+                         {"frames", {{{"name", "whole"}, {"level", "free"}, {"band", statsJson(f.band)},
+                                      {"interior", statsJson(f.interior)}, {"jump", statsJson(f.jump)},
+                                      {"interior_difference", statsJson(f.interiorDifference)},
+                                      {"invisible", f.invisible}, {"seconds", f.seconds}}}}});
+    }
+    destroyImage(ctx, texture);
+    destroyMesh(ctx, mesh);
+    destroyRenderTarget(ctx, target);
+    destroyRenderer(ctx, renderer);
+    report["device"] = ctx.properties.deviceName;
+  } catch (const VulkanError& e) {
+    std::fprintf(stderr, "rectatlas: verify: %s\n", e.what());
+    exitCode = kExitBadInput;
+  } catch (...) {
+    destroyContext(ctx);
+    throw;
+  }
+  destroyContext(ctx);
+  if (exitCode != kExitOk) return exitCode;
+  if (o.validation && validationMessageCount(ctx) > 0) {
+    if (passed) firstFailure = std::to_string(validationMessageCount(ctx)) + " Vulkan validation messages";
+    passed = false;
+  }
+
+  nlohmann::json kindsJson = nlohmann::json::object();
+  const std::array<const bake::KindCheck*, 5> textureSpace = {
+      &check.kind(bake::CutKind::kInvisibleX1), &check.kind(bake::CutKind::kInvisibleX2),
+      &check.kind(bake::CutKind::kVisible), nullptr, nullptr};
+  for (size_t k = 0; k < kinds.size(); ++k) {
+    const KindSummary& s = kinds[k];
+    nlohmann::json j = {{"cameras", s.cameras}, {"frames", s.frames}, {"frames_with_band", s.framesWithBand},
+                        {"gated", s.gated}, {"failed_frames", s.failedFrames},
+                        {"band_p99", s.bandP99}, {"band_max", s.bandMax},
+                        {"interior_p99", s.interiorP99}, {"interior_max", s.interiorMax},
+                        {"jump_p99", s.jumpP99}, {"jump_max", s.jumpMax},
+                        {"interior_difference_p99", s.interiorDiffP99}, {"interior_difference_max", s.interiorDiffMax},
+                        {"seconds", s.seconds}};
+    bool kindPassed = s.failedFrames == 0;
+    if (textureSpace[k]) {
+      j["edges"] = textureSpace[k]->edges;
+      j["texture_space_max"] = textureSpace[k]->all.max;
+      j["texture_space_p99"] = textureSpace[k]->all.p99;
+      kindPassed = kindPassed && textureSpace[k]->passed;
+    }
+    j["passed"] = kindPassed;
+    kindsJson[kKindNames[k]] = j;
+  }
+  report["kinds"] = kindsJson;
+  report["cameras"] = cameras;
+  report["passed"] = passed;
+  report["first_failure"] = firstFailure;
+  report["seconds"] = {{"bake", bakeSeconds}, {"texture_space", checkSeconds}, {"render", renderSeconds},
+                       {"total", secondsSince(tStart)}};
+  std::ofstream out(dir / "report.json");
+  out << report.dump(1) << "\n";
+  if (!out) throw core::IoError((dir / "report.json").string() + ": cannot write the report");
+  std::printf("verify: %s; %zu seam edges, %zu cameras, %.2f s%s%s\n", passed ? "passed" : "FAILED",
+              check.edges.size(), points.size() + 1, secondsSince(tStart), passed ? "" : ": ", firstFailure.c_str());
+  return passed ? kExitOk : kExitCheckFailed;
+}
+
+Command addVerifyCommand(CLI::App& app) {
+  auto options = std::make_shared<VerifyOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "verify",
+      "Prove that invisible cuts cannot be seen: bakes a smooth analytic signal into the atlas at 8\n"
+      "bits, checks both sides of every UV seam in texture space at MIP levels 0..l, and renders\n"
+      "cameras on seams of each kind (x1, x2, visible, T-nodes) at 32, 256 and 1024 pixels per\n"
+      "texel at every level 0..l plus a whole-object view, comparing the texture with the analytic\n"
+      "reference in a 2-pixel band around cuts and inside patches (invisible: band p99 <= interior\n"
+      "p99 + 1/255). Writes per camera the render, reference and heat map PNGs and DIR/report.json.\n"
+      "Exit 0 when every invisible cut passes, 2 when one fails, 1 on bad input or no Vulkan device.");
+  cmd->add_option("mesh", options->mesh, "OBJ with UVs (e.g. bake's DIR/mesh.obj)")->required();
+  cmd->add_option("--atlas", options->atlas, "atlas description (atlas.json): size, MIP level, patches, cuts");
+  cmd->add_option("--maps", options->maps, "folder of baked 8-bit PNG maps to check in texture space as well");
+  cmd->add_option("-o,--output", options->outDir, "output folder")->required();
+  cmd->add_option("--size", options->size, "atlas size WxH without --atlas (default 512x512)");
+  cmd->add_option("--mip-level", options->mipLevel, "MIP level l without --atlas (default 0)");
+  cmd->add_option("--viewport", options->viewport, "camera viewport side in pixels (default 256)");
+  cmd->add_option("--cameras-per-kind", options->camerasPerKind, "seam points per cut kind (default 2)");
+  cmd->add_option("--pixels-per-texel", options->pixelsPerTexel, "magnifications (default 32,256,1024)")->delimiter(',');
+  cmd->add_option("--texels-per-period", options->texelsPerPeriod, "analytic signal period in texels (default 24)");
+  cmd->add_option("--device", options->device, "Vulkan device name substring (default: the first)");
+  cmd->add_flag("--validation", options->validation, "enable the Vulkan validation layer; messages fail (exit 2)");
+  cmd->add_flag("--no-images", [options](int64_t) { options->writeImages = false; }, "write report.json only");
+  cmd->add_flag("-v,--verbose", options->verbose, "print per-camera times to stderr");
+  return {cmd, [options] { return runVerify(*options); }};
+}
+
+}  // namespace rectatlas::cli

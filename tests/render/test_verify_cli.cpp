@@ -1,0 +1,286 @@
+// `rectatlas verify` end to end on lavapipe (issue 6 items 3, 4, 7): a unit cube whose six faces
+// are patches of a real-looking atlas built here (texels on the patch grid, paper §5 and Fig. 13):
+// five 32 x 32 faces and one 64 x 64 face, so the cube has invisible x1 cuts, x2 cuts around the
+// fine face, one visible cut and T-nodes at its corners; copies paired by 3D position, x2
+// midpoints between them. Unmodified, verify passes (exit 0); it must fail (exit 2) when one x1
+// cut's texels are shifted by one texel, when the replication of one x2 cut is dropped, and when
+// one patch's UVs are moved by half a texel in the OBJ. (Dropping an x1 cut's replication cannot
+// fail with an analytic signal: both sides are baked at the same 3D points and agree anyway; the
+// bake tests cover it with noisy AO.)
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "render_test_util.h"
+
+namespace rectatlas::render::test {
+namespace {
+
+struct CliResult {
+  int exitCode = -1;
+  std::string output;
+};
+
+CliResult run(const std::string& args) {
+  const std::string command = "'" + std::string(RA_CLI) + "' " + args + " 2>&1";
+  CliResult result;
+  std::FILE* pipe = popen(command.c_str(), "r");
+  if (!pipe) return result;
+  char chunk[4096];
+  while (size_t n = std::fread(chunk, 1, sizeof chunk, pipe)) result.output.append(chunk, n);
+  const int status = pclose(pipe);
+  if (WIFEXITED(status)) result.exitCode = WEXITSTATUS(status);
+  return result;
+}
+
+struct CubeDefects {
+  bool shiftX1Cut = false;       // first x1 cut: texel k of side a paired with texel k + 1 of side b
+  bool dropX2Replication = false;  // first x2 cut: no copies, no midpoints
+  bool moveFaceUvs = false;      // face 0's vt moved by half a texel in u
+};
+
+struct Face {
+  glm::dvec3 origin, ex, ey;
+  uint32_t m = 32;  // parametric size: (m + 1)^2 texels
+  uint32_t x = 0;   // first texel column
+};
+
+// Writes DIR/cube.obj and DIR/atlas.json.
+void writeCube(const std::string& dir, const CubeDefects& defects) {
+  std::vector<Face> faces = {
+      {{0, 0, 0}, {0, 1, 0}, {1, 0, 0}, 32},  // z = 0
+      {{0, 0, 1}, {1, 0, 0}, {0, 1, 0}, 32},  // z = 1
+      {{0, 0, 0}, {1, 0, 0}, {0, 0, 1}, 64},  // y = 0, the fine face: x2 cuts to its 4 neighbours
+      {{0, 1, 0}, {0, 0, 1}, {1, 0, 0}, 32},  // y = 1
+      {{0, 0, 0}, {0, 0, 1}, {0, 1, 0}, 32},  // x = 0
+      {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}, 32},  // x = 1
+  };
+  uint32_t W = 0, H = 0;
+  for (Face& f : faces) f.x = W, W += f.m + 1, H = std::max(H, f.m + 1);
+  const auto key = [](glm::dvec3 p) {
+    return std::array<long long, 3>{std::llround(p.x * 1e6), std::llround(p.y * 1e6), std::llround(p.z * 1e6)};
+  };
+  // OBJ: 4 x 4 quads per face (conforming across faces), vertices welded by position.
+  constexpr uint32_t g = 4;
+  std::ostringstream obj;
+  obj.precision(10);
+  std::map<std::array<long long, 3>, uint32_t> vertexOf;
+  std::vector<std::string> faceLines;
+  uint32_t vt = 0;
+  for (uint32_t fi = 0; fi < faces.size(); ++fi) {
+    const Face& f = faces[fi];
+    std::vector<uint32_t> vid, tid;
+    for (uint32_t b = 0; b <= g; ++b)
+      for (uint32_t a = 0; a <= g; ++a) {
+        const double s = double(a) / g, t = double(b) / g;
+        const glm::dvec3 p = f.origin + s * f.ex + t * f.ey;
+        auto [it, fresh] = vertexOf.emplace(key(p), uint32_t(vertexOf.size() + 1));
+        if (fresh) obj << "v " << p.x << " " << p.y << " " << p.z << "\n";
+        vid.push_back(it->second);
+        double u = f.x + f.m * s, v = f.m * (1.0 - t);  // texel-centre units, row 0 at the top
+        if (defects.moveFaceUvs && fi == 0) u += 0.5;
+        obj << "vt " << (u + 0.5) / W << " " << 1.0 - (v + 0.5) / H << "\n";
+        tid.push_back(++vt);
+      }
+    for (uint32_t b = 0; b < g; ++b)
+      for (uint32_t a = 0; a < g; ++a) {
+        std::ostringstream line;
+        line << "f";
+        for (uint32_t c : {b * (g + 1) + a, b * (g + 1) + a + 1, (b + 1) * (g + 1) + a + 1, (b + 1) * (g + 1) + a})
+          line << " " << vid[c] << "/" << tid[c];
+        faceLines.push_back(line.str());
+      }
+  }
+  for (const std::string& l : faceLines) obj << l << "\n";
+  std::ofstream(dir + "/cube.obj") << obj.str();
+
+  // Boundary texels by 3D position.
+  std::map<std::array<long long, 3>, std::vector<std::pair<uint32_t, uint32_t>>> texelsAt;  // (face, texel)
+  for (uint32_t fi = 0; fi < faces.size(); ++fi) {
+    const Face& f = faces[fi];
+    for (uint32_t j = 0; j <= f.m; ++j)
+      for (uint32_t i = 0; i <= f.m; ++i) {
+        if (i != 0 && j != 0 && i != f.m && j != f.m) continue;
+        const glm::dvec3 p = f.origin + (double(i) / f.m) * f.ex + (1.0 - double(j) / f.m) * f.ey;
+        texelsAt[key(p)].push_back({fi, j * W + f.x + i});
+      }
+  }
+  struct CutOut {
+    std::string kind;
+    uint32_t a = 0, b = 0;
+    std::vector<std::pair<uint32_t, uint32_t>> copies;
+    std::vector<std::array<uint32_t, 3>> midpoints;
+  };
+  std::map<std::pair<uint32_t, uint32_t>, CutOut> cuts;  // (coarse or lower face, other face)
+  for (const auto& [k, list] : texelsAt)
+    for (size_t x = 0; x < list.size(); ++x)
+      for (size_t y = x + 1; y < list.size(); ++y) {
+        auto [fa, ta] = list[x];
+        auto [fb, tb] = list[y];
+        if (faces[fa].m > faces[fb].m || (faces[fa].m == faces[fb].m && fa > fb)) std::swap(fa, fb), std::swap(ta, tb);
+        CutOut& c = cuts[{fa, fb}];
+        c.a = fa, c.b = fb;
+        c.kind = faces[fa].m == faces[fb].m ? "x1" : "x2";
+        c.copies.push_back({ta, tb});
+      }
+  cuts[{3, 4}].kind = "visible";  // y = 1 against x = 0
+  for (auto& [pair, c] : cuts) {
+    if (c.kind == "visible") c.copies.clear();
+    if (c.kind != "x2") continue;
+    std::set<uint32_t> fine;
+    for (const auto& copy : c.copies) fine.insert(copy.second);
+    const Face& f = faces[c.b];
+    for (uint32_t j = 0; j <= f.m; ++j)
+      for (uint32_t i = 0; i <= f.m; ++i) {
+        const uint32_t t = j * W + f.x + i;
+        if (fine.count(t) || (i != 0 && j != 0 && i != f.m && j != f.m)) continue;
+        if (i > 0 && i < f.m && fine.count(t - 1) && fine.count(t + 1)) c.midpoints.push_back({t, t - 1, t + 1});
+        else if (j > 0 && j < f.m && fine.count(t - W) && fine.count(t + W)) c.midpoints.push_back({t, t - W, t + W});
+      }
+  }
+  bool shifted = false, dropped = false;
+  nlohmann::json cutsJson = nlohmann::json::array();
+  for (auto& [pair, c] : cuts) {
+    if (defects.shiftX1Cut && !shifted && c.kind == "x1") {
+      std::sort(c.copies.begin(), c.copies.end());
+      for (size_t k = 0; k + 1 < c.copies.size(); ++k) c.copies[k].second = c.copies[k + 1].second;
+      c.copies.pop_back();
+      shifted = true;
+    }
+    if (defects.dropX2Replication && !dropped && c.kind == "x2") {
+      c.copies.clear(), c.midpoints.clear();
+      dropped = true;
+    }
+    nlohmann::json copies = nlohmann::json::array(), midpoints = nlohmann::json::array();
+    for (const auto& copy : c.copies) copies.push_back({copy.first, copy.second});
+    for (const auto& m : c.midpoints) midpoints.push_back({m[0], m[1], m[2]});
+    cutsJson.push_back({{"kind", c.kind}, {"patch_a", c.a}, {"patch_b", c.b}, {"copies", copies}, {"midpoints", midpoints}});
+  }
+  nlohmann::json patches = nlohmann::json::array();
+  for (const Face& f : faces) patches.push_back({{"x", f.x}, {"y", 0}, {"w", f.m + 1}, {"h", f.m + 1}});
+  const nlohmann::json atlas = {{"format", "rectatlas-atlas"}, {"version", 1}, {"mesh", "cube.obj"},
+                                {"width", W}, {"height", H}, {"mip_level", 0},
+                                {"patches", patches}, {"cuts", cutsJson}};
+  std::ofstream(dir + "/atlas.json") << atlas.dump(1) << "\n";
+}
+
+class VerifyCli : public VulkanTest {
+ protected:
+  // Writes the cube with `defects`, runs verify on it, returns the exit code; *report gets the JSON.
+  int verify(const std::string& name, const CubeDefects& defects, nlohmann::json* report, const std::string& extra = "") {
+    const std::string dir = (std::filesystem::temp_directory_path() / ("rectatlas_verify_" + name)).string();
+    std::filesystem::remove_all(dir);
+    std::filesystem::create_directories(dir);
+    writeCube(dir, defects);
+    const CliResult r = run("verify '" + dir + "/cube.obj' --atlas '" + dir + "/atlas.json' -o '" + dir + "/out' " + extra);
+    std::printf("%s: exit %d: %s", name.c_str(), r.exitCode, r.output.c_str());
+    std::ifstream in(dir + "/out/report.json");
+    if (in) *report = nlohmann::json::parse(in);
+    return r.exitCode;
+  }
+};
+
+void printKinds(const nlohmann::json& report) {
+  for (const char* kind : {"x1", "x2", "visible", "t_node", "whole"}) {
+    const nlohmann::json& k = report["kinds"][kind];
+    std::printf("  %-8s cameras %d band p99 %.5f max %.5f interior p99 %.5f max %.5f jump p99 %.5f, interior diff "
+                "p99 %.5f; texture space max %s; %.2f s%s\n",
+                kind, k["cameras"].get<int>(), k["band_p99"].get<double>(), k["band_max"].get<double>(),
+                k["interior_p99"].get<double>(), k["interior_max"].get<double>(), k["jump_p99"].get<double>(),
+                k["interior_difference_p99"].get<double>(),
+                k.contains("texture_space_max") ? std::to_string(k["texture_space_max"].get<double>()).c_str() : "-",
+                k["seconds"].get<double>(), k["passed"].get<bool>() ? "" : " FAILED");
+  }
+}
+
+TEST_F(VerifyCli, UnmodifiedCubePasses) {
+  nlohmann::json report;
+  ASSERT_EQ(verify("ok", {}, &report, "--validation"), 0);
+  printKinds(report);
+  EXPECT_TRUE(report["passed"].get<bool>());
+  EXPECT_EQ(report["patches"], 6);
+  EXPECT_EQ(report["cuts"], 12);
+  // 12 cube edges of 4 mesh edges each.
+  EXPECT_EQ(report["seam_edges"], 48);
+  const nlohmann::json& ts = report["texture_space"];
+  EXPECT_EQ(ts["x1"]["edges"], 28);  // 7 x1 cuts
+  EXPECT_EQ(ts["x2"]["edges"], 16);
+  EXPECT_EQ(ts["visible"]["edges"], 4);
+  EXPECT_EQ(ts["x1"]["max"], 0.0);
+  EXPECT_LE(ts["x2"]["max"].get<double>(), 0.5);
+  EXPECT_TRUE(ts["passed"].get<bool>());
+  for (const char* kind : {"x1", "x2", "visible", "t_node"}) {
+    EXPECT_GE(report["kinds"][kind]["cameras"].get<int>(), 1) << kind;
+    EXPECT_GT(report["kinds"][kind]["frames_with_band"].get<int>(), 0) << kind;
+  }
+  EXPECT_TRUE(report["kinds"]["x1"]["gated"].get<bool>());
+  EXPECT_FALSE(report["kinds"]["visible"]["gated"].get<bool>());
+  EXPECT_EQ(report["kinds"]["whole"]["cameras"], 1);
+  // Every camera wrote its three images.
+  for (const nlohmann::json& camera : report["cameras"])
+    for (const nlohmann::json& frame : camera["frames"]) {
+      const std::string base = (std::filesystem::temp_directory_path() / "rectatlas_verify_ok" / "out" /
+                                frame["name"].get<std::string>()).string();
+      for (const char* suffix : {"_render.png", "_reference.png", "_heat.png"})
+        EXPECT_TRUE(std::filesystem::exists(base + suffix)) << base << suffix;
+    }
+}
+
+TEST_F(VerifyCli, MustFailShiftedX1CutTexels) {
+  nlohmann::json report;
+  CubeDefects d;
+  d.shiftX1Cut = true;
+  EXPECT_EQ(verify("shift", d, &report, "--no-images"), 2);
+  printKinds(report);
+  EXPECT_FALSE(report["passed"].get<bool>());
+  EXPECT_FALSE(report["texture_space"]["x1"]["passed"].get<bool>());
+  EXPECT_FALSE(report["kinds"]["x1"]["passed"].get<bool>());
+}
+
+TEST_F(VerifyCli, MustFailDroppedX2Replication) {
+  nlohmann::json report;
+  CubeDefects d;
+  d.dropX2Replication = true;
+  EXPECT_EQ(verify("drop", d, &report, "--no-images"), 2);
+  printKinds(report);
+  EXPECT_FALSE(report["passed"].get<bool>());
+  EXPECT_FALSE(report["texture_space"]["x2"]["passed"].get<bool>());
+}
+
+TEST_F(VerifyCli, MustFailPatchUvsMovedByHalfATexel) {
+  nlohmann::json report;
+  CubeDefects d;
+  d.moveFaceUvs = true;
+  EXPECT_EQ(verify("move", d, &report, "--no-images"), 2);
+  printKinds(report);
+  EXPECT_FALSE(report["passed"].get<bool>());
+  EXPECT_GT(report["uv_outside_patch_triangles"].get<int>(), 0);
+  // Not only the description check: the seams themselves show it, in texture space and rendered.
+  EXPECT_FALSE(report["texture_space"]["passed"].get<bool>());
+  EXPECT_GT(report["kinds"]["x1"]["failed_frames"].get<int>() + report["kinds"]["x2"]["failed_frames"].get<int>(), 0);
+}
+
+TEST_F(VerifyCli, BadInputExitsOne) {
+  const std::string dir = (std::filesystem::temp_directory_path() / "rectatlas_verify_bad").string();
+  std::filesystem::create_directories(dir);
+  writeCube(dir, {});
+  std::ofstream(dir + "/broken.json") << "{\"format\": \"rectatlas-atlas\", \"version\": 1, \"width\": 4}";
+  EXPECT_EQ(run("verify '" + dir + "/cube.obj' --atlas '" + dir + "/broken.json' -o '" + dir + "/out'").exitCode, 1);
+  EXPECT_EQ(run("verify '" + dir + "/missing.obj' -o '" + dir + "/out'").exitCode, 1);
+}
+
+}  // namespace
+}  // namespace rectatlas::render::test
