@@ -7,7 +7,8 @@
 // textured lookup with the analytic reference in a 2-pixel band around cuts and inside patches.
 //
 // Invisible means band p99 <= interior p99 + 1/255 (render/seam_errors.h). Cuts come from the atlas
-// description (--atlas; the format of bake/atlas_json.h); without it the whole image is one patch,
+// description (--atlas, bake/atlas_json.h; its mesh entry is ignored: MESH is the mesh verified,
+// and UVs that leave their patch rectangle are a failure, exit 2, not bad input); without it the whole image is one patch,
 // seams are the mesh's UV discontinuities, and a seam counts as invisible x1 only when its two sides
 // have equal texel length along texel-centre lines (then its texels are paired as copies), else as
 // visible. Exit 0 when every invisible cut passes, 2 when one fails, 1 on bad input.
@@ -29,6 +30,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "cli/commands.h"
+#include "rectatlas/bake/atlas_json.h"
 #include "rectatlas/bake/image_io.h"
 #include "rectatlas/bake/seam_check.h"
 #include "rectatlas/bake/texel_samples.h"
@@ -75,101 +77,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 double secondsSince(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
-
-// ---- atlas.json (the format of bake/atlas_json.h; parsed here until that reader lands) ----
-
-struct AtlasFile {
-  bake::AtlasDescription description;
-  uint32_t mipLevel = 0;
-  std::string meshPath;  // resolved against the JSON's folder
-};
-
-uint32_t jsonIndex(const nlohmann::json& j, const std::string& what, const std::string& source) {
-  if (!j.is_number_unsigned() && !(j.is_number_integer() && j.get<int64_t>() >= 0))
-    throw core::InvalidInput(source + ": " + what + " must be a non-negative integer");
-  const uint64_t v = j.get<uint64_t>();
-  if (v > 0xffffffffull) throw core::InvalidInput(source + ": " + what + " is out of range");
-  return uint32_t(v);
-}
-
-AtlasFile readAtlasFile(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw core::IoError(path + ": cannot open the atlas description");
-  nlohmann::json j;
-  try {
-    in >> j;
-  } catch (const nlohmann::json::exception& e) {
-    throw core::InvalidInput(path + ": not valid JSON: " + e.what());
-  }
-  if (!j.is_object() || j.value("format", "") != "rectatlas-atlas")
-    throw core::InvalidInput(path + ": not a rectatlas-atlas description (\"format\")");
-  if (!j.contains("version") || jsonIndex(j["version"], "version", path) != 1)
-    throw core::InvalidInput(path + ": only version 1 of the atlas format is known");
-  AtlasFile f;
-  for (const char* key : {"width", "height", "patches"})
-    if (!j.contains(key)) throw core::InvalidInput(path + ": missing \"" + key + "\"");
-  f.description.width = jsonIndex(j["width"], "width", path);
-  f.description.height = jsonIndex(j["height"], "height", path);
-  if (f.description.width == 0 || f.description.height == 0 || f.description.width > 32768 ||
-      f.description.height > 32768)
-    throw core::InvalidInput(path + ": width and height must be in 1..32768");
-  f.mipLevel = j.contains("mip_level") ? jsonIndex(j["mip_level"], "mip_level", path) : 0;
-  if (f.mipLevel > 15) throw core::InvalidInput(path + ": mip_level above 15");
-  if (j.contains("mesh") && j["mesh"].is_string()) {
-    const std::filesystem::path mesh(j["mesh"].get<std::string>());
-    f.meshPath = mesh.is_absolute() ? mesh.string() : (std::filesystem::path(path).parent_path() / mesh).string();
-  }
-  if (!j["patches"].is_array()) throw core::InvalidInput(path + ": \"patches\" must be an array");
-  const uint64_t W = f.description.width, H = f.description.height;
-  for (size_t p = 0; p < j["patches"].size(); ++p) {
-    const nlohmann::json& r = j["patches"][p];
-    const std::string what = "patch " + std::to_string(p);
-    if (!r.is_object() || !r.contains("x") || !r.contains("y") || !r.contains("w") || !r.contains("h"))
-      throw core::InvalidInput(path + ": " + what + " needs x, y, w, h");
-    bake::PatchRect rect{jsonIndex(r["x"], what + " x", path), jsonIndex(r["y"], what + " y", path),
-                         jsonIndex(r["w"], what + " w", path), jsonIndex(r["h"], what + " h", path)};
-    if (rect.w == 0 || rect.h == 0 || rect.x + uint64_t(rect.w) > W || rect.y + uint64_t(rect.h) > H)
-      throw core::InvalidInput(path + ": " + what + " is empty or leaves the image");
-    f.description.patches.push_back(rect);
-  }
-  const nlohmann::json cuts = j.value("cuts", nlohmann::json::array());
-  if (!cuts.is_array()) throw core::InvalidInput(path + ": \"cuts\" must be an array");
-  const size_t patchCount = f.description.patches.size();
-  const auto texel = [&](const nlohmann::json& t, const std::string& what) {
-    const uint32_t v = jsonIndex(t, what, path);
-    if (v >= W * H) throw core::InvalidInput(path + ": " + what + " is outside the image");
-    return v;
-  };
-  for (size_t c = 0; c < cuts.size(); ++c) {
-    const nlohmann::json& cj = cuts[c];
-    const std::string what = "cut " + std::to_string(c);
-    if (!cj.is_object() || !cj.contains("kind") || !cj.contains("patch_a") || !cj.contains("patch_b"))
-      throw core::InvalidInput(path + ": " + what + " needs kind, patch_a, patch_b");
-    bake::Cut cut;
-    const std::string kind = cj["kind"].is_string() ? cj["kind"].get<std::string>() : "";
-    if (kind == "x1") cut.kind = bake::CutKind::kInvisibleX1;
-    else if (kind == "x2") cut.kind = bake::CutKind::kInvisibleX2;
-    else if (kind == "visible") cut.kind = bake::CutKind::kVisible;
-    else throw core::InvalidInput(path + ": " + what + " kind must be x1, x2 or visible");
-    cut.patchA = jsonIndex(cj["patch_a"], what + " patch_a", path);
-    cut.patchB = jsonIndex(cj["patch_b"], what + " patch_b", path);
-    if (cut.patchA >= patchCount || cut.patchB >= patchCount)
-      throw core::InvalidInput(path + ": " + what + " names a patch that does not exist");
-    for (const nlohmann::json& pair : cj.value("copies", nlohmann::json::array())) {
-      if (!pair.is_array() || pair.size() != 2) throw core::InvalidInput(path + ": " + what + " copies must be [a, b]");
-      cut.copies.push_back({texel(pair[0], what + " copy"), texel(pair[1], what + " copy")});
-    }
-    for (const nlohmann::json& m : cj.value("midpoints", nlohmann::json::array())) {
-      if (!m.is_array() || m.size() != 3) throw core::InvalidInput(path + ": " + what + " midpoints must be [t, a, b]");
-      cut.midpoints.push_back({texel(m[0], what + " midpoint"), texel(m[1], what + " midpoint"),
-                               texel(m[2], what + " midpoint")});
-    }
-    if (cut.kind == bake::CutKind::kVisible && (!cut.copies.empty() || !cut.midpoints.empty()))
-      throw core::InvalidInput(path + ": " + what + " is visible but lists texel relations");
-    f.description.cuts.push_back(std::move(cut));
-  }
-  return f;
-}
 
 void parseSize(const std::string& text, uint32_t* w, uint32_t* h) {
   unsigned a = 0, b = 0;
@@ -562,14 +469,13 @@ int runVerify(const VerifyOptions& o) {
   // The atlas: the mesh's UVs plus the description (or the whole image as one patch).
   const core::PolygonSoup soup = core::readMesh(o.mesh);
   bake::AtlasDescription description;
-  uint32_t mipLevel = o.mipLevel;
   if (!o.atlas.empty()) {
-    AtlasFile file = readAtlasFile(o.atlas);
-    description = std::move(file.description);
-    mipLevel = file.mipLevel;
+    description = bake::readAtlasJson(o.atlas).description;
   } else {
     parseSize(o.size, &description.width, &description.height);
+    description.mipLevel = o.mipLevel;
   }
+  const uint32_t mipLevel = description.mipLevel;
   bake::BakeAtlas atlas = bake::atlasFromSoup(soup, description);
   std::string atlasProblem;
   const uint32_t outside = growPatchesOverTheirUvs(atlas, &atlasProblem);
