@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "cli/commands.h"
+#include "cli/cmd_verify.h"
 #include "rectatlas/bake/ambient_occlusion.h"
 #include "rectatlas/bake/image_io.h"
 #include "rectatlas/bake/normal_map.h"
@@ -90,11 +91,12 @@ bake::ProgressFn terminalProgress(const char* what) {
 int runBake(const BakeOptions& o) {
   using namespace bake;
   // Conflicting or missing options first, before any work.
-  bool wantAo = false, wantNormal = false;
+  bool wantAo = false, wantNormal = false, wantAnalytic = false;
   for (const std::string& m : o.maps) {
     if (m == "ao") wantAo = true;
     else if (m == "normal") wantNormal = true;
-    else throw core::InvalidInput("bake: unknown map '" + m + "' (ao, normal)");
+    else if (m == "analytic") wantAnalytic = true;  // verify's reference signal (cmd_verify.h)
+    else throw core::InvalidInput("bake: unknown map '" + m + "' (ao, normal, analytic)");
   }
   if (o.faceAtlas == 0 && o.atlasSize.empty())
     throw core::InvalidInput("bake: give the atlas size (--atlas WxH) of the UVs, or --face-atlas N");
@@ -176,6 +178,11 @@ int runBake(const BakeOptions& o) {
     total.misses += stats.misses;
     total.seconds += stats.seconds;
   }
+  if (wantAnalytic) {
+    const glm::vec3 wave = analyticWave(atlas);
+    writeImage(bakeAnalytic(atlas, samples, wave), (dir / ("analytic" + ext)).string(), format, &samples);
+    report["analytic"] = {{"wave", {wave.x, wave.y, wave.z}}};
+  }
   core::ObjWriteOptions objOptions;
   objOptions.mtlName = "mesh.mtl";
   if (wantAo && !o.exr) objOptions.occlusionMap = "ao.png";
@@ -211,7 +218,7 @@ Command addBakeCommand(CLI::App& app) {
   cmd->add_option("--atlas-obj", options->atlasObj, "LOW with the UVs to bake into (default: LOW's own)");
   cmd->add_option("--atlas", options->atlasSize, "atlas size in texels, WxH");
   cmd->add_option("--face-atlas", options->faceAtlas, "one N x N texel patch per face instead of UVs");
-  cmd->add_option("--maps", options->maps, "maps to bake: ao, normal")->delimiter(',');
+  cmd->add_option("--maps", options->maps, "maps to bake: ao, normal, analytic")->delimiter(',');
   cmd->add_option("--samples", options->samples, "AO rays per texel (default 64)");
   cmd->add_option("--ao-distance", options->aoDistance, "AO ray length, world units (default 0.25 x diagonal)");
   cmd->add_option("--cage", options->cage, "normal rays reach this far each way (default 0.02 x diagonal)");

@@ -170,6 +170,7 @@ struct SeamPoint {
   std::string name;
   glm::vec3 point{0.0f}, normal{0.0f, 0.0f, 1.0f}, up{0.0f, 1.0f, 0.0f};
   float texelWorld = 0.0f;   // world length of one level-0 texel (the finer side)
+  std::vector<uint32_t> charts;  // the charts whose cuts the camera is about (the band's)
   nlohmann::json where;      // edge or vertex, for the report
 };
 
@@ -224,6 +225,7 @@ std::vector<SeamPoint> placeCameras(const bake::BakeAtlas& atlas, const std::vec
       p.up = perpendicularUp(p.normal, b - a);
       const float sa = texelWorldSize(atlas, edge.triangleA), sb = texelWorldSize(atlas, edge.triangleB);
       p.texelWorld = sa > 0 && sb > 0 ? std::min(sa, sb) : std::max(sa, sb);
+      p.charts = {charts[edge.triangleA], charts[edge.triangleB]};
       p.where = {{"edge", {edge.v0, edge.v1}}, {"cut", edge.cut}, {"length", edge.length3d},
                  {"texels_a", edge.texelsA}, {"texels_b", edge.texelsB}};
       if (p.texelWorld > 0) points.push_back(p);
@@ -276,6 +278,7 @@ std::vector<SeamPoint> placeCameras(const bake::BakeAtlas& atlas, const std::vec
     p.normal = glm::normalize(n);
     p.up = perpendicularUp(p.normal, glm::vec3(0, 1, 0));
     p.texelWorld = texel;
+    p.charts.assign(chartsAt[v].begin(), chartsAt[v].end());
     p.where = {{"vertex", v}, {"charts", nodes[k].first}};
     points.push_back(p);
   }
@@ -359,19 +362,28 @@ render::ErrorStats statsOf(std::vector<float> values) {
   return render::errorStats(image);
 }
 
-// Band = covered pixels within bandPixels of a pixel of another id (render::distanceToCut, exact);
-// interior = covered pixels more than interiorFrom + 1 pixels from every cut pixel (so more than
-// interiorFrom from any pixel of another id). Jump = max over R, G, B of the textured difference
-// of 4-adjacent pixels of different ids; interior differences = the same over interior pairs.
-FrameFigures analyse(const render::Frame& frame, float bandPixels, float interiorFrom, render::ScalarImage* errorOut) {
+// Band = covered pixels within bandPixels of a pixel of another id (render::distanceToCut, exact),
+// both of the camera's charts (empty: any), so that another cut in view does not count for this
+// one; interior = covered pixels more than interiorFrom + 1 pixels from every cut pixel (so more
+// than interiorFrom from any pixel of another id). Jump = max over R, G, B of the textured
+// difference of 4-adjacent pixels of two of the camera's charts; interior differences = the same
+// over interior pairs.
+FrameFigures analyse(const render::Frame& frame, const std::vector<uint32_t>& charts, float bandPixels,
+                     float interiorFrom, render::ScalarImage* errorOut) {
   const render::ScalarImage error = render::absDifference(frame.textured, frame.analytic);
-  const render::ScalarImage near = render::distanceToCut(frame.patch, bandPixels);
+  const auto mine = [&](float id) {
+    return charts.empty() || std::find(charts.begin(), charts.end(), uint32_t(id)) != charts.end();
+  };
+  render::HostImage ownPatches = frame.patch;
+  for (size_t i = 0; i < ownPatches.texelCount(); ++i)
+    if (!mine(ownPatches.texels[i * 4])) ownPatches.texels[i * 4 + 3] = 0.0f;
+  const render::ScalarImage near = render::distanceToCut(ownPatches, bandPixels);
   const std::vector<float> far = distanceToCutPixels(frame.patch);
   const uint32_t w = frame.patch.width, h = frame.patch.height;
   std::vector<uint8_t> band(error.values.size()), interior(error.values.size());
   for (size_t i = 0; i < band.size(); ++i) {
     const bool covered = frame.patch.texels[i * 4 + 3] > 0.5f;
-    band[i] = covered && near.values[i] <= bandPixels;
+    band[i] = ownPatches.texels[i * 4 + 3] > 0.5f && near.values[i] <= bandPixels;
     interior[i] = covered && far[i] > std::max(bandPixels, interiorFrom) + 1.0f;
   }
   FrameFigures f;
@@ -389,7 +401,9 @@ FrameFigures analyse(const render::Frame& frame, float bandPixels, float interio
       if (frame.patch.texels[i * 4 + 3] <= 0.5f) continue;
       for (size_t j : {x + 1 < w ? i + 1 : i, y + 1 < h ? i + w : i}) {
         if (j == i || frame.patch.texels[j * 4 + 3] <= 0.5f) continue;
-        if (frame.patch.texels[i * 4] != frame.patch.texels[j * 4]) jumps.push_back(diff(i, j));
+        if (frame.patch.texels[i * 4] != frame.patch.texels[j * 4]) {
+          if (mine(frame.patch.texels[i * 4]) && mine(frame.patch.texels[j * 4])) jumps.push_back(diff(i, j));
+        }
         else if (interior[i] && interior[j]) diffs.push_back(diff(i, j));
       }
     }
@@ -537,7 +551,12 @@ int runVerify(const VerifyOptions& o) {
   }
 
   // Cameras.
-  const std::vector<uint32_t> charts = bake::uvCharts(atlas);
+  // UV charts numbered 0.. in triangle order: the patch ids of the renders.
+  std::vector<uint32_t> charts = bake::uvCharts(atlas);
+  {
+    std::map<uint32_t, uint32_t> index;
+    for (uint32_t& c : charts) c = index.emplace(c, uint32_t(index.size())).first->second;
+  }
   const std::vector<SeamPoint> points = placeCameras(atlas, check.edges, charts, o.camerasPerKind);
 
   std::filesystem::create_directories(o.outDir);
@@ -562,9 +581,8 @@ int runVerify(const VerifyOptions& o) {
     // The display mesh: one vertex per corner, texture-space UVs, the UV chart as the patch id.
     std::vector<MeshVertex> vertices;
     std::vector<uint32_t> indices;
-    std::map<uint32_t, uint32_t> chartIndex;
     for (uint32_t t = 0; t < atlas.triangleCount(); ++t) {
-      const uint32_t chart = chartIndex.emplace(charts[t], uint32_t(chartIndex.size())).first->second;
+      const uint32_t chart = charts[t];
       for (int k = 0; k < 3; ++k) {
         const glm::vec2 uv = atlas.cornerUvs[3 * t + k];
         indices.push_back(uint32_t(vertices.size()));
@@ -585,11 +603,12 @@ int runVerify(const VerifyOptions& o) {
     Image texture = createTextureFromChain(ctx, chain, VK_FORMAT_R8G8B8A8_UNORM);
     const uint32_t levels = std::min<uint32_t>(mipLevel + 1, uint32_t(chain.size()));
 
-    const auto renderOne = [&](const std::string& name, const DrawParams& params, float interiorFrom) {
+    const auto renderOne = [&](const std::string& name, const DrawParams& params, const std::vector<uint32_t>& own,
+                               float interiorFrom) {
       const Frame frame = renderFrame(ctx, renderer, target, mesh, texture, params);
       const auto t0 = Clock::now();
       ScalarImage error;
-      FrameFigures f = analyse(frame, 2.0f, interiorFrom, &error);
+      FrameFigures f = analyse(frame, own, 2.0f, interiorFrom, &error);
       if (o.writeImages) {
         writePng((dir / (name + "_render.png")).string(), onBackground(frame.textured, frame.patch));
         writePng((dir / (name + "_reference.png")).string(), onBackground(frame.analytic, frame.patch));
@@ -619,7 +638,7 @@ int runVerify(const VerifyOptions& o) {
         for (uint32_t level = 0; level < levels; ++level) {
           params.mipLevel = float(level);
           const std::string name = p.name + "_ppt" + std::to_string(ppt) + "_L" + std::to_string(level);
-          const FrameFigures f = renderOne(name, params, interiorFrom);
+          const FrameFigures f = renderOne(name, params, p.charts, interiorFrom);
           summary.add(f);
           const bool failed = p.gated && f.band.count > 0 && !f.invisible;
           if (failed) {
@@ -659,7 +678,7 @@ int runVerify(const VerifyOptions& o) {
       params.viewProjection = perspectiveViewProjection(camera, 1.0f, nearPlane, farPlane);
       params.mipLevel = -1.0f;
       params.analyticK = wave;
-      const FrameFigures f = renderOne("whole", params, 2.0f);
+      const FrameFigures f = renderOne("whole", params, {}, 2.0f);
       kinds[size_t(CameraKind::kWhole)].add(f);
       kinds[size_t(CameraKind::kWhole)].cameras = 1;
       kinds[size_t(CameraKind::kWhole)].seconds = f.seconds;

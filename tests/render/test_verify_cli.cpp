@@ -24,6 +24,8 @@
 
 #include <glm/glm.hpp>
 
+#include "rectatlas/render/analytic.h"
+#include "rectatlas/render/image_diff.h"
 #include "render_test_util.h"
 
 namespace rectatlas::render::test {
@@ -271,6 +273,31 @@ TEST_F(VerifyCli, MustFailPatchUvsMovedByHalfATexel) {
   // Not only the description check: the seams themselves show it, in texture space and rendered.
   EXPECT_FALSE(report["texture_space"]["passed"].get<bool>());
   EXPECT_GT(report["kinds"]["x1"]["failed_frames"].get<int>() + report["kinds"]["x2"]["failed_frames"].get<int>(), 0);
+}
+
+// `bake --maps analytic` writes verify's reference signal: at interior texels of the z = 1 face,
+// the 8-bit code of analyticSignal at the texel's surface point with the wave of 24 texels per
+// period of the median texel (1/32 here), within one code (the bake interpolates positions).
+TEST_F(VerifyCli, BakeWritesTheAnalyticMap) {
+  const std::string dir = (std::filesystem::temp_directory_path() / "rectatlas_verify_bake").string();
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  writeCube(dir, {});
+  const CliResult r = run("bake '" + dir + "/cube.obj' --atlas 230x65 --maps analytic -o '" + dir + "/baked'");
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  const HostImage image = readImageFile(dir + "/baked/analytic.png");
+  ASSERT_EQ(image.width, 230u);
+  ASSERT_EQ(image.height, 65u);
+  const glm::vec3 k = glm::normalize(glm::vec3(1.0f, 0.8f, 0.6f)) * (6.2831853f / (24.0f / 32.0f));
+  int checked = 0;
+  for (uint32_t j = 1; j < 32; j += 3)
+    for (uint32_t i = 1; i < 32; i += 3) {
+      const glm::vec3 p(float(i) / 32.0f, 1.0f - float(j) / 32.0f, 1.0f);  // face 1 starts at column 33
+      const glm::vec4 expected = analyticSignal(p, k), got = image.at(33 + i, j);
+      for (int c = 0; c < 3; ++c) EXPECT_NEAR(got[c] * 255.0f, expected[c] * 255.0f, 1.0f) << i << "," << j;
+      ++checked;
+    }
+  EXPECT_EQ(checked, 121);
 }
 
 TEST_F(VerifyCli, BadInputExitsOne) {
