@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <string>
 
 #include "parallel_texels.h"
 #include "rectatlas/core/errors.h"
@@ -41,6 +42,9 @@ void sampleUniforms(uint64_t seed, uint32_t texel, uint32_t sample, float& u1, f
 Image bakeAmbientOcclusion(const BakeAtlas& atlas, const TexelSamples& s, const RayScene& occluders,
                            const AoOptions& options, BakeStats* statsOut, const ProgressFn& progress) {
   if (options.samples == 0) throw core::InvalidInput("ambient occlusion: samples must be at least 1");
+  if (options.packetSize != 1 && options.packetSize != 4 && options.packetSize != 8 && options.packetSize != 16)
+    throw core::InvalidInput("ambient occlusion: packet size " + std::to_string(options.packetSize) +
+                             " is not 1, 4, 8 or 16");
   const float maxDistance = options.maxDistance > 0
                                 ? options.maxDistance
                                 : AoOptions::kDefaultDistanceFraction * occluders.boundsDiagonal();
@@ -70,7 +74,7 @@ Image bakeAmbientOcclusion(const BakeAtlas& atlas, const TexelSamples& s, const 
                             n * std::sqrt(std::max(0.0f, 1.0f - u1)));
     };
     uint32_t open = 0;
-    if (!options.packets) {
+    if (options.packetSize == 1) {
       for (uint32_t k = 0; k < options.samples; ++k) {
         const glm::vec3 d = direction(k);
         if (glm::dot(d, ng) <= 0) continue;  // into the surface: occluded by it
@@ -78,21 +82,29 @@ Image bakeAmbientOcclusion(const BakeAtlas& atlas, const TexelSamples& s, const 
         if (!occluders.occluded(origin, d, offset, maxDistance)) ++open;
       }
     } else {
-      glm::vec3 origins[8], dirs[8];
-      int valid[8];
-      bool hit[8];
-      for (int q = 0; q < 8; ++q) origins[q] = origin;
-      for (uint32_t k0 = 0; k0 < options.samples; k0 += 8) {
-        for (uint32_t q = 0; q < 8; ++q) {
-          valid[q] = 0;
-          if (k0 + q >= options.samples) continue;
-          dirs[q] = direction(k0 + q);
-          valid[q] = glm::dot(dirs[q], ng) > 0;
-          counters.rays += uint64_t(valid[q]);
-        }
-        occluders.occluded8(origins, dirs, valid, offset, maxDistance, hit);
-        for (int q = 0; q < 8; ++q) open += uint32_t(valid[q] && !hit[q]);
+      // The texel's rays above its triangle, packed densely (rejected directions take no lane).
+      // The count of open rays does not depend on how they are grouped.
+      constexpr uint32_t kMax = RayScene::kMaxPacket;
+      const uint32_t size = options.packetSize;
+      glm::vec3 origins[kMax], dirs[kMax];
+      int valid[kMax];
+      bool hit[kMax];
+      for (uint32_t q = 0; q < kMax; ++q) origins[q] = origin;
+      uint32_t filled = 0;
+      const auto flush = [&] {
+        for (uint32_t q = 0; q < size; ++q) valid[q] = q < filled;
+        occluders.occludedPacket(size, origins, dirs, valid, offset, maxDistance, hit);
+        for (uint32_t q = 0; q < filled; ++q) open += uint32_t(!hit[q]);
+        counters.rays += filled;
+        filled = 0;
+      };
+      for (uint32_t k = 0; k < options.samples; ++k) {
+        const glm::vec3 d = direction(k);
+        if (glm::dot(d, ng) <= 0) continue;
+        dirs[filled++] = d;
+        if (filled == size) flush();
       }
+      if (filled > 0) flush();
     }
     image.texel(texel)[0] = float(open) / float(options.samples);
   });

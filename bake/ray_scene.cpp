@@ -140,21 +140,45 @@ bool RayScene::occluded(const glm::vec3& origin, const glm::vec3& dir, float tne
   return ray.tfar < 0 && std::isinf(ray.tfar);
 }
 
-void RayScene::occluded8(const glm::vec3 origin[8], const glm::vec3 dir[8], const int valid[8],
-                         float tnear, float tfar, bool result[8]) const {
+namespace {
+
+template <int N, typename RayN, typename Trace>
+void occludedN(Trace trace, RTCScene scene, const glm::vec3* origin, const glm::vec3* dir, const int* valid,
+               float tnear, float tfar, bool* result) {
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
-  RTCRay8 rays;
-  alignas(32) int mask[8];
-  for (int k = 0; k < 8; ++k) {
+  alignas(64) RayN rays;
+  alignas(64) int mask[N];
+  for (int k = 0; k < N; ++k) {
     mask[k] = valid[k] ? -1 : 0;
-    rays.org_x[k] = origin[k].x, rays.org_y[k] = origin[k].y, rays.org_z[k] = origin[k].z;
-    rays.dir_x[k] = dir[k].x, rays.dir_y[k] = dir[k].y, rays.dir_z[k] = dir[k].z;
+    const glm::vec3 o = valid[k] ? origin[k] : glm::vec3(0), d = valid[k] ? dir[k] : glm::vec3(0, 0, 1);
+    rays.org_x[k] = o.x, rays.org_y[k] = o.y, rays.org_z[k] = o.z;
+    rays.dir_x[k] = d.x, rays.dir_y[k] = d.y, rays.dir_z[k] = d.z;
     rays.tnear[k] = tnear, rays.tfar[k] = tfar, rays.time[k] = 0;
     rays.mask[k] = 0xffffffffu, rays.id[k] = unsigned(k), rays.flags[k] = 0;
   }
-  rtcOccluded8(mask, embree_->scene, &context, &rays);
-  for (int k = 0; k < 8; ++k) result[k] = valid[k] && rays.tfar[k] < 0 && std::isinf(rays.tfar[k]);
+  trace(mask, scene, &context, &rays);
+  for (int k = 0; k < N; ++k) result[k] = valid[k] && rays.tfar[k] < 0 && std::isinf(rays.tfar[k]);
+}
+
+}  // namespace
+
+void RayScene::occludedPacket(uint32_t size, const glm::vec3* origin, const glm::vec3* dir, const int* valid,
+                              float tnear, float tfar, bool* result) const {
+  RTCScene scene = embree_->scene;
+  switch (size) {
+    case 4:
+      occludedN<4, RTCRay4>(rtcOccluded4, scene, origin, dir, valid, tnear, tfar, result);
+      return;
+    case 8:
+      occludedN<8, RTCRay8>(rtcOccluded8, scene, origin, dir, valid, tnear, tfar, result);
+      return;
+    case 16:
+      occludedN<16, RTCRay16>(rtcOccluded16, scene, origin, dir, valid, tnear, tfar, result);
+      return;
+    default:
+      RA_CHECK(size == 4 || size == 8 || size == 16);
+  }
 }
 
 RayHit RayScene::intersect(const glm::vec3& origin, const glm::vec3& dir, float tnear, float tfar) const {

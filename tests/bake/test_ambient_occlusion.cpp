@@ -1,6 +1,6 @@
 // Known answers of the ambient-occlusion bake (STYLE.md): an open plane bakes 1 everywhere (no
 // self-intersection), a floor at the foot of a (practically) infinite wall bakes 0.5 within 3 sigma,
-// and the bytes are the same at 1 and 2 threads.
+// and the values are the same at 1 and 2 threads and for every packet size.
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
 
@@ -9,6 +9,7 @@
 #include "bake_test_util.h"
 #include "rectatlas/bake/ambient_occlusion.h"
 #include "rectatlas/bake/image_io.h"
+#include "rectatlas/core/errors.h"
 
 namespace rectatlas::bake {
 namespace {
@@ -79,22 +80,28 @@ TEST(AmbientOcclusion, FloorAtTheFootOfAnInfiniteWallBakesOneHalf) {
   EXPECT_NEAR(ao.texel(w.atlas.texelIndex(0, m / 2))[0], 0.5, 4 * sigma);
 }
 
-TEST(AmbientOcclusion, SameBytesAtOneAndTwoThreadsAndWithPackets) {
+TEST(AmbientOcclusion, SameValuesAtOneAndTwoThreadsAndEveryPacketSize) {
   const WallScene w = wallScene(24);
   const TexelSamples s = computeTexelSamples(w.atlas);
   const RayScene scene(w.occluders);
   AoOptions options;
-  options.samples = 16;
+  options.samples = 19;  // not a multiple of a packet: the last packet is partial
   options.tileTexels = 7;
-  const auto bakeWith = [&](int threads, bool packets) {
+  const auto bakeWith = [&](int threads, uint32_t packetSize) {
     tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
     AoOptions o = options;
-    o.packets = packets;
-    return quantize(bakeAmbientOcclusion(w.atlas, s, scene, o), 255, &s);
+    o.packetSize = packetSize;
+    return bakeAmbientOcclusion(w.atlas, s, scene, o).pixels;
   };
-  const std::vector<uint16_t> one = bakeWith(1, false);
-  EXPECT_EQ(one, bakeWith(2, false));
-  EXPECT_EQ(one, bakeWith(2, true));
+  // Float values, not codes: the same rays give the same open counts whatever the grouping.
+  const std::vector<float> one = bakeWith(1, 1);
+  EXPECT_EQ(one, bakeWith(2, 1));
+  for (uint32_t packet : {4u, 8u, 16u}) {
+    EXPECT_EQ(one, bakeWith(1, packet)) << "packets of " << packet;
+    EXPECT_EQ(one, bakeWith(2, packet)) << "packets of " << packet;
+  }
+  options.packetSize = 3;
+  EXPECT_THROW(bakeAmbientOcclusion(w.atlas, s, scene, options), core::InvalidInput);
   // And the image is not trivially constant.
   EXPECT_NE(*std::min_element(one.begin(), one.end()), *std::max_element(one.begin(), one.end()));
 }

@@ -24,9 +24,11 @@ add_executable(bench_atlas bench_atlas.cpp)
 target_link_libraries(bench_atlas PRIVATE rectatlas::core ra_warnings ra_sanitizers)
 target_compile_definitions(bench_atlas PRIVATE RA_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
 
-# bench_bake: AO rays/second at 1 and 2 threads (single rays and packets of 8) against the raw
-# Embree rate on the same rays, and the qf_bunny_5k / bake_high_bunny normal bake.
+# bench_bake: AO rays/second at 1 and 2 threads (single rays, packets of 4, 8, 16) against the raw
+# Embree rate on the same rays, the qf_bunny_5k / bake_high_bunny normal bake, and with --blender
+# the Cycles AO bake of the same atlas (blender_ao_bake.py).
 find_package(TBB REQUIRED)
 add_executable(bench_bake bench_bake.cpp)
 target_link_libraries(bench_bake PRIVATE rectatlas::bake TBB::tbb ra_warnings ra_sanitizers)
-target_compile_definitions(bench_bake PRIVATE RA_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
+target_compile_definitions(bench_bake PRIVATE RA_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
+                                              RA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

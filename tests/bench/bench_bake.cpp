@@ -1,12 +1,21 @@
-// Benchmark of the bake (bake/, issue 5) on the corpus pair qf_bunny_5k.obj (low, quads) and
-// bake_high_bunny.obj (high, 60k triangles), in a face atlas (one N x N patch per face; the atlas
-// stage has not landed). Prints:
-// - AO (high mesh as occluders) rays/second at 1 and 2 threads and their ratio, one ray at a time
-//   (rtcOccluded1) and in packets of 8 (rtcOccluded8);
-// - the raw Embree rate on the same rays (precomputed origins and directions, nothing else in the
-//   loop) at 2 threads, and the bake's share of it (issue 5 asks for >= 80%);
+// Benchmark of the bake (bake/, issue 5 items 3, 4, 7 and its figures) on the corpus pair
+// qf_bunny_5k.obj (low, quads) and bake_high_bunny.obj (high, 60k triangles, the occluders), in a
+// face atlas (one N x N patch per face). Prints:
+// - AO rays/second of the bake at 1 and 2 threads for every packet size (1 = rtcOccluded1, 4, 8,
+//   16 = rtcOccluded4/8/16), the 2-thread / 1-thread ratio, and whether every variant gives the
+//   same values;
+// - the raw Embree rate on exactly the same rays (precomputed origins and directions, the same
+//   grouping per texel, nothing else in the loop), and the bake's share of it (issue 5: >= 80%),
+//   against the raw rate of the same packet size and against the fastest raw rate of all;
 // - the normal bake: texels, rays, misses, seconds, rays/second.
-// Usage: bench_bake [CORPUS_DIR] [TEXELS_PER_FACE_SIDE=8] [SAMPLES=32]
+// - with --blender: the issue's comparison with Blender's Cycles AO bake (Blender 3.4 from Debian,
+//   tests/bench/blender_ao_bake.py): the whole bunny in a face atlas of 15 x 15 texels per face
+//   (1035 x 1020, the nearest face atlas to 1024 x 1024), 64 samples, the same AO distance, high as
+//   occluder, 2 threads each. Ours: BVH + texel samples + bakeAmbientOcclusion (rays and dilation);
+//   Blender: bpy.ops.object.bake (scene sync, BVH, rays, margin). Prints both and the ratio.
+// Every figure is the best of REPEATS runs (the machine is shared).
+// Usage: bench_bake [--blender] [CORPUS_DIR] [TEXELS_PER_FACE_SIDE=8] [SAMPLES=32] [TEXELS=60000] [REPEATS=3]
+//   TEXELS: the prefix of the bake list that both the bake and the raw loop trace (0: all).
 #include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
 
@@ -15,7 +24,9 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
+#include <memory>
 #include <numbers>
 #include <string>
 #include <vector>
@@ -40,22 +51,27 @@ bake::TriangleMesh trianglesOf(const core::PolygonSoup& soup) {
   return mesh;
 }
 
-// The AO bake's rays for the first `texels` of the bake list, generated exactly as the bake does
-// (origin offset along the normal, cosine directions from the per-texel/sample hash).
+// The AO bake's rays for the texels of a bake list, generated exactly as the bake does (origin
+// offset along the geometric normal, cosine directions from the per-texel/sample hash, directions
+// below the triangle dropped), grouped per texel.
 struct RaySet {
-  std::vector<glm::vec3> origins, dirs;
-  std::vector<float> tnear;
+  std::vector<glm::vec3> origin;   // per texel
+  std::vector<float> tnear;        // per texel
+  std::vector<uint32_t> first;     // per texel + 1: its rays are dirs[first[i] .. first[i + 1])
+  std::vector<glm::vec3> dirs;
 };
 
 RaySet aoRays(const bake::BakeAtlas& atlas, const bake::TexelSamples& s, const bake::RayScene& scene,
-              uint32_t samples, size_t texels) {
+              uint32_t samples) {
   RaySet rays;
-  for (size_t i = 0; i < std::min(texels, s.bakeList.size()); ++i) {
-    const uint32_t t = s.bakeList[i];
+  rays.first.push_back(0);
+  for (uint32_t t : s.bakeList) {
     const glm::vec3 n = s.normal[t];
     const auto& tri = atlas.triangles[s.triangle[t]];
-    glm::vec3 ng = glm::normalize(glm::cross(atlas.positions[tri[1]] - atlas.positions[tri[0]],
-                                             atlas.positions[tri[2]] - atlas.positions[tri[0]]));
+    glm::vec3 ng = glm::cross(atlas.positions[tri[1]] - atlas.positions[tri[0]],
+                              atlas.positions[tri[2]] - atlas.positions[tri[0]]);
+    const float ngLen = glm::length(ng);
+    ng = ngLen > 0 ? ng / ngLen : n;
     if (glm::dot(ng, n) < 0) ng = -ng;
     const float offset = bake::selfIntersectionOffset(s.position[t], scene.maxAbsCoordinate());
     const glm::vec3 a = std::abs(n.z) < 0.9f ? glm::vec3(0, 0, 1) : glm::vec3(1, 0, 0);
@@ -67,75 +83,208 @@ RaySet aoRays(const bake::BakeAtlas& atlas, const bake::TexelSamples& s, const b
       const glm::vec3 d = glm::normalize(tt * (r * std::cos(phi)) + bb * (r * std::sin(phi)) +
                                          n * std::sqrt(std::max(0.0f, 1.0f - u1)));
       if (glm::dot(d, ng) <= 0) continue;
-      rays.origins.push_back(s.position[t] + ng * offset);
       rays.dirs.push_back(d);
-      rays.tnear.push_back(offset);
     }
+    rays.origin.push_back(s.position[t] + ng * offset);
+    rays.tnear.push_back(offset);
+    rays.first.push_back(uint32_t(rays.dirs.size()));
   }
   return rays;
+}
+
+// Raw Embree: the same rays, the same per-texel packets, tiles of 64 texels as the bake; returns
+// rays per second (and the open count, so nothing is optimized away).
+double rawRate(const bake::RayScene& scene, const RaySet& rays, uint32_t packet, float maxDistance,
+               uint64_t& openOut) {
+  std::atomic<uint64_t> open{0};
+  const size_t texels = rays.origin.size();
+  const auto t0 = Clock::now();
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, (texels + 63) / 64, 1), [&](const tbb::blocked_range<size_t>& r) {
+    uint64_t o = 0;
+    glm::vec3 origins[bake::RayScene::kMaxPacket];
+    int valid[bake::RayScene::kMaxPacket];
+    bool hit[bake::RayScene::kMaxPacket];
+    for (size_t tile = r.begin(); tile != r.end(); ++tile)
+      for (size_t i = tile * 64; i < std::min(texels, tile * 64 + 64); ++i) {
+        if (packet == 1) {
+          for (uint32_t k = rays.first[i]; k < rays.first[i + 1]; ++k)
+            o += !scene.occluded(rays.origin[i], rays.dirs[k], rays.tnear[i], maxDistance);
+          continue;
+        }
+        for (uint32_t q = 0; q < packet; ++q) origins[q] = rays.origin[i];
+        for (uint32_t k = rays.first[i]; k < rays.first[i + 1]; k += packet) {
+          const uint32_t n = std::min(packet, rays.first[i + 1] - k);
+          for (uint32_t q = 0; q < packet; ++q) valid[q] = q < n;
+          scene.occludedPacket(packet, origins, rays.dirs.data() + k, valid, rays.tnear[i], maxDistance, hit);
+          for (uint32_t q = 0; q < n; ++q) o += !hit[q];
+        }
+      }
+    open += o;
+  });
+  const double seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+  openOut = open;
+  return double(rays.dirs.size()) / seconds;
+}
+
+// The atlas's triangles with their UVs as OBJ vt (texel_grid.h: vt = ((u + 0.5) / W, 1 - (v + 0.5) / H)).
+void writeAtlasObj(const bake::BakeAtlas& atlas, const std::string& path) {
+  core::PolygonSoup soup;
+  for (const glm::vec3& p : atlas.positions) soup.positions.push_back({p.x, p.y, p.z});
+  for (uint32_t t = 0; t < atlas.triangleCount(); ++t) {
+    soup.addFace({atlas.triangles[t][0], atlas.triangles[t][1], atlas.triangles[t][2]});
+    for (int k = 0; k < 3; ++k) {
+      const glm::vec2 uv = atlas.cornerUvs[3 * t + k];
+      soup.cornerTexcoords.push_back(uint32_t(soup.texcoords.size()));
+      soup.texcoords.push_back({(uv.x + 0.5) / atlas.width, 1.0 - (uv.y + 0.5) / atlas.height});
+    }
+  }
+  core::writeObj(soup, path);
+}
+
+// The issue's Blender comparison; returns false when Blender cannot be run.
+bool compareWithBlender(const core::PolygonSoup& lowSoup, const std::filesystem::path& highPath,
+                        const bake::RayScene& high, int repeats) {
+  namespace fs = std::filesystem;
+  constexpr uint32_t kSide = 15, kSamples = 64;
+  constexpr int kThreads = 2;
+  tbb::global_control limit(tbb::global_control::max_allowed_parallelism, kThreads);
+  const float distance = bake::AoOptions::kDefaultDistanceFraction * high.boundsDiagonal();
+  double ours = 1e30, oursRays = 0, oursTrace = 0, oursSamples = 0;
+  uint32_t width = 0, height = 0;
+  const fs::path tmp = fs::temp_directory_path() / "rectatlas_bench_blender";
+  fs::create_directories(tmp);
+  for (int rep = 0; rep < repeats; ++rep) {
+    const auto t0 = Clock::now();
+    const bake::BakeAtlas atlas = bake::facePatchAtlas(lowSoup, kSide);
+    const bake::RayScene scene(high.mesh());
+    const auto t1 = Clock::now();
+    const bake::TexelSamples s = bake::computeTexelSamples(atlas);
+    bake::AoOptions options;
+    options.samples = kSamples;
+    options.maxDistance = distance;
+    bake::BakeStats stats;
+    bake::bakeAmbientOcclusion(atlas, s, scene, options, &stats);
+    const double seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+    if (seconds < ours) {
+      ours = seconds;
+      oursRays = stats.raysPerSecond();
+      oursTrace = stats.seconds;
+      oursSamples = std::chrono::duration<double>(Clock::now() - t1).count() - stats.seconds;
+    }
+    if (rep == 0) {
+      width = atlas.width, height = atlas.height;
+      writeAtlasObj(atlas, (tmp / "low.obj").string());
+    }
+  }
+  std::printf("blender comparison: face atlas %u x %u, %u samples, AO distance %.4f, %d threads\n", width,
+              height, kSamples, distance, kThreads);
+  std::printf("  rectatlas: %.3f s (BVH + texel samples + AO bake; rays %.3f s at %.3f Mrays/s, samples and dilation %.3f s)\n",
+              ours, oursTrace, oursRays / 1e6, oursSamples);
+  const char* blenderEnv = std::getenv("BLENDER");
+  const std::string blender = blenderEnv ? blenderEnv : "blender";
+  const std::string command = blender + " -b --factory-startup --python '" RA_SOURCE_DIR
+                              "/tests/bench/blender_ao_bake.py' -- '" + (tmp / "low.obj").string() + "' '" +
+                              highPath.string() + "' " + std::to_string(width) + " " + std::to_string(height) + " " +
+                              std::to_string(kSamples) + " " + std::to_string(distance) + " " +
+                              std::to_string(kThreads) + " 2>&1";
+  double best = 1e30;
+  for (int rep = 0; rep < repeats; ++rep) {
+    std::unique_ptr<FILE, int (*)(FILE*)> pipe(popen(command.c_str(), "r"), pclose);
+    if (!pipe) return false;
+    char line[4096];
+    double seconds = -1;
+    while (std::fgets(line, sizeof line, pipe.get()))
+      if (std::sscanf(line, "blender_ao_bake seconds=%lf", &seconds) == 1) std::printf("  %s", line);
+    if (seconds < 0) {
+      std::printf("  blender: not run (%s gave no result line; install Debian's blender or set BLENDER)\n",
+                  blender.c_str());
+      return false;
+    }
+    best = std::min(best, seconds);
+  }
+  std::printf("  blender cycles: %.3f s (bpy.ops.object.bake, best of %d)\n", best, repeats);
+  std::printf("  blender / rectatlas: %.2fx\n", best / ours);
+  return true;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
   namespace fs = std::filesystem;
-  const fs::path dir = argc > 1 ? fs::path(argv[1]) : fs::path(RA_SHARED_DIR) / "corpus";
-  const uint32_t side = argc > 2 ? uint32_t(std::stoul(argv[2])) : 8;
-  const uint32_t samples = argc > 3 ? uint32_t(std::stoul(argv[3])) : 32;
+  bool blender = false;
+  std::vector<std::string> args;
+  for (int i = 1; i < argc; ++i) {
+    if (std::string(argv[i]) == "--blender") blender = true;
+    else args.emplace_back(argv[i]);
+  }
+  const auto arg = [&](size_t i) { return i < args.size() ? args[i] : std::string(); };
+  const fs::path dir = args.size() > 0 ? fs::path(arg(0)) : fs::path(RA_SHARED_DIR) / "corpus";
+  const uint32_t side = args.size() > 1 ? uint32_t(std::stoul(arg(1))) : 8;
+  const uint32_t samples = args.size() > 2 ? uint32_t(std::stoul(arg(2))) : 32;
+  const size_t prefix = args.size() > 3 ? size_t(std::stoul(arg(3))) : 60000;
+  const int repeats = args.size() > 4 ? std::max(1, std::stoi(arg(4))) : 3;
 
   const core::PolygonSoup lowSoup = core::readMesh((dir / "qf_bunny_5k.obj").string());
   const core::PolygonSoup highSoup = core::readMesh((dir / "bake_high_bunny.obj").string());
   const bake::BakeAtlas atlas = bake::facePatchAtlas(lowSoup, side);
-  const bake::TexelSamples s = bake::computeTexelSamples(atlas);
+  const bake::TexelSamples all = bake::computeTexelSamples(atlas);
+  bake::TexelSamples s = all;  // the traced prefix (the rest of the image is filled by dilation)
+  if (prefix > 0 && prefix < s.bakeList.size()) s.bakeList.resize(prefix);
   auto t0 = Clock::now();
   const bake::RayScene high(trianglesOf(highSoup));
   const double buildSeconds = std::chrono::duration<double>(Clock::now() - t0).count();
   std::printf("low qf_bunny_5k: %u faces -> %u triangles; high bake_high_bunny: %zu triangles (BVH %.3f s)\n",
               lowSoup.faceCount(), atlas.triangleCount(), high.mesh().triangles.size(), buildSeconds);
-  std::printf("face atlas %u x %u (%u texels per side), %zu texels baked, %u samples\n", atlas.width,
-              atlas.height, side, s.bakeList.size(), samples);
+  std::printf("face atlas %u x %u (%u texels per side), %zu texels to bake, %zu traced, %u samples, best of %d\n",
+              atlas.width, atlas.height, side, all.bakeList.size(), s.bakeList.size(), samples, repeats);
 
-  double single[3] = {0, 0, 0};
-  for (bool packets : {false, true}) {
+  const float maxDistance = bake::AoOptions::kDefaultDistanceFraction * high.boundsDiagonal();
+  const RaySet rays = aoRays(atlas, s, high, samples);
+  const uint32_t packets[] = {1, 4, 8, 16};
+  double bakeRate[4][3] = {}, raw[4][3] = {};
+  std::vector<float> reference;
+  bool identical = true;
+  uint64_t bakeRays = 0;
+  for (int pi = 0; pi < 4; ++pi)
     for (int threads : {1, 2}) {
       tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
-      bake::AoOptions options;
-      options.samples = samples;
-      options.packets = packets;
-      bake::BakeStats stats;
-      bake::bakeAmbientOcclusion(atlas, s, high, options, &stats);
-      std::printf("ao %-8s %d thread%s: %llu rays in %.3f s = %.3f Mrays/s\n",
-                  packets ? "packets8" : "single", threads, threads > 1 ? "s" : " ",
-                  static_cast<unsigned long long>(stats.rays), stats.seconds, stats.raysPerSecond() / 1e6);
-      if (!packets) single[threads] = stats.raysPerSecond();
+      for (int rep = 0; rep < repeats; ++rep) {
+        bake::AoOptions options;
+        options.samples = samples;
+        options.packetSize = packets[pi];
+        bake::BakeStats stats;
+        const bake::Image image = bake::bakeAmbientOcclusion(atlas, s, high, options, &stats);
+        bakeRate[pi][threads] = std::max(bakeRate[pi][threads], stats.raysPerSecond());
+        bakeRays = stats.rays;
+        if (reference.empty()) reference = image.pixels;
+        identical = identical && image.pixels == reference;
+        uint64_t open = 0;
+        raw[pi][threads] = std::max(raw[pi][threads], rawRate(high, rays, packets[pi], maxDistance, open));
+      }
     }
-  }
-  std::printf("ao 2 threads / 1 thread (single): %.2f\n", single[2] / single[1]);
+  if (bakeRays != rays.dirs.size())
+    std::printf("WARNING: the bake traced %llu rays, the raw loop %zu\n", static_cast<unsigned long long>(bakeRays),
+                rays.dirs.size());
+  double bestRaw = 0;
+  for (int pi = 0; pi < 4; ++pi) bestRaw = std::max({bestRaw, raw[pi][1], raw[pi][2]});
+  std::printf("%zu rays (the same for the bake and the raw loop)\n", rays.dirs.size());
+  std::printf("packet threads  bake Mrays/s  raw Mrays/s  bake/raw  bake/best raw  2t/1t bake  2t/1t raw\n");
+  for (int pi = 0; pi < 4; ++pi)
+    for (int threads : {1, 2})
+      std::printf("%6u %7d  %12.3f  %11.3f  %7.1f%%  %12.1f%%  %10s  %9s\n", packets[pi], threads,
+                  bakeRate[pi][threads] / 1e6, raw[pi][threads] / 1e6,
+                  100.0 * bakeRate[pi][threads] / raw[pi][threads], 100.0 * bakeRate[pi][threads] / bestRaw,
+                  threads == 2 ? std::to_string(bakeRate[pi][2] / bakeRate[pi][1]).substr(0, 4).c_str() : "",
+                  threads == 2 ? std::to_string(raw[pi][2] / raw[pi][1]).substr(0, 4).c_str() : "");
+  for (int pi = 1; pi < 4; ++pi)
+    std::printf("packets of %2u / single rays, bake at 2 threads: %.2fx\n", packets[pi], bakeRate[pi][2] / bakeRate[0][2]);
+  std::printf("AO values identical for every packet size and thread count: %s\n", identical ? "yes" : "NO");
 
-  // Raw Embree on the same rays (a prefix of the bake list), 2 threads, nothing but rtcOccluded1.
-  {
-    const RaySet rays = aoRays(atlas, s, high, samples, 40000);
-    const float maxDistance = bake::AoOptions::kDefaultDistanceFraction * high.boundsDiagonal();
-    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 2);
-    std::atomic<uint64_t> open{0};
-    t0 = Clock::now();
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, rays.origins.size(), 4096),
-                      [&](const tbb::blocked_range<size_t>& r) {
-      uint64_t o = 0;
-      for (size_t i = r.begin(); i != r.end(); ++i)
-        o += !high.occluded(rays.origins[i], rays.dirs[i], rays.tnear[i], maxDistance);
-      open += o;
-    });
-    const double raw = double(rays.origins.size()) / std::chrono::duration<double>(Clock::now() - t0).count();
-    std::printf("raw rtcOccluded1 2 threads on %zu of the same rays: %.3f Mrays/s; bake reaches %.0f%%\n",
-                rays.origins.size(), raw / 1e6, 100.0 * single[2] / raw);
-  }
-
-  // The normal bake, low against high.
+  // The normal bake, low against high, over the whole atlas.
   {
     bake::NormalMapOptions options;
     bake::BakeStats stats;
-    bake::bakeNormalMap(atlas, s, high, options, &stats);
+    bake::bakeNormalMap(atlas, all, high, options, &stats);
     std::printf("normal map (cage %.4f = %.2f x diagonal): %llu texels, %llu rays, %llu misses (%.2f%%), %.3f s, %.3f Mrays/s\n",
                 bake::NormalMapOptions::kDefaultCageFraction * high.boundsDiagonal(),
                 bake::NormalMapOptions::kDefaultCageFraction, static_cast<unsigned long long>(stats.texels),
@@ -143,5 +292,6 @@ int main(int argc, char** argv) {
                 100.0 * double(stats.misses) / double(std::max<uint64_t>(1, stats.texels)), stats.seconds,
                 stats.raysPerSecond() / 1e6);
   }
-  return 0;
+  if (blender) compareWithBlender(lowSoup, dir / "bake_high_bunny.obj", high, repeats);
+  return identical ? 0 : 1;
 }

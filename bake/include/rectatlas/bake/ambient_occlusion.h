@@ -21,7 +21,9 @@ struct AoOptions {
   float maxDistance = 0;        // world units; <= 0: kDefaultDistanceFraction x the occluders' bounding-box diagonal
   uint64_t seed = 0;            // mixed into every texel's and sample's hash
   uint32_t tileTexels = 64;     // texels per parallel task
-  bool packets = false;         // trace 8 rays at a time with rtcOccluded8 (bench_bake measures both)
+  // Rays per Embree call: 1 (rtcOccluded1) or a packet of 4, 8, 16 (rtcOccluded4/8/16) of one
+  // texel's rays. bench_bake measures each; the image is the same bytes for every choice.
+  uint32_t packetSize = 8;
   // A quarter of the diagonal: nearby geometry (creases, ears against a body) occludes, the far
   // side of the object does not darken everything facing it.
   static constexpr float kDefaultDistanceFraction = 0.25f;
@@ -29,7 +31,7 @@ struct AoOptions {
 
 // Returns a 1-channel image with AO at every texel: baked texels computed, the rest by
 // finishTexels (copies, midpoints, dilation).
-// \throw core::InvalidInput when samples is 0.
+// \throw core::InvalidInput when samples is 0 or packetSize is not 1, 4, 8 or 16.
 Image bakeAmbientOcclusion(const BakeAtlas& atlas, const TexelSamples& samples, const RayScene& occluders,
                            const AoOptions& options = {}, BakeStats* stats = nullptr,
                            const ProgressFn& progress = {});

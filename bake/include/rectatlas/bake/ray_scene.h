@@ -44,9 +44,12 @@ class RayScene {
 
   // True when a ray from origin along dir (unit) hits anything with tnear <= t <= tfar.
   bool occluded(const glm::vec3& origin, const glm::vec3& dir, float tnear, float tfar) const;
-  // Up to 8 rays at once through rtcOccluded8: valid[k] != 0 selects ray k, result[k] = occluded.
-  void occluded8(const glm::vec3 origin[8], const glm::vec3 dir[8], const int valid[8], float tnear,
-                 float tfar, bool result[8]) const;
+  // A packet of size = 4, 8 or 16 rays through rtcOccluded4 / 8 / 16 (the arrays hold size
+  // entries): valid[k] != 0 selects ray k, result[k] = occluded (false for invalid rays). Same
+  // answers as occluded() ray by ray: Embree's packet kernels run the same watertight test.
+  static constexpr uint32_t kMaxPacket = 16;
+  void occludedPacket(uint32_t size, const glm::vec3* origin, const glm::vec3* dir, const int* valid,
+                      float tnear, float tfar, bool* result) const;
   // The nearest hit with tnear <= t <= tfar.
   RayHit intersect(const glm::vec3& origin, const glm::vec3& dir, float tnear, float tfar) const;
 
