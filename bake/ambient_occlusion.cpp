@@ -23,20 +23,62 @@ uint64_t mix64(uint64_t z) {
   return z ^ (z >> 31);
 }
 
-// Any unit vectors t, b with (t, b, n) right-handed and orthonormal; depends on n only.
+}  // namespace
+
 void frameAround(const glm::vec3& n, glm::vec3& t, glm::vec3& b) {
   const glm::vec3 a = std::abs(n.z) < 0.9f ? glm::vec3(0, 0, 1) : glm::vec3(1, 0, 0);
   t = glm::normalize(glm::cross(a, n));
   b = glm::cross(n, t);
 }
 
-}  // namespace
+namespace {
 
-void sampleUniforms(uint64_t seed, uint32_t texel, uint32_t sample, float& u1, float& u2) {
-  const uint64_t h = mix64(mix64(seed) ^ ((uint64_t(texel) << 32) | sample));
+// u1, u2 of sample `sample` of `texel`, from the seed already mixed once.
+inline void sampleUniformsInline(uint64_t mixedSeed, uint32_t texel, uint32_t sample, float& u1, float& u2) {
+  const uint64_t h = mix64(mixedSeed ^ ((uint64_t(texel) << 32) | sample));
   constexpr float kScale = 1.0f / 16777216.0f;  // 24 bits: every value exact in float, < 1
   u1 = float(h >> 40) * kScale;
   u2 = float((h >> 8) & 0xffffffu) * kScale;
+}
+
+// Inline versions for the bake's inner loop (the public functions below call them).
+inline void cosTurnInline(float turn, float& c, float& s) {
+  // turn = q / 4 + f / 4: theta = f pi / 2 in [-pi/4, pi/4], where the
+  // Taylor series to theta^9 (sin) and theta^8 (cos) err by < 2e-9 and 3e-8, below float rounding.
+  // In integers (turn = k / 2^24 exactly for the hash's values), so no libm rounding call: q the
+  // nearest quarter (ties up), f = 4 turn - q in [-1/2, 1/2), both exact.
+  const int64_t k = int64_t(turn * 16777216.0f);
+  const int64_t q = (k + (1 << 21)) >> 22;
+  const float f = float(k - (q << 22)) * (1.0f / 4194304.0f);
+  const float th = f * (std::numbers::pi_v<float> / 2), t2 = th * th;
+  const float sn = th * (1.0f + t2 * (-1.0f / 6 + t2 * (1.0f / 120 + t2 * (-1.0f / 5040 + t2 * (1.0f / 362880)))));
+  const float cs = 1.0f + t2 * (-0.5f + t2 * (1.0f / 24 + t2 * (-1.0f / 720 + t2 * (1.0f / 40320))));
+  switch (int(q) & 3) {
+    case 0: c = cs, s = sn; break;
+    case 1: c = -sn, s = cs; break;
+    case 2: c = -cs, s = -sn; break;
+    default: c = sn, s = -cs; break;
+  }
+}
+
+inline glm::vec3 cosineDirectionInline(float u1, float u2, const glm::vec3& t, const glm::vec3& b,
+                                       const glm::vec3& n) {
+  float c, s;
+  cosTurnInline(u2, c, s);
+  const float r = std::sqrt(u1);
+  return t * (r * c) + b * (r * s) + n * std::sqrt(1.0f - u1);
+}
+
+}  // namespace
+
+void sampleUniforms(uint64_t seed, uint32_t texel, uint32_t sample, float& u1, float& u2) {
+  sampleUniformsInline(mix64(seed), texel, sample, u1, u2);
+}
+
+void cosTurn(float turn, float& c, float& s) { cosTurnInline(turn, c, s); }
+
+glm::vec3 cosineDirection(float u1, float u2, const glm::vec3& t, const glm::vec3& b, const glm::vec3& n) {
+  return cosineDirectionInline(u1, u2, t, b, n);
 }
 
 Image bakeAmbientOcclusion(const BakeAtlas& atlas, const TexelSamples& s, const RayScene& occluders,
@@ -49,6 +91,7 @@ Image bakeAmbientOcclusion(const BakeAtlas& atlas, const TexelSamples& s, const 
                                 ? options.maxDistance
                                 : AoOptions::kDefaultDistanceFraction * occluders.boundsDiagonal();
   const float sceneMaxAbs = occluders.maxAbsCoordinate();
+  const uint64_t mixedSeed = mix64(options.seed);
   Image image(s.width, s.height, 1);
   BakeStats stats;
   detail::forEachTexel(s.bakeList, options.tileTexels, progress, stats,
@@ -68,10 +111,8 @@ Image bakeAmbientOcclusion(const BakeAtlas& atlas, const TexelSamples& s, const 
     frameAround(n, t, b);
     const auto direction = [&](uint32_t sample) {
       float u1, u2;
-      sampleUniforms(options.seed, texel, sample, u1, u2);
-      const float r = std::sqrt(u1), phi = 2.0f * std::numbers::pi_v<float> * u2;
-      return glm::normalize(t * (r * std::cos(phi)) + b * (r * std::sin(phi)) +
-                            n * std::sqrt(std::max(0.0f, 1.0f - u1)));
+      sampleUniformsInline(mixedSeed, texel, sample, u1, u2);
+      return cosineDirectionInline(u1, u2, t, b, n);
     };
     uint32_t open = 0;
     if (options.packetSize == 1) {

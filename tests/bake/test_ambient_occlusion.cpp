@@ -5,6 +5,7 @@
 #include <tbb/global_control.h>
 
 #include <cmath>
+#include <numbers>
 
 #include "bake_test_util.h"
 #include "rectatlas/bake/ambient_occlusion.h"
@@ -104,6 +105,40 @@ TEST(AmbientOcclusion, SameValuesAtOneAndTwoThreadsAndEveryPacketSize) {
   EXPECT_THROW(bakeAmbientOcclusion(w.atlas, s, scene, options), core::InvalidInput);
   // And the image is not trivially constant.
   EXPECT_NE(*std::min_element(one.begin(), one.end()), *std::max_element(one.begin(), one.end()));
+}
+
+TEST(AmbientOcclusion, CosTurnAndDirectionsAreAccurate) {
+  double worst = 0;
+  for (uint32_t k = 0; k < (1u << 24); k += 97) {  // every 97th of the 2^24 possible turns
+    const float turn = float(k) / 16777216.0f;
+    float c, s;
+    cosTurn(turn, c, s);
+    const double a = 2 * std::numbers::pi * double(turn);
+    worst = std::max({worst, std::abs(c - std::cos(a)), std::abs(s - std::sin(a))});
+  }
+  for (const float turn : {0.0f, 0.125f, 0.25f, 0.5f, 0.75f, 0.875f, 1.0f - 1.0f / 16777216}) {
+    float c, s;
+    cosTurn(turn, c, s);
+    const double a = 2 * std::numbers::pi * double(turn);
+    worst = std::max({worst, std::abs(c - std::cos(a)), std::abs(s - std::sin(a))});
+  }
+  EXPECT_LT(worst, 1e-7);
+  const glm::vec3 n = glm::normalize(glm::vec3(0.3f, -0.5f, 0.8f));
+  glm::vec3 t, b;
+  frameAround(n, t, b);
+  EXPECT_NEAR(glm::dot(glm::cross(t, b), n), 1.0, 1e-6);
+  double cosMean = 0;
+  const int count = 4096;
+  for (int k = 0; k < count; ++k) {
+    float u1, u2;
+    sampleUniforms(3, 11, uint32_t(k), u1, u2);
+    const glm::vec3 d = cosineDirection(u1, u2, t, b, n);
+    ASSERT_NEAR(glm::length(d), 1.0, 1e-6);
+    ASSERT_GE(glm::dot(d, n), 0.0f);
+    cosMean += glm::dot(d, n);
+  }
+  // Cosine-weighted: E[cos] = 2/3, standard deviation of cos sqrt(1/2 - 4/9) = 0.236.
+  EXPECT_NEAR(cosMean / count, 2.0 / 3, 4 * 0.236 / std::sqrt(count));
 }
 
 TEST(AmbientOcclusion, SampleUniformsAreUniform) {

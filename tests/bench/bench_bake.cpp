@@ -14,8 +14,10 @@
 //   occluder, 2 threads each. Ours: BVH + texel samples + bakeAmbientOcclusion (rays and dilation);
 //   Blender: bpy.ops.object.bake (scene sync, BVH, rays, margin). Prints both and the ratio.
 // Every figure is the best of REPEATS runs (the machine is shared).
-// Usage: bench_bake [--blender] [CORPUS_DIR] [TEXELS_PER_FACE_SIDE=8] [SAMPLES=32] [TEXELS=60000] [REPEATS=3]
+// Usage: bench_bake [--blender] [CORPUS_DIR] [TEXELS_PER_FACE_SIDE=8] [SAMPLES=32] [TEXELS=0] [REPEATS=3]
 //   TEXELS: the prefix of the bake list that both the bake and the raw loop trace (0: all).
+#include <time.h>
+
 #include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
 
@@ -74,14 +76,12 @@ RaySet aoRays(const bake::BakeAtlas& atlas, const bake::TexelSamples& s, const b
     ng = ngLen > 0 ? ng / ngLen : n;
     if (glm::dot(ng, n) < 0) ng = -ng;
     const float offset = bake::selfIntersectionOffset(s.position[t], scene.maxAbsCoordinate());
-    const glm::vec3 a = std::abs(n.z) < 0.9f ? glm::vec3(0, 0, 1) : glm::vec3(1, 0, 0);
-    const glm::vec3 tt = glm::normalize(glm::cross(a, n)), bb = glm::cross(n, tt);
+    glm::vec3 tt, bb;
+    bake::frameAround(n, tt, bb);
     for (uint32_t k = 0; k < samples; ++k) {
       float u1, u2;
       bake::sampleUniforms(0, t, k, u1, u2);
-      const float r = std::sqrt(u1), phi = 2.0f * std::numbers::pi_v<float> * u2;
-      const glm::vec3 d = glm::normalize(tt * (r * std::cos(phi)) + bb * (r * std::sin(phi)) +
-                                         n * std::sqrt(std::max(0.0f, 1.0f - u1)));
+      const glm::vec3 d = bake::cosineDirection(u1, u2, tt, bb, n);
       if (glm::dot(d, ng) <= 0) continue;
       rays.dirs.push_back(d);
     }
@@ -92,12 +92,21 @@ RaySet aoRays(const bake::BakeAtlas& atlas, const bake::TexelSamples& s, const b
   return rays;
 }
 
+// CPU seconds of the whole process (all threads): unlike wall time, not inflated when the other
+// engineers' builds take a core away, so the bake / raw ratio per CPU second is the robust figure.
+double cpuSeconds() {
+  timespec ts;
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
+}
+
 // Raw Embree: the same rays, the same per-texel packets, tiles of 64 texels as the bake; returns
 // rays per second (and the open count, so nothing is optimized away).
 double rawRate(const bake::RayScene& scene, const RaySet& rays, uint32_t packet, float maxDistance,
-               uint64_t& openOut) {
+               uint64_t& openOut, double& cpuRate) {
   std::atomic<uint64_t> open{0};
   const size_t texels = rays.origin.size();
+  const double c0 = cpuSeconds();
   const auto t0 = Clock::now();
   tbb::parallel_for(tbb::blocked_range<size_t>(0, (texels + 63) / 64, 1), [&](const tbb::blocked_range<size_t>& r) {
     uint64_t o = 0;
@@ -122,6 +131,7 @@ double rawRate(const bake::RayScene& scene, const RaySet& rays, uint32_t packet,
     open += o;
   });
   const double seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+  cpuRate = double(rays.dirs.size()) / (cpuSeconds() - c0);
   openOut = open;
   return double(rays.dirs.size()) / seconds;
 }
@@ -221,7 +231,7 @@ int main(int argc, char** argv) {
   const fs::path dir = args.size() > 0 ? fs::path(arg(0)) : fs::path(RA_SHARED_DIR) / "corpus";
   const uint32_t side = args.size() > 1 ? uint32_t(std::stoul(arg(1))) : 8;
   const uint32_t samples = args.size() > 2 ? uint32_t(std::stoul(arg(2))) : 32;
-  const size_t prefix = args.size() > 3 ? size_t(std::stoul(arg(3))) : 60000;
+  const size_t prefix = args.size() > 3 ? size_t(std::stoul(arg(3))) : 0;
   const int repeats = args.size() > 4 ? std::max(1, std::stoi(arg(4))) : 3;
 
   const core::PolygonSoup lowSoup = core::readMesh((dir / "qf_bunny_5k.obj").string());
@@ -241,7 +251,7 @@ int main(int argc, char** argv) {
   const float maxDistance = bake::AoOptions::kDefaultDistanceFraction * high.boundsDiagonal();
   const RaySet rays = aoRays(atlas, s, high, samples);
   const uint32_t packets[] = {1, 4, 8, 16};
-  double bakeRate[4][3] = {}, raw[4][3] = {};
+  double bakeRate[4][3] = {}, raw[4][3] = {}, bakeCpu[4][3] = {}, rawCpu[4][3] = {};
   std::vector<float> reference;
   bool identical = true;
   uint64_t bakeRays = 0;
@@ -253,31 +263,42 @@ int main(int argc, char** argv) {
         options.samples = samples;
         options.packetSize = packets[pi];
         bake::BakeStats stats;
+        const double c0 = cpuSeconds();
         const bake::Image image = bake::bakeAmbientOcclusion(atlas, s, high, options, &stats);
+        // CPU time of the whole call, dilation included (a little against the bake).
+        bakeCpu[pi][threads] = std::max(bakeCpu[pi][threads], double(stats.rays) / (cpuSeconds() - c0));
         bakeRate[pi][threads] = std::max(bakeRate[pi][threads], stats.raysPerSecond());
         bakeRays = stats.rays;
         if (reference.empty()) reference = image.pixels;
         identical = identical && image.pixels == reference;
         uint64_t open = 0;
-        raw[pi][threads] = std::max(raw[pi][threads], rawRate(high, rays, packets[pi], maxDistance, open));
+        double cpu = 0;
+        raw[pi][threads] = std::max(raw[pi][threads], rawRate(high, rays, packets[pi], maxDistance, open, cpu));
+        rawCpu[pi][threads] = std::max(rawCpu[pi][threads], cpu);
       }
     }
   if (bakeRays != rays.dirs.size())
     std::printf("WARNING: the bake traced %llu rays, the raw loop %zu\n", static_cast<unsigned long long>(bakeRays),
                 rays.dirs.size());
-  double bestRaw = 0;
-  for (int pi = 0; pi < 4; ++pi) bestRaw = std::max({bestRaw, raw[pi][1], raw[pi][2]});
-  std::printf("%zu rays (the same for the bake and the raw loop)\n", rays.dirs.size());
-  std::printf("packet threads  bake Mrays/s  raw Mrays/s  bake/raw  bake/best raw  2t/1t bake  2t/1t raw\n");
+  double bestRawCpu = 0;
+  for (int pi = 0; pi < 4; ++pi) {
+    bestRawCpu = std::max({bestRawCpu, rawCpu[pi][1], rawCpu[pi][2]});
+  }
+  std::printf("%zu rays (the same for the bake and the raw loop); wall: Mrays/s, cpu: Mrays per CPU second\n",
+              rays.dirs.size());
+  std::printf("packet threads | wall: bake    raw  bake/raw  2t/1t bake  2t/1t raw | cpu: bake    raw  bake/raw  bake/best raw\n");
   for (int pi = 0; pi < 4; ++pi)
     for (int threads : {1, 2})
-      std::printf("%6u %7d  %12.3f  %11.3f  %7.1f%%  %12.1f%%  %10s  %9s\n", packets[pi], threads,
-                  bakeRate[pi][threads] / 1e6, raw[pi][threads] / 1e6,
-                  100.0 * bakeRate[pi][threads] / raw[pi][threads], 100.0 * bakeRate[pi][threads] / bestRaw,
+      std::printf("%6u %7d |     %7.3f %7.3f  %7.1f%%  %10s  %9s |    %7.3f %7.3f  %7.1f%%  %12.1f%%\n", packets[pi],
+                  threads, bakeRate[pi][threads] / 1e6, raw[pi][threads] / 1e6,
+                  100.0 * bakeRate[pi][threads] / raw[pi][threads],
                   threads == 2 ? std::to_string(bakeRate[pi][2] / bakeRate[pi][1]).substr(0, 4).c_str() : "",
-                  threads == 2 ? std::to_string(raw[pi][2] / raw[pi][1]).substr(0, 4).c_str() : "");
+                  threads == 2 ? std::to_string(raw[pi][2] / raw[pi][1]).substr(0, 4).c_str() : "",
+                  bakeCpu[pi][threads] / 1e6, rawCpu[pi][threads] / 1e6,
+                  100.0 * bakeCpu[pi][threads] / rawCpu[pi][threads], 100.0 * bakeCpu[pi][threads] / bestRawCpu);
   for (int pi = 1; pi < 4; ++pi)
-    std::printf("packets of %2u / single rays, bake at 2 threads: %.2fx\n", packets[pi], bakeRate[pi][2] / bakeRate[0][2]);
+    std::printf("packets of %2u / single rays, bake: wall 2 threads %.2fx, per CPU second %.2fx\n", packets[pi],
+                bakeRate[pi][2] / bakeRate[0][2], bakeCpu[pi][1] / bakeCpu[0][1]);
   std::printf("AO values identical for every packet size and thread count: %s\n", identical ? "yes" : "NO");
 
   // The normal bake, low against high, over the whole atlas.
