@@ -11,6 +11,7 @@ pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
 add_library(rectatlas_bake STATIC
   ambient_occlusion.cpp
   atlas_bake.cpp
+  atlas_image.cpp
   atlas_json.cpp
   bake_image.cpp
   export_mesh.cpp

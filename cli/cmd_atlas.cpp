@@ -14,6 +14,7 @@
 #include <utility>
 
 #include "cli/commands.h"
+#include "rectatlas/bake/atlas_image.h"
 #include "rectatlas/bake/bake_image.h"
 #include "rectatlas/bake/image_io.h"
 #include "rectatlas/core/atlas.h"
@@ -69,30 +70,17 @@ core::PolygonSoup atlasMesh(const core::LayoutResult& layout, const core::AtlasR
   return soup;
 }
 
-// The atlas as a level-0 image: patch p's level-0 rectangle in a colour hashed from p
-// (deterministic), its border texels at level l (2^l level-0 texels thick) at half brightness,
-// free texels black. Row 0 of the image is the top (v = 1).
+// The atlas as a level-0 image (bake/atlas_image.h, shared with `rectatlas bake`): patch p's
+// level-0 rectangle in a colour hashed from p (deterministic), its border texels at level l
+// (2^l level-0 texels thick) at half brightness, free texels black. Row 0 of the image is the top
+// (v = 1).
 bake::Image atlasImage(const core::AtlasResult& atlas) {
-  const uint32_t W = atlas.width(), H = atlas.height(), b = atlas.levelScale();
-  bake::Image image(W, H, 3);
+  std::vector<bake::PatchRect> patches;
   for (uint32_t p = 0; p < atlas.patchCount(); ++p) {
     const core::AtlasRect at = atlas.patchRect0(p);
-    const uint32_t w = at.w, h = at.h;
-    uint32_t hash = uint32_t(p) * 2654435761u + 0x9e3779b9u;
-    hash ^= hash >> 15;
-    hash *= 2246822519u;
-    hash ^= hash >> 13;
-    const float rgb[3] = {0.25f + 0.75f * float(hash & 255) / 255.0f,
-                          0.25f + 0.75f * float((hash >> 8) & 255) / 255.0f,
-                          0.25f + 0.75f * float((hash >> 16) & 255) / 255.0f};
-    for (uint32_t y = 0; y < h; ++y)
-      for (uint32_t x = 0; x < w; ++x) {
-        const bool border = x < b || y < b || x + b >= w || y + b >= h;
-        float* texel = image.texel((H - 1 - (at.y + y)) * W + at.x + x);
-        for (int c = 0; c < 3; ++c) texel[c] = border ? 0.5f * rgb[c] : rgb[c];
-      }
+    patches.push_back({at.x, atlas.height() - at.y - at.h, at.w, at.h});
   }
-  return image;
+  return bake::patchImage(atlas.width(), atlas.height(), patches, atlas.levelScale());
 }
 
 void writeJson(const nlohmann::json& j, const std::string& path) {

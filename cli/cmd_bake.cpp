@@ -1,9 +1,18 @@
-// `rectatlas bake LOW [--high HIGH] (--atlas WxH | --face-atlas N) --maps ao,normal -o DIR`:
-// bakes ambient occlusion and high-to-low normals into an atlas (bake/, issue 5). Until the atlas
-// stage lands, the atlas is the UVs of an OBJ (LOW itself or --atlas-obj, OBJ convention) taken as
-// one patch covering the image, or a trivial atlas of one square patch per face (--face-atlas).
-// Writes DIR/ao.png, DIR/normal.png, DIR/mesh.obj (the triangulated mesh with the UVs that were
-// baked into, OBJ convention: v = 0 at the image's bottom row) and DIR/report.json.
+// `rectatlas bake LOW [--high HIGH] [--atlas atlas.json | --atlas WxH | --face-atlas N]
+// [--texels N | --texels-per-unit X] [--mip-level l] [--layout gmcg|mcg] --maps ao,normal
+// --samples N -o DIR` (issue 5): bakes ambient occlusion and high-to-low normals into a texture
+// atlas with Embree (bake/). The atlas, by the options:
+//   none: computed from LOW like `rectatlas atlas` does (T-layout §3, sizing §4, parametrization
+//     and packing §5) and converted by bakeAtlasOf (bake/atlas_bake.h: invisible x1 cuts with
+//     their texel copies, MIP level l padding);
+//   --atlas atlas.json: a description written by an earlier bake (bake/atlas_json.h) and its OBJ;
+//   --atlas WxH: LOW's own UVs (or --atlas-obj's), OBJ convention, as one patch covering the image;
+//   --face-atlas N: a trivial atlas of one N x N patch per face.
+// Writes DIR/mesh.obj (the atlas triangles with vt in OBJ convention, v = 0 at the bottom row, and
+// vn), DIR/atlas.json, DIR/atlas.png (patch rectangles coloured as `rectatlas atlas --png` draws
+// them), DIR/ao.png, DIR/normal.png, DIR/analytic.png (--maps analytic: verify's reference signal) and DIR/report.json (texels, rays, rays_per_second, seconds,
+// misses, samples, per-map figures, the atlas and its cuts; with a computed atlas also the atlas
+// stage's figures and "layout"). Options are checked before anything is read or written.
 #include <unistd.h>
 
 #include <chrono>
@@ -16,37 +25,26 @@
 #include <string>
 #include <vector>
 
+#include "cli/cmd_bake.h"
 #include "cli/commands.h"
 #include "cli/cmd_verify.h"
 #include "rectatlas/bake/ambient_occlusion.h"
+#include "rectatlas/bake/atlas_bake.h"
+#include "rectatlas/bake/atlas_image.h"
+#include "rectatlas/bake/atlas_json.h"
 #include "rectatlas/bake/image_io.h"
 #include "rectatlas/bake/normal_map.h"
 #include "rectatlas/bake/texel_grid.h"
 #include "rectatlas/bake/texel_samples.h"
+#include "rectatlas/core/atlas.h"
 #include "rectatlas/core/errors.h"
+#include "rectatlas/core/halfedge_mesh.h"
 #include "rectatlas/core/io.h"
+#include "rectatlas/core/layout.h"
 
 namespace rectatlas::cli {
 
 namespace {
-
-struct BakeOptions {
-  std::string low;
-  std::string high;
-  std::string atlasObj;
-  std::string atlasSize;          // "WxH"
-  uint32_t faceAtlas = 0;         // texels per side of each face's patch; 0: off
-  std::vector<std::string> maps{"ao", "normal"};
-  uint32_t samples = 64;
-  float aoDistance = 0;           // world units, 0: default fraction of the diagonal
-  float cage = 0;                 // world units, 0: default fraction of the diagonal
-  std::string normalSpace = "tangent";
-  uint32_t bits = 8;
-  bool exr = false;
-  uint64_t seed = 0;
-  std::string outDir;
-  bool verbose = false;
-};
 
 double secondsSince(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -61,23 +59,45 @@ bake::TriangleMesh trianglesOf(const core::PolygonSoup& soup) {
   return mesh;
 }
 
-// The baked mesh: one triangle per atlas triangle, vt and vn per corner.
-core::PolygonSoup bakedMesh(const bake::BakeAtlas& atlas) {
-  core::PolygonSoup soup;
-  soup.source = "mesh.obj";
-  for (const glm::vec3& p : atlas.positions) soup.positions.push_back({p.x, p.y, p.z});
-  for (uint32_t t = 0; t < atlas.triangleCount(); ++t) {
-    soup.addFace({atlas.triangles[t][0], atlas.triangles[t][1], atlas.triangles[t][2]});
-    for (int k = 0; k < 3; ++k) {
-      const glm::vec2 uv = atlas.cornerUvs[3 * t + k];
-      const glm::vec3 n = atlas.cornerNormals[3 * t + k];
-      soup.cornerTexcoords.push_back(uint32_t(soup.texcoords.size()));
-      soup.texcoords.push_back({(double(uv.x) + 0.5) / atlas.width, 1.0 - (double(uv.y) + 0.5) / atlas.height});
-      soup.cornerNormals.push_back(uint32_t(soup.normals.size()));
-      soup.normals.push_back({n.x, n.y, n.z});
-    }
+// "WxH" with decimal W and H: the size of an atlas of LOW's own UVs.
+bool isAtlasSize(const std::string& text) {
+  const size_t x = text.find('x');
+  return x != std::string::npos && x > 0 && x + 1 < text.size() &&
+         text.find_first_not_of("0123456789") == x &&
+         text.find_first_not_of("0123456789", x + 1) == std::string::npos;
+}
+
+// What the atlas stage reported (computed atlas only).
+struct ComputedAtlas {
+  bake::BakeAtlas atlas;
+  bake::AtlasBakeReport cuts;
+  nlohmann::json layoutReport, atlasReport;
+  std::string problem;  // the invalid layout or atlas, "" when valid
+};
+
+ComputedAtlas computeBakeAtlas(const core::PolygonSoup& low, const BakeOptions& o) {
+  ComputedAtlas c;
+  const core::HalfedgeMesh mesh = core::HalfedgeMesh::build(low);
+  core::LayoutOptions layoutOptions;
+  layoutOptions.mode = o.layout == "mcg" ? core::LayoutMode::Mcg : core::LayoutMode::Gmcg;
+  const core::LayoutResult layout = core::computeLayout(mesh, layoutOptions);
+  c.layoutReport = core::layoutReportJson(layout);
+  if (!c.layoutReport["valid"].get<bool>()) {
+    c.problem = "layout of " + o.low + " is invalid: " + c.layoutReport["problem"].get<std::string>();
+    return c;
   }
-  return soup;
+  core::AtlasOptions options;
+  if (o.texels > 0) options.targets.texels = o.texels;
+  options.targets.texelsPerUnit = o.texelsPerUnit;
+  options.targets.mipLevel = o.mipLevel;
+  const core::AtlasResult atlas = core::computeAtlas(layout, options);
+  c.atlasReport = core::atlasReportJson(atlas);
+  if (const std::string problem = atlas.validate(); !problem.empty()) {
+    c.problem = "atlas of " + o.low + " is invalid: " + problem;
+    return c;
+  }
+  c.atlas = bake::bakeAtlasOf(layout, atlas, &c.cuts);
+  return c;
 }
 
 bake::ProgressFn terminalProgress(const char* what) {
@@ -88,8 +108,11 @@ bake::ProgressFn terminalProgress(const char* what) {
   };
 }
 
+}  // namespace
+
 int runBake(const BakeOptions& o) {
   using namespace bake;
+  namespace fs = std::filesystem;
   // Conflicting or missing options first, before any work.
   bool wantAo = false, wantNormal = false, wantAnalytic = false;
   for (const std::string& m : o.maps) {
@@ -98,40 +121,68 @@ int runBake(const BakeOptions& o) {
     else if (m == "analytic") wantAnalytic = true;  // verify's reference signal (cmd_verify.h)
     else throw core::InvalidInput("bake: unknown map '" + m + "' (ao, normal, analytic)");
   }
-  if (o.faceAtlas == 0 && o.atlasSize.empty())
-    throw core::InvalidInput("bake: give the atlas size (--atlas WxH) of the UVs, or --face-atlas N");
-  if (o.faceAtlas != 0 && (!o.atlasSize.empty() || !o.atlasObj.empty()))
-    throw core::InvalidInput("bake: --face-atlas makes its own atlas; it excludes --atlas and --atlas-obj");
   if (o.bits != 8 && o.bits != 16) throw core::InvalidInput("bake: --bits must be 8 or 16");
   if (o.normalSpace != "tangent" && o.normalSpace != "object")
     throw core::InvalidInput("bake: --normal-space must be tangent or object");
+  if (o.layout != "gmcg" && o.layout != "mcg") throw core::InvalidInput("bake: --layout must be gmcg or mcg");
+  if (o.outDir.empty()) throw core::InvalidInput("bake: give the output directory (-o DIR)");
+  const bool sizeMode = isAtlasSize(o.atlas);
+  const bool jsonMode = !o.atlas.empty() && !sizeMode;
+  const bool computed = o.atlas.empty() && o.faceAtlas == 0;
+  if (o.faceAtlas != 0 && (!o.atlas.empty() || !o.atlasObj.empty()))
+    throw core::InvalidInput("bake: --face-atlas makes its own atlas; it excludes --atlas and --atlas-obj");
+  if (!o.atlasObj.empty() && !sizeMode)
+    throw core::InvalidInput("bake: --atlas-obj gives UVs to bake into; it needs the image size --atlas WxH");
+  if (!computed && (o.texels > 0 || o.texelsPerUnit > 0 || o.mipLevel != 0 || o.layout != "gmcg"))
+    throw core::InvalidInput("bake: --texels, --texels-per-unit, --mip-level and --layout size the atlas bake "
+                             "computes; they exclude --atlas and --face-atlas");
+  if (o.texels > 0 && o.texelsPerUnit > 0)
+    throw core::InvalidInput("bake: --texels and --texels-per-unit exclude each other");
+  if (o.mipLevel > 15) throw core::InvalidInput("bake: --mip-level must be at most 15");
   uint32_t width = 0, height = 0;
-  if (!o.atlasSize.empty()) {
+  if (sizeMode) {
     char x = 0;
-    std::istringstream in(o.atlasSize);
+    std::istringstream in(o.atlas);
     if (!(in >> width >> x >> height) || x != 'x' || width == 0 || height == 0 || width > 32768 ||
         height > 32768 || !in.eof())
-      throw core::InvalidInput("bake: --atlas must be WxH with 1 <= W, H <= 32768, got '" + o.atlasSize + "'");
+      throw core::InvalidInput("bake: --atlas WxH needs 1 <= W, H <= 32768, got '" + o.atlas + "'");
   }
+  if (jsonMode && !fs::is_regular_file(o.atlas))
+    throw core::InvalidInput("bake: --atlas '" + o.atlas +
+                             "' is neither an image size WxH nor an atlas.json file (no such file)");
 
   const auto t0 = std::chrono::steady_clock::now();
   const core::PolygonSoup low = core::readMesh(o.low);
   BakeAtlas atlas;
+  ComputedAtlas computedAtlas;
+  const char* source = "computed";
   if (o.faceAtlas != 0) {
+    source = "face";
     atlas = facePatchAtlas(low, o.faceAtlas);
-  } else {
+  } else if (sizeMode) {
+    source = "uvs";
     const core::PolygonSoup withUvs = o.atlasObj.empty() ? low : core::readMesh(o.atlasObj);
     if (withUvs.vertexCount() != low.vertexCount() || withUvs.faceCount() != low.faceCount())
       throw core::InvalidInput(o.atlasObj + ": the atlas mesh must be LOW with UVs (same vertices and faces)");
     atlas = atlasFromSoup(withUvs, {width, height, {}, {}});
+  } else if (jsonMode) {
+    source = "json";
+    atlas = loadAtlas(o.atlas);
+  } else {
+    computedAtlas = computeBakeAtlas(low, o);
+    if (!computedAtlas.problem.empty()) {
+      std::fprintf(stderr, "rectatlas: bake: %s\n", computedAtlas.problem.c_str());
+      return kExitCheckFailed;
+    }
+    atlas = std::move(computedAtlas.atlas);
   }
   if (const std::string problem = atlas.validate(); !problem.empty())
     throw core::InvalidInput("bake: the atlas is not usable: " + problem);
   const TexelSamples samples = computeTexelSamples(atlas);
   const double prepareSeconds = secondsSince(t0);
 
-  std::filesystem::create_directories(o.outDir);
-  const std::filesystem::path dir(o.outDir);
+  fs::create_directories(o.outDir);
+  const fs::path dir(o.outDir);
   const PixelFormat format = o.exr ? PixelFormat::kFloat32 : (o.bits == 16 ? PixelFormat::kUint16 : PixelFormat::kUint8);
   const std::string ext = o.exr ? ".exr" : ".png";
 
@@ -144,8 +195,36 @@ int runBake(const BakeOptions& o) {
 
   nlohmann::json report;
   report["low"] = o.low;
-  report["atlas"] = {{"width", atlas.width}, {"height", atlas.height}, {"patches", atlas.patches.size()},
-                     {"triangles", atlas.triangleCount()}, {"covered_texels", samples.covered}};
+  if (computed) {
+    report.update(computedAtlas.atlasReport);  // flipped, R10, R90, solver, ... and "atlas"
+    report["layout"] = computedAtlas.layoutReport;
+  }
+  nlohmann::json& atlasInfo = report["atlas"];
+  if (!atlasInfo.is_object()) atlasInfo = nlohmann::json::object();
+  atlasInfo["source"] = source;
+  atlasInfo["width"] = atlas.width;
+  atlasInfo["height"] = atlas.height;
+  atlasInfo["mip_level"] = atlas.mipLevel;
+  atlasInfo["patches"] = atlas.patches.size();
+  atlasInfo["triangles"] = atlas.triangleCount();
+  atlasInfo["covered_texels"] = samples.covered;
+  uint64_t copies = 0, midpoints = 0;
+  uint32_t kinds[3] = {0, 0, 0};
+  for (const Cut& cut : atlas.cuts) {
+    ++kinds[size_t(cut.kind)];
+    copies += cut.copies.size();
+    midpoints += cut.midpoints.size();
+  }
+  report["cuts"] = {{"x1", kinds[size_t(CutKind::kInvisibleX1)]},
+                    {"x2", kinds[size_t(CutKind::kInvisibleX2)]},
+                    {"visible", kinds[size_t(CutKind::kVisible)]},
+                    {"copies", copies},
+                    {"midpoints", midpoints}};
+  if (computed) {
+    report["cuts"]["snapped_vertices"] = computedAtlas.cuts.snappedVertices;
+    report["cuts"]["unpaired_arcs"] = computedAtlas.cuts.unpairedArcs;
+    report["cuts"]["length_mismatches"] = computedAtlas.cuts.lengthMismatches;
+  }
   report["samples"] = o.samples;
   BakeStats total;
   if (wantAo) {
@@ -185,8 +264,11 @@ int runBake(const BakeOptions& o) {
   }
   core::ObjWriteOptions objOptions;
   objOptions.mtlName = "mesh.mtl";
+  objOptions.precision = 0;  // shortest round-trip text: --atlas DIR/atlas.json rebuilds the same UVs
   if (wantAo && !o.exr) objOptions.occlusionMap = "ao.png";
-  core::writeObj(bakedMesh(atlas), (dir / "mesh.obj").string(), objOptions);
+  core::writeObj(atlasSoup(atlas), (dir / "mesh.obj").string(), objOptions);
+  writeAtlasJson(describeAtlas(atlas), "mesh.obj", (dir / "atlas.json").string());
+  writeImage(patchImage(atlas), (dir / "atlas.png").string(), PixelFormat::kUint8);
 
   report["texels"] = total.texels;
   report["rays"] = total.rays;
@@ -198,26 +280,38 @@ int runBake(const BakeOptions& o) {
   out << report.dump(1) << "\n";
   if (!out) throw core::IoError((dir / "report.json").string() + ": cannot write the report");
   if (o.verbose)
-    std::fprintf(stderr, "prepare %.3f s, bake %.3f s, %llu rays, %.3g rays/s\n", prepareSeconds,
-                 total.seconds, static_cast<unsigned long long>(total.rays), total.raysPerSecond());
+    std::fprintf(stderr, "atlas %u x %u (%s, %zu patches), prepare %.3f s, bake %.3f s, %llu rays, %.3g rays/s\n",
+                 atlas.width, atlas.height, source, atlas.patches.size(), prepareSeconds, total.seconds,
+                 static_cast<unsigned long long>(total.rays), total.raysPerSecond());
   return kExitOk;
 }
-
-}  // namespace
 
 Command addBakeCommand(CLI::App& app) {
   auto options = std::make_shared<BakeOptions>();
   CLI::App* cmd = app.add_subcommand(
       "bake",
       "Bake ambient occlusion and high-to-low normals into a texture atlas with Embree.\n"
-      "Until the atlas stage lands the atlas is an OBJ's own UVs (--atlas WxH, the whole image\n"
-      "one patch) or one square patch per face (--face-atlas N). Writes DIR/ao.png,\n"
-      "DIR/normal.png, DIR/mesh.obj and DIR/report.json.");
+      "Without an atlas option the atlas is computed from LOW (T-layout, integer sizes,\n"
+      "parametrization, packing; invisible cuts get their texel copies). --atlas atlas.json\n"
+      "bakes into an atlas an earlier bake described, --atlas WxH into LOW's own UVs (the whole\n"
+      "image one patch), --face-atlas N into one square patch per face. Writes DIR/mesh.obj,\n"
+      "DIR/atlas.json, DIR/atlas.png, DIR/ao.png, DIR/normal.png and DIR/report.json.");
   cmd->add_option("low", options->low, "the low mesh (.obj, .ply, .gltf, .glb)")->required();
   cmd->add_option("--high", options->high, "high mesh: normal-map source and AO occluders (default: LOW)");
   cmd->add_option("--atlas-obj", options->atlasObj, "LOW with the UVs to bake into (default: LOW's own)");
-  cmd->add_option("--atlas", options->atlasSize, "atlas size in texels, WxH");
+  cmd->add_option("--atlas", options->atlas,
+                  "atlas.json of an earlier bake, or WxH: the image size of LOW's own UVs "
+                  "(default: compute the atlas)");
   cmd->add_option("--face-atlas", options->faceAtlas, "one N x N texel patch per face instead of UVs");
+  cmd->add_option("--texels", options->texels, "computed atlas: texel budget N_T at MIP level 0 (default 2^20)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--texels-per-unit", options->texelsPerUnit,
+                  "computed atlas: texels per unit of 3D length at MIP level 0 (instead of --texels)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--mip-level", options->mipLevel, "computed atlas: sizes solved at MIP level l, scaled by 2^l")
+      ->check(CLI::Range(0u, 15u));
+  cmd->add_option("--layout", options->layout, "computed atlas: layout mode gmcg (default) or mcg")
+      ->check(CLI::IsMember({"gmcg", "mcg"}));
   cmd->add_option("--maps", options->maps, "maps to bake: ao, normal, analytic")->delimiter(',');
   cmd->add_option("--samples", options->samples, "AO rays per texel (default 64)");
   cmd->add_option("--ao-distance", options->aoDistance, "AO ray length, world units (default 0.25 x diagonal)");
