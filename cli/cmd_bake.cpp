@@ -10,9 +10,10 @@
 //   --face-atlas N: a trivial atlas of one N x N patch per face.
 // Writes DIR/mesh.obj (the atlas triangles with vt in OBJ convention, v = 0 at the bottom row, and
 // vn), DIR/atlas.json, DIR/atlas.png (patch rectangles coloured as `rectatlas atlas --png` draws
-// them), DIR/ao.png, DIR/normal.png, DIR/analytic.png (--maps analytic: verify's reference signal) and DIR/report.json (texels, rays, rays_per_second, seconds,
-// misses, samples, per-map figures, the atlas and its cuts; with a computed atlas also the atlas
-// stage's figures and "layout"). Options are checked before anything is read or written.
+// them), DIR/ao.png, DIR/normal.png, DIR/analytic.png (--maps analytic: verify's reference
+// signal) and DIR/report.json (texels, rays, rays_per_second, seconds, misses, samples, per-map
+// figures, the atlas and its cuts; with a computed atlas also the atlas stage's figures and
+// "layout"). Options are checked before anything is read or written.
 #include <unistd.h>
 
 #include <chrono>
