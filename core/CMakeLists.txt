@@ -21,6 +21,7 @@ add_library(rectatlas_core STATIC
   layout/refinement.cpp
   layout/region_routes.cpp
   layout/spawning.cpp
+  layout/track_removal.cpp
   mesh/halfedge_mesh.cpp
   mesh/mesh_stats.cpp
   mesh/polygon_soup.cpp

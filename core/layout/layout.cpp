@@ -22,6 +22,30 @@ std::vector<uint8_t> tracedEdges(const layout::MotorcycleGraph& g) {
   return traced;
 }
 
+// Track removal (layout/track_removal.h) on R's final graph and patches.
+void removeTracks(LayoutResult& R, const LayoutOptions& options, const layout::VirtualTurns* vt,
+                  layout::TrackRemovalReport& report) {
+  report = {};
+  if (!options.removeTracks) return;
+  const auto t0 = Clock::now();
+  std::vector<uint8_t> traced = tracedEdges(R.graph);
+  const uint32_t before = R.patchCount(), nonRect = R.patches.nonRectangularPatches();
+  const layout::TrackRemovalReport rep =
+      layout::removeRedundantTracks(R.layoutMesh, R.patches, traced, vt, options.trackOrder);
+  if (rep.removedTracks) {
+    layout::PatchLayout P = layout::extractPatches(R.layoutMesh, traced, vt);
+    if (P.patches.size() + rep.removedTracks == before && P.nonRectangularPatches() == nonRect) {
+      R.patches = std::move(P);
+      for (size_t e = 0; e < traced.size(); ++e)
+        if (!traced[e]) R.graph.edgeMotorcycle[e] = kInvalidIndex;
+      report = rep;
+    } else {
+      ++R.fallbacks.removalReverted;
+    }
+  }
+  R.seconds.trackRemoval += secondsSince(t0);
+}
+
 }  // namespace
 
 namespace {
@@ -59,6 +83,8 @@ void computeMcg(LayoutResult& R, const LayoutOptions& options) {
     if (!changed) break;  // nothing left to restore there: keep this graph
     ++R.fallbacks.respawnRounds;
   }
+  R.tracedPatches = R.patchCount();
+  removeTracks(R, options, nullptr, R.trackRemoval);
 }
 
 // The Gmcg mode (§3.3-3.8) with its fallback cascade (layout.h). Returns false when it gave up.
@@ -106,7 +132,12 @@ bool computeGmcg(LayoutResult& R, const LayoutOptions& options) {
     R.patches = layout::extractPatches(R.layoutMesh, tracedEdges(R.graph), &virtualTurns);
     R.seconds.patches += secondsSince(t0);
     const layout::PatchLayout& P = R.patches;
-    if (P.nonRectangularPatches() == 0) return true;
+    auto accept = [&]() {
+      R.tracedPatches = R.patchCount();
+      removeTracks(R, options, &virtualTurns, R.trackRemoval);
+      return true;
+    };
+    if (P.nonRectangularPatches() == 0) return accept();
     // Respawn first: omitted motorcycles on the loops of non-rectangular patches.
     bool changed = false, closedBad = false;
     for (const layout::Patch& p : P.patches) {
@@ -122,7 +153,7 @@ bool computeGmcg(LayoutResult& R, const LayoutOptions& options) {
       ++R.fallbacks.respawnRounds;
       continue;
     }
-    if (!closedBad) return true;  // open patches may be non-rectangular (patches.h)
+    if (!closedBad) return accept();  // open patches may be non-rectangular (patches.h)
     // Dissolve the regions under closed patches that are not rectangles.
     badPatch.assign(P.patches.size(), 0);
     for (uint32_t i = 0; i < P.patches.size(); ++i)
@@ -154,6 +185,8 @@ LayoutResult computeLayout(const HalfedgeMesh& mesh, const LayoutOptions& option
   computeMcg(R, options);
   R.seconds.mcg = secondsSince(t0);
   R.mcgPatches = R.patchCount();
+  R.mcgTracedPatches = R.tracedPatches;
+  R.mcgTrackRemoval = R.trackRemoval;
   if (options.mode == LayoutMode::Gmcg) {
     layout::MotorcycleGraph mcgGraph = std::move(R.graph);
     layout::PatchLayout mcgLayout = std::move(R.patches);
@@ -170,6 +203,8 @@ LayoutResult computeLayout(const HalfedgeMesh& mesh, const LayoutOptions& option
       R.fallbacks = mcgFallbacks;
       R.fallbacks.gmcgRounds = rounds;
       R.fallbacks.mcgLayout = 1;
+      R.trackRemoval = R.mcgTrackRemoval;
+      R.tracedPatches = R.mcgTracedPatches;
       const HalfedgeMesh& m = R.layoutMesh.mesh();
       for (uint32_t r = 0; r < R.regions.regions.size(); ++r) {
         const layout::RegionKind k = R.regions.regions[r].kind;
@@ -253,9 +288,16 @@ nlohmann::json layoutReportJson(const LayoutResult& R) {
   fallback("dissolve_trace", fb.dissolveTrace);
   fallback("dissolve_invalid", fb.dissolveInvalid);
   fallback("mcg_layout", fb.mcgLayout);
+  fallback("removal_reverted", fb.removalReverted);
+  j["removed_tracks"] = R.trackRemoval.removedTracks;
+  j["removed_track_edges"] = R.trackRemoval.removedEdges;
+  j["traced_patches"] = R.tracedPatches;
+  j["mcg_removed_tracks"] = R.mcgTrackRemoval.removedTracks;
+  j["mcg_traced_patches"] = R.mcgTracedPatches;
   j["seconds"] = {{"refinement", R.seconds.refinement},
                   {"motorcycles", R.seconds.motorcycles},
                   {"patches", R.seconds.patches},
+                  {"track_removal", R.seconds.trackRemoval},
                   {"total", R.seconds.total}};
   if (R.mode == LayoutMode::Gmcg) {
     const layout::FencedRegionsReport& fr = R.regions.report;

@@ -27,10 +27,10 @@ struct Built {
   LayoutResult layout;
 };
 
-std::unique_ptr<Built> layoutOf(const PolygonSoup& soup) {
+std::unique_ptr<Built> layoutOf(const PolygonSoup& soup, const LayoutOptions& options = {}) {
   auto b = std::make_unique<Built>();
   b->mesh = HalfedgeMesh::build(soup);
-  b->layout = computeLayout(b->mesh);
+  b->layout = computeLayout(b->mesh, options);
   EXPECT_EQ(b->layout.validate(), "");
   return b;
 }
@@ -277,7 +277,9 @@ TEST(AtlasFill, MaxSizeBoundsTheBudgetAtlas) {
 }
 
 TEST(Atlas, SubdividedCubeGivesSixSquaresWithoutFlip) {
-  const auto b = layoutOf(test::subdividedCube(4));
+  LayoutOptions sixFaces;  // the traced graph's six cube faces (track removal leaves two strips)
+  sixFaces.removeTracks = false;
+  const auto b = layoutOf(test::subdividedCube(4), sixFaces);
   ASSERT_EQ(b->layout.patchCount(), 6u);
   const AtlasResult A = computeAtlas(b->layout, perUnit(2));
   EXPECT_EQ(A.validate(), "");

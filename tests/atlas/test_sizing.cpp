@@ -18,10 +18,10 @@ struct Built {
   LayoutResult layout;
 };
 
-std::unique_ptr<Built> layoutOf(const PolygonSoup& soup) {
+std::unique_ptr<Built> layoutOf(const PolygonSoup& soup, const LayoutOptions& options = {}) {
   auto b = std::make_unique<Built>();
   b->mesh = HalfedgeMesh::build(soup);
-  b->layout = computeLayout(b->mesh);
+  b->layout = computeLayout(b->mesh, options);
   EXPECT_EQ(b->layout.validate(), "");
   return b;
 }
@@ -79,7 +79,9 @@ TEST(Sizing, TexelCountSetsTheScale) {
 }
 
 TEST(Sizing, SubdividedCubeGivesSixEqualSquaresWithEveryArcKept) {
-  const auto b = layoutOf(test::subdividedCube(3));
+  LayoutOptions sixFaces;  // the traced graph's six cube faces (track removal leaves two strips)
+  sixFaces.removeTracks = false;
+  const auto b = layoutOf(test::subdividedCube(3), sixFaces);
   ASSERT_EQ(b->layout.patchCount(), 6u);
   TargetOptions t;
   t.texelsPerUnit = 2;

@@ -3,8 +3,10 @@
 // singularities of the refined mesh, fenced regions (regular / irregular / degenerate), the
 // singularity reduction 1 - (irregular + degenerate) / singularities, the fallbacks taken, the
 // Gmcg layout time (best of 3, mcg run included, without reading the file or building the
-// halfedge mesh), faces per second, and whether validate() passes.
-// Usage: bench_layout [CORPUS_DIR] [--tmax X]   (default ../shared/corpus, T_max 20)
+// halfedge mesh), faces per second, and whether validate() passes. gmcg_tr / mcg_tr: the patch
+// counts of the traced graphs before track removal (layout/track_removal.h).
+// Usage: bench_layout [CORPUS_DIR] [--tmax X] [--order 0|1|2] [--no-removal]
+//        (default ../shared/corpus, T_max 20, track order 0 = arc index)
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -34,6 +36,7 @@ std::string fallbacks(const rectatlas::core::LayoutFallbacks& f) {
   add("dis_trace", f.dissolveTrace);
   add("dis_invalid", f.dissolveInvalid);
   add("mcg", f.mcgLayout);
+  add("rm_reverted", f.removalReverted);
   return s.empty() ? "-" : s;
 }
 
@@ -48,6 +51,10 @@ int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--tmax") && i + 1 < argc)
       options.fencedRegions.tmax = std::atof(argv[++i]);
+    else if (!std::strcmp(argv[i], "--order") && i + 1 < argc)
+      options.trackOrder = static_cast<layout::TrackOrder>(std::atoi(argv[++i]));
+    else if (!std::strcmp(argv[i], "--no-removal"))
+      options.removeTracks = false;
     else
       dir = argv[i];
   }
@@ -57,8 +64,9 @@ int main(int argc, char** argv) {
     if (ext == ".obj" || ext == ".ply" || ext == ".gltf" || ext == ".glb") files.push_back(entry.path());
   }
   std::sort(files.begin(), files.end());
-  std::printf("%-36s %7s %7s %7s %6s %15s %6s %8s %8s %9s  %s\n", "mesh", "faces", "gmcg", "mcg",
-              "singul", "regions r/i/d", "reduct", "seconds", "faces/s", "valid", "fallbacks");
+  std::printf("%-36s %7s %7s %7s %7s %7s %6s %15s %6s %8s %8s %9s  %s\n", "mesh", "faces", "gmcg",
+              "mcg", "gmcg_tr", "mcg_tr", "singul", "regions r/i/d", "reduct", "seconds", "faces/s",
+              "valid", "fallbacks");
   int failures = 0;
   for (const fs::path& file : files) {
     try {
@@ -75,9 +83,10 @@ int main(int argc, char** argv) {
       const RegionCounts rc = regionCounts(result);
       char regions[64];
       std::snprintf(regions, sizeof regions, "%u/%u/%u", rc.regular, rc.irregular, rc.degenerate);
-      std::printf("%-36s %7u %7u %7u %6u %15s %6.2f %8.4f %8.0f %9s  %s\n",
+      std::printf("%-36s %7u %7u %7u %7u %7u %6u %15s %6.2f %8.4f %8.0f %9s  %s\n",
                   file.filename().string().c_str(), mesh.faceCount(), result.patchCount(),
-                  result.mcgPatches, rc.singularities, regions, rc.singularityReduction, best,
+                  result.mcgPatches, result.tracedPatches, result.mcgTracedPatches,
+                  rc.singularities, regions, rc.singularityReduction, best,
                   mesh.faceCount() / best, problem.empty() ? "yes" : problem.c_str(),
                   fallbacks(result.fallbacks).c_str());
     } catch (const std::exception& e) {

@@ -5,3 +5,7 @@ add_dependencies(test_layout rectatlas)
 # core/layout Gmcg: fenced regions, spawning, routes (paper §3.3-3.8).
 ra_add_test(test_gmcg test_gmcg.cpp)
 add_dependencies(test_gmcg rectatlas)
+
+# core/layout track removal (the authors' post-pass after §3.8, METHOD-NOTES).
+ra_add_test(test_track_removal test_track_removal.cpp)
+add_dependencies(test_track_removal rectatlas)

@@ -19,12 +19,14 @@ struct Built {
   LayoutResult result;
 };
 
-std::unique_ptr<Built> layoutOf(const PolygonSoup& soup, LayoutMode mode = LayoutMode::Gmcg) {
+std::unique_ptr<Built> layoutOf(const PolygonSoup& soup, LayoutMode mode = LayoutMode::Gmcg,
+                                bool removeTracks = true) {
   auto b = std::make_unique<Built>();
   b->mesh = HalfedgeMesh::build(soup);
   EXPECT_EQ(b->mesh.validateConnectivity(), "");
   LayoutOptions options;
   options.mode = mode;
+  options.removeTracks = removeTracks;
   b->result = computeLayout(b->mesh, options);
   return b;
 }
@@ -168,9 +170,9 @@ TEST(LayoutGmcg, SubdividedCubeIsSixPatchesInBothModes) {
   // shrinks back to the corner: a degenerate region. Gmcg spawns exactly as Mcg does
   // (LayoutMcg.SubdividedCubeIsSixPatchesForEveryN): 6 patches, the cube faces. For n = 1 every
   // corner's one-ring reaches the other corners and covers the cube (no fence): given up, the
-  // same degenerate regions.
+  // same degenerate regions. (The traced graph: track removal, test_track_removal.cpp, is off.)
   for (uint32_t n = 1; n <= 6; ++n) {
-    auto g = layoutOf(test::subdividedCube(n));
+    auto g = layoutOf(test::subdividedCube(n), LayoutMode::Gmcg, false);
     const LayoutResult& r = g->result;
     EXPECT_EQ(r.validate(), "") << n;
     EXPECT_EQ(r.patchCount(), 6u) << n;

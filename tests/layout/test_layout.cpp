@@ -144,8 +144,11 @@ TEST(LayoutMcg, SubdividedCubeIsSixPatchesForEveryN) {
   // Had a cube edge been omitted at both ends, its two faces would merge into one 2n x n
   // rectangle (5 patches); four parallel ones would make an annulus, which the respawn fallback
   // repairs (layout.h). Neither happens: no fallback.
+  // These are the figures of the traced graph: track removal (test_track_removal.cpp) is off.
+  LayoutOptions traced;
+  traced.removeTracks = false;
   for (uint32_t n = 1; n <= 6; ++n) {
-    auto b = layoutOf(test::subdividedCube(n));
+    auto b = layoutOf(test::subdividedCube(n), traced);
     const LayoutResult& r = b->result;
     const auto& g = r.graph.report;
     EXPECT_EQ(r.validate(), "") << "n = " << n;
@@ -167,7 +170,7 @@ TEST(LayoutMcg, SubdividedCubeIsSixPatchesForEveryN) {
   }
   // With every motorcycle spawned (3 per corner, 24) each cube edge carries two, head-on: the
   // same 6 patches.
-  LayoutOptions full;
+  LayoutOptions full = traced;
   full.motorcycles.reducedSpawning = false;
   auto b = layoutOf(test::subdividedCube(3), full);
   EXPECT_EQ(b->result.validate(), "");
@@ -257,7 +260,9 @@ TEST(LayoutMcg, TJunctionSlitLayout) {
 }
 
 TEST(LayoutValidate, NamesTheBrokenInvariant) {
-  auto b = layoutOf(test::subdividedCube(3));
+  LayoutOptions traced;  // the six cube faces (track removal would leave two patches)
+  traced.removeTracks = false;
+  auto b = layoutOf(test::subdividedCube(3), traced);
   ASSERT_EQ(b->result.validate(), "");
   {  // Drop the last face of patch 0 from its list: that face is in no patch.
     layout::PatchLayout p = b->result.patches;

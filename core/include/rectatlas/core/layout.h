@@ -31,6 +31,13 @@
 //     and every region is dissolved (never seen on the corpus; counted so it cannot hide).
 //  The paper's first tracing fallback (cancel a motorcycle and re-choose its vertex's spawn subset)
 //  is not implemented: the respawn rounds restore omitted motorcycles instead.
+//
+// Track removal (both modes, removeTracks). The final graph loses every chain of edges that
+// nothing depends on (layout/track_removal.h: a chain that is a whole side of the two rectangles
+// beside it), as the authors' code does after tracing all motorcycles (METHOD-NOTES), and the
+// patches are extracted again. Counted: removed_tracks; tracedPatches keeps the count before.
+// The re-extracted layout must have exactly `removed` fewer patches and the same non-rectangular
+// ones, else the removal is undone (removalReverted, a fallback).
 #pragma once
 
 #include <cstdint>
@@ -45,6 +52,7 @@
 #include "rectatlas/core/layout/patches.h"
 #include "rectatlas/core/layout/refinement.h"
 #include "rectatlas/core/layout/spawning.h"
+#include "rectatlas/core/layout/track_removal.h"
 
 namespace rectatlas::core {
 
@@ -63,6 +71,9 @@ struct LayoutOptions {
   double turnPenalty = 4;                      // route cost of a turn at a regular vertex there
   uint32_t maxRespawnRounds = 4;               // respawn fallback rounds before full spawning
   uint32_t maxGmcgRounds = 24;                 // Gmcg traces before the Mcg layout is used
+  // Remove redundant tracks from the final graph, both modes (layout/track_removal.h).
+  bool removeTracks = true;
+  layout::TrackOrder trackOrder = layout::TrackOrder::ArcIndex;
 };
 
 // Fallbacks taken, each counted (STYLE.md: never silent). See the header comment.
@@ -75,6 +86,8 @@ struct LayoutFallbacks {
   uint32_t dissolveInvalid = 0;  // Gmcg: regions dissolved under a non-rectangular closed patch
   uint32_t mcgLayout = 0;        // Gmcg: 1 when the Mcg layout was used instead
   uint32_t gmcgRounds = 0;       // Gmcg: traces run (1 when no fallback needed a retrace)
+  uint32_t removalReverted = 0;  // track removal undone: the re-extracted layout disagreed with
+                                 // its prediction (never seen on the corpus; counted)
 };
 
 // Wall-clock seconds per stage (Gmcg: regions and gmcg include their retraces; mcg is the Mcg
@@ -82,6 +95,7 @@ struct LayoutFallbacks {
 struct LayoutTimings {
   double refinement = 0, motorcycles = 0, patches = 0, total = 0;
   double regions = 0, gmcg = 0, mcg = 0;
+  double trackRemoval = 0;  // both modes' removal and re-extraction (inside mcg / gmcg)
 };
 
 // Lifetime: refers to the input mesh (LayoutMesh::input), which must outlive it.
@@ -94,6 +108,10 @@ struct LayoutResult {
   layout::SpawnReport spawning;           // Gmcg only
   layout::GeneralizedTraceReport trace;   // Gmcg only
   uint32_t mcgPatches = 0;                // patches of the Mcg mode on the same mesh
+  layout::TrackRemovalReport trackRemoval;     // this mode's removal (layout/track_removal.h)
+  layout::TrackRemovalReport mcgTrackRemoval;  // the Mcg run's (Gmcg: the one behind mcgPatches)
+  uint32_t tracedPatches = 0;     // patches of the traced graph, before track removal
+  uint32_t mcgTracedPatches = 0;  // the same for the Mcg run
   LayoutFallbacks fallbacks;
   LayoutTimings seconds;
 

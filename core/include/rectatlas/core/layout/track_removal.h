@@ -1,0 +1,58 @@
+// Removing redundant tracks from a traced motorcycle graph (the post-pass METHOD-NOTES describes
+// for the authors' code in place of §3.8's "re-choose the spawned subset"; the patches are then
+// extracted again, §3.9). Applied in both layout modes (layout.h).
+//
+// A track here is a chain of graph edges between two layout nodes whose inner vertices have graph
+// degree 2 and are straight for the patches on both sides (an arc of patches.h, recomputed as the
+// graph shrinks). Removing it merges the patch PL on its left and the patch PR on its right. The
+// rule, exact for topological rectangles (patches.h counts turns as faces swept, or virtual faces
+// at a VirtualTurns vertex): the chain may go when
+//  - PL != PR and both are rectangles (open ones too: the merge stays a rectangle);
+//  - at both of its ends a and b the chain is a whole side of both patches: PL and PR each sweep
+//    exactly one face there (a corner of each), so the merged patch sweeps two (straight) and
+//    keeps the 4 + 4 - 4 = 4 other corners with no concave turn. This is the paper's "nothing
+//    depends on it": no T-node ends on the chain (it would be a node inside it, where one side is
+//    straight), and each end is a T-node on a straight line, a crossing, a corner of the boundary
+//    or a point of the boundary (§3.5's padded face counts as in patches.h);
+//  - a and b are distinct and each keeps graph degree >= 2 (no dangling edge is left);
+//  - PL and PR share no boundary vertex besides the chain's own: the union of two disks along one
+//    boundary segment is a disk, along more it would be an annulus or pinched.
+// Removal never breaks validate(): every patch stays a topological rectangle (or keeps its
+// non-rectangular open shape untouched). Singular vertices that end up inside a merged patch have
+// zero net index (its boundary turns by four corners), as inside a regular fenced region.
+//
+// Order. Candidates are tried in a fixed order (arcs of the extracted layout in index order,
+// then the edges around each removal's two ends, first in first out); removing one chain can only
+// change the tests of chains ending at its ends, so one pass reaches a maximal removal. The
+// result is deterministic. Which maximal set is reached depends on the order; `order` picks it.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "rectatlas/core/layout/patches.h"
+
+namespace rectatlas::core::layout {
+
+enum class TrackOrder : uint8_t {
+  ArcIndex = 0,     // arcs in index order (the extraction's node order)
+  LongestFirst = 1, // longer chains first (ties: arc index)
+  ShortestFirst = 2,
+};
+
+struct TrackRemovalReport {
+  uint32_t removedTracks = 0;  // chains removed (each merged two patches into one)
+  uint32_t removedEdges = 0;   // graph edges on them
+  uint32_t tested = 0;         // candidate chains tested
+};
+
+// Removes redundant tracks from edgeTraced (one byte per layout edge, as for extractPatches),
+// given the layout L extracted from it with the same virtualTurns. Returns the report; the
+// caller extracts the patches again. Cost O(V + E) plus, per tested chain, its length and the
+// perimeters of its two patches.
+TrackRemovalReport removeRedundantTracks(const LayoutMesh& layoutMesh, const PatchLayout& L,
+                                         std::vector<uint8_t>& edgeTraced,
+                                         const VirtualTurns* virtualTurns = nullptr,
+                                         TrackOrder order = TrackOrder::ArcIndex);
+
+}  // namespace rectatlas::core::layout
