@@ -236,7 +236,9 @@ TEST(AtlasFill, FixedAtlasIsFilledExactly) {
 // atlas exactly; a 4 x 4 atlas cannot hold them at any scale (SolverError), and malformed fixed
 // sizes are InvalidInput.
 TEST(AtlasFill, FixedAtlasAtMinimumSizesAndItsFailures) {
-  const auto b = layoutOf(test::subdividedCube(4));
+  LayoutOptions sixFaces;  // the traced graph's six cube faces (track removal leaves two strips)
+  sixFaces.removeTracks = false;
+  const auto b = layoutOf(test::subdividedCube(4), sixFaces);
   AtlasOptions o;
   o.fill.width = 6, o.fill.height = 4;
   const AtlasResult A = computeAtlas(b->layout, o);
@@ -264,7 +266,9 @@ TEST(AtlasFill, FixedAtlasAtMinimumSizesAndItsFailures) {
 // --max-size bounds the budget atlas: at most 16 x 16 even with the default 2^20 texels, and
 // SolverError when the patches cannot fit even at their minimum sizes (six 2 x 2 in 2 x 2).
 TEST(AtlasFill, MaxSizeBoundsTheBudgetAtlas) {
-  const auto b = layoutOf(test::subdividedCube(4));
+  LayoutOptions sixFaces;  // the traced graph's six cube faces (track removal leaves two strips)
+  sixFaces.removeTracks = false;
+  const auto b = layoutOf(test::subdividedCube(4), sixFaces);
   AtlasOptions o;
   o.packing.maxSize = 16;
   const AtlasResult A = computeAtlas(b->layout, o);
