@@ -248,6 +248,9 @@ AtlasResult computeAtlas(const LayoutResult& layout, const AtlasOptions& options
   const AtlasFillOptions& F = options.fill;
   pack::PackOptions packOptions = options.packing;  // maxSize is a level-0 side
   packOptions.maxSize = std::max<uint32_t>(1, options.packing.maxSize >> l);
+  if (options.packing.maxSize > 32768)
+    throw InvalidInput("maximum atlas side " + std::to_string(options.packing.maxSize) +
+                       " is above 32768 texels (--max-size)");
   if (options.packing.maxSize < unit)
     throw InvalidInput("maximum atlas side " + std::to_string(options.packing.maxSize) +
                        " is below 2^l = " + std::to_string(unit) + " for MIP level " +

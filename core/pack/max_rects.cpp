@@ -1,12 +1,16 @@
-// Paper §5: maximal-rectangles packing, best-short-side-fit with rotation (Jylänki 2010).
+// Paper §5: maximal-rectangles packing, best-short-side-fit with rotation (Jylänki 2010); see
+// max_rects.h for the tie-break and the structure-of-arrays scans.
 #include "rectatlas/core/pack/max_rects.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstring>
 #include <numeric>
 #include <string>
 
 #include "rectatlas/core/check.h"
+#include "rectatlas/core/errors.h"
 
 namespace rectatlas::core::pack {
 
@@ -18,6 +22,99 @@ struct Free {
     return o.x >= x && o.y >= y && o.x + o.w <= x + w && o.y + o.h <= y + h;
   }
 };
+
+constexpr uint32_t kMaxSide = 1u << 15;  // coordinates and leftovers fit 15 bits
+constexpr int32_t kNone = INT32_MAX;
+
+// The free rectangles as arrays (structure of arrays: the scans below vectorise).
+struct FreeList {
+  std::vector<int32_t> x, y, w, h;  // non-negative, < 2^15 + 1
+  size_t size() const { return x.size(); }
+  Free at(size_t i) const { return {uint32_t(x[i]), uint32_t(y[i]), uint32_t(w[i]), uint32_t(h[i])}; }
+  void push(const Free& F) {
+    x.push_back(int32_t(F.x)), y.push_back(int32_t(F.y)), w.push_back(int32_t(F.w)), h.push_back(int32_t(F.h));
+  }
+  void set(size_t i, const Free& F) {
+    x[i] = int32_t(F.x), y[i] = int32_t(F.y), w[i] = int32_t(F.w), h[i] = int32_t(F.h);
+  }
+  void resize(size_t n) { x.resize(n), y.resize(n), w.resize(n), h.resize(n); }
+  void removeSwap(size_t i) {  // the last one takes its place
+    set(i, at(size() - 1));
+    resize(size() - 1);
+  }
+};
+
+// The key of placing a w x h rectangle into an fw x fh free one: (shorter leftover << 16 |
+// longer leftover), kNone (INT32_MAX) when it does not fit. Arithmetic only (no branch): the
+// loops below vectorise.
+inline int32_t fitKey(int32_t fw, int32_t fh, int32_t w, int32_t h) {
+  const int32_t dw = fw - w, dh = fh - h;
+  const int32_t lo = dw < dh ? dw : dh, hi = dw < dh ? dh : dw;
+  const int32_t miss = (dw | dh) >> 31;  // all bits when a leftover is negative
+  return (((lo << 16) | hi) & ~miss) | (kNone & miss);
+}
+
+// Best short side fit, pass 1: the fitKey of every free rectangle for rw x rh into key0 (and,
+// with Rotate, for rh x rw into key1); returns the least, kNone when none holds it.
+template <bool Rotate>
+int32_t bestFit(const FreeList& F, int32_t rw, int32_t rh, std::vector<int32_t>& key0,
+                std::vector<int32_t>& key1) {
+  const size_t n = F.size();
+  key0.resize(n);
+  key1.resize(Rotate ? n : 0);
+  const int32_t *fw = F.w.data(), *fh = F.h.data();
+  int32_t* k0 = key0.data();
+  int32_t* k1 = key1.data();
+  int32_t best = kNone;
+  for (size_t i = 0; i < n; ++i) {
+    k0[i] = fitKey(fw[i], fh[i], rw, rh);
+    best = k0[i] < best ? k0[i] : best;
+    if constexpr (Rotate) {
+      k1[i] = fitKey(fw[i], fh[i], rh, rw);
+      best = k1[i] < best ? k1[i] : best;
+    }
+  }
+  return best;
+}
+
+// Pass 2, the ties of pass 1: the least position (y << 16 | x) among the free rectangles whose
+// key is `fit`, unrotated (best[0]) and rotated (best[1]); kNone where there is none.
+template <bool Rotate>
+std::array<int32_t, 2> bestPosition(const FreeList& F, const std::vector<int32_t>& key0,
+                                    const std::vector<int32_t>& key1, int32_t fit) {
+  const size_t n = F.size();
+  const int32_t *fx = F.x.data(), *fy = F.y.data(), *k0 = key0.data(), *k1 = key1.data();
+  int32_t best0 = kNone, best1 = kNone;
+  for (size_t i = 0; i < n; ++i) {
+    const int32_t pos = (fy[i] << 16) | fx[i];
+    const int32_t m0 = -int32_t(k0[i] == fit);  // all bits on a match
+    const int32_t p0 = (pos & m0) | (kNone & ~m0);
+    best0 = p0 < best0 ? p0 : best0;
+    if constexpr (Rotate) {
+      const int32_t m1 = -int32_t(k1[i] == fit);
+      const int32_t p1 = (pos & m1) | (kNone & ~m1);
+      best1 = p1 < best1 ? p1 : best1;
+    }
+  }
+  return {best0, best1};
+}
+
+// Per free rectangle: 2 when it intersects the placement [x0, x1) x [y0, y1), 1 when it touches
+// it along a side (overlapping that side's span), else 0.
+void classify(const FreeList& F, int32_t x0, int32_t y0, int32_t x1, int32_t y1,
+              std::vector<uint8_t>& flag) {
+  const size_t n = F.size();
+  flag.resize(n + 8);
+  const int32_t *fx = F.x.data(), *fy = F.y.data(), *fw = F.w.data(), *fh = F.h.data();
+  uint8_t* out = flag.data();
+  for (size_t i = 0; i < n; ++i) {
+    const int32_t ex = fx[i] + fw[i], ey = fy[i] + fh[i];
+    const int32_t overlapX = (x0 < ex) & (fx[i] < x1), overlapY = (y0 < ey) & (fy[i] < y1);
+    const int32_t touchX = (ex == x0) | (fx[i] == x1), touchY = (ey == y0) | (fy[i] == y1);
+    out[i] = uint8_t(((overlapX & overlapY) << 1) | (overlapY & touchX) | (overlapX & touchY));
+  }
+  std::fill(flag.begin() + n, flag.end(), 0);
+}
 
 std::vector<uint32_t> placementOrder(const std::vector<RectSize>& rects) {
   std::vector<uint32_t> order(rects.size());
@@ -39,64 +136,100 @@ PackResult packInto(const std::vector<RectSize>& rects, uint32_t width, uint32_t
   PackResult R;
   R.width = width, R.height = height;
   R.placements.resize(rects.size());
-  for (const RectSize& r : rects) R.rectTexels += uint64_t(r.w) * r.h;
-  std::vector<Free> free = {{0, 0, width, height}}, pieces;
-  free.reserve(4 * rects.size() + 4);
-  for (uint32_t i : placementOrder(rects)) {
-    RA_CHECK(rects[i].w >= 1 && rects[i].h >= 1);
-    // Best short side fit: the free rectangle whose smaller leftover is smallest, then larger.
-    uint64_t bestShort = UINT64_MAX, bestLong = UINT64_MAX;
-    uint32_t bestFree = UINT32_MAX;
-    bool bestRot = false;
-    for (uint32_t f = 0; f < free.size(); ++f) {
-      const Free& F = free[f];
-      for (int rot = 0; rot < (options.allowRotation ? 2 : 1); ++rot) {
-        const uint32_t w = rot ? rects[i].h : rects[i].w, h = rot ? rects[i].w : rects[i].h;
-        if (w > F.w || h > F.h) continue;
-        const uint32_t dw = F.w - w, dh = F.h - h;
-        const uint64_t s = std::min(dw, dh), l = std::max(dw, dh);
-        if (s < bestShort || (s == bestShort && l < bestLong)) {
-          bestShort = s, bestLong = l, bestFree = f, bestRot = rot;
-        }
-      }
+  if (width > kMaxSide || height > kMaxSide)
+    throw InvalidInput("packing: atlas " + std::to_string(width) + " x " + std::to_string(height) +
+                       " has a side above " + std::to_string(kMaxSide) + " texels");
+  for (const RectSize& r : rects) {
+    RA_CHECK(r.w >= 1 && r.h >= 1);
+    R.rectTexels += uint64_t(r.w) * r.h;
+  }
+  const std::vector<uint32_t> order = placementOrder(rects);
+  const bool rotation = options.allowRotation;
+  // Usefulness thresholds: a free rectangle that cannot hold the smallest of the rectangles still
+  // to place can never be chosen, and neither can anything inside it, so it is dropped (with
+  // rotation: its shorter / longer side below every remaining shorter / longer side; without:
+  // its width / height below every remaining width / height). Suffix minima over the order.
+  const size_t n = order.size();
+  std::vector<uint32_t> minA(n + 1, UINT32_MAX), minB(n + 1, UINT32_MAX);
+  for (size_t k = n; k-- > 0;) {
+    const RectSize& r = rects[order[k]];
+    const uint32_t a = rotation ? std::min(r.w, r.h) : r.w, b = rotation ? std::max(r.w, r.h) : r.h;
+    minA[k] = std::min(minA[k + 1], a), minB[k] = std::min(minB[k + 1], b);
+  }
+  auto useless = [&](const Free& F, size_t k) {
+    const uint32_t a = rotation ? std::min(F.w, F.h) : F.w, b = rotation ? std::max(F.w, F.h) : F.h;
+    return a < minA[k] || b < minB[k];
+  };
+
+  FreeList free;
+  std::vector<Free> pieces, neighbours;
+  std::vector<uint32_t> hits;
+  std::vector<uint8_t> flag;
+  std::vector<int32_t> key0, key1;
+  if (width > 0 && height > 0) free.push({0, 0, width, height});
+  for (size_t k = 0; k < n; ++k) {
+    const uint32_t i = order[k];
+    const uint32_t rw = rects[i].w, rh = rects[i].h;
+    if (k > 0 && (minA[k] != minA[k - 1] || minB[k] != minB[k - 1])) {
+      // The thresholds grew: drop what became useless (for every later rectangle too).
+      size_t kept = 0;
+      for (size_t f = 0; f < free.size(); ++f)
+        if (!useless(free.at(f), k)) free.set(kept++, free.at(f));
+      free.resize(kept);
     }
-    if (bestFree == UINT32_MAX) return R;  // packed stays false
-    const uint32_t w = bestRot ? rects[i].h : rects[i].w, h = bestRot ? rects[i].w : rects[i].h;
-    const Free used{free[bestFree].x, free[bestFree].y, w, h};
-    R.placements[i] = {used.x, used.y, bestRot};
+    if (rw > kMaxSide || rh > kMaxSide) return R;  // cannot fit; keeps the keys' fields exact
+    // Best short side fit: the free rectangle whose smaller leftover is smallest, then larger,
+    // then the lowest, then the leftmost position, unrotated first.
+    const int32_t fit = rotation ? bestFit<true>(free, int32_t(rw), int32_t(rh), key0, key1)
+                                 : bestFit<false>(free, int32_t(rw), int32_t(rh), key0, key1);
+    if (fit == kNone) return R;  // packed stays false
+    const std::array<int32_t, 2> pos = rotation ? bestPosition<true>(free, key0, key1, fit)
+                                                : bestPosition<false>(free, key0, key1, fit);
+    const bool rotated = pos[1] < pos[0];  // unrotated first on a tie
+    const uint32_t at = uint32_t(pos[rotated]);
+    const uint32_t w = rotated ? rh : rw, h = rotated ? rw : rh;
+    const Free used{at & 0xffffu, at >> 16, w, h};
+    R.placements[i] = {used.x, used.y, rotated};
     R.usedWidth = std::max(R.usedWidth, used.x + w);
     R.usedHeight = std::max(R.usedHeight, used.y + h);
 
-    // Split every free rectangle the placement intersects into its (up to 4) maximal pieces.
+    // Split every free rectangle the placement intersects into its (up to 4) maximal pieces,
+    // keeping the pieces that can still hold a later rectangle. A piece lies beside the
+    // placement (one of its sides on the placement's side line, across from it), so a surviving
+    // free rectangle that contains a piece overlaps that line and cannot cross it: it touches
+    // the placement. Only those `neighbours` are tested for containment below.
+    const uint32_t ux1 = used.x + w, uy1 = used.y + h;
+    classify(free, int32_t(used.x), int32_t(used.y), int32_t(ux1), int32_t(uy1), flag);
     pieces.clear();
-    for (uint32_t f = 0; f < free.size();) {
-      const Free F = free[f];
-      if (used.x >= F.x + F.w || used.x + used.w <= F.x || used.y >= F.y + F.h ||
-          used.y + used.h <= F.y) {
-        ++f;
-        continue;
+    neighbours.clear();
+    hits.clear();
+    for (size_t f = 0; f < free.size(); f += 8) {
+      uint64_t word;
+      std::memcpy(&word, flag.data() + f, 8);
+      if (word == 0) continue;  // eight far-away rectangles
+      for (size_t g = f; g < std::min(f + 8, free.size()); ++g) {
+        if (flag[g] == 1) neighbours.push_back(free.at(g));
+        if (flag[g] != 2) continue;
+        hits.push_back(uint32_t(g));
+        const Free F = free.at(g);
+        const Free cut[4] = {{F.x, F.y, used.x - F.x, F.h},
+                             {ux1, F.y, F.x + F.w - ux1, F.h},
+                             {F.x, F.y, F.w, used.y - F.y},
+                             {F.x, uy1, F.w, F.y + F.h - uy1}};
+        const bool exists[4] = {used.x > F.x, ux1 < F.x + F.w, used.y > F.y, uy1 < F.y + F.h};
+        for (int c = 0; c < 4; ++c)
+          if (exists[c] && !useless(cut[c], k + 1)) pieces.push_back(cut[c]);
       }
-      if (used.x > F.x) pieces.push_back({F.x, F.y, used.x - F.x, F.h});
-      if (used.x + used.w < F.x + F.w)
-        pieces.push_back({used.x + used.w, F.y, F.x + F.w - used.x - used.w, F.h});
-      if (used.y > F.y) pieces.push_back({F.x, F.y, F.w, used.y - F.y});
-      if (used.y + used.h < F.y + F.h)
-        pieces.push_back({F.x, used.y + used.h, F.w, F.y + F.h - used.y - used.h});
-      free[f] = free.back();
-      free.pop_back();
     }
+    for (size_t j = hits.size(); j-- > 0;) free.removeSwap(hits[j]);  // highest index first
     // Keep only maximal pieces: drop a piece inside a surviving free rectangle or another piece.
     for (uint32_t a = 0; a < pieces.size(); ++a) {
+      const Free& P = pieces[a];
       bool inside = false;
-      for (const Free& F : free)
-        if (F.contains(pieces[a])) {
-          inside = true;
-          break;
-        }
+      for (size_t f = 0; f < neighbours.size() && !inside; ++f) inside = neighbours[f].contains(P);
       for (uint32_t b = 0; b < pieces.size() && !inside; ++b)
-        if (b != a && pieces[b].contains(pieces[a]) && (!pieces[a].contains(pieces[b]) || b < a))
-          inside = true;
-      if (!inside) free.push_back(pieces[a]);
+        if (b != a && pieces[b].contains(P) && (!P.contains(pieces[b]) || b < a)) inside = true;
+      if (!inside) free.push(P);
     }
   }
   R.packed = true;
@@ -108,12 +241,13 @@ PackResult packAuto(const std::vector<RectSize>& rects, const PackOptions& optio
   for (const RectSize& r : rects) area += uint64_t(r.w) * r.h;
   // Candidate sizes by increasing area (then squarer first).
   std::vector<std::pair<uint32_t, uint32_t>> sizes;
+  const uint32_t maxSize = std::min(options.maxSize, kMaxSide);
   if (options.powerOfTwo) {
-    for (uint32_t w = 1; w <= options.maxSize; w *= 2)
-      for (uint32_t h = 1; h <= options.maxSize; h *= 2)
+    for (uint32_t w = 1; w <= maxSize; w *= 2)
+      for (uint32_t h = 1; h <= maxSize; h *= 2)
         if (std::max(w, h) <= options.maxAspect * std::min(w, h)) sizes.push_back({w, h});
   } else {
-    for (uint32_t s = 16; s <= options.maxSize; s += std::max<uint32_t>(16, s / 16))
+    for (uint32_t s = 16; s <= maxSize; s += std::max<uint32_t>(16, s / 16))
       sizes.push_back({s, s});
   }
   std::stable_sort(sizes.begin(), sizes.end(), [](const auto& a, const auto& b) {

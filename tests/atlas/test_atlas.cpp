@@ -2,6 +2,7 @@
 // squares on a subdivided cube, validate() and no flip on small corpus meshes, must-fail cases.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstdlib>
@@ -365,7 +366,7 @@ TEST(AtlasCli, ReportAgreesWithUvmetrics) {
   const fs::path checker = fs::path(RA_SHARED_DIR) / "tools" / "uvmetrics.py";
   if (!fs::exists(mesh) || !fs::exists(checker)) GTEST_SKIP() << "no corpus mesh or checker";
   if (!fs::exists("/usr/bin/python3")) GTEST_SKIP() << "no /usr/bin/python3";
-  const fs::path dir = fs::temp_directory_path() / "rectatlas_test_atlas_cli";
+  const fs::path dir = fs::temp_directory_path() / ("rectatlas_test_atlas_cli_" + std::to_string(getpid()));
   fs::create_directories(dir);
   const fs::path obj = dir / "spot.obj", report = dir / "spot.json", metrics = dir / "metrics.json";
   const std::string run = std::string("'") + RA_CLI + "' atlas '" + mesh.string() + "' -o '" +
@@ -407,7 +408,7 @@ TEST(AtlasCli, MipLevelOneReportsTheLevelZeroAtlas) {
   const fs::path checker = fs::path(RA_SHARED_DIR) / "tools" / "uvmetrics.py";
   if (!fs::exists(mesh) || !fs::exists(checker)) GTEST_SKIP() << "no corpus mesh or checker";
   if (!fs::exists("/usr/bin/python3")) GTEST_SKIP() << "no /usr/bin/python3";
-  const fs::path dir = fs::temp_directory_path() / "rectatlas_test_atlas_cli_mip";
+  const fs::path dir = fs::temp_directory_path() / ("rectatlas_test_atlas_cli_mip_" + std::to_string(getpid()));
   fs::create_directories(dir);
   const fs::path obj = dir / "spot.obj", report = dir / "spot.json", metrics = dir / "metrics.json";
   const std::string run = std::string("'") + RA_CLI + "' atlas '" + mesh.string() + "' -o '" +
@@ -444,7 +445,7 @@ TEST(AtlasCli, FixedAtlasSizeIsFilledAndBadSizesExitOne) {
   const fs::path checker = fs::path(RA_SHARED_DIR) / "tools" / "uvmetrics.py";
   if (!fs::exists(mesh) || !fs::exists(checker)) GTEST_SKIP() << "no corpus mesh or checker";
   if (!fs::exists("/usr/bin/python3")) GTEST_SKIP() << "no /usr/bin/python3";
-  const fs::path dir = fs::temp_directory_path() / "rectatlas_test_atlas_cli_fixed";
+  const fs::path dir = fs::temp_directory_path() / ("rectatlas_test_atlas_cli_fixed_" + std::to_string(getpid()));
   fs::create_directories(dir);
   const fs::path obj = dir / "spot.obj", report = dir / "spot.json", metrics = dir / "metrics.json";
   const std::string base = std::string("'") + RA_CLI + "' atlas '" + mesh.string() + "' -o '" +

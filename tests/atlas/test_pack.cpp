@@ -2,9 +2,12 @@
 // no-overlap invariant on many rectangles, and must-fail cases of validate().
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdint>
+#include <tuple>
 #include <vector>
 
+#include "rectatlas/core/errors.h"
 #include "rectatlas/core/pack/max_rects.h"
 
 namespace rectatlas::core::pack {
@@ -74,6 +77,95 @@ TEST(Pack, ThousandRectanglesNeverOverlapAndPackTightly) {
     EXPECT_EQ(validate(r, p), "");
     EXPECT_GT(p.packingUtilization(), 0.85) << seed;
   }
+}
+
+// The textbook max-rects best-short-side-fit (Jylanki 2010): every free rectangle scored for
+// every placement (least shorter leftover, then longer, then lowest y, leftmost x, unrotated
+// first), every intersected one split, then every free rectangle inside another removed (O(F^2)).
+PackResult referencePack(const std::vector<RectSize>& rects, uint32_t W, uint32_t H) {
+  struct Box {
+    uint32_t x, y, w, h;
+    bool contains(const Box& o) const {
+      return o.x >= x && o.y >= y && o.x + o.w <= x + w && o.y + o.h <= y + h;
+    }
+  };
+  std::vector<uint32_t> order(rects.size());
+  for (uint32_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) {
+    const uint32_t la = std::max(rects[a].w, rects[a].h), lb = std::max(rects[b].w, rects[b].h);
+    if (la != lb) return la > lb;
+    const uint32_t sa = std::min(rects[a].w, rects[a].h), sb = std::min(rects[b].w, rects[b].h);
+    if (sa != sb) return sa > sb;
+    return a < b;
+  });
+  PackResult R;
+  R.width = W, R.height = H;
+  R.placements.resize(rects.size());
+  std::vector<Box> free = {{0, 0, W, H}};
+  for (uint32_t i : order) {
+    std::tuple<uint32_t, uint32_t, uint32_t, uint32_t, int> best{UINT32_MAX, 0, 0, 0, 0};
+    for (const Box& F : free)
+      for (int rot = 0; rot < 2; ++rot) {
+        const uint32_t w = rot ? rects[i].h : rects[i].w, h = rot ? rects[i].w : rects[i].h;
+        if (w > F.w || h > F.h) continue;
+        const uint32_t dw = F.w - w, dh = F.h - h;
+        best = std::min(best, std::make_tuple(std::min(dw, dh), std::max(dw, dh), F.y, F.x, rot));
+      }
+    if (std::get<0>(best) == UINT32_MAX) return R;
+    const int rot = std::get<4>(best);
+    const Box u{std::get<3>(best), std::get<2>(best), rot ? rects[i].h : rects[i].w,
+                rot ? rects[i].w : rects[i].h};
+    R.placements[i] = {u.x, u.y, rot == 1};
+    std::vector<Box> next;
+    for (const Box& F : free) {
+      if (u.x >= F.x + F.w || u.x + u.w <= F.x || u.y >= F.y + F.h || u.y + u.h <= F.y) {
+        next.push_back(F);
+        continue;
+      }
+      if (u.x > F.x) next.push_back({F.x, F.y, u.x - F.x, F.h});
+      if (u.x + u.w < F.x + F.w) next.push_back({u.x + u.w, F.y, F.x + F.w - u.x - u.w, F.h});
+      if (u.y > F.y) next.push_back({F.x, F.y, F.w, u.y - F.y});
+      if (u.y + u.h < F.y + F.h) next.push_back({F.x, u.y + u.h, F.w, F.y + F.h - u.y - u.h});
+    }
+    free.clear();
+    for (size_t a = 0; a < next.size(); ++a) {
+      bool inside = false;
+      for (size_t b = 0; b < next.size() && !inside; ++b)
+        inside = b != a && next[b].contains(next[a]) && (!next[a].contains(next[b]) || b < a);
+      if (!inside) free.push_back(next[a]);
+    }
+  }
+  R.packed = true;
+  return R;
+}
+
+// The fast packer (structure-of-arrays scans, free rectangles that no remaining rectangle fits
+// dropped, containment tested only against the placement's neighbours) places every rectangle
+// exactly where the textbook algorithm does.
+TEST(Pack, SamePlacementsAsTheTextbookMaxRects) {
+  for (uint32_t seed : {1u, 2u, 3u}) {
+    const std::vector<RectSize> r = randomRects(300, seed);
+    const PackResult fast = packAuto(r);
+    ASSERT_TRUE(fast.packed);
+    const PackResult ref = referencePack(r, fast.width, fast.height);
+    ASSERT_TRUE(ref.packed) << seed;
+    for (size_t i = 0; i < r.size(); ++i) {
+      EXPECT_EQ(fast.placements[i].x, ref.placements[i].x) << seed << " " << i;
+      EXPECT_EQ(fast.placements[i].y, ref.placements[i].y) << seed << " " << i;
+      EXPECT_EQ(fast.placements[i].rotated, ref.placements[i].rotated) << seed << " " << i;
+    }
+    // A smaller atlas fails for both or for neither.
+    const PackResult smaller = packInto(r, fast.width / 2, fast.height);
+    EXPECT_EQ(smaller.packed, referencePack(r, fast.width / 2, fast.height).packed);
+  }
+}
+
+TEST(Pack, AtlasSidesAbove32768AreInvalidInput) {
+  const std::vector<RectSize> r = {{2, 2}};
+  EXPECT_THROW(packInto(r, 65536, 4), InvalidInput);
+  PackOptions o;
+  o.maxSize = 1u << 20;  // packAuto caps the candidates at 32768
+  EXPECT_TRUE(packAuto(r, o).packed);
 }
 
 TEST(Pack, ValidateNamesAnOverlap) {

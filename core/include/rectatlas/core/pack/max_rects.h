@@ -4,10 +4,19 @@
 // Each patch of parametric size m x n occupies (m+1) x (n+1) texels (its corners and sides sit on
 // texel centres, Fig. 13), so the caller passes those texel sizes and no gap is needed.
 // Rectangles are placed in a fixed order (longer side descending, then shorter side, then index)
-// into the free rectangle that leaves the shortest leftover side; free space is kept as the list
-// of maximal free rectangles. Only the free rectangles a placement intersects are split, and only
-// the new pieces are tested for containment (an old free rectangle cannot lie inside a piece of
-// another one), so a placement costs O(free rectangles). Deterministic.
+// into the free rectangle that leaves the shortest leftover side, then the shortest longer
+// leftover, then the lowest, then the leftmost position, unrotated first (so the result does not
+// depend on the order of the free list: the textbook algorithm with this tie-break gives the same
+// placements, tests/atlas/test_pack.cpp). Free space is kept as the list of maximal free
+// rectangles, stored as arrays so the per-placement scans (scores, positions, which free
+// rectangles the placement intersects or touches) are branch-free loops the compiler vectorises.
+// Only the free rectangles a placement intersects are split; a new piece is tested for
+// containment only against the free rectangles touching the placement (any that contains it must
+// touch it) and the other pieces (an old free rectangle cannot lie inside a piece of another one);
+// free rectangles smaller than every rectangle still to place are dropped (they, and anything
+// inside them, can never be chosen). A placement costs O(free rectangles). Deterministic.
+// bench_atlas: 1,000 rectangles of 2..41 texels in 0.6 ms against 3.8-8 ms for the previous
+// version (the same process, a loaded machine), same atlas utilization.
 #pragma once
 
 #include <cstdint>
@@ -28,7 +37,7 @@ struct Placement {
 struct PackOptions {
   bool allowRotation = true;    // 90-degree rotations (texel grids map onto themselves)
   bool powerOfTwo = true;       // atlas width and height powers of two (§5 default)
-  uint32_t maxSize = 16384;     // largest atlas side (texels)
+  uint32_t maxSize = 16384;     // largest atlas side (texels); packAuto caps it at 32768
   uint32_t maxAspect = 2;       // width / height (or inverse) at most this, powers of two mode
 };
 
@@ -47,6 +56,7 @@ struct PackResult {
 };
 
 // Packs into exactly width x height; packed = false when some rectangle does not fit.
+// \throw InvalidInput when a side exceeds 32768 (the placement key packs coordinates in 15 bits).
 PackResult packInto(const std::vector<RectSize>& rects, uint32_t width, uint32_t height,
                     const PackOptions& options = {});
 
