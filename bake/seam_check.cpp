@@ -50,7 +50,7 @@ void lookupAxis(double uv, uint32_t size0, uint32_t sizeK, uint32_t bits, int64_
   double frac = x - f;
   if (bits > 0) {
     const double scale = std::ldexp(1.0, int(bits));
-    frac = std::round(frac * scale) / scale;
+    frac = std::nearbyint(frac * scale) / scale;  // ties to even (default rounding mode)
     if (frac >= 1.0) f += 1.0, frac = 0.0;
   }
   *i = int64_t(f);
@@ -167,8 +167,14 @@ std::vector<SeamEdge> findSeamEdges(const BakeAtlas& atlas) {
         const uint32_t pa = atlas.trianglePatch[A.triangle], pb = atlas.trianglePatch[B.triangle];
         const auto found = cutsOf.find(std::minmax(pa, pb));
         if (found != cutsOf.end()) {
-          const uint32_t nearest[4] = {nearestTexel(atlas, edge.uvA0), nearestTexel(atlas, edge.uvA1),
-                                       nearestTexel(atlas, edge.uvB0), nearestTexel(atlas, edge.uvB1)};
+          // Points inside the edge, not its end points: at l >= 1 the texels at a patch corner
+          // belong to no relation (bake/atlas_bake.h).
+          uint32_t nearest[6];
+          for (int q = 0; q < 3; ++q) {
+            const float t = 0.25f * float(q + 1);
+            nearest[2 * q] = nearestTexel(atlas, glm::mix(edge.uvA0, edge.uvA1, t));
+            nearest[2 * q + 1] = nearestTexel(atlas, glm::mix(edge.uvB0, edge.uvB1, t));
+          }
           int bestScore = -1, best = -1;
           for (uint32_t c : found->second) {
             int score = 0;
@@ -177,7 +183,7 @@ std::vector<SeamEdge> findSeamEdges(const BakeAtlas& atlas) {
             if (score > bestScore) bestScore = score, best = int32_t(c);
           }
           // The only cut between two different patches is the edge's; otherwise the texels decide.
-          if ((pa != pb && found->second.size() == 1) || bestScore >= 3) {
+          if ((pa != pb && found->second.size() == 1) || bestScore >= 4) {
             edge.cut = best;
             edge.kind = atlas.cuts[size_t(best)].kind;
           }
@@ -232,13 +238,20 @@ SeamCheckReport checkSeams(const BakeAtlas& atlas, const StoredTexels& texels, c
     values[k].resize(chain.size());
     worst[k].resize(chain.size());
   }
+  std::array<std::vector<double>, 3> corners;  // samples in a corner footprint (excludeCorners)
+  // Cut ends: seam vertices with other than two seam edges of the same cut (or kind, for no cut).
+  std::map<std::pair<uint32_t, int64_t>, uint32_t> sameCutEdges;
+  const auto cutKey = [](const SeamEdge& e) { return e.cut >= 0 ? int64_t(e.cut) : -1 - int64_t(e.kind); };
+  for (const SeamEdge& e : report.edges) ++sameCutEdges[{e.v0, cutKey(e)}], ++sameCutEdges[{e.v1, cutKey(e)}];
   std::vector<uint32_t> cutEdges(atlas.cuts.size(), 0);
   for (size_t e = 0; e < report.edges.size(); ++e) {
     const SeamEdge& edge = report.edges[e];
     const size_t kind = size_t(edge.kind);
     ++report.kinds[kind].edges;
     if (edge.cut >= 0) ++cutEdges[size_t(edge.cut)];
-    const uint32_t n = std::max(1u, uint32_t(std::ceil(double(perTexel) * std::max(edge.texelsA, edge.texelsB))));
+    const double texelsAlong = std::max(edge.texelsA, edge.texelsB);
+    const uint32_t n = std::max(1u, uint32_t(std::ceil(double(perTexel) * texelsAlong)));
+    const bool end0 = sameCutEdges[{edge.v0, cutKey(edge)}] != 2, end1 = sameCutEdges[{edge.v1, cutKey(edge)}] != 2;
     for (uint32_t s = 0; s < n; ++s) {
       const double t = (s + 0.5) / n;
       const glm::dvec2 a = glm::dvec2(edge.uvA0) + t * (glm::dvec2(edge.uvA1) - glm::dvec2(edge.uvA0));
@@ -250,6 +263,11 @@ SeamCheckReport checkSeams(const BakeAtlas& atlas, const StoredTexels& texels, c
                                                       options.subTexelBits) -
                                    sampleBilinearCode(chain[level], atlas.width, atlas.height, b, c,
                                                       options.subTexelBits)));
+        const double reach = std::ldexp(2.0, int(level));  // level-0 texels
+        if (options.excludeCorners && ((end0 && t * texelsAlong < reach) || (end1 && (1.0 - t) * texelsAlong < reach))) {
+          corners[kind].push_back(d);
+          continue;
+        }
         values[kind][level].push_back(d);
         if (d > worst[kind][level].value) worst[kind][level] = {d, e, t};
       }
@@ -281,6 +299,7 @@ SeamCheckReport checkSeams(const BakeAtlas& atlas, const StoredTexels& texels, c
       }
     }
     check.all = figures(all);
+    check.corners = figures(corners[k]);
   }
   for (uint32_t c = 0; c < atlas.cuts.size(); ++c)
     if (atlas.cuts[c].kind != CutKind::kVisible && cutEdges[c] == 0) report.unmatchedCuts.push_back(c);

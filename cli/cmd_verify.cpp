@@ -196,7 +196,7 @@ glm::vec3 perpendicularUp(glm::vec3 normal, glm::vec3 along) {
 }
 
 std::vector<SeamPoint> placeCameras(const bake::BakeAtlas& atlas, const std::vector<bake::SeamEdge>& edges,
-                                    const std::vector<uint32_t>& charts, uint32_t perKind) {
+                                    const std::vector<uint32_t>& charts, uint32_t perKind, bool gateTNodes) {
   std::vector<SeamPoint> points;
   // Edges: the longest of each kind, distinct cuts first.
   for (bake::CutKind kind : {bake::CutKind::kInvisibleX1, bake::CutKind::kInvisibleX2, bake::CutKind::kVisible}) {
@@ -263,7 +263,7 @@ std::vector<SeamPoint> placeCameras(const bake::BakeAtlas& atlas, const std::vec
     const uint32_t v = nodes[k].second;
     SeamPoint p;
     p.kind = CameraKind::kTNode;
-    p.gated = allInvisible[v];
+    p.gated = gateTNodes && allInvisible[v];
     p.name = "t_node_" + std::to_string(points.size());
     p.point = atlas.positions[v];
     glm::vec3 n(0.0f);
@@ -440,7 +440,8 @@ nlohmann::json textureSpaceJson(const bake::KindCheck& k) {
   for (size_t l = 0; l < k.levels.size(); ++l)
     levels.push_back({{"level", l}, {"max", k.levels[l].max}, {"p99", k.levels[l].p99}, {"samples", k.levels[l].samples}});
   return {{"edges", k.edges}, {"samples", k.all.samples}, {"max", k.all.max}, {"p99", k.all.p99},
-          {"unit", "8-bit codes"}, {"levels", levels}, {"passed", k.passed}};
+          {"unit", "8-bit codes"}, {"levels", levels}, {"passed", k.passed},
+          {"corners", {{"samples", k.corners.samples}, {"max", k.corners.max}, {"p99", k.corners.p99}}}};
 }
 
 nlohmann::json seamCheckJson(const bake::SeamCheckReport& r) {
@@ -509,6 +510,9 @@ int runVerify(const VerifyOptions& o) {
   const auto tCheck = Clock::now();
   bake::SeamCheckOptions checkOptions;
   checkOptions.mipLevel = mipLevel;
+  // At l >= 1 the padding square outside a patch corner has no partner (bake/atlas_bake.h): no
+  // claim there, so corner footprints are reported apart and T-node cameras are not gated.
+  checkOptions.excludeCorners = mipLevel >= 1;
   const bake::SeamCheckReport check = bake::checkSeams(atlas, stored, checkOptions);
   const double checkSeconds = secondsSince(tCheck);
   nlohmann::json report;
@@ -557,7 +561,7 @@ int runVerify(const VerifyOptions& o) {
     std::map<uint32_t, uint32_t> index;
     for (uint32_t& c : charts) c = index.emplace(c, uint32_t(index.size())).first->second;
   }
-  const std::vector<SeamPoint> points = placeCameras(atlas, check.edges, charts, o.camerasPerKind);
+  const std::vector<SeamPoint> points = placeCameras(atlas, check.edges, charts, o.camerasPerKind, mipLevel == 0);
 
   std::filesystem::create_directories(o.outDir);
   const std::filesystem::path dir(o.outDir);

@@ -77,6 +77,11 @@ TEST(SeamCheck, BilinearLookupKnownAnswers) {
   // 8 sub-texel bits: 0.1 -> 26 / 256; exact: 0.1.
   EXPECT_DOUBLE_EQ(sampleBilinearCode(t, 2, 1, {0.1, 0.0}, 0, 8), 100.0 * 26 / 256);
   EXPECT_DOUBLE_EQ(sampleBilinearCode(t, 2, 1, {0.1, 0.0}, 0, 0), 10.0);
+  // Sub-texel ties go to even: 256 x 1/512 = 0.5 -> 0, 256 x 3/512 = 1.5 -> 2; so mirrored
+  // fractions f and 1 - f get weights summing to one (0.5 + 255.5 -> 0 + 256).
+  EXPECT_EQ(sampleBilinearCode(t, 2, 1, {1.0 / 512, 0.0}, 0, 8), 0.0);
+  EXPECT_EQ(sampleBilinearCode(t, 2, 1, {3.0 / 512, 0.0}, 0, 8), 100.0 * 2 / 256);
+  EXPECT_EQ(sampleBilinearCode(t, 2, 1, {1.0 - 1.0 / 512, 0.0}, 0, 8), 100.0);
   // Level 1 of a 4-texel row is 2 texels: level-0 uv 1.5 is its texel-centre boundary 0.5.
   const StoredTexels level1{2, 1, 1, {10, 30}};
   EXPECT_DOUBLE_EQ(sampleBilinearCode(level1, 4, 1, {1.5, 0.0}, 0, 8), 20.0);
@@ -207,6 +212,35 @@ TEST(SeamCheck, EveryLevelIsReportedAndTheToleranceAppliesAboveLevelZero) {
   EXPECT_FALSE(strict.passed);
   options.levelTolerance = x1.levels[1].max > x1.levels[2].max ? x1.levels[1].max : x1.levels[2].max;
   EXPECT_TRUE(checkSeams(atlas, texels, options).passed);
+}
+
+TEST(SeamCheck, CornerFootprintsAreReportedApartWhenExcluded) {
+  // Two 8 x 8 patches (9 x 9 texels) meshed 2 x 4: the cut x = 1 has four seam edges of 2 texels,
+  // its ends at y = 0 and y = 1.
+  BakeAtlas atlas;
+  atlas.width = 18;
+  atlas.height = 9;
+  atlas.patches = {{0, 0, 9, 9}, {9, 0, 9, 9}};
+  test::addGridPatch(atlas, 0, {0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0}, 8, 8, 2, 4);
+  test::addGridPatch(atlas, 1, {1, 0, 0}, {1, 0, 0}, {0, 1, 0}, {9, 0}, 8, 8, 2, 4);
+  atlas.cuts.push_back(makeX1Cut(atlas, 0, {8, 0, 0, 1, 9}, 1, {9, 0, 0, 1, 9}));
+  const StoredTexels texels = bake8(atlas);
+  SeamCheckOptions exclude;
+  exclude.excludeCorners = true;
+  ASSERT_TRUE(checkSeams(atlas, texels, exclude).passed);
+  // A copy at the cut's end (row 0) changed: inside the corner footprint (2 texels at level 0).
+  StoredTexels corner = texels;
+  corner.codes[(size_t(0) * 18 + 9) * 2] += 5;
+  EXPECT_FALSE(checkSeams(atlas, corner).passed);
+  const SeamCheckReport apart = checkSeams(atlas, corner, exclude);
+  EXPECT_TRUE(apart.passed) << apart.firstFailure;
+  EXPECT_EQ(apart.kind(CutKind::kInvisibleX1).corners.samples, 2u * 16u);  // 2 end edges x 2 texels x 8
+  EXPECT_GT(apart.kind(CutKind::kInvisibleX1).corners.max, 4.0);
+  EXPECT_EQ(apart.kind(CutKind::kInvisibleX1).all.samples, 2u * 16u);
+  // A copy in the middle (row 4) is not a corner: still a failure.
+  StoredTexels middle = texels;
+  middle.codes[(size_t(4) * 18 + 9) * 2] += 5;
+  EXPECT_FALSE(checkSeams(atlas, middle, exclude).passed);
 }
 
 TEST(SeamCheck, WrongSizeIsInvalidInput) {

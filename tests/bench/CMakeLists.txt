@@ -32,3 +32,12 @@ add_executable(bench_bake bench_bake.cpp)
 target_link_libraries(bench_bake PRIVATE rectatlas::bake TBB::tbb ra_warnings ra_sanitizers)
 target_compile_definitions(bench_bake PRIVATE RA_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
                                               RA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# bench_verify: `rectatlas verify` in-process on a 1024 x 1024 GMCG atlas of qf_bunny_5k at MIP
+# level 2 (issue 6: under 60 s on lavapipe), per-camera seconds.
+find_package(CLI11 REQUIRED)
+add_executable(bench_verify bench_verify.cpp ${PROJECT_SOURCE_DIR}/cli/cmd_verify.cpp)
+target_include_directories(bench_verify PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(bench_verify PRIVATE rectatlas::core rectatlas::bake rectatlas::render CLI11::CLI11
+                                           ra_warnings ra_sanitizers)
+target_compile_definitions(bench_verify PRIVATE RA_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")

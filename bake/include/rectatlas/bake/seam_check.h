@@ -8,7 +8,10 @@
 // - Bilinear lookup as Vulkan specifies it for CLAMP_TO_EDGE with normalized coordinates:
 //   x = u_n * size - 0.5, i = floor(x), a = x - i, texels i and i + 1 clamped to the edge (same in
 //   y), with the fractions a rounded to subTexelBits bits (Vulkan's subTexelPrecisionBits; 8 on
-//   lavapipe and on most GPUs; 0 keeps them exact). The sum is evaluated in double on the codes.
+//   lavapipe and on most GPUs; 0 keeps them exact), to nearest with ties to even: the IEEE
+//   default of a float-to-fixed conversion (llvmpipe's cvtps2dq), and the one rounding under
+//   which mirrored fractions f and 1 - f (the two sides of a cut run in opposite directions)
+//   always get weights that sum to one. The sum is evaluated in double on the codes.
 // - UVs of the atlas are texel-centre units (texel_grid.h): u_n = (u + 0.5) / width at level 0,
 //   v likewise with v = 0 at the top row.
 // - MIP level k + 1 is the 2 x 2 box filter of level k's 8-bit codes, rounded to the nearest code
@@ -22,9 +25,9 @@
 //
 // Kind of a seam edge: the cut of the atlas between the two triangles' patches (either order) when
 // it is the only one; when several cuts join the same two patches, or the seam runs inside one
-// patch, the cut whose relation lists (copies, midpoints) contain the most of the four texels
-// nearest to the edge's end points on its two sides, at least three of them (a seam that only
-// touches a cut at a corner is not on it); no such cut: visible. An invisible cut that no seam edge reaches is itself a failure (a cut placed beside
+// patch, the cut whose relation lists (copies, midpoints) contain the most of the six texels
+// nearest to the points at 1/4, 1/2 and 3/4 of the edge on its two sides, at least four of them
+// (a seam that only touches a cut at a corner is not on it); no such cut: visible. An invisible cut that no seam edge reaches is itself a failure (a cut placed beside
 // the seam it should cover).
 //
 // Criteria (differences in 8-bit codes, the max over the channels given):
@@ -91,6 +94,10 @@ struct SeamCheckOptions {
   uint32_t samplesPerTexel = 8;  // along the edge, per level-0 texel of its longer side
   uint32_t subTexelBits = 8;
   double levelTolerance = 0.0;   // extra codes allowed on levels >= 1 (see above)
+  // Samples within 2^(j + 1) level-0 texels (along the edge) of a cut's end at level j are
+  // reported in KindCheck::corners, not gated. For atlases at MIP level l >= 1, whose padding
+  // square outside a patch corner has no partner texel (bake/atlas_bake.h: no claim at corners).
+  bool excludeCorners = false;
 };
 
 struct DifferenceFigures {
@@ -101,6 +108,7 @@ struct DifferenceFigures {
 struct KindCheck {
   size_t edges = 0;
   DifferenceFigures all;                 // every level
+  DifferenceFigures corners;             // excludeCorners: the samples left out, every level
   std::vector<DifferenceFigures> levels; // per level 0..l
   bool passed = true;                    // visible: always true
 };
