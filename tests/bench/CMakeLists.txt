@@ -41,3 +41,9 @@ target_include_directories(bench_verify PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(bench_verify PRIVATE rectatlas::core rectatlas::bake rectatlas::render CLI11::CLI11
                                            ra_warnings ra_sanitizers)
 target_compile_definitions(bench_verify PRIVATE RA_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
+
+# bench_transfer: texture transfer as the paper's Fig. 21 (spot's own UV layout into its GMCG
+# atlas): old and new occupancy, time, misses, error against the function in the old texture.
+add_executable(bench_transfer bench_transfer.cpp)
+target_link_libraries(bench_transfer PRIVATE rectatlas::bake ra_warnings ra_sanitizers)
+target_compile_definitions(bench_transfer PRIVATE RA_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")

@@ -34,6 +34,7 @@
 #include <vector>
 
 #include "rectatlas/bake/ambient_occlusion.h"
+#include "rectatlas/bake/image_io.h"
 #include "rectatlas/bake/normal_map.h"
 #include "rectatlas/bake/texel_grid.h"
 #include "rectatlas/bake/texel_samples.h"
@@ -159,11 +160,12 @@ bool compareWithBlender(const core::PolygonSoup& lowSoup, const std::filesystem:
   constexpr int kThreads = 2;
   tbb::global_control limit(tbb::global_control::max_allowed_parallelism, kThreads);
   const float distance = bake::AoOptions::kDefaultDistanceFraction * high.boundsDiagonal();
-  double ours = 1e30, oursRays = 0, oursTrace = 0, oursSamples = 0;
+  double ours = 1e30, oursCpu = 1e30, oursRays = 0, oursTrace = 0, oursSamples = 0;
   uint32_t width = 0, height = 0;
   const fs::path tmp = fs::temp_directory_path() / "rectatlas_bench_blender";
   fs::create_directories(tmp);
   for (int rep = 0; rep < repeats; ++rep) {
+    const double c0 = cpuSeconds();
     const auto t0 = Clock::now();
     const bake::BakeAtlas atlas = bake::facePatchAtlas(lowSoup, kSide);
     const bake::RayScene scene(high.mesh());
@@ -173,8 +175,9 @@ bool compareWithBlender(const core::PolygonSoup& lowSoup, const std::filesystem:
     options.samples = kSamples;
     options.maxDistance = distance;
     bake::BakeStats stats;
-    bake::bakeAmbientOcclusion(atlas, s, scene, options, &stats);
+    const bake::Image ao = bake::bakeAmbientOcclusion(atlas, s, scene, options, &stats);
     const double seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+    oursCpu = std::min(oursCpu, cpuSeconds() - c0);
     if (seconds < ours) {
       ours = seconds;
       oursRays = stats.raysPerSecond();
@@ -184,36 +187,40 @@ bool compareWithBlender(const core::PolygonSoup& lowSoup, const std::filesystem:
     if (rep == 0) {
       width = atlas.width, height = atlas.height;
       writeAtlasObj(atlas, (tmp / "low.obj").string());
+      bake::writeImage(ao, (tmp / "rectatlas_ao.png").string(), bake::PixelFormat::kUint8, &s);
     }
   }
   std::printf("blender comparison: face atlas %u x %u, %u samples, AO distance %.4f, %d threads\n", width,
               height, kSamples, distance, kThreads);
-  std::printf("  rectatlas: %.3f s (BVH + texel samples + AO bake; rays %.3f s at %.3f Mrays/s, samples and dilation %.3f s)\n",
-              ours, oursTrace, oursRays / 1e6, oursSamples);
+  std::printf("  rectatlas: %.3f s, %.3f CPU s (BVH + texel samples + AO bake; rays %.3f s at %.3f Mrays/s, samples and dilation %.3f s)\n",
+              ours, oursCpu, oursTrace, oursRays / 1e6, oursSamples);
   const char* blenderEnv = std::getenv("BLENDER");
   const std::string blender = blenderEnv ? blenderEnv : "blender";
   const std::string command = blender + " -b --factory-startup --python '" RA_SOURCE_DIR
                               "/tests/bench/blender_ao_bake.py' -- '" + (tmp / "low.obj").string() + "' '" +
                               highPath.string() + "' " + std::to_string(width) + " " + std::to_string(height) + " " +
                               std::to_string(kSamples) + " " + std::to_string(distance) + " " +
-                              std::to_string(kThreads) + " 2>&1";
-  double best = 1e30;
+                              std::to_string(kThreads) + " '" + (tmp / "blender_ao.png").string() + "' 2>&1";
+  double best = 1e30, bestCpu = 1e30;
   for (int rep = 0; rep < repeats; ++rep) {
     std::unique_ptr<FILE, int (*)(FILE*)> pipe(popen(command.c_str(), "r"), pclose);
     if (!pipe) return false;
     char line[4096];
-    double seconds = -1;
+    double seconds = -1, cpu = -1;
     while (std::fgets(line, sizeof line, pipe.get()))
-      if (std::sscanf(line, "blender_ao_bake seconds=%lf", &seconds) == 1) std::printf("  %s", line);
+      if (std::sscanf(line, "blender_ao_bake seconds=%lf cpu_seconds=%lf", &seconds, &cpu) == 2)
+        std::printf("  %s", line);
     if (seconds < 0) {
       std::printf("  blender: not run (%s gave no result line; install Debian's blender or set BLENDER)\n",
                   blender.c_str());
       return false;
     }
     best = std::min(best, seconds);
+    bestCpu = std::min(bestCpu, cpu);
   }
-  std::printf("  blender cycles: %.3f s (bpy.ops.object.bake, best of %d)\n", best, repeats);
-  std::printf("  blender / rectatlas: %.2fx\n", best / ours);
+  std::printf("  blender cycles: %.3f s, %.3f CPU s (bpy.ops.object.bake, best of %d)\n", best, bestCpu, repeats);
+  std::printf("  blender / rectatlas: %.2fx wall, %.2fx CPU time (images: %s/{rectatlas,blender}_ao.png)\n",
+              best / ours, bestCpu / oursCpu, tmp.string().c_str());
   return true;
 }
 

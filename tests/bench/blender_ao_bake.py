@@ -1,8 +1,9 @@
 # Blender side of bench_bake's optional comparison (issue 5 figures): Cycles' AO bake of LOW (an OBJ
 # whose vt are the atlas bench_bake bakes into) with HIGH in the scene as occluder, at the same image
 # size, samples and AO distance, on the CPU with a fixed thread count. Prints one line
-#   blender_ao_bake seconds=S import_seconds=I width=W height=H samples=N threads=T
-# where S is the wall time of bpy.ops.object.bake alone (scene sync, BVH, the bake, the margin).
+#   blender_ao_bake seconds=S cpu_seconds=C import_seconds=I width=W height=H samples=N threads=T ...
+# where S is the wall time of bpy.ops.object.bake alone (scene sync, BVH, the bake, the margin) and
+# C the CPU time of all of Blender's threads during it.
 # Usage: blender -b --factory-startup --python blender_ao_bake.py -- LOW HIGH W H SAMPLES DISTANCE THREADS [OUT.png]
 import sys
 import time
@@ -48,12 +49,12 @@ low.data.materials.append(material)
 bpy.ops.object.select_all(action="DESELECT")
 low.select_set(True)
 bpy.context.view_layer.objects.active = low
-t0 = time.perf_counter()
+t0, c0 = time.perf_counter(), time.process_time()
 bpy.ops.object.bake(type="AO", use_selected_to_active=False)
-seconds = time.perf_counter() - t0
+seconds, cpu_seconds = time.perf_counter() - t0, time.process_time() - c0
 if out_path:
     image.filepath_raw = out_path
     image.file_format = "PNG"
     image.save()
-print("blender_ao_bake seconds=%.4f import_seconds=%.4f width=%d height=%d samples=%d threads=%d high_faces=%d low_faces=%d"
-      % (seconds, import_seconds, width, height, samples, threads, len(high.data.polygons), len(low.data.polygons)))
+print("blender_ao_bake seconds=%.4f cpu_seconds=%.4f import_seconds=%.4f width=%d height=%d samples=%d threads=%d high_faces=%d low_faces=%d"
+      % (seconds, cpu_seconds, import_seconds, width, height, samples, threads, len(high.data.polygons), len(low.data.polygons)))
