@@ -13,9 +13,13 @@
 // them), DIR/ao.png, DIR/normal.png, DIR/analytic.png (--maps analytic: verify's reference
 // signal) and DIR/report.json (texels, rays, rays_per_second, seconds, misses, samples, per-map
 // figures, the atlas and its cuts; with a computed atlas also the atlas stage's figures and
-// "layout"). Options are checked before anything is read or written.
+// "layout"). --transfer-from OLD.obj resamples OLD's base-colour texture (its MTL's map_Kd, or
+// --transfer-texture) into the atlas: DIR/basecolor.png, map_Kd of DIR/mesh.mtl, and report key
+// "transfer" {old_occupancy, new_occupancy, misses, seconds, ...} (paper §6.1, Fig. 21). Options
+// are checked before anything is read or written.
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -37,6 +41,7 @@
 #include "rectatlas/bake/normal_map.h"
 #include "rectatlas/bake/texel_grid.h"
 #include "rectatlas/bake/texel_samples.h"
+#include "rectatlas/bake/texture_transfer.h"
 #include "rectatlas/core/atlas.h"
 #include "rectatlas/core/errors.h"
 #include "rectatlas/core/halfedge_mesh.h"
@@ -120,8 +125,14 @@ int runBake(const BakeOptions& o) {
     if (m == "ao") wantAo = true;
     else if (m == "normal") wantNormal = true;
     else if (m == "analytic") wantAnalytic = true;  // verify's reference signal (cmd_verify.h)
-    else throw core::InvalidInput("bake: unknown map '" + m + "' (ao, normal, analytic)");
+    else if (m == "basecolor") continue;            // the transfer; needs --transfer-from
+    else throw core::InvalidInput("bake: unknown map '" + m + "' (ao, normal, analytic, basecolor)");
   }
+  const bool wantTransfer = !o.transferFrom.empty();
+  if (!wantTransfer && std::find(o.maps.begin(), o.maps.end(), "basecolor") != o.maps.end())
+    throw core::InvalidInput("bake: --maps basecolor is the texture transfer; give --transfer-from OLD.obj");
+  if (!wantTransfer && !o.transferTexture.empty())
+    throw core::InvalidInput("bake: --transfer-texture needs --transfer-from OLD.obj");
   if (o.bits != 8 && o.bits != 16) throw core::InvalidInput("bake: --bits must be 8 or 16");
   if (o.normalSpace != "tangent" && o.normalSpace != "object")
     throw core::InvalidInput("bake: --normal-space must be tangent or object");
@@ -154,6 +165,9 @@ int runBake(const BakeOptions& o) {
 
   const auto t0 = std::chrono::steady_clock::now();
   const core::PolygonSoup low = core::readMesh(o.low);
+  // OLD is read before anything is written, so its bad input leaves no directory behind.
+  TexturedMesh old;
+  if (wantTransfer) old = readTexturedObj(o.transferFrom, o.transferTexture);
   BakeAtlas atlas;
   ComputedAtlas computedAtlas;
   const char* source = "computed";
@@ -263,8 +277,28 @@ int runBake(const BakeOptions& o) {
     writeImage(bakeAnalytic(atlas, samples, wave), (dir / ("analytic" + ext)).string(), format, &samples);
     report["analytic"] = {{"wave", {wave.x, wave.y, wave.z}}};
   }
+  if (wantTransfer) {
+    const auto t1 = std::chrono::steady_clock::now();
+    const TransferResult r = transferTexture(atlas, samples, old, {}, terminalProgress("basecolor"));
+    writeImage(r.image, (dir / ("basecolor" + ext)).string(), format, &samples);
+    report["transfer"] = {{"from", o.transferFrom},
+                          {"old_texture", old.texturePath},
+                          {"old_width", old.texture.width},
+                          {"old_height", old.texture.height},
+                          {"old_occupancy", r.oldOccupancy},
+                          {"new_occupancy", r.newOccupancy},
+                          {"texels", r.stats.texels},
+                          {"rays", r.stats.rays},
+                          {"misses", r.stats.misses},
+                          {"seconds", secondsSince(t1)},
+                          {"seconds_rays", r.stats.seconds}};
+    total.texels = std::max(total.texels, r.stats.texels);
+    total.rays += r.stats.rays;
+    total.seconds += r.stats.seconds;
+  }
   core::ObjWriteOptions objOptions;
   objOptions.mtlName = "mesh.mtl";
+  if (wantTransfer && !o.exr) objOptions.diffuseMap = "basecolor.png";
   objOptions.precision = 0;  // shortest round-trip text: --atlas DIR/atlas.json rebuilds the same UVs
   if (wantAo && !o.exr) objOptions.occlusionMap = "ao.png";
   core::writeObj(atlasSoup(atlas), (dir / "mesh.obj").string(), objOptions);
@@ -296,7 +330,8 @@ Command addBakeCommand(CLI::App& app) {
       "parametrization, packing; invisible cuts get their texel copies). --atlas atlas.json\n"
       "bakes into an atlas an earlier bake described, --atlas WxH into LOW's own UVs (the whole\n"
       "image one patch), --face-atlas N into one square patch per face. Writes DIR/mesh.obj,\n"
-      "DIR/atlas.json, DIR/atlas.png, DIR/ao.png, DIR/normal.png and DIR/report.json.");
+      "DIR/atlas.json, DIR/atlas.png, DIR/ao.png, DIR/normal.png and DIR/report.json;\n"
+      "--transfer-from OLD.obj also DIR/basecolor.png, OLD's texture resampled into the atlas.");
   cmd->add_option("low", options->low, "the low mesh (.obj, .ply, .gltf, .glb)")->required();
   cmd->add_option("--high", options->high, "high mesh: normal-map source and AO occluders (default: LOW)");
   cmd->add_option("--atlas-obj", options->atlasObj, "LOW with the UVs to bake into (default: LOW's own)");
@@ -313,7 +348,8 @@ Command addBakeCommand(CLI::App& app) {
       ->check(CLI::Range(0u, 15u));
   cmd->add_option("--layout", options->layout, "computed atlas: layout mode gmcg (default) or mcg")
       ->check(CLI::IsMember({"gmcg", "mcg"}));
-  cmd->add_option("--maps", options->maps, "maps to bake: ao, normal, analytic")->delimiter(',');
+  cmd->add_option("--maps", options->maps, "maps to bake: ao, normal, analytic (basecolor: see --transfer-from)")
+      ->delimiter(',');
   cmd->add_option("--samples", options->samples, "AO rays per texel (default 64)");
   cmd->add_option("--ao-distance", options->aoDistance, "AO ray length, world units (default 0.25 x diagonal)");
   cmd->add_option("--cage", options->cage, "normal rays reach this far each way (default 0.02 x diagonal)");
@@ -321,6 +357,9 @@ Command addBakeCommand(CLI::App& app) {
   cmd->add_option("--bits", options->bits, "PNG bits per channel: 8 (default) or 16");
   cmd->add_flag("--exr", options->exr, "write 32-bit float EXR instead of PNG");
   cmd->add_option("--seed", options->seed, "seed of the AO directions (default 0)");
+  cmd->add_option("--transfer-from", options->transferFrom,
+                  "OLD.obj (vt + mtllib with map_Kd): resample its base-colour texture into DIR/basecolor.png");
+  cmd->add_option("--transfer-texture", options->transferTexture, "the old texture instead of OLD's map_Kd");
   cmd->add_option("-o,--output", options->outDir, "output directory")->required();
   cmd->add_flag("-v,--verbose", options->verbose, "print timings to stderr");
   return {cmd, [options] { return runBake(*options); }};

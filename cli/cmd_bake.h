@@ -32,6 +32,9 @@ struct BakeOptions {
   uint32_t bits = 8;
   bool exr = false;
   uint64_t seed = 0;
+  // Texture transfer (bake/texture_transfer.h): OLD's base colour into DIR/basecolor.png.
+  std::string transferFrom;       // OLD.obj with vt and a mtllib whose map_Kd is the texture
+  std::string transferTexture;    // the old texture instead of OLD's map_Kd
   std::string outDir;
   bool verbose = false;
 };

@@ -4,6 +4,7 @@
 // bound; a shifted old mesh must exceed the bound. Exact occupancies, bilinear lookup, wrapping,
 // the closest-point query, MTL parsing, the OBJ + MTL + PNG path and its bad inputs.
 #include <gtest/gtest.h>
+#include <unistd.h>
 #include <tbb/global_control.h>
 
 #include <cmath>
@@ -217,7 +218,8 @@ TEST(TextureTransfer, MtlKeepsMapKdAfterItsOptions) {
 
 // OLD as files: OBJ (fanned triangles, vt per corner) + MTL (map_Kd old.png) + 16-bit PNG.
 fs::path writeOldFiles(const BakeAtlas& atlas, const std::string& name, bool withTexcoords = true) {
-  const fs::path dir = fs::temp_directory_path() / ("rectatlas_test_transfer_" + name);
+  // Per process: other worktrees run the same tests at the same time.
+  const fs::path dir = fs::temp_directory_path() / ("rectatlas_test_transfer_" + name + "_" + std::to_string(getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
   const TexturedMesh old = texturedOf(atlas);
@@ -254,6 +256,7 @@ TEST(TextureTransfer, ReadsObjMtlAndPngAndTransfers) {
   fs::copy_file(dir / "old.png", dir / "other.png");
   EXPECT_EQ(readTexturedObj((dir / "old.obj").string(), (dir / "other.png").string()).texture.pixels,
             old.texture.pixels);
+  fs::remove_all(dir);
 }
 
 template <typename E>
@@ -272,6 +275,7 @@ TEST(TextureTransfer, BadInputNamesTheFile) {
     const fs::path dir = writeOldFiles(atlas, "novt", false);
     const std::string obj = (dir / "old.obj").string();
     expectThrowNaming<core::InvalidInput>([&] { readTexturedObj(obj); }, obj);
+    fs::remove_all(dir);
   }
   const fs::path dir = writeOldFiles(atlas, "bad");
   const std::string obj = (dir / "old.obj").string();
@@ -293,6 +297,7 @@ TEST(TextureTransfer, BadInputNamesTheFile) {
     std::ofstream(dir / "old.mtl") << "newmtl rectatlas\nmap_Kd a.png\nnewmtl other\nmap_Kd b.png\n";
     expectThrowNaming<core::InvalidInput>([&] { readTexturedObj(obj); }, "2 different map_Kd");
   }
+  fs::remove_all(dir);
 }
 
 }  // namespace
