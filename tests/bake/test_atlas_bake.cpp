@@ -38,10 +38,11 @@ struct Built {
   AtlasBakeReport report;
 };
 
-std::unique_ptr<Built> build(const core::PolygonSoup& soup, core::AtlasOptions options) {
+std::unique_ptr<Built> build(const core::PolygonSoup& soup, core::AtlasOptions options,
+                             const core::LayoutOptions& layoutOptions = {}) {
   auto b = std::make_unique<Built>();
   b->mesh = core::HalfedgeMesh::build(soup);
-  b->layout = core::computeLayout(b->mesh);
+  b->layout = core::computeLayout(b->mesh, layoutOptions);
   EXPECT_EQ(b->layout.validate(), "");
   b->atlas = core::computeAtlas(b->layout, options);
   EXPECT_EQ(b->atlas.validate(), "");
@@ -160,8 +161,10 @@ uint32_t cutLength(const Cut& cut, uint32_t mipLevel) {
 TEST(AtlasBake, CubeHasTwelveX1CutsWithExactCopyCounts) {
   // The cube [0,3]^3: six 3 x 3 squares; at 2 texels per unit each patch is 6 x 6 at level l
   // when the level-0 scale is 2 * 2^l.
+  core::LayoutOptions sixFaces;  // the traced graph's six faces (track removal leaves two strips)
+  sixFaces.removeTracks = false;
   for (uint32_t l : {0u, 1u, 2u}) {
-    const auto b = build(test::subdividedCube(3), perUnit(2.0 * (1u << l), l));
+    const auto b = build(test::subdividedCube(3), perUnit(2.0 * (1u << l), l), sixFaces);
     EXPECT_EQ(b->bake.validate(), "");
     EXPECT_EQ(b->bake.mipLevel, l);
     EXPECT_EQ(b->bake.patches.size(), 6u);
