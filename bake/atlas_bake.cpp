@@ -142,9 +142,10 @@ BakeAtlas bakeAtlasOf(const core::LayoutResult& layout, const core::AtlasResult&
     t = cornerT[h.side] + dirT[h.side] * q + dirS[h.side] * e;
   };
   // The texel of half-arc h at arc position a (of n positions) and inward offset e.
-  const auto texelOn = [&](const HalfArc& h, uint32_t a, uint32_t n, double e) {
-    const uint32_t k = h.reversed ? n - 1 - a : a;
-    const double q = mipLevel == 0 ? double(h.offset + int32_t(k)) : h.offset + (k + 0.5) / S;
+  // a may lie up to S / 2 positions beyond either end (node extensions, l >= 1).
+  const auto texelOn = [&](const HalfArc& h, int32_t a, uint32_t n, double e) {
+    const int32_t k = h.reversed ? int32_t(n) - 1 - a : a;
+    const double q = mipLevel == 0 ? double(h.offset + k) : h.offset + (k + 0.5) / S;
     double s = 0, t = 0;
     patchPoint(h, q, e, s, t);
     return texels.texel(h.patch, s, t);
@@ -188,6 +189,48 @@ BakeAtlas bakeAtlasOf(const core::LayoutResult& layout, const core::AtlasResult&
     }
   };
 
+  // Nodes at l >= 1 (atlas_bake.h "Corners and T-nodes"): per vertex, the rectangle corners at it
+  // (patch, side starting there), quarter turns of the patches around it, and whether a
+  // non-rectangular patch or the mesh boundary touches it.
+  struct NodeCorner {
+    uint32_t patch = 0, side = 0;
+  };
+  struct Nodes {
+    std::vector<std::vector<NodeCorner>> corners;
+    std::vector<uint32_t> turns;
+    std::vector<uint8_t> bad;
+    // Flat: four quarter turns around an interior vertex (an X-node of four corners or a T-node
+    // of two corners and one straight side).
+    bool flat(uint32_t v) const { return !bad[v] && turns[v] == 4; }
+  } nodes;
+  if (mipLevel > 0) {
+    nodes.corners.resize(mesh.vertexCount());
+    nodes.turns.assign(mesh.vertexCount(), 0);
+    nodes.bad.assign(mesh.vertexCount(), 0);
+    for (uint32_t v = 0; v < mesh.vertexCount(); ++v) nodes.bad[v] = mesh.isBoundary(core::VertexId(v));
+    for (uint32_t p = 0; p < L.patches.size(); ++p) {
+      const core::layout::Patch& patch = L.patches[p];
+      const bool rectangle = maps.patches[p].kind == core::param::PatchMapKind::Rectangle && patch.sideCount == 4;
+      for (uint32_t l = patch.firstLoop; l < patch.firstLoop + patch.loopCount; ++l)
+        for (uint32_t k = L.loops[l].first; k < L.loops[l].first + L.loops[l].count; ++k)
+          if (!rectangle) nodes.bad[mesh.tail(core::HalfedgeId(L.loopHalfedges[k])).idx] = 1;
+      if (!rectangle) continue;
+      for (uint32_t sd = 0; sd < 4; ++sd) {
+        const core::layout::PatchSide& side = L.sides[patch.firstSide + sd];
+        for (uint32_t k = side.first; k < side.first + side.count; ++k) {
+          const uint32_t v = mesh.tail(core::HalfedgeId(L.loopHalfedges[k])).idx;
+          if (k == side.first) {
+            nodes.corners[v].push_back({p, sd});
+            nodes.turns[v] += 1;
+          } else {
+            nodes.turns[v] += 2;
+          }
+        }
+      }
+    }
+  }
+  std::vector<int32_t> arcCut(L.arcs.size(), -1);  // x1 cut of each arc
+
   for (uint32_t arc = 0; arc < L.arcs.size(); ++arc) {
     const core::layout::Arc& a = L.arcs[arc];
     if (a.count == 0) continue;
@@ -214,23 +257,88 @@ BakeAtlas bakeAtlasOf(const core::LayoutResult& layout, const core::AtlasResult&
       mirrorArcVertices(ha, hb);
       if (mipLevel == 0) {
         const uint32_t n = uint32_t(ha.length) + 1;
-        for (uint32_t k = 0; k < n; ++k) cut.copies.push_back({texelOn(ha, k, n, 0), texelOn(hb, k, n, 0)});
+        for (uint32_t k = 0; k < n; ++k)
+          cut.copies.push_back({texelOn(ha, int32_t(k), n, 0), texelOn(hb, int32_t(k), n, 0)});
       } else {
         const uint32_t n = uint32_t(ha.length) * S;
         for (uint32_t k = 0; k < n; ++k)
           for (uint32_t d = 0; d < S / 2; ++d) {
             const double e = (d + 0.5) / S;
-            cut.copies.push_back({texelOn(ha, k, n, -e), texelOn(hb, k, n, e)});
-            cut.copies.push_back({texelOn(ha, k, n, e), texelOn(hb, k, n, -e)});
+            cut.copies.push_back({texelOn(ha, int32_t(k), n, -e), texelOn(hb, int32_t(k), n, e)});
+            cut.copies.push_back({texelOn(ha, int32_t(k), n, e), texelOn(hb, int32_t(k), n, -e)});
           }
+        // Flat nodes: the relation continues P positions past the arc's end (atlas_bake.h).
+        const core::HalfedgeId first(L.arcHalfedges[a.first]), last(L.arcHalfedges[a.first + a.count - 1]);
+        const bool ends[2] = {nodes.flat(mesh.tail(first).idx), nodes.flat(mesh.head(last).idx)};
+        for (int end = 0; end < 2; ++end) {
+          if (!ends[end]) continue;
+          ++R.extendedEnds;
+          for (uint32_t j = 0; j < S / 2; ++j) {
+            const int32_t k = end == 0 ? -1 - int32_t(j) : int32_t(n + j);
+            for (uint32_t d = 0; d < S / 2; ++d) {
+              const double e = (d + 0.5) / S;
+              cut.copies.push_back({texelOn(ha, k, n, -e), texelOn(hb, k, n, e)});
+              cut.copies.push_back({texelOn(ha, k, n, e), texelOn(hb, k, n, -e)});
+            }
+          }
+        }
       }
-      R.copies += uint32_t(cut.copies.size());
       ++R.x1Cuts;
+      arcCut[arc] = int32_t(atlas.cuts.size());
     } else {
       ++R.visibleCuts;
     }
     atlas.cuts.push_back(std::move(cut));
   }
+  // Valence-3 nodes (three corners, every arc at them x1): every corner square copies the same
+  // texels, the inside corner square of the first of the three patches (atlas_bake.h).
+  for (uint32_t v = 0; mipLevel > 0 && v < mesh.vertexCount(); ++v) {
+    const std::vector<NodeCorner>& cs = nodes.corners[v];
+    if (nodes.bad[v] || nodes.turns[v] != 3 || cs.size() != 3) continue;
+    // The x1 cut between two of the corners' patches at v (via the arcs of the sides at v).
+    const auto cutBetween = [&](uint32_t p, uint32_t q) -> int32_t {
+      for (const NodeCorner& c : cs) {
+        if (c.patch != p) continue;
+        const core::layout::Patch& patch = L.patches[c.patch];
+        const core::layout::PatchSide& next = L.sides[patch.firstSide + c.side];
+        const core::layout::PatchSide& prev = L.sides[patch.firstSide + (c.side + 3) % 4];
+        for (const uint32_t h : {next.firstArc, prev.firstArc + prev.arcCount - 1}) {
+          const int32_t cut = arcCut[L.sideArcs[h] / 2];
+          if (cut < 0) continue;
+          const Cut& x = atlas.cuts[size_t(cut)];
+          if ((x.patchA == p && x.patchB == q) || (x.patchA == q && x.patchB == p)) return cut;
+        }
+      }
+      return -1;
+    };
+    if (cs[0].patch == cs[1].patch || cs[1].patch == cs[2].patch || cs[0].patch == cs[2].patch) continue;
+    const int32_t c10 = cutBetween(cs[1].patch, cs[0].patch), c20 = cutBetween(cs[2].patch, cs[0].patch);
+    const int32_t c01 = cutBetween(cs[0].patch, cs[1].patch);
+    if (c10 < 0 || c20 < 0 || c01 < 0) continue;
+    // Corner square texel (k, d) of corner c, or (inside) its inside corner square's.
+    const auto cornerTexel = [&](const NodeCorner& c, uint32_t k, uint32_t d, bool inside) {
+      const core::layout::PatchSide& side = L.sides[L.patches[c.patch].firstSide + c.side];
+      const HalfArc& h = halfArcs[side.firstArc];
+      const double sign = inside ? 1 : -1;
+      double s = 0, t = 0;
+      patchPoint(h, sign * (k + 0.5) / S, sign * (d + 0.5) / S, s, t);
+      return texels.texel(c.patch, s, t);
+    };
+    const auto add = [&](int32_t cut, uint32_t patchOfFirst, uint32_t first, uint32_t second) {
+      Cut& x = atlas.cuts[size_t(cut)];
+      x.copies.push_back(x.patchA == patchOfFirst ? TexelCopy{first, second} : TexelCopy{second, first});
+    };
+    for (uint32_t k = 0; k < S / 2; ++k)
+      for (uint32_t d = 0; d < S / 2; ++d) {
+        const uint32_t x = cornerTexel(cs[0], k, d, true);
+        add(c10, cs[1].patch, cornerTexel(cs[1], k, d, false), x);
+        add(c20, cs[2].patch, cornerTexel(cs[2], k, d, false), x);
+        add(c01, cs[0].patch, cornerTexel(cs[0], k, d, false), cornerTexel(cs[1], k, d, false));
+      }
+    ++R.valence3Nodes;
+  }
+  for (const Cut& cut : atlas.cuts) R.copies += uint32_t(cut.copies.size());
+
   atlas.cornerUvs.reserve(3 * maps.triangles.size());
   atlas.cornerNormals.reserve(3 * maps.triangles.size());
   for (uint32_t t = 0; t < maps.triangles.size(); ++t)

@@ -239,6 +239,8 @@ int runBake(const BakeOptions& o) {
     report["cuts"]["snapped_vertices"] = computedAtlas.cuts.snappedVertices;
     report["cuts"]["unpaired_arcs"] = computedAtlas.cuts.unpairedArcs;
     report["cuts"]["length_mismatches"] = computedAtlas.cuts.lengthMismatches;
+    report["cuts"]["extended_ends"] = computedAtlas.cuts.extendedEnds;
+    report["cuts"]["valence3_nodes"] = computedAtlas.cuts.valence3Nodes;
   }
   report["samples"] = o.samples;
   BakeStats total;

@@ -24,6 +24,7 @@
 #include "rectatlas/core/halfedge_mesh.h"
 #include "rectatlas/core/io.h"
 #include "rectatlas/core/layout.h"
+#include "rectatlas/core/union_find.h"
 
 namespace rectatlas::bake {
 namespace {
@@ -179,10 +180,16 @@ TEST(AtlasBake, CubeHasTwelveX1CutsWithExactCopyCounts) {
     EXPECT_EQ(b->report.visibleCuts, 0u);
     EXPECT_EQ(b->report.unpairedArcs + b->report.lengthMismatches, 0u);
     ASSERT_EQ(b->bake.cuts.size(), 12u);
-    // l = 0: 7 texels per arc; l >= 1: 6 S columns x S / 2 layers x 2 directions.
-    const uint32_t perCut = l == 0 ? 7 : 6 * S * S;
-    for (const Cut& cut : b->bake.cuts) EXPECT_EQ(cut.copies.size(), perCut);
-    EXPECT_EQ(b->report.copies, 12 * perCut);
+    // l = 0: 7 texels per arc; l >= 1: 6 S columns x S / 2 layers x 2 directions, plus at each of
+    // the 8 valence-3 corners three P x P squares (P = S / 2).
+    const uint32_t perCut = l == 0 ? 7 : 6 * S * S, P = S / 2;
+    for (const Cut& cut : b->bake.cuts) EXPECT_GE(cut.copies.size(), perCut);
+    EXPECT_EQ(b->report.valence3Nodes, l == 0 ? 0u : 8u);
+    EXPECT_EQ(b->report.extendedEnds, 0u);
+    uint32_t copies = 0;
+    for (const Cut& cut : b->bake.cuts) copies += uint32_t(cut.copies.size());
+    EXPECT_EQ(copies, 12 * perCut + (l == 0 ? 0 : 8 * 3 * P * P));
+    EXPECT_EQ(b->report.copies, copies);
     EXPECT_EQ(b->bake.triangleCount(), 6u * 9 * 2);
   }
 }
@@ -201,7 +208,13 @@ TEST(AtlasBake, SpotCutsAreTheKeptAndDroppedInteriorArcs) {
     EXPECT_EQ(b->report.lengthMismatches, 0u);
     EXPECT_EQ(b->report.x1Cuts + b->report.visibleCuts, n.interior);
     EXPECT_EQ(b->bake.cuts.size(), n.interior);
-    EXPECT_EQ(b->report.copies, n.copies);
+    // Along the arcs as counted from sizing, plus 2 P^2 per extended arc end and 3 P^2 per
+    // valence-3 node (l >= 1, P = 2^(l-1)).
+    const uint64_t P = l == 0 ? 0 : 1u << (l - 1);
+    const uint64_t expected = n.copies + b->report.extendedEnds * 2 * P * P + b->report.valence3Nodes * 3 * P * P;
+    if (l == 0) EXPECT_EQ(b->report.extendedEnds + b->report.valence3Nodes, 0u);
+    else EXPECT_GT(b->report.extendedEnds, 0u);
+    EXPECT_EQ(b->report.copies, expected);
     uint64_t copies = 0;
     for (const Cut& cut : b->bake.cuts) {
       EXPECT_NE(cut.patchA, kNoPatch);
@@ -210,7 +223,7 @@ TEST(AtlasBake, SpotCutsAreTheKeptAndDroppedInteriorArcs) {
       else EXPECT_EQ(cut.kind, CutKind::kInvisibleX1);
       copies += cut.copies.size();
     }
-    EXPECT_EQ(copies, n.copies);
+    EXPECT_EQ(copies, expected);
   }
 }
 
@@ -269,8 +282,23 @@ TEST(AtlasBake, BakedCopiesAreBitIdenticalAtEveryMipLevel) {
           else if (j < l) expected += 2 * (L * S >> j) * ((S / 2) >> j);
           else expected += L - 1;
         }
-        EXPECT_EQ(r.pairs[j], expected) << (cube ? "cube" : "spot") << " l = " << l << " level " << j;
+        // Node extensions and valence-3 corners (l >= 1) add pairs; l = 0 is exact.
+        if (l == 0) EXPECT_EQ(r.pairs[j], expected) << (cube ? "cube" : "spot");
+        else EXPECT_GE(r.pairs[j], expected) << (cube ? "cube" : "spot") << " l = " << l << " level " << j;
         EXPECT_EQ(r.mismatches[j], 0u) << (cube ? "cube" : "spot") << " l = " << l << " level " << j;
+      }
+
+      // Every group of copies holds at most one texel covered by a triangle at l >= 1 (padding
+      // copies the inside), i.e. no relation merges two different surface points.
+      if (l > 0) {
+        core::UnionFind groups(atlas.texelCount());
+        for (const Cut& c : atlas.cuts)
+          for (const TexelCopy& copy : c.copies) groups.unite(copy.a, copy.b);
+        std::vector<uint32_t> coveredIn(atlas.texelCount(), 0);
+        uint32_t merged = 0;
+        for (uint32_t t = 0; t < atlas.texelCount(); ++t)
+          if (s.triangle[t] != kNoTriangle && ++coveredIn[groups.find(t)] == 2) ++merged;
+        EXPECT_EQ(merged, 0u) << (cube ? "cube" : "spot") << " l = " << l;
       }
 
       // Must-fail 1: one copied texel changed after the bake.
@@ -335,9 +363,11 @@ TEST(AtlasBake, SpotRoundTripThroughAtlasJson) {
 namespace rectatlas::bake {
 namespace {
 
-// The texture-space seam check (seam_check.h) on the stored 8-bit codes of real-atlas bakes at
-// l = 0: every x1 seam edge passes with 0 difference. (At l >= 1 the corner padding squares have
-// no copy, atlas_bake.h, and lookups within half a texel of a node differ.)
+// The texture-space seam check (seam_check.h) on the stored 8-bit codes of real-atlas bakes: every
+// x1 seam edge passes with 0 difference at MIP levels 0..l on the cube (l = 0, 1, 2: every node
+// has three corners) and on spot at l = 0. Spot at l >= 1 has nodes of five corners whose corner
+// squares have no copy (atlas_bake.h): lookups within half a texel of them differ, so there only
+// the 99th percentile is 0 and the maximum is bounded.
 StoredTexels bake8(const BakeAtlas& atlas) {
   const TexelSamples s = computeTexelSamples(atlas);
   const Image image = bakeSurfaceFunction(atlas, s, 2, signal);
@@ -348,14 +378,23 @@ StoredTexels bake8(const BakeAtlas& atlas) {
 }
 
 TEST(AtlasBake, RealAtlasBakesPassTheSeamCheck) {
-  for (const bool cube : {true, false}) {
-    const auto b = cube ? build(test::subdividedCube(3), perUnit(3.0, 0)) : build(spot(), texels(1 << 16, 0));
+  for (const bool cube : {true, false})
+   for (uint32_t l : {0u, 1u, 2u}) {
+    const auto b = cube ? build(test::subdividedCube(3), perUnit(3.0 * (1u << l), l))
+                        : build(spot(), texels(1 << 16, l));
     const StoredTexels stored = bake8(b->bake);
-    const SeamCheckReport r = checkSeams(b->bake, stored);
+    SeamCheckOptions options;
+    options.mipLevel = l;
+    const SeamCheckReport r = checkSeams(b->bake, stored, options);
     const KindCheck& x1 = r.kind(CutKind::kInvisibleX1);
     EXPECT_GT(x1.edges, 0u);
-    EXPECT_EQ(x1.all.max, 0.0) << (cube ? "cube" : "spot") << ": " << r.firstFailure;
-    EXPECT_TRUE(x1.passed) << r.firstFailure;
+    if (cube || l == 0) {
+      EXPECT_EQ(x1.all.max, 0.0) << (cube ? "cube" : "spot") << " l = " << l << ": " << r.firstFailure;
+      EXPECT_TRUE(x1.passed) << r.firstFailure;
+    } else {
+      for (const DifferenceFigures& level : x1.levels) EXPECT_EQ(level.p99, 0.0) << "spot l = " << l;
+      EXPECT_LT(x1.all.max, 4.0) << "spot l = " << l;
+    }
     EXPECT_TRUE(r.unmatchedCuts.empty());
     // Must-fail: one copied texel's stored code changed.
     StoredTexels broken = stored;
@@ -365,7 +404,7 @@ TEST(AtlasBake, RealAtlasBakesPassTheSeamCheck) {
     ASSERT_NE(cut, nullptr);
     uint8_t& code = broken.codes[size_t(cut->copies[cut->copies.size() / 2].b) * 2];
     code = uint8_t(code < 128 ? code + 20 : code - 20);
-    EXPECT_FALSE(checkSeams(b->bake, broken).kind(CutKind::kInvisibleX1).passed) << "must-fail";
+    EXPECT_FALSE(checkSeams(b->bake, broken, options).kind(CutKind::kInvisibleX1).passed) << "must-fail";
   }
 }
 

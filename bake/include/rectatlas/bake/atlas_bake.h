@@ -60,10 +60,25 @@
 //  Equal sets give bit-identical means when the filter's sum does not depend on the order (tests
 //  sort the four values); a fixed-order GPU filter agrees to float rounding. Above level l no
 //  claim: blocks straddle patches.
-// Corners and T-nodes: the padding square outside a patch corner and (at level l) the node texels
-// belong to more than two patches (or to a visible cut) and have no well-defined partner: they get
-// no copy; dilation fills them (bake_image.h). At l = 0 the node texels themselves are copied
-// (every patch's texel at a node is that node's 3D point).
+// Corners and T-nodes (l >= 1). Near a node the lookups also read the P x P padding square
+// outside a patch corner, which no arc's strip covers. Where it is well defined it gets copies too:
+//  - flat nodes (interior, only rectangles around, four quarter turns: an X-node of four corners
+//    or a T-node of two corners and one straight side): the texel grid continues across the node
+//    without holonomy, so each x1 relation is continued P positions past the arc's end (same
+//    pairing, k < 0 or k >= L S); the texels it reaches on one side are corner squares or the
+//    neighbouring strip, which are themselves copies of the third patch's inside, and union-find
+//    closes the groups consistently (each group keeps exactly one covered texel; tested);
+//  - valence-3 nodes (three corners, all three arcs x1): continuing would close a loop of three
+//    quarter turns and merge different points, but a lookup on the cut between patches A and B
+//    reads {A's, B's and C's inside corner texels, A's corner square} on A's side and the same with
+//    B's corner square on B's side: so every corner square copies one and the same square (the
+//    first patch's inside corner square, texel by texel), and at level l each patch's node texel
+//    averages {its own, both neighbours' inside squares, that square}: equal on all three.
+// Elsewhere (nodes of five or more corners, where equality would need differences of texels, not
+// copies; nodes on the mesh boundary or beside a visible cut) the corner squares get no copy and
+// dilation fills them (bake_image.h): lookups within half a level-j texel of such a node differ
+// between the sides. At l = 0 the node texels themselves are copies (every patch's texel at a
+// node is that node's 3D point) and nothing else is needed.
 //
 // Visible cuts (interior arcs whose constraint sizing dropped, §4.4, or that have none: arcs of
 // non-rectangular patches) list no relation; patchA / patchB are the patches of its two half-arcs.
@@ -86,6 +101,8 @@ struct AtlasBakeReport {
                                    // when they have one; not in visibleCuts)
   uint32_t lengthMismatches = 0;   // kept arcs whose half-arcs differ in length (visible, counted)
   uint32_t snappedVertices = 0;    // vertices inside kept arcs given mirrored positions (below)
+  uint32_t extendedEnds = 0;       // x1 arc ends at flat nodes whose relation continues (l >= 1)
+  uint32_t valence3Nodes = 0;      // nodes of three corners whose corner squares copy one square
 };
 
 // At the atlas's MIP level (AtlasResult::mipLevel): level-0 image atlas.width() x height().
