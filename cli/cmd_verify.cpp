@@ -537,7 +537,27 @@ int runVerify(const VerifyOptions& o) {
     for (const auto& entry : std::filesystem::directory_iterator(o.maps))
       if (entry.path().extension() == ".png") files.push_back(entry.path());
     std::sort(files.begin(), files.end());
+    // The bake's maps only (atlas.png is a picture of the layout). A tangent-space normal map
+    // changes with the tangent frame across a cut: continuous after the shader's TBN, not as
+    // texels, so it is checked only when the bake's report says object space.
+    std::string normalSpace = "tangent";
+    if (std::ifstream bakeReport(std::filesystem::path(o.maps) / "report.json"); bakeReport) {
+      try {
+        const nlohmann::json j = nlohmann::json::parse(bakeReport);
+        if (j.contains("normal") && j["normal"].contains("space")) normalSpace = j["normal"]["space"].get<std::string>();
+      } catch (const nlohmann::json::exception&) {
+      }
+    }
     for (const std::filesystem::path& file : files) {
+      const std::string stem = file.stem().string();
+      if (stem != "ao" && stem != "analytic" && stem != "normal") {
+        maps[file.filename().string()] = {{"skipped", "not a baked map (ao, normal, analytic)"}};
+        continue;
+      }
+      if (stem == "normal" && normalSpace != "object") {
+        maps[file.filename().string()] = {{"skipped", "tangent-space normals differ across cuts by the frame"}};
+        continue;
+      }
       const bake::Image image = bake::readImage(file.string());
       if (image.width != atlas.width || image.height != atlas.height) {
         maps[file.filename().string()] = {{"skipped", "size differs from the atlas"}};
@@ -762,7 +782,8 @@ Command addVerifyCommand(CLI::App& app) {
       "Exit 0 when every invisible cut passes, 2 when one fails, 1 on bad input or no Vulkan device.");
   cmd->add_option("mesh", options->mesh, "OBJ with UVs (e.g. bake's DIR/mesh.obj)")->required();
   cmd->add_option("--atlas", options->atlas, "atlas description (atlas.json): size, MIP level, patches, cuts");
-  cmd->add_option("--maps", options->maps, "folder of baked 8-bit PNG maps to check in texture space as well");
+  cmd->add_option("--maps", options->maps,
+                  "bake's output folder: ao.png, analytic.png (and normal.png in object space) checked in texture space too");
   cmd->add_option("-o,--output", options->outDir, "output folder")->required();
   cmd->add_option("--size", options->size, "atlas size WxH without --atlas (default 512x512)");
   cmd->add_option("--mip-level", options->mipLevel, "MIP level l without --atlas (default 0)");

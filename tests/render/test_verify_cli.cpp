@@ -6,7 +6,8 @@
 // cut's texels are shifted by one texel, when the replication of one x2 cut is dropped, and when
 // one patch's UVs are moved by half a texel in the OBJ. (Dropping an x1 cut's replication cannot
 // fail with an analytic signal: both sides are baked at the same 3D points and agree anyway; the
-// bake tests cover it with noisy AO.)
+// bake tests cover it with noisy AO.) End to end: `rectatlas bake` of the spot control mesh, then
+// verify on its mesh.obj, atlas.json and ao.png.
 #include <sys/wait.h>
 
 #include <algorithm>
@@ -298,6 +299,51 @@ TEST_F(VerifyCli, BakeWritesTheAnalyticMap) {
       ++checked;
     }
   EXPECT_EQ(checked, 121);
+}
+
+// End to end on a real GMCG atlas (issue 6 item 4): `rectatlas bake` of the spot control mesh
+// writes mesh.obj, atlas.json (invisible x1 cuts with their copies, visible cuts) and ao.png;
+// verify passes on them (exit 0), ao.png's x1 copies are exact in texture space, and the same
+// atlas with one x1 cut's copies shifted by one texel along the arc fails (exit 2).
+TEST_F(VerifyCli, BakedSpotAtlasVerifiesAndAShiftedCutFails) {
+  const std::string dir = (std::filesystem::temp_directory_path() / "rectatlas_verify_spot").string();
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const CliResult baked = run("bake '" + std::string(RA_SOURCE_DIR) + "/scenes/spot_control_mesh.obj' --maps ao --samples 8 -o '" +
+                              dir + "/D'");
+  ASSERT_EQ(baked.exitCode, 0) << baked.output;
+  const CliResult ok = run("verify '" + dir + "/D/mesh.obj' --atlas '" + dir + "/D/atlas.json' --maps '" + dir +
+                           "/D' -o '" + dir + "/V' --no-images");
+  std::printf("spot: exit %d: %s", ok.exitCode, ok.output.c_str());
+  ASSERT_EQ(ok.exitCode, 0) << ok.output;
+  std::ifstream in(dir + "/V/report.json");
+  const nlohmann::json report = nlohmann::json::parse(in);
+  printKinds(report);
+  EXPECT_TRUE(report["passed"].get<bool>());
+  EXPECT_GT(report["texture_space"]["x1"]["edges"].get<int>(), 0);
+  EXPECT_EQ(report["texture_space"]["x1"]["max"], 0.0);
+  EXPECT_GT(report["kinds"]["x1"]["cameras"].get<int>(), 0);
+  EXPECT_TRUE(report["maps"]["ao.png"]["passed"].get<bool>());
+  EXPECT_EQ(report["maps"]["ao.png"]["x1"]["max"], 0.0);
+
+  // Must-fail: the first x1 cut with at least 4 copies gets side b shifted by one along the arc.
+  std::ifstream atlasIn(dir + "/D/atlas.json");
+  nlohmann::json atlas = nlohmann::json::parse(atlasIn);
+  bool shifted = false;
+  for (nlohmann::json& cut : atlas["cuts"]) {
+    if (cut["kind"] != "x1" || cut["copies"].size() < 4) continue;
+    nlohmann::json& copies = cut["copies"];
+    for (size_t k = 0; k + 1 < copies.size(); ++k) copies[k][1] = copies[k + 1][1];
+    copies.erase(copies.size() - 1);
+    shifted = true;
+    break;
+  }
+  ASSERT_TRUE(shifted);
+  std::ofstream(dir + "/D/shifted.json") << atlas.dump() << "\n";
+  const CliResult bad = run("verify '" + dir + "/D/mesh.obj' --atlas '" + dir + "/D/shifted.json' -o '" + dir +
+                            "/W' --no-images");
+  std::printf("spot shifted: exit %d: %s", bad.exitCode, bad.output.c_str());
+  EXPECT_EQ(bad.exitCode, 2) << bad.output;
 }
 
 TEST_F(VerifyCli, BadInputExitsOne) {
