@@ -480,6 +480,8 @@ nlohmann::json atlasReportJson(const AtlasResult& A) {
                  {"relaxed_infeasible", A.sizes.relaxedInfeasible},
                  {"relaxed_ratio", A.sizes.relaxedRatio},
                  {"relaxed_fallback", A.sizes.relaxedFallback},
+                 {"windowed_components", A.sizes.windowedComponents},
+                 {"fallback_components", A.sizes.fallbackComponents},
                  {"seconds", A.sizes.seconds}};
   j["atlas_seconds"] = {{"sizing", A.sizes.seconds},
                         {"param", A.maps.seconds},

@@ -196,7 +196,7 @@ struct Milp {
 
   enum class Outcome { Optimal, TimeLimited, Infeasible, Failed };
   // Solves; x receives the column values (rounded for integer columns).
-  Outcome solve(double seconds, std::vector<double>& x) const {
+  Outcome solve(double seconds, std::vector<double>& x, bool direct = false) const {
     std::vector<int> start = {0}, index;
     std::vector<double> value;
     for (const auto& col : cols) {
@@ -208,7 +208,7 @@ struct Milp {
     // larger ones to the full driver with its cuts and heuristics.
     const int ncols = int(obj.size()), nrows = int(rowLo.size());
     Outcome outcome = Outcome::Failed;
-    if (ncols <= kDirectColumns) {
+    if (direct || ncols <= kDirectColumns) {
       OsiClpSolverInterface solver;
       solver.messageHandler()->setLogLevel(0);
       solver.loadProblem(ncols, nrows, start.data(), index.data(), value.data(), colLo.data(),
@@ -324,6 +324,57 @@ Milp::Outcome solveComponents(const Merged& M, const Components& C,
   return out;
 }
 
+// A component too large for the breakpoint MILP (SizeOptions::maxMilpVariables): the same
+// objective, exact, over the box of integers within `window` of its least-squares relaxation,
+// in the incremental form x_i = L_i + sum_j z_ij (binary z_ij of cost f_i(L_i + j) -
+// f_i(L_i + j - 1), increasing since f_i is convex, so the cheapest z of a given count is a
+// prefix and the LP needs no ordering rows). The rows are only the component's equalities: a
+// model a few times smaller than the breakpoint form, which CBC solves within its time limit
+// where the breakpoint form of ~400 variables took it 1-4 s per solve. Infeasible means only
+// that no solution lies in the box.
+Milp::Outcome solveWindowed(const Merged& M, const Components& C, uint32_t comp,
+                            const SizeOptions& o, std::vector<int32_t>& X, uint32_t* milpVars,
+                            uint32_t* milpRows) {
+  const std::vector<uint32_t>& vars = C.vars[comp];
+  const std::vector<uint32_t>& rows = C.rows[comp];
+  std::vector<uint32_t> local(M.W.size(), kInvalidIndex);
+  for (uint32_t i = 0; i < vars.size(); ++i) local[vars[i]] = i;
+  const std::vector<double> relaxed = relaxedOptimum(M, vars, rows, local);
+  const int32_t window = int32_t(std::max<uint32_t>(1, o.windowRadius));
+  Milp milp;
+  const size_t n = vars.size();
+  std::vector<int32_t> base(n);
+  std::vector<int> firstCol(n + 1);
+  for (size_t i = 0; i < n; ++i) {
+    const double W = M.W[vars[i]], B = M.B[vars[i]];
+    auto f = [&](double x) { return W * x * x - 2 * B * x; };
+    const int32_t c = int32_t(std::floor(std::clamp(relaxed[i], 1.0, double(o.maxLength))));
+    base[i] = std::max(1, c - window + 1);
+    const int32_t top = std::min(o.maxLength, c + window);
+    firstCol[i] = int(milp.obj.size());
+    for (int32_t v = base[i] + 1; v <= top; ++v) milp.addCol(0, 1, f(v) - f(v - 1), true);
+  }
+  firstCol[n] = int(milp.obj.size());
+  for (uint32_t k : rows) {
+    double rhs = 0;
+    for (const auto& [v, a] : M.rows[k].terms) rhs -= a * base[local[v]];
+    const int r = milp.addRow(rhs, rhs, {});
+    for (const auto& [v, a] : M.rows[k].terms)
+      for (int col = firstCol[local[v]]; col < firstCol[local[v] + 1]; ++col) milp.addTerm(r, col, a);
+  }
+  if (milpVars) *milpVars += uint32_t(milp.obj.size());
+  if (milpRows) *milpRows += uint32_t(milp.rowLo.size());
+  std::vector<double> x;
+  const Milp::Outcome out = milp.solve(o.secondsLimit, x, /*direct=*/true);
+  if (out == Milp::Outcome::Optimal || out == Milp::Outcome::TimeLimited)
+    for (size_t i = 0; i < n; ++i) {
+      int32_t v = base[i];
+      for (int col = firstCol[i]; col < firstCol[i + 1]; ++col) v += int32_t(x[col]);
+      X[vars[i]] = v;
+    }
+  return out;
+}
+
 // Feasibility relaxation (§4.4) of one infeasible component: drop arc constraints of least total
 // length. Works on raw half-arcs; rectangle constraints are hard. Returns the constraints dropped.
 std::vector<uint32_t> feasibilityRelaxation(const SizingProblem& P, const Merged& M,
@@ -415,16 +466,34 @@ SizingResult solveIntegerSizes(const SizingProblem& P, const SizeOptions& o) {
     for (uint32_t v = 0; v < M.W.size(); ++v)
       if (C.ofVar[v] == kInvalidIndex) X[v] = bestInteger(M.W[v], M.B[v], o.maxLength), ++R.closedForm;
 
-    std::vector<uint32_t> infeasible, failed;
+    std::vector<uint32_t> infeasible, failed, windowInfeasible;
     for (uint32_t c = 0; c < C.vars.size(); ++c) {
       if (C.vars[c].size() > o.maxMilpVariables) {
-        failed.push_back(c);
+        const Milp::Outcome ow =
+            o.windowRadius > 0
+                ? solveWindowed(M, C, c, o, X, &R.milpVariables, &R.milpRows)
+                : Milp::Outcome::Failed;
+        if (ow == Milp::Outcome::Optimal || ow == Milp::Outcome::TimeLimited) {
+          ++R.windowedComponents;
+          if (ow == Milp::Outcome::TimeLimited) R.status = SolverStatus::TimeLimited;
+        } else if (ow == Milp::Outcome::Infeasible) {
+          windowInfeasible.push_back(c);  // none in the box: infeasible, or the box too small
+        } else {
+          failed.push_back(c);  // none found in time: the fallback
+        }
         continue;
       }
       const Milp::Outcome oc = solveComponents(M, C, {c}, o, X, &R.milpVariables, &R.milpRows);
       if (oc == Milp::Outcome::Infeasible) infeasible.push_back(c);
       else if (oc == Milp::Outcome::Failed) failed.push_back(c);
       else if (oc == Milp::Outcome::TimeLimited) R.status = SolverStatus::TimeLimited;
+    }
+    // A large component with no solution in its window: the feasibility relaxation decides; when
+    // it drops nothing the component was feasible outside the window: the fallback.
+    std::vector<std::vector<uint32_t>> windowDrops;
+    for (uint32_t comp : windowInfeasible) {
+      windowDrops.push_back(feasibilityRelaxation(P, M, C, comp, active, o));
+      if (windowDrops.back().empty()) failed.push_back(comp);
     }
     if (!failed.empty()) {
       // Fallback (counted): a component too large for the MILP, or CBC found no integer point
@@ -452,7 +521,13 @@ SizingResult solveIntegerSizes(const SizingProblem& P, const SizeOptions& o) {
         throw SolverError("the sizing system stayed unsolved after the fallbacks");
       continue;
     }
-    if (!infeasible.empty()) {
+    if (!infeasible.empty() || !windowDrops.empty()) {
+      for (const std::vector<uint32_t>& dropped : windowDrops)
+        for (uint32_t c : dropped) {
+          active[c] = 0;
+          R.drop[c] = ArcDrop::Infeasible;
+          ++R.relaxedInfeasible;
+        }
       for (uint32_t comp : infeasible)
         for (uint32_t c : feasibilityRelaxation(P, M, C, comp, active, o)) {
           active[c] = 0;

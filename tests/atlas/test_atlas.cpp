@@ -347,6 +347,25 @@ TEST_P(AtlasCorpus, ValidWithoutFlip) {
   EXPECT_GE(A.stats.mipsMean, 2.0);
 }
 
+// qf_armadillo_10k has a sizing component of ~400 merged variables: the windowed MILP solves it
+// (integer_sizes.h, method (4)) where the fallback made 91-99% of the cut length visible.
+TEST(AtlasCorpusLarge, ArmadilloLargeComponentKeepsItsCutsInvisible) {
+  const std::filesystem::path path =
+      std::filesystem::path(RA_SHARED_DIR) / "corpus" / "qf_armadillo_10k.obj";
+  if (!std::filesystem::exists(path)) GTEST_SKIP() << "no corpus mesh " << path;
+  const auto b = layoutOf(readMesh(path.string()));
+  AtlasOptions o;
+  o.targets.texels = 1 << 18;
+  const AtlasResult A = computeAtlas(b->layout, o);
+  EXPECT_EQ(A.validate(), "");
+  EXPECT_EQ(A.stats.flipped, 0u);
+  EXPECT_GT(A.sizes.windowedComponents, 0u);
+  EXPECT_EQ(A.sizes.fallbackComponents, 0u);
+  EXPECT_NE(A.sizes.status, sizing::SolverStatus::Fallback);
+  EXPECT_LT(A.stats.visibleCutRatio, 0.12);  // the paper's Table 1 figure for remeshed scans
+  EXPECT_GE(A.packing.utilization(), 0.8);
+}
+
 INSTANTIATE_TEST_SUITE_P(Small, AtlasCorpus,
                          ::testing::Values("spot_quadrangulated", "fandisk_quads", "qf_bunny_5k",
                                            "qf_stanford_bunny_holes_4k"));

@@ -2,10 +2,14 @@
 // feasibility relaxation dropping the shortest arc, and must-fail cases of validate().
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <filesystem>
 #include <memory>
+#include <string>
 
 #include "../mesh_builders.h"
 #include "rectatlas/core/halfedge_mesh.h"
+#include "rectatlas/core/io.h"
 #include "rectatlas/core/layout.h"
 #include "rectatlas/core/sizing/integer_sizes.h"
 #include "rectatlas/core/sizing/sizing_problem.h"
@@ -142,6 +146,47 @@ TEST(Sizing, ConflictDropsTheOtherArcWhenItIsShorter) {
   EXPECT_EQ(validate(P, R), "");
   EXPECT_EQ(R.drop[0], ArcDrop::Infeasible);
   EXPECT_EQ(R.drop[1], ArcDrop::Kept);
+}
+
+// Components above maxMilpVariables take the windowed MILP (integer_sizes.h, method (4)): on
+// the conflict above it first finds no point in its window, the feasibility relaxation drops B
+// as before, and the second round reaches the same exact optimum X = 3.
+TEST(Sizing, WindowedMilpOnTheConflictGivesTheSameExactAnswer) {
+  const SizingProblem P = conflicting();
+  SizeOptions o;
+  o.maxMilpVariables = 0;  // every component with a row goes to the windowed MILP
+  const SizingResult R = solveIntegerSizes(P, o);
+  EXPECT_EQ(validate(P, R), "");
+  EXPECT_GE(R.windowedComponents, 1u);
+  EXPECT_EQ(R.fallbackComponents, 0u);
+  EXPECT_EQ(R.drop[0], ArcDrop::Kept);
+  EXPECT_EQ(R.drop[1], ArcDrop::Infeasible);
+  EXPECT_EQ(R.length[0], 3);
+  EXPECT_EQ(R.length[5], 3);
+  EXPECT_EQ(R.length[2] * R.length[3], 2);
+}
+
+// On corpus layouts the windowed MILP (every component forced to it) reaches the objective of the
+// breakpoint MILP, keeping every arc constraint that one keeps.
+TEST(Sizing, WindowedMilpMatchesTheBreakpointMilpOnCorpusMeshes) {
+  for (const char* name : {"qf_bunny_5k", "fandisk_quads"}) {
+    const std::filesystem::path path =
+        std::filesystem::path(RA_SHARED_DIR) / "corpus" / (std::string(name) + ".obj");
+    if (!std::filesystem::exists(path)) GTEST_SKIP() << "no corpus mesh " << path;
+    const auto b = layoutOf(readMesh(path.string()));
+    TargetOptions t;
+    t.texels = 1 << 18;
+    const SizingProblem P = buildSizingProblem(b->layout, t);
+    const SizingResult A = solveIntegerSizes(P);
+    SizeOptions o;
+    o.maxMilpVariables = 0;
+    const SizingResult W = solveIntegerSizes(P, o);
+    EXPECT_EQ(validate(P, W), "") << name;
+    EXPECT_GT(W.windowedComponents, 0u) << name;
+    EXPECT_EQ(W.fallbackComponents, 0u) << name;
+    EXPECT_NEAR(W.objective, A.objective, 1e-9 * std::max(1.0, A.objective)) << name;
+    EXPECT_EQ(W.relaxedArcs(), A.relaxedArcs()) << name;
+  }
 }
 
 TEST(Sizing, RatioRuleRelaxesASideFarFromItsTarget) {

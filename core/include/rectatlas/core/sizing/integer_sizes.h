@@ -22,6 +22,15 @@
 // one. Why not an MIQP: CBC has no quadratic objective; the linearisation is exact where it
 // matters and keeps CBC's LP-based branch and bound.
 //
+// (4) A component of more than maxMilpVariables merged variables (CBC's root processing on the
+// breakpoint form ignores its time limit there: 1-4 s per solve at ~400 variables, 3-40 s at
+// ~1,000) gets the windowed MILP instead: the exact optimum over the integers within windowRadius
+// of the relaxation, in the incremental form x = L + sum of binaries with increasing convex
+// costs and only the component's equalities as rows (qf_armadillo_10k: 0.2 s, the same visible
+// cuts as the full MILP, where the fallback made 91-99% of the cut length visible). No
+// solution in the window: the feasibility relaxation below decides; when it drops nothing, the
+// fallback (counted in windowedComponents / fallbackComponents).
+//
 // Relaxation (§4.4). (a) A component the MILP proves infeasible gets a feasibility relaxation:
 // a second MILP over its raw half-arcs with one binary per arc constraint (big-M), minimising the
 // total 3D length of the dropped constraints; those are dropped ("infeasible") and the system is
@@ -51,6 +60,9 @@ struct SizeOptions {
   // Components with more merged variables skip the MILP and take the fallback directly: CBC's
   // root processing ignores its time limit: components of ~1,000 variables took it 3 to 40 s.
   uint32_t maxMilpVariables = 300;
+  // Those larger components first get the windowed MILP: the exact optimum over the integers
+  // within this radius of the least-squares relaxation (0: straight to the fallback).
+  uint32_t windowRadius = 3;
 };
 
 enum class SolverStatus : uint8_t {
@@ -78,6 +90,7 @@ struct SizingResult {
   uint32_t rounds = 0;           // solves (1 + relaxation rounds)
   uint32_t relaxedInfeasible = 0, relaxedRatio = 0, relaxedFallback = 0;
   uint32_t fallbackComponents = 0;  // components whose arc constraints were all dropped
+  uint32_t windowedComponents = 0;  // large components solved by the windowed MILP
   double objective = 0;          // sum w (x - t)^2 at the solution
   double seconds = 0;
 
