@@ -1,5 +1,6 @@
 // `rectatlas render MESH [--texture T.png] [--camera ...] [--size WxH] [--mip L] -o out.png`:
-// a plain render for people to look at, headless on Vulkan (lavapipe on a machine without GPU).
+// a plain render for people to look at, headless on Vulkan (lavapipe on a machine without GPU);
+// --pass layout colours the UV charts and draws the cuts between them (issue 6 item 5).
 #include <chrono>
 #include <cstdio>
 #include <memory>
@@ -8,6 +9,8 @@
 #include <vector>
 
 #include "cli/commands.h"
+#include "rectatlas/bake/seam_check.h"
+#include "rectatlas/bake/texel_grid.h"
 #include "rectatlas/core/errors.h"
 #include "rectatlas/core/io.h"
 #include "rectatlas/render/camera.h"
@@ -94,14 +97,26 @@ int runRender(const RenderOptions& o) {
   using namespace render;
   uint32_t width = 0, height = 0;
   parseSize(o.size, &width, &height);
-  if (o.pass != "textured" && o.pass != "analytic" && o.pass != "patch")
-    throw core::InvalidInput("--pass: '" + o.pass + "' is not textured, analytic or patch");
+  if (o.pass != "textured" && o.pass != "analytic" && o.pass != "patch" && o.pass != "layout")
+    throw core::InvalidInput("--pass: '" + o.pass + "' is not textured, analytic, patch or layout");
   std::vector<float> cameraNumbers;
   if (!o.camera.empty()) cameraNumbers = parseNumbers(o.camera, "--camera", 10);
 
   auto t0 = std::chrono::steady_clock::now();
   const core::PolygonSoup soup = core::readMesh(o.input);
-  const DisplayMesh display = displayMeshFromSoup(soup);
+  // layout: one colour per UV chart (faces joined across edges with equal UVs, bake::uvCharts),
+  // the cuts between charts drawn dark.
+  std::vector<uint32_t> facePatch;
+  if (o.pass == "layout" && !soup.cornerTexcoords.empty()) {
+    bake::AtlasDescription size;
+    size.width = size.height = 4096;  // UVs compared to 1e-4 of a texel of this size
+    const std::vector<uint32_t> charts = bake::uvCharts(bake::atlasFromSoup(soup, size));
+    facePatch.assign(soup.faceCount(), 0);
+    uint32_t t = 0;
+    for (uint32_t f = 0; f < soup.faceCount(); ++f)
+      if (soup.degree(f) >= 3) facePatch[f] = charts[t], t += soup.degree(f) - 2;
+  }
+  const DisplayMesh display = displayMeshFromSoup(soup, facePatch);
   if (display.indices.empty()) throw core::InvalidInput(o.input + ": no face with 3 or more corners to draw");
   HostImage textureImage = o.texture.empty() ? uvChecker() : readImageFile(o.texture);
   const double readSeconds = secondsSince(t0);
@@ -146,7 +161,8 @@ int runRender(const RenderOptions& o) {
     const Frame frame = renderFrame(ctx, renderer, target, mesh, texture, params);
 
     // Composite over a dark background; without UVs and without a texture, colour by face.
-    const bool byPatch = o.pass == "patch" || (o.pass == "textured" && !display.hasUvs && o.texture.empty());
+    const bool byPatch = o.pass == "patch" || o.pass == "layout" ||
+                         (o.pass == "textured" && !display.hasUvs && o.texture.empty());
     const HostImage& source = o.pass == "analytic" ? frame.analytic : frame.textured;
     HostImage out(width, height);
     for (uint32_t y = 0; y < height; ++y)
@@ -154,6 +170,13 @@ int runRender(const RenderOptions& o) {
         const glm::vec4 patch = frame.patch.at(x, y);
         glm::vec3 c(0.18f);
         if (patch.w > 0.5f) c = byPatch ? patchColour(uint32_t(patch.x)) : glm::vec3(source.at(x, y));
+        if (o.pass == "layout" && patch.w > 0.5f)
+          for (const glm::ivec2 d : {glm::ivec2(1, 0), glm::ivec2(-1, 0), glm::ivec2(0, 1), glm::ivec2(0, -1)}) {
+            const int qx = int(x) + d.x, qy = int(y) + d.y;
+            if (qx < 0 || qy < 0 || qx >= int(width) || qy >= int(height)) continue;
+            const glm::vec4 q = frame.patch.at(uint32_t(qx), uint32_t(qy));
+            if (q.w > 0.5f && q.x != patch.x) c = glm::vec3(0.05f);  // a cut
+          }
         out.set(x, y, glm::vec4(c, 1.0f));
       }
     writePng(o.output, out);
@@ -187,7 +210,8 @@ Command addRenderCommand(CLI::App& app) {
       "render",
       "Render a mesh headless on Vulkan (Mesa lavapipe works without a GPU) to an 8-bit PNG:\n"
       "its texture looked up with its UVs (a UV checker without --texture; a colour per face when\n"
-      "the mesh has no UVs either), or the analytic reference signal, or the patch ids. The default\n"
+      "the mesh has no UVs either), or the analytic reference signal, or the patch ids, or the layout\n"
+      "(UV charts coloured, cuts between them dark). The default\n"
       "camera frames the bounding box. Polygons are triangulated by fan. Exit code 1 when no\n"
       "Vulkan device exists.");
   cmd->add_option("mesh", options->input, "mesh file (.obj with UVs, .ply, .gltf, .glb)")->required();
@@ -197,7 +221,8 @@ Command addRenderCommand(CLI::App& app) {
   cmd->add_option("--size", options->size, "viewport WxH in pixels (default 512x512)");
   cmd->add_option("--mip", options->mip, "MIP level pinned by textureLod; < 0 (default): free");
   cmd->add_flag("--trilinear", options->trilinear, "free level only: blend MIP levels");
-  cmd->add_option("--pass", options->pass, "textured (default), analytic or patch");
+  cmd->add_option("--pass", options->pass,
+                  "textured (default), analytic, patch, or layout (UV charts coloured, cuts dark)");
   cmd->add_option("--device", options->device, "Vulkan device name substring (default: the first)");
   cmd->add_flag("--validation", options->validation, "enable the Vulkan validation layer; messages fail (exit 2)");
   cmd->add_flag("-v,--verbose", options->verbose, "print the device and timings to stderr");

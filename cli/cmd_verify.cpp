@@ -750,6 +750,8 @@ int runVerify(const VerifyOptions& o) {
       j["edges"] = textureSpace[k]->edges;
       j["texture_space_max"] = textureSpace[k]->all.max;
       j["texture_space_p99"] = textureSpace[k]->all.p99;
+      j["texture_space_corner_max"] = textureSpace[k]->corners.max;  // excluded at l >= 1, reported
+      j["texture_space_corner_samples"] = textureSpace[k]->corners.samples;
       kindPassed = kindPassed && textureSpace[k]->passed;
     }
     j["passed"] = kindPassed;

@@ -84,12 +84,14 @@ int main(int argc, char** argv) {
   for (const char* kind : {"x1", "x2", "visible", "t_node", "whole"}) {
     const nlohmann::json& k = report["kinds"][kind];
     std::printf("  %-8s cameras %zu frames %zu (band in %zu) band p99 %.5f max %.5f, interior p99 %.5f max %.5f, "
-                "jump p99 %.5f vs interior difference p99 %.5f, texture space max %s codes, %s, %.2f s\n",
+                "jump p99 %.5f vs interior difference p99 %.5f, texture space max %s codes (corners %s), %s, %.2f s\n",
                 kind, k["cameras"].get<size_t>(), k["frames"].get<size_t>(), k["frames_with_band"].get<size_t>(),
                 k["band_p99"].get<double>(), k["band_max"].get<double>(), k["interior_p99"].get<double>(),
                 k["interior_max"].get<double>(), k["jump_p99"].get<double>(),
                 k["interior_difference_p99"].get<double>(),
                 k.contains("texture_space_max") ? std::to_string(k["texture_space_max"].get<double>()).c_str() : "-",
+                k.contains("texture_space_corner_max") ? std::to_string(k["texture_space_corner_max"].get<double>()).c_str()
+                                                       : "-",
                 k["gated"].get<bool>() ? (k["passed"].get<bool>() ? "passed" : "FAILED") : "reported",
                 k["seconds"].get<double>());
   }

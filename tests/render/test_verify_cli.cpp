@@ -346,6 +346,37 @@ TEST_F(VerifyCli, BakedSpotAtlasVerifiesAndAShiftedCutFails) {
   EXPECT_EQ(bad.exitCode, 2) << bad.output;
 }
 
+// `rectatlas render --pass layout`: two unit quads with their own UV rectangles (two charts) seen
+// straight down: each chart one colour, the cut between them (the middle column) dark; a quad
+// split into two faces with shared UVs stays one chart.
+TEST_F(VerifyCli, RenderLayoutPassColoursChartsAndDrawsCuts) {
+  const std::string dir = (std::filesystem::temp_directory_path() / "rectatlas_verify_layout").string();
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir + "/two.obj") << "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 2 0 0\nv 2 1 0\n"
+                                     "vt 0 0\nvt 0.5 0\nvt 0.5 1\nvt 0 1\nvt 0.6 0\nvt 1 0\nvt 1 1\nvt 0.6 1\n"
+                                     "f 1/1 2/2 3/3 4/4\nf 2/5 5/6 6/7 3/8\n";
+  const std::string out = dir + "/layout.png";
+  const CliResult r = run("render '" + dir + "/two.obj' --pass layout --camera 1,0.5,3,1,0.5,0,0,1,0,40 --size 64x64 -o '" +
+                          out + "'");
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  const HostImage image = readImageFile(out);
+  const glm::vec4 left = image.at(20, 32), right = image.at(44, 32);
+  EXPECT_NE(left, right);
+  EXPECT_EQ(image.at(24, 32), left);
+  int dark = 0;
+  for (uint32_t x = 28; x < 36; ++x) dark += image.at(x, 32).x < 0.1f ? 1 : 0;
+  EXPECT_EQ(dark, 2) << "one dark pixel on each side of the cut";
+  // The same two quads sharing their UVs along x = 1: one chart, no cut.
+  std::ofstream(dir + "/one.obj") << "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 2 0 0\nv 2 1 0\n"
+                                     "vt 0 0\nvt 0.5 0\nvt 0.5 1\nvt 0 1\nvt 1 0\nvt 1 1\n"
+                                     "f 1/1 2/2 3/3 4/4\nf 2/2 5/5 6/6 3/3\n";
+  ASSERT_EQ(run("render '" + dir + "/one.obj' --pass layout --camera 1,0.5,3,1,0.5,0,0,1,0,40 --size 64x64 -o '" + out +
+                "'").exitCode, 0);
+  const HostImage one = readImageFile(out);
+  EXPECT_EQ(one.at(20, 32), one.at(44, 32));
+  for (uint32_t x = 28; x < 36; ++x) EXPECT_GT(one.at(x, 32).x, 0.1f) << x;
+}
+
 TEST_F(VerifyCli, BadInputExitsOne) {
   const std::string dir = (std::filesystem::temp_directory_path() / "rectatlas_verify_bad").string();
   std::filesystem::create_directories(dir);
