@@ -104,13 +104,15 @@ int main(int argc, char** argv) {
     for (int c = 0; c < 3; ++c) e = std::max(e, std::abs(r.image.texel(t)[c] - expected[c]));
     errors.push_back(e);
   }
-  // Where the large errors come from: for the texels with error > 0.01, the old texel nearest to
-  // where OLD is hit (closest point, the same point at t ~ 0 here) is either empty (the lookup
-  // reads the old texture's padding at a chart border) or owned by a triangle whose sample lies
-  // more than 4 old texels away in 3D (the old layout maps two places to one texel: UV overlap).
-  uint32_t large = 0, padding = 0, overlap = 0;
+  // Where the large errors come from: for the texels with error > 0.01, the 2 x 2 old texels of the
+  // bilinear lookup where OLD is hit (closest point: the same point, t ~ 0, here) either include an
+  // empty one (the lookup reads the old texture's padding at a chart border), or one owned by a
+  // triangle whose sample lies more than 4 old texels away in 3D (a neighbouring chart in UV that
+  // is elsewhere on the surface, or overlapping UVs), or neither.
+  uint32_t large = 0, padding = 0, foreign = 0;
   {
     const bake::RayScene oldScene(old.mesh);
+    const float far = 4 * (hi - lo) / float(oldSize);
     for (size_t i = 0; i < newSamples.bakeList.size(); ++i) {
       if (errors[i] <= 0.01f) continue;
       ++large;
@@ -119,11 +121,17 @@ int main(int argc, char** argv) {
       const glm::vec2 uv = h.barycentric.x * oldAtlas.cornerUvs[3 * h.triangle] +
                            h.barycentric.y * oldAtlas.cornerUvs[3 * h.triangle + 1] +
                            h.barycentric.z * oldAtlas.cornerUvs[3 * h.triangle + 2];
-      const uint32_t ti = uint32_t(std::clamp(std::lround(uv.x), 0l, long(oldSize - 1)));
-      const uint32_t tj = uint32_t(std::clamp(std::lround(uv.y), 0l, long(oldSize - 1)));
-      const uint32_t texel = oldAtlas.texelIndex(ti, tj);
-      if (oldSamples.triangle[texel] == bake::kNoTriangle) ++padding;
-      else if (glm::length(oldSamples.position[texel] - p) > 4 * (hi - lo) / float(oldSize)) ++overlap;
+      bool empty = false, away = false;
+      for (int dj = 0; dj < 2; ++dj)
+        for (int di = 0; di < 2; ++di) {
+          const long ti = std::clamp(long(std::floor(uv.x)) + di, 0l, long(oldSize - 1));
+          const long tj = std::clamp(long(std::floor(uv.y)) + dj, 0l, long(oldSize - 1));
+          const uint32_t texel = oldAtlas.texelIndex(uint32_t(ti), uint32_t(tj));
+          if (oldSamples.triangle[texel] == bake::kNoTriangle) empty = true;
+          else if (glm::length(oldSamples.position[texel] - p) > far) away = true;
+        }
+      padding += empty;
+      foreign += !empty && away;
     }
   }
   std::sort(errors.begin(), errors.end());
@@ -139,8 +147,9 @@ int main(int argc, char** argv) {
               static_cast<unsigned long long>(r.stats.misses), r.stats.seconds, transferSeconds);
   std::printf("error against the function (old texel %.2e of the extent): median %.2e, p99 %.2e, max %.2e (8-bit LSB %.2e)\n",
               double(hi - lo) / oldSize, pct(0.5), pct(0.99), pct(1.0), 1.0 / 255);
-  std::printf("texels with error > 0.01: %u (%.2f%%): nearest old texel empty (chart-border padding) %u, owned by a "
-              "triangle > 4 old texels away in 3D (old UV overlap) %u, other %u\n",
-              large, 100.0 * large / double(std::max<size_t>(1, errors.size())), padding, overlap, large - padding - overlap);
+  std::printf("texels with error > 0.01: %u (%.2f%%); their 2 x 2 old lookup texels include an empty one (chart-border "
+              "padding) %u, one sampled > 4 old texels away in 3D (neighbouring chart or UV overlap) %u, neither %u\n",
+              large, 100.0 * large / double(std::max<size_t>(1, errors.size())), padding, foreign,
+              large - padding - foreign);
   return 0;
 }
