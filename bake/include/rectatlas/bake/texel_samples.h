@@ -40,7 +40,9 @@ struct TexelSamples {
 // on several triangles takes the one where it lies deepest, the earlier one on ties; centres within
 // 1e-4 texel outside a triangle count as on it, so patch boundaries are included). Then marks cut
 // relations: in each group of copies the smallest covered texel index is baked and the others copy
-// it; midpoint texels are not baked.
+// it; midpoint texels are not baked. A copy on no triangle (the padding outside a patch boundary
+// at MIP level l >= 1, atlas_bake.h) thus takes its group's covered texel's value and counts as
+// covered; a group with no covered texel at all stays empty and is dilated.
 // \pre atlas.validate() is empty.
 TexelSamples computeTexelSamples(const BakeAtlas& atlas);
 
