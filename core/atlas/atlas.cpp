@@ -310,6 +310,7 @@ AtlasResult computeAtlas(const LayoutResult& layout, const AtlasOptions& options
     // Scales and coverages (patch texels / atlas texels) of the best fitting round and of the
     // smallest failing one bracket the next round's goal.
     double lo = 0, hi = HUGE_VAL, coverLo = 0, coverHi = HUGE_VAL;
+    uint32_t failures = 0;
     bool haveBest = false;
     pack::PackResult bestPacking;
     Round last;
@@ -326,13 +327,15 @@ AtlasResult computeAtlas(const LayoutResult& layout, const AtlasOptions& options
       const double cover = double(R.rectTexels) / binTexels;
       if (packing.packed) {
         if (scale > lo) lo = scale, coverLo = cover;
-      } else if (scale < hi) {
-        hi = scale, coverHi = cover;
+      } else {
+        ++failures;
+        if (scale < hi) hi = scale, coverHi = cover;
       }
       // The goal: fillTarget until a round fails; below the failing coverage until one fits;
       // then halfway between the two.
       double goal = F.fillTarget;
-      if (coverHi < HUGE_VAL) goal = lo > 0 ? 0.5 * (coverLo + coverHi) : 0.96 * coverHi;
+      if (coverHi < HUGE_VAL)
+        goal = lo > 0 ? 0.5 * (coverLo + coverHi) : std::min(F.fillTarget, 0.96 * coverHi);
       if (!haveBest && strict && round + 1 >= F.maxRounds) goal = 0.5 * cover;  // shrink harder
       double next = scale * fillFactor(R.rects, goal * binTexels, W, H);
       bool stop = false;
@@ -350,6 +353,9 @@ AtlasResult computeAtlas(const LayoutResult& layout, const AtlasOptions& options
         last = std::move(R);
       }
       if (!(next > lo && next < hi)) next = lo > 0 ? std::sqrt(lo * hi) : 0.9 * hi;
+      // Nothing fits yet: shrink by 3% at least, doubling with every further failure (integer
+      // sizes move in steps: a small change of scale may give the same rectangles).
+      if (lo == 0) next = std::min(next, hi * std::max(0.5, 1 - 0.03 * std::ldexp(1.0, int(failures) - 1)));
       if (stop || (lo > 0 && hi / lo < 1.002) || (haveBest && round + 1 >= F.maxRounds)) break;
       scale = next;
     }

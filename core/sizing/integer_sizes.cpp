@@ -489,11 +489,18 @@ SizingResult solveIntegerSizes(const SizingProblem& P, const SizeOptions& o) {
       else if (oc == Milp::Outcome::TimeLimited) R.status = SolverStatus::TimeLimited;
     }
     // A large component with no solution in its window: the feasibility relaxation decides; when
-    // it drops nothing the component was feasible outside the window: the fallback.
+    // it drops nothing (the component was feasible outside the window) or finds no solution in
+    // time: the fallback.
     std::vector<std::vector<uint32_t>> windowDrops;
     for (uint32_t comp : windowInfeasible) {
-      windowDrops.push_back(feasibilityRelaxation(P, M, C, comp, active, o));
-      if (windowDrops.back().empty()) failed.push_back(comp);
+      std::vector<uint32_t> dropped;
+      try {
+        dropped = feasibilityRelaxation(P, M, C, comp, active, o);
+      } catch (const SolverError&) {
+        dropped.clear();  // no relaxation found in time on a large component: the fallback
+      }
+      if (dropped.empty()) failed.push_back(comp);
+      else windowDrops.push_back(std::move(dropped));
     }
     if (!failed.empty()) {
       // Fallback (counted): a component too large for the MILP, or CBC found no integer point

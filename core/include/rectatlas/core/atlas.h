@@ -63,7 +63,8 @@ namespace rectatlas::core {
 // measured rectangles (m+1) x (n+1) scaled by r, (m r + 1)(n r + 1), are solved for a total of
 // fillTarget x the atlas area and for their longest and shortest sides to fit the atlas' sides;
 // the scale is bracketed between the largest one that fitted and the smallest one that did not
-// (the geometric mean when the model leaves the bracket). At most maxRounds solves; the fitting
+// (the geometric mean when the model leaves the bracket); after a failure and before any fit the
+// goal is min(fillTarget, 0.96 x the failing coverage), then halfway between the two coverages. At most maxRounds solves; the fitting
 // round of most patch texels wins. When none fits and no larger atlas is allowed (fixed, or a
 // budget atlas already at maxSize), shrink further (up to maxRounds more rounds) and throw
 // SolverError if still nothing fits (at once when even the minimum sizes, every half-arc 1
