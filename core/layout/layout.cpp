@@ -98,9 +98,11 @@ bool computeGmcg(LayoutResult& R, const LayoutOptions& options) {
   spawnOptions.artificialSingularities = options.motorcycles.artificialSingularities;
   spawnOptions.ccPenalty = options.ccPenalty;
   spawnOptions.turnPenalty = options.turnPenalty;
+  spawnOptions.shortcuts = options.fastRounds;
   std::vector<uint8_t> fullSpawn(m.vertexCount(), 0);
   layout::StartCache starts;
-  layout::RegionRouter router(R.layoutMesh, R.regions, options.ccPenalty, options.turnPenalty);
+  layout::RegionRouter router(R.layoutMesh, R.regions, options.ccPenalty, options.turnPenalty,
+                              options.fastRounds);
   std::vector<uint8_t> badPatch;
   std::vector<uint32_t> toDissolve;
   for (uint32_t round = 0; round < options.maxGmcgRounds; ++round) {

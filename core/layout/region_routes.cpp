@@ -22,13 +22,25 @@ Vec3d direction(const HalfedgeMesh& m, HalfedgeId h) {
 }  // namespace
 
 RegionRouter::RegionRouter(const LayoutMesh& lm, const FencedRegions& F, double ccPenalty,
-                           double turnPenalty)
+                           double turnPenalty, bool directionTable)
     : lm_(lm), m_(lm.mesh()), F_(F), ccPenalty_(ccPenalty), turnPenalty_(turnPenalty) {
+  if (directionTable) {
+    // a - b is exactly -(b - a) in floating point: the twin's direction is the exact negation.
+    edgeDirection_.resize(m_.edgeCount());
+    for (uint32_t e = 0; e < m_.edgeCount(); ++e)
+      edgeDirection_[e] = layout::direction(m_, HalfedgeMesh::halfedge(EdgeId(e)));
+  }
   dist_.assign(m_.halfedgeCount(), 0);
   parent_.assign(m_.halfedgeCount(), kInvalidIndex);
   seen_.assign(m_.halfedgeCount(), 0);
   settled_.assign(m_.halfedgeCount(), 0);
   vertexMark_.assign(m_.vertexCount(), 0);
+}
+
+Vec3d RegionRouter::direction(HalfedgeId h) const {
+  if (edgeDirection_.empty()) return layout::direction(m_, h);
+  const Vec3d& d = edgeDirection_[h.idx >> 1];
+  return h.idx & 1 ? Vec3d{-d.x, -d.y, -d.z} : d;
 }
 
 bool RegionRouter::simple(HalfedgeId end) {
@@ -57,7 +69,7 @@ bool RegionRouter::search(uint32_t q, HalfedgeId first, const std::vector<uint32
   heap_.clear();
   auto stepCost = [&](HalfedgeId from, HalfedgeId to) {
     double c = kStep + ccPenalty_ * lm_.isCC(HalfedgeMesh::edge(to));
-    if (from.valid()) c += 1 - dot(direction(m_, from), direction(m_, to));
+    if (from.valid()) c += 1 - dot(direction(from), direction(to));
     return c;
   };
   auto relax = [&](HalfedgeId from, HalfedgeId to, double d) {

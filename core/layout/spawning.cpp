@@ -103,13 +103,24 @@ SpawnPlan planSpawning(const LayoutMesh& lm, const FencedRegions& F, const Spawn
     std::vector<SpawnPath> bestPaths;
     std::vector<uint32_t> bestHalfedges;
     const bool cached = cache && ri < cache->state.size() && cache->state[ri] != 0;
+    // Every choice needs an exit of each orientation class (k0 .. k0 + v - 1 cover them all):
+    // a fence without a straight vertex of some class has no consistent start, and the search
+    // below would find none after trying every candidate.
+    bool hopeless = false;
+    if (options.shortcuts && !cached && v > 0 && v <= 64) {
+      uint64_t classes = 0;
+      for (uint32_t k = R.firstLoop; k < R.firstLoop + R.loopCount; ++k)
+        if (F.loopTurn[k] == 0 && !m.isBoundary(m.head(HalfedgeId(F.loopHalfedges[k]))))
+          classes |= uint64_t(1) << cls(F.loopOrientation[k]);
+      hopeless = classes != (v == 64 ? ~uint64_t(0) : (uint64_t(1) << v) - 1);
+    }
     if (cached) {
       const StartCache::Entry& e = cache->entries[ri];
       bestVertex = e.vertex;
       bestPaths = e.paths;
       bestHalfedges = e.halfedges;
     }
-    for (uint32_t fi = R.firstFace; !cached && fi < R.firstFace + R.faceCount; ++fi) {
+    for (uint32_t fi = R.firstFace; !cached && !hopeless && fi < R.firstFace + R.faceCount; ++fi) {
       m.forEachHalfedge(FaceId(F.faces[fi]), [&](HalfedgeId fh) {
         const uint32_t c = m.tail(fh).idx;
         if (tried[c] == ri + 1) return;
@@ -271,7 +282,15 @@ SpawnPlan planSpawning(const LayoutMesh& lm, const FencedRegions& F, const Spawn
     const uint32_t spawns = (n + 1) / 2;
     score.resize(n);
     for (uint32_t i = 0; i < n; ++i) {
-      const uint32_t p = linePartner(m, singular, out[i]);
+      uint32_t p;
+      if (cache && options.shortcuts) {
+        if (cache->linePartner.empty()) cache->linePartner.assign(m.halfedgeCount(), StartCache::kUnknownPartner);
+        uint32_t& known = cache->linePartner[out[i].idx];
+        if (known == StartCache::kUnknownPartner) known = linePartner(m, singular, out[i]);
+        p = known;
+      } else {
+        p = linePartner(m, singular, out[i]);
+      }
       score[i] = p == kInvalidIndex ? 1 : state[p] == kSpawned ? 2 : state[p] == kOmitted ? 0 : 1;
     }
     const uint32_t bestRot = bestSpawnRotation(score);
@@ -285,23 +304,31 @@ SpawnPlan planSpawning(const LayoutMesh& lm, const FencedRegions& F, const Spawn
   // one artificial singularity each, at the first vertex with no face in a region.
   if (options.artificialSingularities) {
     const uint32_t nF = m.faceCount();
-    std::vector<uint32_t> comp(nF, kInvalidIndex), stack;
+    std::vector<uint32_t> ownComp, stack;
     std::vector<uint8_t> compSpawns, compBoundary;
     std::vector<uint32_t> compVertex;
-    uint32_t components = 0;
-    for (uint32_t f0 = 0; f0 < nF; ++f0) {
-      if (comp[f0] != kInvalidIndex) continue;
-      comp[f0] = components;
-      stack.push_back(f0);
-      while (!stack.empty()) {
-        const uint32_t f = stack.back();
-        stack.pop_back();
-        m.forEachHalfedge(FaceId(f), [&](HalfedgeId h) {
-          const FaceId n = m.face(HalfedgeMesh::twin(h));
-          if (n.valid() && comp[n.idx] == kInvalidIndex) comp[n.idx] = components, stack.push_back(n.idx);
-        });
+    uint32_t ownComponents = 0;
+    const bool tables = cache && options.shortcuts;
+    const bool haveComp = tables && cache->faceComponent.size() == nF;
+    std::vector<uint32_t>& comp = tables ? cache->faceComponent : ownComp;
+    uint32_t& components = tables ? cache->components : ownComponents;
+    if (!haveComp) {
+      comp.assign(nF, kInvalidIndex);
+      components = 0;
+      for (uint32_t f0 = 0; f0 < nF; ++f0) {
+        if (comp[f0] != kInvalidIndex) continue;
+        comp[f0] = components;
+        stack.push_back(f0);
+        while (!stack.empty()) {
+          const uint32_t f = stack.back();
+          stack.pop_back();
+          m.forEachHalfedge(FaceId(f), [&](HalfedgeId h) {
+            const FaceId n = m.face(HalfedgeMesh::twin(h));
+            if (n.valid() && comp[n.idx] == kInvalidIndex) comp[n.idx] = components, stack.push_back(n.idx);
+          });
+        }
+        ++components;
       }
-      ++components;
     }
     compSpawns.assign(components, 0);
     compBoundary.assign(components, 0);

@@ -5,13 +5,15 @@
 // Gmcg layout time (best of 3, mcg run included, without reading the file or building the
 // halfedge mesh), faces per second, and whether validate() passes. gmcg_tr / mcg_tr: the patch
 // counts of the traced graphs before track removal (layout/track_removal.h).
-// Usage: bench_layout [CORPUS_DIR] [--tmax X] [--order 0|1|2] [--no-removal]
+// Then the Gmcg rounds' speed against the previous path (fastRounds) on the largest meshes.
+// Usage: bench_layout [CORPUS_DIR] [--tmax X] [--order 0|1|2] [--no-removal] [--speed-only]
 //        (default ../shared/corpus, T_max 20, track order 0 = arc index)
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <ctime>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -48,6 +50,7 @@ int main(int argc, char** argv) {
   using Clock = std::chrono::steady_clock;
   fs::path dir = fs::path(RA_SHARED_DIR) / "corpus";
   LayoutOptions options;
+  bool speedOnly = false;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--tmax") && i + 1 < argc)
       options.fencedRegions.tmax = std::atof(argv[++i]);
@@ -55,6 +58,8 @@ int main(int argc, char** argv) {
       options.trackOrder = static_cast<layout::TrackOrder>(std::atoi(argv[++i]));
     else if (!std::strcmp(argv[i], "--no-removal"))
       options.removeTracks = false;
+    else if (!std::strcmp(argv[i], "--speed-only"))
+      speedOnly = true;
     else
       dir = argv[i];
   }
@@ -64,6 +69,7 @@ int main(int argc, char** argv) {
     if (ext == ".obj" || ext == ".ply" || ext == ".gltf" || ext == ".glb") files.push_back(entry.path());
   }
   std::sort(files.begin(), files.end());
+  if (speedOnly) files.clear();
   std::printf("%-36s %7s %7s %7s %7s %7s %6s %15s %6s %8s %8s %9s  %s\n", "mesh", "faces", "gmcg",
               "mcg", "gmcg_tr", "mcg_tr", "singul", "regions r/i/d", "reduct", "seconds", "faces/s",
               "valid", "fallbacks");
@@ -93,6 +99,35 @@ int main(int argc, char** argv) {
       ++failures;
       std::printf("%-36s error: %s\n", file.filename().string().c_str(), e.what());
     }
+    std::fflush(stdout);
+  }
+  // Speed of the Gmcg rounds (LayoutOptions::fastRounds) against the previous path, in this
+  // process, alternating, best of 3 (wall and CPU seconds: the machine is shared); the two
+  // layouts must be the same graph.
+  std::printf("\n%-28s %9s %9s %9s %9s %7s %7s  %s\n", "fast rounds vs previous", "prev wall",
+              "fast wall", "prev cpu", "fast cpu", "wall x", "cpu x", "same graph");
+  for (const char* name : {"fg_cg57_hd_86k.ply", "vox_armadillo_225k.ply", "t2q_bunny_hr_33k.obj"}) {
+    const fs::path file = dir / name;
+    if (!fs::exists(file)) continue;
+    const HalfedgeMesh mesh = HalfedgeMesh::build(readMesh(file.string()));
+    double wall[2] = {1e300, 1e300}, cpu[2] = {1e300, 1e300};
+    LayoutResult result[2];
+    for (int i = 0; i < 3; ++i)
+      for (int fast = 0; fast < 2; ++fast) {
+        LayoutOptions o = options;
+        o.fastRounds = fast != 0;
+        const auto t0 = Clock::now();
+        const std::clock_t c0 = std::clock();
+        result[fast] = computeLayout(mesh, o);
+        cpu[fast] = std::min(cpu[fast], double(std::clock() - c0) / CLOCKS_PER_SEC);
+        wall[fast] = std::min(wall[fast], std::chrono::duration<double>(Clock::now() - t0).count());
+      }
+    const bool same = result[0].patches.edgeInGraph == result[1].patches.edgeInGraph &&
+                      result[0].patchCount() == result[1].patchCount();
+    failures += !same;
+    std::printf("%-28s %9.3f %9.3f %9.3f %9.3f %7.2f %7.2f  %s (%u patches)\n", name, wall[0], wall[1],
+                cpu[0], cpu[1], wall[0] / wall[1], cpu[0] / cpu[1], same ? "yes" : "NO",
+                result[1].patchCount());
     std::fflush(stdout);
   }
   return failures ? 1 : 0;

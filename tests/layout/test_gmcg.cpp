@@ -3,12 +3,14 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <filesystem>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
 
 #include "../mesh_builders.h"
 #include "rectatlas/core/halfedge_mesh.h"
+#include "rectatlas/core/io.h"
 #include "rectatlas/core/layout.h"
 
 namespace rectatlas::core {
@@ -246,6 +248,26 @@ TEST(LayoutGmcg, OrderingViolationIsRejected) {
   // Two motorcycles leaving through the same orientation.
   const int32_t sameO[3] = {o[0], o[0] + 3, o[2]};
   EXPECT_FALSE(layout::spawnOrderConsistent(3, sameO, pos.data(), 3));
+}
+
+// LayoutOptions::fastRounds changes the work, not the layout: on corpus meshes whose fallbacks
+// dissolve unspawnable regions (the hopeless-region shortcut of spawning.h is taken), the graph
+// is the same edge for edge as on the previous path.
+TEST(LayoutGmcg, FastRoundsGiveTheSameLayout) {
+  for (const char* name : {"qf_armadillo_10k.obj", "fg_testpilot.obj"}) {
+    const std::filesystem::path path = std::filesystem::path(RA_SHARED_DIR) / "corpus" / name;
+    if (!std::filesystem::exists(path)) GTEST_SKIP() << "no corpus mesh " << path;
+    const HalfedgeMesh mesh = HalfedgeMesh::build(readMesh(path.string()));
+    LayoutOptions slow;
+    slow.fastRounds = false;
+    const LayoutResult a = computeLayout(mesh, slow), b = computeLayout(mesh);
+    EXPECT_GT(b.fallbacks.dissolveSpawn, 0u) << name;
+    EXPECT_EQ(a.fallbacks.dissolveSpawn, b.fallbacks.dissolveSpawn) << name;
+    EXPECT_EQ(a.fallbacks.gmcgRounds, b.fallbacks.gmcgRounds) << name;
+    EXPECT_EQ(a.patchCount(), b.patchCount()) << name;
+    EXPECT_EQ(a.patches.edgeInGraph, b.patches.edgeInGraph) << name;
+    EXPECT_EQ(b.validate(), "") << name;
+  }
 }
 
 TEST(LayoutGmcg, ReportHasBothPatchCounts) {

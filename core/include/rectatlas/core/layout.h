@@ -73,6 +73,10 @@ struct LayoutOptions {
   uint32_t maxGmcgRounds = 24;                 // Gmcg traces before the Mcg layout is used
   // Remove redundant tracks from the final graph, both modes (layout/track_removal.h).
   bool removeTracks = true;
+  // Gmcg rounds with less work, same layout (spawning.h shortcuts: mesh tables kept across
+  // rounds, hopeless regions found without a search; region_routes.h direction table). false:
+  // the previous path, kept as the benchmark's in-process baseline.
+  bool fastRounds = true;
   layout::TrackOrder trackOrder = layout::TrackOrder::ArcIndex;
 };
 

@@ -29,8 +29,10 @@ class RegionRouter {
  public:
   static constexpr double kStep = 0.01;
 
+  // directionTable: the unit direction of every edge computed once (the same values as computed
+  // per step, faster; 24 bytes per edge).
   RegionRouter(const LayoutMesh& layoutMesh, const FencedRegions& regions, double ccPenalty,
-               double turnPenalty);
+               double turnPenalty, bool directionTable = false);
 
   // Runs Dijkstra in region q from halfedge first (tail on q's fence, or an inside start vertex).
   // onEnd(h) is called for each path end h (head(h) on q's fence, or visited[head(h)] valid),
@@ -48,6 +50,8 @@ class RegionRouter {
   const HalfedgeMesh& m_;
   const FencedRegions& F_;
   double ccPenalty_, turnPenalty_;
+  Vec3d direction(HalfedgeId h) const;
+  std::vector<Vec3d> edgeDirection_;  // per edge, along its halfedge 0; empty: computed per step
   std::vector<double> dist_;
   std::vector<uint32_t> parent_, seen_, settled_, vertexMark_;
   uint32_t stamp_ = 0, vertexStamp_ = 0;

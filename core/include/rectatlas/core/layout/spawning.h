@@ -39,6 +39,10 @@ struct SpawningOptions {
   bool artificialSingularities = true;  // one per closed component that spawns nothing
   double ccPenalty = 100;               // path cost of one CC edge (METHOD-NOTES: 100)
   double turnPenalty = 4;               // path cost of a turn at a regular vertex (region_routes.h)
+  // Same plan, less work: mesh tables kept in the StartCache across calls, and a region whose
+  // fence lacks a straight vertex of some orientation class is unspawnable at once (every choice
+  // needs one exit per class). false: the search of every candidate, as before.
+  bool shortcuts = true;
 };
 
 struct Spawn {
@@ -86,6 +90,9 @@ bool spawnOrderConsistent(int32_t valence, const int32_t* orientations, const ui
 
 // The stars found so far, per region id (regions only ever get appended or dissolved, so ids
 // stay valid across the retraces of layout.h): a fallback round does not search them again.
+// It also keeps what depends on the mesh alone (layout.h's incremental rounds): the straight
+// line partner of every halfedge leaving a singular vertex, computed on first use, and the
+// connected components of the faces.
 struct StartCache {
   struct Entry {
     uint32_t vertex = kInvalidIndex;  // invalid: no consistent start
@@ -94,6 +101,10 @@ struct StartCache {
   };
   std::vector<uint8_t> state;  // per region: 1 when searched
   std::vector<Entry> entries;
+  std::vector<uint32_t> linePartner;    // per halfedge; kUnknownPartner until computed
+  std::vector<uint32_t> faceComponent;  // per face, empty until computed
+  uint32_t components = 0;
+  static constexpr uint32_t kUnknownPartner = kInvalidIndex - 1;
 };
 
 // Plans every motorcycle: degenerate regions, stars of irregular regions, artificial
