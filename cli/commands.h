@@ -26,5 +26,6 @@ Command addExportCommand(CLI::App& app);
 Command addRenderCommand(CLI::App& app);
 Command addAtlasCommand(CLI::App& app);
 Command addVerifyCommand(CLI::App& app);
+Command addBakeAllCommand(CLI::App& app);
 
 }  // namespace rectatlas::cli

@@ -26,6 +26,7 @@ int main(int argc, char** argv) {
       cli::addExportCommand(app),
       cli::addRenderCommand(app),
       cli::addVerifyCommand(app),
+      cli::addBakeAllCommand(app),
   };
 
   std::string helpTopic;

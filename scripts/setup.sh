@@ -17,6 +17,7 @@ packages=(
   # render/ and shaders/: headless Vulkan on Mesa lavapipe, GLSL -> SPIR-V, images
   libvulkan-dev mesa-vulkan-drivers glslang-tools vulkan-validationlayers vulkan-tools libglm-dev libopenimageio-dev
   libembree-dev libtbb-dev            # bake/: Embree 3 rays, oneTBB texel tiles (GLM and OpenImageIO above)
+  chromium                            # tests/export: the bake-all report page loads in a real browser
 )
 
 root=$(cd "$(dirname "$0")/.." && pwd)
