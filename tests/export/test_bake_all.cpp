@@ -12,33 +12,17 @@
 #include <string>
 #include <vector>
 
+#include "../command_run.h"
+
 namespace {
 
 namespace fs = std::filesystem;
 
-struct CommandRun {
-  int exitCode = -1;
-  std::string out;
-};
-
-CommandRun run(const std::string& command) {
-  CommandRun r;
-  FILE* pipe = popen((command + " 2>&1").c_str(), "r");
-  char buf[4096];
-  size_t n;
-  while (pipe && (n = fread(buf, 1, sizeof buf, pipe)) > 0) r.out.append(buf, n);
-  const int rc = pipe ? pclose(pipe) : -1;
-  r.exitCode = WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-  return r;
-}
+using rectatlas::test::CommandRun;
+using rectatlas::test::run;
 
 std::string cli() { return std::string(RA_CLI); }
-std::string shellQuoted(const fs::path& p) {
-  std::string q(1, '\'');  // built in steps: g++ 12 warns (-Wrestrict) on "'" + std::string
-  q += p.string();
-  q += '\'';
-  return q;
-}
+using rectatlas::test::shellQuoted;
 
 nlohmann::json readJson(const fs::path& path) {
   std::ifstream in(path);

@@ -10,25 +10,14 @@
 
 #include "rectatlas/core/io.h"
 
+#include "../command_run.h"
+
 namespace {
 
 namespace fs = std::filesystem;
 
-struct CommandRun {
-  int exitCode = -1;
-  std::string out;
-};
-
-CommandRun run(const std::string& command) {
-  CommandRun r;
-  FILE* pipe = popen((command + " 2>&1").c_str(), "r");
-  char buf[4096];
-  size_t n;
-  while (pipe && (n = fread(buf, 1, sizeof buf, pipe)) > 0) r.out.append(buf, n);
-  const int rc = pipe ? pclose(pipe) : -1;
-  r.exitCode = WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-  return r;
-}
+using rectatlas::test::CommandRun;
+using rectatlas::test::run;
 
 std::string node(const char* script, const fs::path& file) {
   return "node '" + std::string(RA_SOURCE_DIR) + "/tests/js/" + script + "' '" + file.string() + "'";
