@@ -205,7 +205,7 @@ nlohmann::json runModel(const BakeAllOptions& o, const ModelJob& job) {
       }
     }
     if (exitCode != 1) {
-      const int layoutCode = stage("render_layout", {"render", (bakeDir / "mesh.obj").string(), "--pass", "patch",
+      const int layoutCode = stage("render_layout", {"render", (bakeDir / "mesh.obj").string(), "--pass", "layout",
                                                      "--size", "512x512", "-o", (job.dir / "render_layout.png").string()});
       const int aoCode = stage("render_ao", {"render", (bakeDir / "mesh.obj").string(), "--texture",
                                              (bakeDir / "ao.png").string(), "--size", "512x512", "-o",

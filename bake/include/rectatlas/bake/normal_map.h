@@ -4,6 +4,15 @@
 // in the tangent frames of tangent_frames.h (default) or in object space, encoded 0.5 n + 0.5.
 // A texel with no hit within the cage is a miss: it keeps the low normal ((0.5, 0.5, 1) in tangent
 // space) and is counted in BakeStats::misses.
+//
+// Cuts. The two sides of a cut are written in different tangent frames (a patch's u axis may run
+// along its neighbour's v; the packer turns patches), so what the copies of one 3D point share is
+// the high normal in OBJECT space: the bake makes the object-space normals seam-consistent
+// (finishTexels), then writes every texel on a triangle in its own frame. A padding copy (no
+// triangle, MIP level l >= 1) takes its source's tangent value turned from the source's frame into
+// its own (dilated from its patch) about the normal, keeping the normal component: continuous
+// across the cut where the box filter mixes inside and padding texels, and a flat map stays
+// exactly flat. The remaining texels are dilated in tangent space within their patch.
 #pragma once
 
 #include "rectatlas/bake/bake_image.h"
