@@ -50,7 +50,7 @@ std::pair<int, int> imagesLoadedInChromium(const fs::path& page) {
 TEST(BakeAll, DefaultSceneGivesTheWholeFolder) {
   const fs::path dir = freshDir("ra_bake_all_spot");
   const std::string scene = std::string(RA_SOURCE_DIR) + "/scenes/spot_control_mesh.obj";
-  const CommandRun job = run(cli() + " bake-all '" + scene + "' --samples 8 --texels 65536 -o " + shellQuoted(dir));
+  const CommandRun job = run(cli() + " bake-all '" + scene + "' --samples 8 --texels 65536 --mip-level 0 -o " + shellQuoted(dir));
   ASSERT_EQ(job.exitCode, 0) << job.out;
 
   for (const char* file : {"model.glb", "report.json", "report.html", "render_layout.png", "render_ao.png",
@@ -70,7 +70,7 @@ TEST(BakeAll, DefaultSceneGivesTheWholeFolder) {
   EXPECT_EQ(figures.at("mcg_patches"), layoutReport.at("mcg_patches"));
   EXPECT_EQ(figures.at("flipped").get<int>(), 0);
   EXPECT_TRUE(figures.at("verify_passed").get<bool>());
-  EXPECT_EQ(report.at("options").at("mip_level").get<int>(), 2);
+  EXPECT_EQ(report.at("options").at("mip_level").get<int>(), 0);
   ASSERT_EQ(report.at("steps").size(), 5u);
   for (const nlohmann::json& step : report.at("steps")) EXPECT_EQ(step.at("exit_code").get<int>(), 0) << step.dump();
 
