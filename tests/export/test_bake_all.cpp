@@ -50,7 +50,7 @@ std::pair<int, int> imagesLoadedInChromium(const fs::path& page) {
 TEST(BakeAll, DefaultSceneGivesTheWholeFolder) {
   const fs::path dir = freshDir("ra_bake_all_spot");
   const std::string scene = std::string(RA_SOURCE_DIR) + "/scenes/spot_control_mesh.obj";
-  const CommandRun job = run(cli() + " bake-all '" + scene + "' --samples 8 --texels 65536 --mip-level 0 -o " + shellQuoted(dir));
+  const CommandRun job = run(cli() + " bake-all '" + scene + "' --samples 8 --texels 65536 -o " + shellQuoted(dir));
   ASSERT_EQ(job.exitCode, 0) << job.out;
 
   for (const char* file : {"model.glb", "report.json", "report.html", "render_layout.png", "render_ao.png",
