@@ -46,6 +46,28 @@ bool solveInterior(const std::vector<std::array<uint32_t, 3>>& tris, uint32_t fi
   for (uint32_t i = 0; i < vertexCount; ++i)
     if (!fixed[i]) unknown[i] = unknowns++;
   if (unknowns == 0) return true;
+  // Floater: the angle at i in a triangle contributes tan(angle / 2) / |x_i - x_j| to both edges
+  // of i in it. A row (an unknown vertex) with one degenerate triangle or zero-length edge in its
+  // star (unwelded input: a vertex coincident with a neighbour, e.g. fg_a4f_tanker) takes uniform
+  // weights over its whole row: a tiny or infinite weight on one edge next to O(1 / length) on
+  // the others leaves the system numerically singular and its solution flipped, while any
+  // positive weights per row keep the Tutte-Floater embedding.
+  std::vector<std::array<double, 2>> weight(size_t(triCount) * 3, {1.0, 1.0});
+  std::vector<uint8_t> uniformRow(unknowns, meanValue ? 0 : 1);
+  if (meanValue)
+    for (uint32_t t = firstTri; t < firstTri + triCount; ++t)
+      for (int c = 0; c < 3; ++c) {
+        const uint32_t i = tris[t][c] - firstVertex;
+        if (fixed[i]) continue;
+        const Vec3d& pi = pos[i];
+        const uint32_t j1 = tris[t][(c + 1) % 3] - firstVertex, j2 = tris[t][(c + 2) % 3] - firstVertex;
+        const double angle = angleAt(pi, pos[j1], pos[j2]);
+        const double half = std::tan(0.5 * angle);
+        auto& w = weight[size_t(t - firstTri) * 3 + c];
+        w = {half / norm(pos[j1] - pi), half / norm(pos[j2] - pi)};
+        for (double x : w)
+          if (!(x > 0) || !std::isfinite(x)) uniformRow[unknown[i]] = 1;
+      }
   std::vector<Eigen::Triplet<double>> entries;
   entries.reserve(size_t(triCount) * 9);
   Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(unknowns, 2);
@@ -56,17 +78,7 @@ bool solveInterior(const std::vector<std::array<uint32_t, 3>>& tris, uint32_t fi
       const int32_t row = unknown[i];
       for (int d = 1; d <= 2; ++d) {
         const uint32_t j = tris[t][(c + d) % 3] - firstVertex;
-        double w = 1;
-        if (meanValue) {
-          // Floater: the angle at i in this triangle contributes tan(angle / 2) / |x_i - x_j|
-          // to both edges of i in it.
-          const Vec3d& pi = pos[i];
-          const double angle =
-              angleAt(pi, pos[tris[t][(c + 1) % 3] - firstVertex], pos[tris[t][(c + 2) % 3] - firstVertex]);
-          const double len = norm(pos[j] - pi);
-          w = std::isfinite(angle) && len > 0 ? std::tan(0.5 * angle) / len : 0;
-          if (!(w > 0) || !std::isfinite(w)) w = 1e-12;  // degenerate: a tiny positive weight
-        }
+        const double w = uniformRow[row] ? 1.0 : weight[size_t(t - firstTri) * 3 + c][d - 1];
         entries.emplace_back(row, row, w);
         if (fixed[j]) {
           rhs(row, 0) += w * uv[firstVertex + j].x;
@@ -98,6 +110,30 @@ bool solveInterior(const std::vector<std::array<uint32_t, 3>>& tris, uint32_t fi
 Vec2d onInscribedCircle(double f, double k) {
   const double a = 2 * 3.14159265358979323846 * f - 0.5 * 3.14159265358979323846;
   return {0.5 * k * (1 + std::cos(a)), 0.5 * k * (1 + std::sin(a))};
+}
+
+// Where each of the edges of lengths `len` starts along their chain, as a fraction of the chain:
+// by 3D length, but every edge gets at least kMinEdgeShare of the mean edge length (uniform when
+// the chain has zero length). Unwelded input (coincident vertices, e.g. fg_testpilot) has
+// zero-length boundary edges: spread by pure length, two boundary vertices would get one UV and
+// the triangles between them zero area (Tutte-Floater needs the boundary mapped one-to-one onto
+// the convex polygon).
+constexpr double kMinEdgeShare = 1e-2;
+std::vector<double> startFractions(const std::vector<double>& len) {
+  const size_t count = len.size();
+  double total = 0;
+  for (double l : len) total += l;
+  const double floor = kMinEdgeShare * total / double(count ? count : 1);
+  std::vector<double> w(count);
+  double sum = 0;
+  for (size_t j = 0; j < count; ++j) sum += w[j] = std::max(len[j], floor);
+  std::vector<double> start(count);
+  double along = 0;
+  for (size_t j = 0; j < count; ++j) {
+    start[j] = sum > 0 ? along / sum : double(j) / double(count);
+    along += w[j];
+  }
+  return start;
 }
 
 }  // namespace
@@ -199,19 +235,18 @@ RectangleMaps mapPatches(const LayoutResult& layout, const sizing::SizingResult&
         double offset = 0;
         for (uint32_t i = side.firstArc; i < side.firstArc + side.arcCount; ++i) {
           const uint32_t count = L.arcs[L.sideArcs[i] / 2].count;
-          double total = 0;
+          std::vector<double> len(count);
           for (uint32_t j = 0; j < count; ++j) {
             const HalfedgeId h(L.loopHalfedges[k + j]);
-            total += norm(mesh.position(mesh.head(h)) - mesh.position(mesh.tail(h)));
+            len[j] = norm(mesh.position(mesh.head(h)) - mesh.position(mesh.tail(h)));
           }
-          double along = 0;
+          const std::vector<double> start = startFractions(len);
           for (uint32_t j = 0; j < count; ++j, ++k) {
             const HalfedgeId h(L.loopHalfedges[k]);
-            const double q = offset + sizes.length[i] * (total > 0 ? along / total : double(j) / count);
+            const double q = offset + sizes.length[i] * start[j];
             const uint32_t v = localOfTail(h.idx);
             R.uv[P.firstVertex + v] = {cornerUv[s].x + dir[s].x * q, cornerUv[s].y + dir[s].y * q};
             fixed[v] = 1;
-            along += norm(mesh.position(mesh.head(h)) - mesh.position(mesh.tail(h)));
           }
           offset += sizes.length[i];
         }
@@ -231,14 +266,17 @@ RectangleMaps mapPatches(const LayoutResult& layout, const sizing::SizingResult&
         P.kind = PatchMapKind::BoundingSquare;
         ++R.boundingSquare;
         const layout::PatchLoop& loop = L.loops[patch.firstLoop];
-        double along = 0;
-        for (uint32_t k = loop.first; k < loop.first + loop.count; ++k) {
-          const HalfedgeId h(L.loopHalfedges[k]);
-          const double f = perimeter > 0 ? along / perimeter : double(k - loop.first) / loop.count;
+        std::vector<double> len(loop.count);
+        for (uint32_t j = 0; j < loop.count; ++j) {
+          const HalfedgeId h(L.loopHalfedges[loop.first + j]);
+          len[j] = norm(mesh.position(mesh.head(h)) - mesh.position(mesh.tail(h)));
+        }
+        const std::vector<double> start = startFractions(len);
+        for (uint32_t j = 0; j < loop.count; ++j) {
+          const HalfedgeId h(L.loopHalfedges[loop.first + j]);
           const uint32_t v = localOfTail(h.idx);
-          R.uv[P.firstVertex + v] = onInscribedCircle(f, side);
+          R.uv[P.firstVertex + v] = onInscribedCircle(start[j], side);
           fixed[v] = 1;
-          along += norm(mesh.position(mesh.head(h)) - mesh.position(mesh.tail(h)));
         }
       } else {
         P.kind = PatchMapKind::NonEmbeddable;

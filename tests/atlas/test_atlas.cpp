@@ -317,6 +317,40 @@ TEST(RectangleMap, MustFailOnAFlippedTriangle) {
   EXPECT_NE(A.validate(), "");
 }
 
+// Unwelded input (issue 4: fg_testpilot, fg_a4f_tanker): a 4 x 3 grid whose columns 2 and 3
+// coincide, so the middle column of quads has zero 3D width: zero-length edges on the bottom and
+// top sides and between interior vertices. Spread by pure 3D length, the coincident side
+// vertices got one UV (zero-area triangles, counted as flipped); every boundary edge now gets a
+// positive interval and a row with a degenerate star uniform weights, so the map stays an
+// embedding.
+TEST(RectangleMap, CoincidentVerticesOfUnweldedInputDoNotFlip) {
+  PolygonSoup soup = test::grid(4, 3);
+  for (Vec3d& p : soup.positions)
+    if (p.x >= 3) p.x -= 1;  // x = 0, 1, 2, 2, 3
+  const auto b = layoutOf(soup);
+  ASSERT_EQ(b->layout.patchCount(), 1u);
+  const AtlasResult A = computeAtlas(b->layout, perUnit(2));
+  const param::PatchMap& P = A.maps.patches[0];
+  ASSERT_EQ(P.kind, param::PatchMapKind::Rectangle);
+  EXPECT_EQ(P.triangleCount, 24u);
+  EXPECT_EQ(P.flipped, 0u);
+  EXPECT_EQ(A.maps.flipped, 0u);
+  EXPECT_EQ(param::validate(b->layout, A.sizes, A.maps), "");
+  EXPECT_EQ(A.validate(), "");
+  // No two of the 20 vertices share a UV, and every triangle has positive area.
+  for (uint32_t i = 0; i < P.vertexCount; ++i)
+    for (uint32_t j = i + 1; j < P.vertexCount; ++j)
+      EXPECT_GT(std::hypot(A.maps.uv[P.firstVertex + i].x - A.maps.uv[P.firstVertex + j].x,
+                           A.maps.uv[P.firstVertex + i].y - A.maps.uv[P.firstVertex + j].y),
+                1e-6)
+          << "local vertices " << i << " and " << j;
+  for (uint32_t t = P.firstTriangle; t < P.firstTriangle + P.triangleCount; ++t) {
+    const auto& tri = A.maps.triangles[t];
+    const Vec2d a = A.maps.uv[tri[0]], b1 = A.maps.uv[tri[1]], c1 = A.maps.uv[tri[2]];
+    EXPECT_GT((b1.x - a.x) * (c1.y - a.y) - (b1.y - a.y) * (c1.x - a.x), 1e-9) << "triangle " << t;
+  }
+}
+
 // validate() and no flip on small corpus meshes.
 class AtlasCorpus : public ::testing::TestWithParam<const char*> {};
 

@@ -12,12 +12,15 @@
 // Boundary. Corner k of the patch goes to (0,0), (m,0), (m,n), (0,n) for k = 0..3 (sides run
 // counter-clockwise, patch on their left). Along a side, each half-arc owns an interval of its
 // integer length (SizingResult::length, in side order) and its vertices are spread inside it by
-// 3D arc length (uniformly when the arc has zero length).
+// 3D arc length, every edge getting at least 1% of the arc's mean edge length (uniformly when the
+// arc has zero length): unwelded input has zero-length edges, and two side vertices on one UV
+// would make zero-area triangles.
 //
 // Interior. A harmonic map with Floater's mean-value weights (positive, so by Tutte-Floater the
 // map of a disk onto a convex polygon is an embedding: no flip, up to zero-area triangles where
 // an edge joins two vertices of one side). One sparse LU solve per patch (Eigen SparseLU: the
-// weights are not symmetric). Where a 3D triangle is degenerate the uniform weight is used.
+// weights are not symmetric). A vertex with a degenerate 3D triangle or a zero-length edge in its
+// star (unwelded input) takes uniform weights over all its edges (still positive: an embedding).
 //
 // Local vertices. A layout vertex is split along the graph edges inside a patch (a patch may meet
 // itself across an arc), so local vertices are the classes of face corners connected around their
@@ -25,7 +28,8 @@
 //
 // Patches that are not rectangles (open patches with more or fewer than four corners, concave
 // turns) but are disks with one loop are mapped by the same method into a bounding square of side
-// k = max(1, round(perimeter texels / 4)), boundary vertices spread by 3D length along the circle
+// k = max(1, round(perimeter texels / 4)), boundary vertices spread by 3D length (with the same
+// 1% floor per edge) along the circle
 // inscribed in it (strictly convex: still an embedding, and no triangle of three boundary vertices
 // is degenerate, as on a square's side). Patches with several loops or handles are not embeddable
 // in a disk: their vertices all go to the square's centre and they are counted (`nonEmbeddable`,
