@@ -6,7 +6,10 @@
 // texel at every MIP level 0..l, plus one whole-object view at free MIP level, comparing the
 // textured lookup with the analytic reference in a 2-pixel band around cuts and inside patches.
 //
-// Invisible means band p99 <= interior p99 + 1/255 (render/seam_errors.h). Cuts come from the atlas
+// Invisible means band p99 <= interior p99 + 1/255 (render/seam_errors.h); a frame with fewer than
+// 256 interior pixels of its own is judged against the median interior p99 of the frames at the
+// same magnification and level (reported as pooled_reference_frames; ungated_frames when none).
+// Cuts come from the atlas
 // description (--atlas, bake/atlas_json.h; its mesh entry is ignored: MESH is the mesh verified,
 // and UVs that leave their patch rectangle are a failure, exit 2, not bad input); without it the whole image is one patch,
 // seams are the mesh's UV discontinuities, and a seam counts as invisible x1 only when its two sides
@@ -421,6 +424,7 @@ nlohmann::json statsJson(const render::ErrorStats& s) {
 // Per-kind running maxima of the frame figures.
 struct KindSummary {
   size_t cameras = 0, frames = 0, framesWithBand = 0, failedFrames = 0;
+  size_t pooledFrames = 0, ungatedFrames = 0;  // frames without an interior of their own (below)
   bool gated = false;
   double bandP99 = 0, bandMax = 0, interiorP99 = 0, interiorMax = 0, jumpP99 = 0, jumpMax = 0;
   double interiorDiffP99 = 0, interiorDiffMax = 0, seconds = 0;
@@ -597,6 +601,21 @@ int runVerify(const VerifyOptions& o) {
   }
   std::array<KindSummary, 5> kinds;
   nlohmann::json cameras = nlohmann::json::array();
+  // A frame whose view is nearly all band (narrow patches around a T-node, high magnification)
+  // has no interior of its own to compare with: it is judged against the median interior p99 of
+  // the frames at the same magnification and MIP level that have one (the interior error of the
+  // bake does not depend on where the camera looks), once every camera has rendered; with no such
+  // frame it is reported as ungated.
+  constexpr size_t kMinInteriorPixels = 256;
+  struct Deferred {
+    size_t camera = 0, frame = 0, kind = 0;
+    uint32_t ppt = 0, level = 0;
+    double bandP99 = 0;
+    bool gated = false;
+    std::string name;
+  };
+  std::vector<Deferred> deferred;
+  std::map<std::pair<uint32_t, uint32_t>, std::vector<double>> interiorByView;
   double renderSeconds = 0;
   int exitCode = kExitOk;
   try {
@@ -664,7 +683,11 @@ int runVerify(const VerifyOptions& o) {
           const std::string name = p.name + "_ppt" + std::to_string(ppt) + "_L" + std::to_string(level);
           const FrameFigures f = renderOne(name, params, p.charts, interiorFrom);
           summary.add(f);
-          const bool failed = p.gated && f.band.count > 0 && !f.invisible;
+          const bool ownReference = f.interior.count >= kMinInteriorPixels;
+          if (ownReference) interiorByView[{ppt, level}].push_back(f.interior.p99);
+          else if (f.band.count > 0)
+            deferred.push_back({cameras.size(), frames.size(), size_t(p.kind), ppt, level, f.band.p99, p.gated, name});
+          const bool failed = ownReference && p.gated && f.band.count > 0 && !f.invisible;
           if (failed) {
             ++summary.failedFrames;
             cameraPassed = false;
@@ -691,6 +714,33 @@ int runVerify(const VerifyOptions& o) {
       if (o.verbose)
         std::fprintf(stderr, "verify: camera %s (%s) %.3f s%s\n", p.name.c_str(), kKindNames[size_t(p.kind)],
                      cameraSeconds, cameraPassed ? "" : " FAILED");
+    }
+    for (const Deferred& d : deferred) {
+      KindSummary& summary = kinds[d.kind];
+      nlohmann::json& frame = cameras[d.camera]["frames"][d.frame];
+      std::vector<double> pool = interiorByView[{d.ppt, d.level}];
+      if (pool.empty()) {
+        ++summary.ungatedFrames;
+        frame["reference"] = "none";
+        continue;
+      }
+      std::sort(pool.begin(), pool.end());
+      const double reference = pool[pool.size() / 2];
+      const bool invisible = d.bandP99 <= reference + render::kInvisibleTolerance;
+      ++summary.pooledFrames;
+      frame["reference"] = "pooled";
+      frame["reference_interior_p99"] = reference;
+      frame["invisible"] = invisible;
+      if (d.gated && !invisible) {
+        ++summary.failedFrames;
+        cameras[d.camera]["passed"] = false;
+        if (passed) {
+          std::ostringstream s;
+          s << d.name << ": band p99 " << d.bandP99 << " > pooled interior p99 " << reference << " + 1/255";
+          firstFailure = s.str();
+        }
+        passed = false;
+      }
     }
     {  // The whole object at free MIP level (reported, not gated).
       glm::vec3 lo(std::numeric_limits<float>::max()), hi(-std::numeric_limits<float>::max());
@@ -740,6 +790,7 @@ int runVerify(const VerifyOptions& o) {
     const KindSummary& s = kinds[k];
     nlohmann::json j = {{"cameras", s.cameras}, {"frames", s.frames}, {"frames_with_band", s.framesWithBand},
                         {"gated", s.gated}, {"failed_frames", s.failedFrames},
+                        {"pooled_reference_frames", s.pooledFrames}, {"ungated_frames", s.ungatedFrames},
                         {"band_p99", s.bandP99}, {"band_max", s.bandMax},
                         {"interior_p99", s.interiorP99}, {"interior_max", s.interiorMax},
                         {"jump_p99", s.jumpP99}, {"jump_max", s.jumpMax},
