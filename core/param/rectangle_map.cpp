@@ -52,8 +52,21 @@ bool solveInterior(const std::vector<std::array<uint32_t, 3>>& tris, uint32_t fi
   // weights over its whole row: a tiny or infinite weight on one edge next to O(1 / length) on
   // the others leaves the system numerically singular and its solution flipped, while any
   // positive weights per row keep the Tutte-Floater embedding.
+  // "Zero" is relative: an edge shorter than kDegenerateEdge times the longest one of its star
+  // (coincident up to rounding) would get a weight of ~1e16 that glues its ends to one UV.
+  constexpr double kDegenerateEdge = 1e-8;
   std::vector<std::array<double, 2>> weight(size_t(triCount) * 3, {1.0, 1.0});
   std::vector<uint8_t> uniformRow(unknowns, meanValue ? 0 : 1);
+  std::vector<double> longest(meanValue ? unknowns : 0, 0.0);
+  if (meanValue)
+    for (uint32_t t = firstTri; t < firstTri + triCount; ++t)
+      for (int c = 0; c < 3; ++c) {
+        const uint32_t i = tris[t][c] - firstVertex;
+        if (fixed[i]) continue;
+        for (int d = 1; d <= 2; ++d)
+          longest[unknown[i]] = std::max(longest[unknown[i]],
+                                         norm(pos[tris[t][(c + d) % 3] - firstVertex] - pos[i]));
+      }
   if (meanValue)
     for (uint32_t t = firstTri; t < firstTri + triCount; ++t)
       for (int c = 0; c < 3; ++c) {
@@ -63,8 +76,17 @@ bool solveInterior(const std::vector<std::array<uint32_t, 3>>& tris, uint32_t fi
         const uint32_t j1 = tris[t][(c + 1) % 3] - firstVertex, j2 = tris[t][(c + 2) % 3] - firstVertex;
         const double angle = angleAt(pi, pos[j1], pos[j2]);
         const double half = std::tan(0.5 * angle);
+        const double l1 = norm(pos[j1] - pi), l2 = norm(pos[j2] - pi);
         auto& w = weight[size_t(t - firstTri) * 3 + c];
-        w = {half / norm(pos[j1] - pi), half / norm(pos[j2] - pi)};
+        w = {half / l1, half / l2};
+        // A sliver (three nearly collinear or coincident corners, e.g. fg_a4f_tanker) gives an
+        // angle near 0 or pi: a weight near 0 or ~1e16, as bad as a zero-length edge.
+        const double l3 = norm(pos[j2] - pos[j1]);
+        const double doubleArea = norm(cross(pos[j1] - pi, pos[j2] - pi));
+        const double l = std::max({l1, l2, l3});
+        if (!(std::min(l1, l2) > kDegenerateEdge * longest[unknown[i]]) ||
+            !(doubleArea > kDegenerateEdge * l * l))
+          uniformRow[unknown[i]] = 1;
         for (double x : w)
           if (!(x > 0) || !std::isfinite(x)) uniformRow[unknown[i]] = 1;
       }

@@ -323,10 +323,14 @@ TEST(RectangleMap, MustFailOnAFlippedTriangle) {
 // vertices got one UV (zero-area triangles, counted as flipped); every boundary edge now gets a
 // positive interval and a row with a degenerate star uniform weights, so the map stays an
 // embedding.
-TEST(RectangleMap, CoincidentVerticesOfUnweldedInputDoNotFlip) {
+// Coincident up to rounding (1e-13 apart) is as bad: a mean-value weight of ~1e13 glued the two
+// interior vertices to one UV.
+class CoincidentColumns : public ::testing::TestWithParam<double> {};
+
+TEST_P(CoincidentColumns, UnweldedInputDoesNotFlip) {
   PolygonSoup soup = test::grid(4, 3);
   for (Vec3d& p : soup.positions)
-    if (p.x >= 3) p.x -= 1;  // x = 0, 1, 2, 2, 3
+    if (p.x >= 3) p.x -= 1 - GetParam();  // x = 0, 1, 2, 2 + gap, 3 + gap
   const auto b = layoutOf(soup);
   ASSERT_EQ(b->layout.patchCount(), 1u);
   const AtlasResult A = computeAtlas(b->layout, perUnit(2));
@@ -350,6 +354,8 @@ TEST(RectangleMap, CoincidentVerticesOfUnweldedInputDoNotFlip) {
     EXPECT_GT((b1.x - a.x) * (c1.y - a.y) - (b1.y - a.y) * (c1.x - a.x), 1e-9) << "triangle " << t;
   }
 }
+
+INSTANTIATE_TEST_SUITE_P(RectangleMap, CoincidentColumns, ::testing::Values(0.0, 1e-13));
 
 // validate() and no flip on small corpus meshes.
 class AtlasCorpus : public ::testing::TestWithParam<const char*> {};

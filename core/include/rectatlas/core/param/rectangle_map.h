@@ -19,8 +19,10 @@
 // Interior. A harmonic map with Floater's mean-value weights (positive, so by Tutte-Floater the
 // map of a disk onto a convex polygon is an embedding: no flip, up to zero-area triangles where
 // an edge joins two vertices of one side). One sparse LU solve per patch (Eigen SparseLU: the
-// weights are not symmetric). A vertex with a degenerate 3D triangle or a zero-length edge in its
-// star (unwelded input) takes uniform weights over all its edges (still positive: an embedding).
+// weights are not symmetric). A vertex with a degenerate 3D triangle in its star (an edge under
+// 1e-8 of the star's longest, or a sliver: twice the area under 1e-8 of its longest edge squared;
+// unwelded input) takes uniform weights over all its edges (still positive: an embedding; mean-value
+// weights near 0 or ~1e16 there glue vertices to one UV or leave the solve garbage).
 //
 // Local vertices. A layout vertex is split along the graph edges inside a patch (a patch may meet
 // itself across an arc), so local vertices are the classes of face corners connected around their
