@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -28,6 +29,12 @@ nlohmann::json readJson(const fs::path& path) {
   std::ifstream in(path);
   return nlohmann::json::parse(in);
 }
+
+// bake-all runs verify and render, whose lavapipe driver JIT-compiles pipelines with LLVM and
+// frees some small objects only at unload, after LeakSanitizer's exit scan (tests/render/
+// CMakeLists.txt). Under the sanitizer build those children would abort on that report, so leak
+// detection is off for the children of this test; ASan and UBSan stay on. No effect elsewhere.
+[[maybe_unused]] const bool kChildLeakChecksOff = [] { return setenv("ASAN_OPTIONS", "detect_leaks=0:abort_on_error=1", 1) == 0; }();
 
 fs::path freshDir(const std::string& name) {
   const fs::path dir = fs::temp_directory_path() / name;
