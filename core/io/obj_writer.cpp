@@ -5,6 +5,7 @@
 #include <charconv>
 #include <cstdio>
 #include <cstring>
+#include <initializer_list>
 #include <memory>
 #include <string>
 
@@ -36,6 +37,15 @@ class TextBuffer {
                                       std::chars_format::general, precision_)
                       : std::to_chars(digits, digits + sizeof digits, value);
     text_.append(digits, result.ptr);
+  }
+  // One element line: the tag ("v", "vt", "vn") and its coordinates.
+  void element(std::string_view tag, std::initializer_list<double> values) {
+    text_.append(tag);
+    for (double value : values) {
+      text_.push_back(' ');
+      number(value);
+    }
+    text_.push_back('\n');
   }
   // 1-based OBJ index of a 0-based index.
   void index(uint32_t zeroBased) {
@@ -96,33 +106,11 @@ void writeObj(const PolygonSoup& mesh, const std::string& path, const ObjWriteOp
   } else if (!mesh.materialLibrary.empty()) {
     out << "mtllib " << mesh.materialLibrary << '\n';
   }
-  for (const Vec3d& v : mesh.positions) {
-    out << "v ";
-    out.number(v.x);
-    out << ' ';
-    out.number(v.y);
-    out << ' ';
-    out.number(v.z);
-    out << '\n';
-  }
+  for (const Vec3d& v : mesh.positions) out.element("v", {v.x, v.y, v.z});
   if (withTexcoords)
-    for (const Vec2d& t : mesh.texcoords) {
-      out << "vt ";
-      out.number(t.x);
-      out << ' ';
-      out.number(t.y);
-      out << '\n';
-    }
+    for (const Vec2d& t : mesh.texcoords) out.element("vt", {t.x, t.y});
   if (withNormals)
-    for (const Vec3d& n : mesh.normals) {
-      out << "vn ";
-      out.number(n.x);
-      out << ' ';
-      out.number(n.y);
-      out << ' ';
-      out.number(n.z);
-      out << '\n';
-    }
+    for (const Vec3d& n : mesh.normals) out.element("vn", {n.x, n.y, n.z});
 
   // With an MTL file every face uses its one material; otherwise the mesh's own materials are
   // kept, a usemtl line wherever the material changes.
