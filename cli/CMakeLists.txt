@@ -12,6 +12,7 @@ add_executable(rectatlas
   cmd_render.cpp
   cmd_stats.cpp
   cmd_verify.cpp
+  json_file.cpp
   report_page.cpp
   subprocess.cpp
 )

@@ -6,7 +6,6 @@
 // --png draws the atlas with each patch rectangle in its own colour (its border texels darker).
 // Exit code 2 when the layout or the atlas fails its validation.
 #include <cstdio>
-#include <fstream>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -14,6 +13,7 @@
 #include <utility>
 
 #include "cli/commands.h"
+#include "cli/json_file.h"
 #include "rectatlas/bake/atlas_image.h"
 #include "rectatlas/bake/bake_image.h"
 #include "rectatlas/bake/image_io.h"
@@ -83,12 +83,6 @@ bake::Image atlasImage(const core::AtlasResult& atlas) {
   return bake::patchImage(atlas.width(), atlas.height(), patches, atlas.levelScale());
 }
 
-void writeJson(const nlohmann::json& j, const std::string& path) {
-  std::ofstream f(path, std::ios::binary);
-  if (!f) throw core::IoError(path + ": cannot open for writing");
-  f << j.dump(1) << '\n';
-  if (!f) throw core::IoError(path + ": write failed");
-}
 
 int runAtlas(const AtlasCommandOptions& o) {
   using namespace core;
@@ -114,10 +108,7 @@ int runAtlas(const AtlasCommandOptions& o) {
   report["file"] = o.input;
   report["file_faces"] = soup.faceCount();
   if (!report["valid"].get<bool>()) {
-    if (o.report.empty())
-      std::printf("%s\n", report.dump(1).c_str());
-    else
-      writeJson(report, o.report);
+    emitReport(report, o.report);
     std::fprintf(stderr, "rectatlas: layout of %s is invalid: %s\n", o.input.c_str(),
                  report["problem"].get<std::string>().c_str());
     return kExitCheckFailed;
@@ -136,10 +127,7 @@ int runAtlas(const AtlasCommandOptions& o) {
   objOptions.precision = 0;  // shortest round-trip text: the checker sees our exact UVs
   writeObj(atlasMesh(layout, atlas), o.output, objOptions);
   if (!o.png.empty()) bake::writeImage(atlasImage(atlas), o.png, bake::PixelFormat::kUint8);
-  if (o.report.empty())
-    std::printf("%s\n", report.dump(1).c_str());
-  else
-    writeJson(report, o.report);
+  emitReport(report, o.report);
   if (!report["atlas_valid"].get<bool>()) {
     std::fprintf(stderr, "rectatlas: atlas of %s is invalid: %s\n", o.input.c_str(),
                  report["atlas_problem"].get<std::string>().c_str());

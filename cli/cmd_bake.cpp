@@ -23,7 +23,6 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -32,6 +31,7 @@
 
 #include "cli/cmd_bake.h"
 #include "cli/commands.h"
+#include "cli/json_file.h"
 #include "cli/cmd_verify.h"
 #include "rectatlas/bake/ambient_occlusion.h"
 #include "rectatlas/bake/atlas_bake.h"
@@ -313,9 +313,7 @@ int runBake(const BakeOptions& o) {
   report["seconds"] = total.seconds;
   report["misses"] = total.misses;
   report["seconds_prepare"] = prepareSeconds;
-  std::ofstream out(dir / "report.json");
-  out << report.dump(1) << "\n";
-  if (!out) throw core::IoError((dir / "report.json").string() + ": cannot write the report");
+  writeJson(report, (dir / "report.json").string());
   if (o.verbose)
     std::fprintf(stderr, "atlas %u x %u (%s, %zu patches), prepare %.3f s, bake %.3f s, %llu rays, %.3g rays/s\n",
                  atlas.width, atlas.height, source, atlas.patches.size(), prepareSeconds, total.seconds,

@@ -2,12 +2,12 @@
 // the T-layout of a mesh (paper §3) with its report. Exit code 2 when the layout fails validate().
 #include <chrono>
 #include <cstdio>
-#include <fstream>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
 
 #include "cli/commands.h"
+#include "cli/json_file.h"
 #include "rectatlas/core/errors.h"
 #include "rectatlas/core/halfedge_mesh.h"
 #include "rectatlas/core/io.h"
@@ -26,12 +26,6 @@ struct LayoutCommandOptions {
   bool verbose = false;
 };
 
-void writeJson(const nlohmann::json& j, const std::string& path) {
-  std::ofstream f(path, std::ios::binary);
-  if (!f) throw core::IoError(path + ": cannot open for writing");
-  f << j.dump(1) << '\n';
-  if (!f) throw core::IoError(path + ": write failed");
-}
 
 int runLayout(const LayoutCommandOptions& o) {
   using namespace core;
@@ -63,10 +57,7 @@ int runLayout(const LayoutCommandOptions& o) {
                  s.motorcycles, result.graph.report.motorcycles, s.patches, result.patchCount(),
                  s.total);
   }
-  if (o.report.empty())
-    std::printf("%s\n", report.dump(1).c_str());
-  else
-    writeJson(report, o.report);
+  emitReport(report, o.report);
   if (!o.output.empty()) writeJson(layoutJson(result), o.output);
   if (!report["valid"].get<bool>()) {
     std::fprintf(stderr, "rectatlas: layout of %s is invalid: %s\n", o.input.c_str(),
