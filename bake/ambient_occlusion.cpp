@@ -150,12 +150,7 @@ Image bakeAmbientOcclusion(const BakeAtlas& atlas, const TexelSamples& s, const 
     image.texel(texel)[0] = float(open) / float(options.samples);
   });
   finishTexels(atlas, s, image);
-  if (statsOut) {
-    statsOut->texels += stats.texels;
-    statsOut->rays += stats.rays;
-    statsOut->misses += stats.misses;
-    statsOut->seconds += stats.seconds;
-  }
+  if (statsOut) *statsOut += stats;
   return image;
 }
 

@@ -92,17 +92,13 @@ Image bakeNormalMap(const BakeAtlas& atlas, const TexelSamples& s, const RayScen
                        [&](uint32_t texel, detail::TileCounters& counters) {
     const glm::vec3 p = s.position[texel];
     const glm::vec3 n = s.normal[texel];
-    const RayHit forward = high.intersect(p, n, 0.0f, cage);
-    const RayHit backward = high.intersect(p, -n, 0.0f, cage);
+    const RayHit hit = high.intersectEitherWay(p, n, cage);
     counters.rays += 2;
     glm::vec3 h = n;
-    if (forward.hit && (!backward.hit || forward.t <= backward.t)) {
-      h = high.normalAt(forward);
-    } else if (backward.hit) {
-      h = high.normalAt(backward);
-    } else {
+    if (hit.hit)
+      h = high.normalAt(hit);
+    else
       ++counters.misses;
-    }
     float* px = object.texel(texel);
     for (int c = 0; c < 3; ++c) px[c] = h[c];
   });
@@ -150,12 +146,7 @@ Image bakeNormalMap(const BakeAtlas& atlas, const TexelSamples& s, const RayScen
     }
     finishTexels(atlas, written, image);
   }
-  if (statsOut) {
-    statsOut->texels += stats.texels;
-    statsOut->rays += stats.rays;
-    statsOut->misses += stats.misses;
-    statsOut->seconds += stats.seconds;
-  }
+  if (statsOut) *statsOut += stats;
   return image;
 }
 

@@ -198,6 +198,12 @@ RayHit RayScene::intersect(const glm::vec3& origin, const glm::vec3& dir, float 
   return hit;
 }
 
+RayHit RayScene::intersectEitherWay(const glm::vec3& origin, const glm::vec3& dir, float reach) const {
+  const RayHit forward = intersect(origin, dir, 0.0f, reach);
+  const RayHit backward = intersect(origin, -dir, 0.0f, reach);
+  return !forward.hit || (backward.hit && backward.t < forward.t) ? backward : forward;
+}
+
 namespace {
 
 // The point of triangle abc nearest to p, as barycentrics (Ericson, Real-Time Collision Detection,

@@ -164,11 +164,8 @@ TransferResult transferTexture(const BakeAtlas& atlas, const TexelSamples& s, co
                        [&](uint32_t texel, detail::TileCounters& counters) {
     const glm::vec3 p = s.position[texel];
     const glm::vec3 n = s.normal[texel];
-    const RayHit forward = scene.intersect(p, n, 0.0f, cage);
-    const RayHit backward = scene.intersect(p, -n, 0.0f, cage);
+    RayHit hit = scene.intersectEitherWay(p, n, cage);
     counters.rays += 2;
-    RayHit hit = forward;
-    if (!forward.hit || (backward.hit && backward.t < forward.t)) hit = backward;
     if (!hit.hit) {
       hit = scene.closestPoint(p, std::numeric_limits<float>::infinity());
       ++counters.misses;

@@ -13,6 +13,14 @@ struct BakeStats {
   uint64_t misses = 0;   // normal bake: texels whose rays hit nothing within the cage
   double seconds = 0;    // wall time of the tracing
   double raysPerSecond() const { return seconds > 0 ? double(rays) / seconds : 0.0; }
+  // Adds another bake's figures (the texels, rays, misses and seconds of both).
+  BakeStats& operator+=(const BakeStats& other) {
+    texels += other.texels;
+    rays += other.rays;
+    misses += other.misses;
+    seconds += other.seconds;
+    return *this;
+  }
 };
 
 // Called with the fraction of texels done (0..1), from one thread at a time, at most ~100 times.

@@ -52,6 +52,9 @@ class RayScene {
                       float tnear, float tfar, bool* result) const;
   // The nearest hit with tnear <= t <= tfar.
   RayHit intersect(const glm::vec3& origin, const glm::vec3& dir, float tnear, float tfar) const;
+  // The nearer of the hits along +dir and -dir within `reach` (two rays; +dir wins a tie): the
+  // surface point a cage bake reads for a texel at `origin` with normal `dir`.
+  RayHit intersectEitherWay(const glm::vec3& origin, const glm::vec3& dir, float reach) const;
 
   // The point of the mesh nearest to p within maxRadius (rtcPointQuery over the BVH, exact
   // point-triangle distance per candidate): hit = false when no triangle is that close. t is the
