@@ -116,6 +116,8 @@ void classify(const FreeList& F, int32_t x0, int32_t y0, int32_t x1, int32_t y1,
   std::fill(flag.begin() + n, flag.end(), 0);
 }
 
+}  // namespace
+
 std::vector<uint32_t> placementOrder(const std::vector<RectSize>& rects) {
   std::vector<uint32_t> order(rects.size());
   std::iota(order.begin(), order.end(), 0u);
@@ -128,8 +130,6 @@ std::vector<uint32_t> placementOrder(const std::vector<RectSize>& rects) {
   });
   return order;
 }
-
-}  // namespace
 
 PackResult packInto(const std::vector<RectSize>& rects, uint32_t width, uint32_t height,
                     const PackOptions& options) {

@@ -89,15 +89,7 @@ PackResult referencePack(const std::vector<RectSize>& rects, uint32_t W, uint32_
       return o.x >= x && o.y >= y && o.x + o.w <= x + w && o.y + o.h <= y + h;
     }
   };
-  std::vector<uint32_t> order(rects.size());
-  for (uint32_t i = 0; i < order.size(); ++i) order[i] = i;
-  std::sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) {
-    const uint32_t la = std::max(rects[a].w, rects[a].h), lb = std::max(rects[b].w, rects[b].h);
-    if (la != lb) return la > lb;
-    const uint32_t sa = std::min(rects[a].w, rects[a].h), sb = std::min(rects[b].w, rects[b].h);
-    if (sa != sb) return sa > sb;
-    return a < b;
-  });
+  const std::vector<uint32_t> order = placementOrder(rects);
   PackResult R;
   R.width = W, R.height = H;
   R.placements.resize(rects.size());

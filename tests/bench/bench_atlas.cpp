@@ -6,7 +6,6 @@
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
-#include <numeric>
 #include <string>
 #include <vector>
 
@@ -36,19 +35,6 @@ struct Free {
   }
 };
 
-std::vector<uint32_t> placementOrder(const std::vector<pack::RectSize>& rects) {
-  std::vector<uint32_t> order(rects.size());
-  std::iota(order.begin(), order.end(), 0u);
-  std::sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) {
-    const uint32_t la = std::max(rects[a].w, rects[a].h), lb = std::max(rects[b].w, rects[b].h);
-    if (la != lb) return la > lb;
-    const uint32_t sa = std::min(rects[a].w, rects[a].h), sb = std::min(rects[b].w, rects[b].h);
-    if (sa != sb) return sa > sb;
-    return a < b;
-  });
-  return order;
-}
-
 
 pack::PackResult packIntoBaseline(const std::vector<RectSize>& rects, uint32_t width, uint32_t height,
                     const pack::PackOptions& options) {
@@ -58,7 +44,7 @@ pack::PackResult packIntoBaseline(const std::vector<RectSize>& rects, uint32_t w
   for (const RectSize& r : rects) R.rectTexels += uint64_t(r.w) * r.h;
   std::vector<Free> free = {{0, 0, width, height}}, pieces;
   free.reserve(4 * rects.size() + 4);
-  for (uint32_t i : placementOrder(rects)) {
+  for (uint32_t i : pack::placementOrder(rects)) {
     if (rects[i].w < 1 || rects[i].h < 1) return R;
     // Best short side fit: the free rectangle whose smaller leftover is smallest, then larger.
     uint64_t bestShort = UINT64_MAX, bestLong = UINT64_MAX;

@@ -55,6 +55,10 @@ struct PackResult {
   }
 };
 
+// The order rectangles are placed in: longer side descending, then shorter side, then index.
+// Exposed so that reference packers (tests, benchmarks) place in the same order.
+std::vector<uint32_t> placementOrder(const std::vector<RectSize>& rects);
+
 // Packs into exactly width x height; packed = false when some rectangle does not fit.
 // \throw InvalidInput when a side exceeds 32768 (the placement key packs coordinates in 15 bits).
 PackResult packInto(const std::vector<RectSize>& rects, uint32_t width, uint32_t height,
