@@ -289,49 +289,35 @@ class GltfConverter {
     return v;
   }
 
+  // The c-th component of an element, read unaligned as a T.
+  template <class T>
+  static T load(const unsigned char* element, int c) {
+    T x;
+    std::memcpy(&x, element + sizeof(T) * size_t(c), sizeof(T));
+    return x;
+  }
+
+  // Component c of an element as a double; normalized integers map to [0, 1] or [-1, 1]
+  // (glTF 2.0 normalized accessors; signed values clamped at -1).
   static double component(const View& v, size_t element, int c) {
     const unsigned char* p = v.data + element * v.stride;
     switch (v.componentType) {
-      case TINYGLTF_COMPONENT_TYPE_BYTE: {
-        int8_t x;
-        std::memcpy(&x, p + c, 1);
-        return v.normalized ? std::max(x / 127.0, -1.0) : x;
-      }
-      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: {
-        uint8_t x;
-        std::memcpy(&x, p + c, 1);
-        return v.normalized ? x / 255.0 : x;
-      }
-      case TINYGLTF_COMPONENT_TYPE_SHORT: {
-        int16_t x;
-        std::memcpy(&x, p + 2 * c, 2);
-        return v.normalized ? std::max(x / 32767.0, -1.0) : x;
-      }
-      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
-        uint16_t x;
-        std::memcpy(&x, p + 2 * c, 2);
-        return v.normalized ? x / 65535.0 : x;
-      }
-      case TINYGLTF_COMPONENT_TYPE_INT: {
-        int32_t x;
-        std::memcpy(&x, p + 4 * c, 4);
-        return x;
-      }
-      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: {
-        uint32_t x;
-        std::memcpy(&x, p + 4 * c, 4);
-        return x;
-      }
-      case TINYGLTF_COMPONENT_TYPE_FLOAT: {
-        float x;
-        std::memcpy(&x, p + 4 * c, 4);
-        return x;
-      }
-      case TINYGLTF_COMPONENT_TYPE_DOUBLE: {
-        double x;
-        std::memcpy(&x, p + 8 * c, 8);
-        return x;
-      }
+      case TINYGLTF_COMPONENT_TYPE_BYTE:
+        return v.normalized ? std::max(load<int8_t>(p, c) / 127.0, -1.0) : load<int8_t>(p, c);
+      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
+        return v.normalized ? load<uint8_t>(p, c) / 255.0 : load<uint8_t>(p, c);
+      case TINYGLTF_COMPONENT_TYPE_SHORT:
+        return v.normalized ? std::max(load<int16_t>(p, c) / 32767.0, -1.0) : load<int16_t>(p, c);
+      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT:
+        return v.normalized ? load<uint16_t>(p, c) / 65535.0 : load<uint16_t>(p, c);
+      case TINYGLTF_COMPONENT_TYPE_INT:
+        return load<int32_t>(p, c);
+      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT:
+        return load<uint32_t>(p, c);
+      case TINYGLTF_COMPONENT_TYPE_FLOAT:
+        return load<float>(p, c);
+      case TINYGLTF_COMPONENT_TYPE_DOUBLE:
+        return load<double>(p, c);
     }
     return 0;
   }
