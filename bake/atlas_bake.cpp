@@ -65,8 +65,9 @@ class AtlasTexels {
 
 }  // namespace
 
-BakeAtlas bakeAtlasOf(const core::LayoutResult& layout, const core::AtlasResult& A,
+BakeAtlas bakeAtlasOf(const core::LayoutResult& input, const core::AtlasResult& A,
                       AtlasBakeReport* report) {
+  const core::LayoutResult& layout = A.layoutOf(input);  // the split layout (§4.5), if any
   const uint32_t mipLevel = A.mipLevel;
   RA_CHECK_LT(mipLevel, 16u);
   const core::HalfedgeMesh& mesh = layout.layoutMesh.mesh();

@@ -1,5 +1,6 @@
 // `rectatlas atlas IN -o OUT.obj [--report R.json] [--texels N | --texels-per-unit X]
-// [--atlas WxH] [--max-size N] [--mip-level l] [--layout gmcg|mcg] [--png ATLAS.png] [-v]`: the T-layout (paper §3), integer sizes (§4),
+// [--atlas WxH] [--max-size N] [--mip-level l] [--layout gmcg|mcg] [--png ATLAS.png]
+// [--seam-threshold E] [--split] [-v]`: the T-layout (paper §3), integer sizes (§4),
 // parametrization and packing (§5) of a mesh. Writes the layout mesh split into the atlas's
 // triangles (each quad by its recorded diagonal) with one texture coordinate per patch vertex,
 // v = 0 at the image's bottom row, and the JSON report (the layout keys plus the atlas's);
@@ -38,6 +39,8 @@ struct AtlasCommandOptions {
   uint32_t mipLevel = 0;
   std::string atlasSize;     // "WxH": fill exactly this level-0 atlas; empty: budget mode
   uint32_t maxSize = 0;      // largest atlas side (level 0); 0: pack::PackOptions' default
+  double seamThreshold = 50;  // §5 parametrization energy threshold (0: off)
+  bool split = false;         // patch splitting into x2 cuts (§4.5)
   bool verbose = false;
 };
 
@@ -100,6 +103,8 @@ int runAtlas(const AtlasCommandOptions& o) {
   if (!o.atlasSize.empty())
     std::tie(options.fill.width, options.fill.height) = parseAtlasSize(o.atlasSize);
   if (o.maxSize > 0) options.packing.maxSize = o.maxSize;
+  options.seams.threshold = o.seamThreshold;
+  options.split.enabled = o.split;
 
   const PolygonSoup soup = readMesh(o.input);
   const HalfedgeMesh mesh = HalfedgeMesh::build(soup);
@@ -172,6 +177,13 @@ Command addAtlasCommand(CLI::App& app) {
       ->check(CLI::IsMember({"gmcg", "mcg"}));
   cmd->add_option("--png", options->png,
                   "write the atlas image here: each patch rectangle in its own colour");
+  cmd->add_option("--seam-threshold", options->seamThreshold,
+                  "parametrization energy threshold (paper section 5, default 50): a patch whose "
+                  "energy exceeds it gets its longest side as a visible cut; 0 turns it off")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_flag("--split", options->split,
+                "patch splitting (paper section 4.5): patches whose internal paths differ too much "
+                "are split into sub-patches joined by invisible x2 cuts (report: splits, x2_cuts)");
   cmd->add_flag("-v,--verbose", options->verbose, "print the atlas summary to stderr");
   return {cmd, [options] { return runAtlas(*options); }};
 }

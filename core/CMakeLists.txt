@@ -29,6 +29,7 @@ add_library(rectatlas_core STATIC
   pack/max_rects.cpp
   param/rectangle_map.cpp
   sizing/integer_sizes.cpp
+  sizing/patch_splitting.cpp
   sizing/sizing_problem.cpp
 )
 add_library(rectatlas::core ALIAS rectatlas_core)

@@ -94,7 +94,11 @@ AtlasStatistics statistics(const LayoutResult& layout, const AtlasResult& A) {
   std::vector<uint8_t> kept(L.arcs.size(), 0);
   for (size_t i = 0; i < A.problem.arcConstraints.size(); ++i) {
     const sizing::ArcConstraint& c = A.problem.arcConstraints[i];
-    if (c.arc < kept.size() && A.sizes.drop[i] == sizing::ArcDrop::Kept) kept[c.arc] = 1;
+    if (c.arc < kept.size() && A.sizes.drop[i] == sizing::ArcDrop::Kept) {
+      kept[c.arc] = 1;
+      if (c.multiplier == 2) ++S.x2Cuts, S.x2CutLength += arcLength[c.arc];
+    }
+    S.seamArcs += A.sizes.drop[i] == sizing::ArcDrop::Seam;
   }
   for (size_t a = 0; a < L.arcs.size(); ++a) {
     const layout::Arc& arc = L.arcs[a];
@@ -150,20 +154,113 @@ struct Round {
   param::RectangleMaps maps;
   std::vector<pack::RectSize> rects;
   uint64_t rectTexels = 0;
+  uint32_t seamPatches = 0;
+  double maxPatchEnergy = 0;
 };
 
-Round solveRound(const LayoutResult& layout, const AtlasOptions& options, double texelsPerUnit,
-                 double texels) {
+// The §5 energy of every patch (SeamOptions): area-weighted mean symmetric Dirichlet energy at
+// the patch's own mean density; +infinity with a flipped or degenerate triangle; 0 for patches
+// that are not rectangles.
+std::vector<double> patchEnergies(const LayoutResult& layout, const param::RectangleMaps& maps) {
+  const HalfedgeMesh& mesh = layout.layoutMesh.mesh();
+  std::vector<double> energy(maps.patches.size(), 0.0);
+  for (size_t p = 0; p < maps.patches.size(); ++p) {
+    const param::PatchMap& P = maps.patches[p];
+    if (P.kind != param::PatchMapKind::Rectangle) continue;
+    struct Tri { double a3, f2, det; };
+    std::vector<Tri> tris;
+    double a3Total = 0, auvTotal = 0;
+    bool bad = false;
+    for (uint32_t t = P.firstTriangle; t < P.firstTriangle + P.triangleCount; ++t) {
+      const auto& tri = maps.triangles[t];
+      const Vec3d p0 = mesh.position(VertexId(maps.vertexOf[tri[0]]));
+      const Vec3d e1 = mesh.position(VertexId(maps.vertexOf[tri[1]])) - p0;
+      const Vec3d e2 = mesh.position(VertexId(maps.vertexOf[tri[2]])) - p0;
+      const Vec2d u1{maps.uv[tri[1]].x - maps.uv[tri[0]].x, maps.uv[tri[1]].y - maps.uv[tri[0]].y};
+      const Vec2d u2{maps.uv[tri[2]].x - maps.uv[tri[0]].x, maps.uv[tri[2]].y - maps.uv[tri[0]].y};
+      const double nn = norm(cross(e1, e2)), l1 = norm(e1);
+      if (!(nn > 0 && l1 > 0)) continue;  // zero 3D area: no distortion to measure
+      const double qx = dot(e2, e1) / l1, qy = nn / l1;
+      const double j00 = u1.x / l1, j10 = u1.y / l1;
+      const double j01 = (-u1.x * qx / l1 + u2.x) / qy, j11 = (-u1.y * qx / l1 + u2.y) / qy;
+      const double det = j00 * j11 - j01 * j10;
+      if (!(det > 0)) bad = true;
+      tris.push_back({0.5 * nn, j00 * j00 + j01 * j01 + j10 * j10 + j11 * j11, det});
+      a3Total += 0.5 * nn;
+      auvTotal += 0.5 * std::abs(u1.x * u2.y - u1.y * u2.x);
+    }
+    if (bad) {
+      energy[p] = HUGE_VAL;
+      continue;
+    }
+    if (!(a3Total > 0 && auvTotal > 0)) continue;
+    const double s2 = auvTotal / a3Total;  // mean density squared
+    double sum = 0;
+    for (const Tri& t : tris) sum += t.a3 * (t.f2 / s2 + t.f2 * s2 / (t.det * t.det));
+    energy[p] = sum / a3Total;
+  }
+  return energy;
+}
+
+// The longest side (3D length) of rectangular patch p.
+uint32_t longestSide(const LayoutResult& layout, uint32_t p, const std::vector<double>& arcLength) {
+  const layout::PatchLayout& L = layout.patches;
+  const layout::Patch& patch = L.patches[p];
+  uint32_t best = 0;
+  double bestLength = -1;
+  for (uint32_t s = 0; s < patch.sideCount; ++s) {
+    const layout::PatchSide& side = L.sides[patch.firstSide + s];
+    double len = 0;
+    for (uint32_t i = 0; i < side.arcCount; ++i) len += arcLength[L.sideArcs[side.firstArc + i] / 2];
+    if (len > bestLength) best = s, bestLength = len;
+  }
+  return best;
+}
+
+Round solveRound(const LayoutResult& layout, const std::vector<sizing::X2Cut>& x2Cuts,
+                 const AtlasOptions& options, double texelsPerUnit, double texels) {
   Round R;
   sizing::TargetOptions targets = options.targets;
   targets.texelsPerUnit = texelsPerUnit;
   if (texelsPerUnit == 0) targets.texels = texels;
-  R.problem = sizing::buildSizingProblem(layout, targets, &R.targetReport);
-  R.texelsPerUnit = R.targetReport.texelsPerUnit;
-  R.sizes = sizing::solveIntegerSizes(R.problem, options.sizes);
-  param::RectangleMapOptions po = options.param;
-  po.texelsPerUnit = R.texelsPerUnit / std::ldexp(1.0, int(options.targets.mipLevel));
-  R.maps = param::mapPatches(layout, R.sizes, po);
+  const layout::PatchLayout& L = layout.patches;
+  std::vector<uint8_t> forced(L.arcs.size(), 0);  // arcs made visible by the §5 threshold
+  std::vector<double> arcLength;
+  for (uint32_t seamRound = 0;; ++seamRound) {
+    R.problem = sizing::buildSizingProblem(layout, targets, &R.targetReport, &x2Cuts);
+    for (sizing::ArcConstraint& c : R.problem.arcConstraints)
+      c.forcedVisible = c.arc < forced.size() && forced[c.arc];
+    R.texelsPerUnit = R.targetReport.texelsPerUnit;
+    R.sizes = sizing::solveIntegerSizes(R.problem, options.sizes);
+    param::RectangleMapOptions po = options.param;
+    po.texelsPerUnit = R.texelsPerUnit / std::ldexp(1.0, int(options.targets.mipLevel));
+    R.maps = param::mapPatches(layout, R.sizes, po);
+    if (!(options.seams.threshold > 0)) break;
+    const std::vector<double> energy = patchEnergies(layout, R.maps);
+    R.seamPatches = 0;
+    R.maxPatchEnergy = 0;
+    for (double e : energy)
+      if (std::isfinite(e)) R.maxPatchEnergy = std::max(R.maxPatchEnergy, e);
+    if (arcLength.empty()) arcLength = sizing::arcLengths(layout);
+    // Arcs with a kept constraint, so that only sides that are still invisible are cut.
+    std::vector<uint8_t> kept(L.arcs.size(), 0);
+    for (size_t c = 0; c < R.problem.arcConstraints.size(); ++c)
+      if (R.sizes.drop[c] == sizing::ArcDrop::Kept && R.problem.arcConstraints[c].arc < kept.size())
+        kept[R.problem.arcConstraints[c].arc] = 1;
+    bool more = false;
+    for (uint32_t p = 0; p < energy.size(); ++p) {
+      if (!(energy[p] > options.seams.threshold)) continue;
+      ++R.seamPatches;
+      const layout::Patch& patch = L.patches[p];
+      if (!patch.rectangular()) continue;
+      const layout::PatchSide& side = L.sides[patch.firstSide + longestSide(layout, p, arcLength)];
+      for (uint32_t i = 0; i < side.arcCount; ++i) {
+        const uint32_t arc = L.sideArcs[side.firstArc + i] / 2;
+        if (kept[arc] && !forced[arc]) forced[arc] = 1, more = true;
+      }
+    }
+    if (!more || seamRound >= options.seams.rounds) break;
+  }
   R.rects.reserve(R.maps.patches.size());
   for (const param::PatchMap& P : R.maps.patches) {
     R.rects.push_back({uint32_t(P.m) + 1, uint32_t(P.n) + 1});
@@ -238,9 +335,16 @@ double fillFactor(const std::vector<pack::RectSize>& rects, double goal, uint32_
 
 }  // namespace
 
-AtlasResult computeAtlas(const LayoutResult& layout, const AtlasOptions& options) {
+AtlasResult computeAtlas(const LayoutResult& input, const AtlasOptions& options) {
   const auto t0 = Clock::now();
   AtlasResult A;
+  {
+    sizing::SplitResult split = sizing::splitPatches(input, options.split);  // §4.5
+    A.splitLayout = std::move(split.layout);
+    A.x2Cuts = std::move(split.x2Cuts);
+    A.split = split.report;
+  }
+  const LayoutResult& layout = A.layoutOf(input);
   A.mipLevel = options.targets.mipLevel;
   if (A.mipLevel > 16)
     throw InvalidInput("MIP level must be at most 16, got " + std::to_string(A.mipLevel));
@@ -290,7 +394,7 @@ AtlasResult computeAtlas(const LayoutResult& layout, const AtlasOptions& options
     return result;
   };
   if (report.mode == AtlasFillMode::Scale) {
-    chosen = solveRound(layout, options, options.targets.texelsPerUnit, 0);
+    chosen = solveRound(layout, A.x2Cuts, options, options.targets.texelsPerUnit, 0);
     report.rounds = 1;
     A.packing = timedPack([&] { return pack::packAuto(chosen.rects, packOptions); });
   } else {
@@ -319,7 +423,7 @@ AtlasResult computeAtlas(const LayoutResult& layout, const AtlasOptions& options
     const uint32_t rounds = !minimumFits ? 1 : std::max<uint32_t>(1, F.maxRounds) * (strict ? 2 : 1);
     const double binTexels0 = double(report.targetWidth) * report.targetHeight;
     for (uint32_t round = 0; round < rounds; ++round) {
-      Round R = solveRound(layout, options, scale, F.fillTarget * binTexels0);
+      Round R = solveRound(layout, A.x2Cuts, options, scale, F.fillTarget * binTexels0);
       ++report.rounds;
       scale = R.texelsPerUnit;
       pack::PackResult packing = timedPack([&] { return pack::packInto(R.rects, W, H, packOptions); });
@@ -397,6 +501,8 @@ AtlasResult computeAtlas(const LayoutResult& layout, const AtlasOptions& options
     }
   }
   A.stats = statistics(layout, A);
+  A.stats.seamPatches = chosen.seamPatches;
+  A.stats.maxPatchEnergy = chosen.maxPatchEnergy;
   A.seconds = secondsSince(t0);
   return A;
 }
@@ -416,6 +522,12 @@ AtlasRect AtlasResult::patchRect0(uint32_t p) const {
 
 std::string AtlasResult::validate() const {
   if (std::string e = sizing::validate(problem, sizes); !e.empty()) return "sizing: " + e;
+  for (const sizing::X2Cut& cut : x2Cuts) {
+    bool carried = false;
+    for (const sizing::ArcConstraint& c : problem.arcConstraints)
+      carried |= c.arc == cut.arc && c.multiplier == 2;
+    if (!carried) return "x2 cut on arc " + std::to_string(cut.arc) + " has no multiplier-2 constraint";
+  }
   for (size_t p = 0; p < maps.patches.size(); ++p) {
     const param::PatchMap& P = maps.patches[p];
     if (P.kind != param::PatchMapKind::NonEmbeddable && P.flipped)
@@ -474,6 +586,20 @@ nlohmann::json atlasReportJson(const AtlasResult& A) {
   j["mips_mean"] = S.mipsMean;
   j["mips_p90"] = S.mipsP90;
   j["visible_cut_ratio"] = S.visibleCutRatio;
+  j["splits"] = A.split.splits;
+  j["x2_cuts"] = S.x2Cuts;
+  j["x2_cut_length"] = S.x2CutLength;
+  j["split"] = {{"candidates", A.split.candidates},
+                {"cuts", A.split.cuts},
+                {"untraced", A.split.untraced},
+                {"rejected", A.split.rejected},
+                {"energy_before", A.split.energyBefore},
+                {"energy_after", A.split.energyAfter},
+                {"atlas_patches", A.patchCount()},
+                {"seconds", A.split.seconds}};
+  j["seams"] = {{"patches", S.seamPatches},
+                {"arcs", S.seamArcs},
+                {"max_energy", S.maxPatchEnergy}};
   j["cut_length"] = S.cutLength;
   j["visible_cut_length"] = S.visibleCutLength;
   j["param"] = {{"bounding_square", A.maps.boundingSquare},
@@ -486,6 +612,7 @@ nlohmann::json atlasReportJson(const AtlasResult& A) {
                  {"relaxed_infeasible", A.sizes.relaxedInfeasible},
                  {"relaxed_ratio", A.sizes.relaxedRatio},
                  {"relaxed_fallback", A.sizes.relaxedFallback},
+                 {"relaxed_seam", A.sizes.relaxedSeam},
                  {"windowed_components", A.sizes.windowedComponents},
                  {"fallback_components", A.sizes.fallbackComponents},
                  {"seconds", A.sizes.seconds}};

@@ -51,9 +51,13 @@ struct Row {
   std::vector<std::pair<uint32_t, double>> terms;
 };
 
-// The system after union-find: per merged variable f(X) = W X^2 - 2 B X (+ const).
+// The system after union-find: per merged variable f(X) = W X^2 - 2 B X (+ const). Half-arc h
+// is coef[h] X[varOf[h]] with coef a power of two >= 1: x2 arc constraints (§4.3) merge like x1
+// ones, the coarser half-arc being the variable, so no x2 constraint needs a row unless it closes
+// an inconsistent cycle.
 struct Merged {
   std::vector<uint32_t> varOf;  // per half-arc
+  std::vector<double> coef;     // per half-arc: 1, 2, 4, ...
   std::vector<double> W, B;
   std::vector<Row> rows;
 };
@@ -71,20 +75,66 @@ void addRow(std::vector<Row>& rows, std::vector<std::pair<uint32_t, double>> ter
   if (!merged.empty()) rows.push_back({std::move(merged)});
 }
 
+// Union-find with power-of-two ratios: x_h = 2^exp(h) x_root(h). Roots are the smallest index
+// (deterministic).
+class RatioUnionFind {
+ public:
+  explicit RatioUnionFind(uint32_t n) : parent_(n), exp_(n, 0) {
+    for (uint32_t i = 0; i < n; ++i) parent_[i] = i;
+  }
+  uint32_t find(uint32_t h) {
+    if (parent_[h] == h) return h;
+    const uint32_t p = parent_[h];
+    const uint32_t r = find(p);
+    exp_[h] += exp_[p];
+    parent_[h] = r;
+    return r;
+  }
+  int32_t exponent(uint32_t h) { find(h); return exp_[h]; }
+  // x_b = 2^k x_a. Returns false when a and b are already joined with another ratio.
+  bool unite(uint32_t a, uint32_t b, int32_t k) {
+    const uint32_t ra = find(a), rb = find(b);
+    const int32_t ea = exp_[a], eb = exp_[b];
+    if (ra == rb) return eb - ea == k;
+    // x_rb = 2^(ea + k - eb) x_ra
+    if (ra < rb) {
+      parent_[rb] = ra, exp_[rb] = ea + k - eb;
+    } else {
+      parent_[ra] = rb, exp_[ra] = eb - k - ea;
+    }
+    return true;
+  }
+
+ private:
+  std::vector<uint32_t> parent_;
+  std::vector<int32_t> exp_;
+};
+
 Merged mergeSystem(const SizingProblem& P, const std::vector<uint8_t>& active) {
   const uint32_t n = P.halfArcCount();
-  UnionFind uf(n);
+  RatioUnionFind uf(n);
+  std::vector<uint8_t> asRow(P.arcConstraints.size(), 0);
   for (uint32_t c = 0; c < P.arcConstraints.size(); ++c)
-    if (active[c] && P.arcConstraints[c].multiplier == 1)
-      uf.unite(P.arcConstraints[c].a, P.arcConstraints[c].b);
-  for (const SizingPatch& p : P.patches)
+    if (active[c]) {
+      const ArcConstraint& a = P.arcConstraints[c];
+      asRow[c] = !uf.unite(a.a, a.b, a.multiplier == 2 ? 1 : 0);
+    }
+  std::vector<uint8_t> rectRow(P.patches.size() * 2, 0);
+  for (uint32_t p = 0; p < P.patches.size(); ++p)
     for (uint32_t s = 0; s < 2; ++s)
-      if (p.sideCount[s] == 1 && p.sideCount[s + 2] == 1)
-        uf.unite(P.sideHalfArcs[p.sideFirst[s]], P.sideHalfArcs[p.sideFirst[s + 2]]);
+      if (P.patches[p].sideCount[s] == 1 && P.patches[p].sideCount[s + 2] == 1)
+        rectRow[2 * p + s] = !uf.unite(P.sideHalfArcs[P.patches[p].sideFirst[s]],
+                                       P.sideHalfArcs[P.patches[p].sideFirst[s + 2]], 0);
 
   Merged M;
   M.varOf.assign(n, kInvalidIndex);
+  M.coef.assign(n, 1.0);
   std::vector<uint32_t> rootVar(n, kInvalidIndex);
+  std::vector<int32_t> minExp(n, std::numeric_limits<int32_t>::max());
+  for (uint32_t h = 0; h < n; ++h) {
+    const uint32_t r = uf.find(h);
+    minExp[r] = std::min(minExp[r], uf.exponent(h));
+  }
   for (uint32_t h = 0; h < n; ++h) {
     const uint32_t r = uf.find(h);
     if (rootVar[r] == kInvalidIndex) {
@@ -93,24 +143,31 @@ Merged mergeSystem(const SizingProblem& P, const std::vector<uint8_t>& active) {
       M.B.push_back(0);
     }
     const uint32_t v = M.varOf[h] = rootVar[r];
+    const double c = M.coef[h] = std::ldexp(1.0, uf.exponent(h) - minExp[r]);
     const double w = weight(P.target[h]);
-    M.W[v] += w;
-    M.B[v] += w * P.target[h];
+    M.W[v] += w * c * c;
+    M.B[v] += w * c * P.target[h];
   }
-  for (const SizingPatch& p : P.patches)
+  for (uint32_t p = 0; p < P.patches.size(); ++p)
     for (uint32_t s = 0; s < 2; ++s) {
-      if (p.sideCount[s] == 1 && p.sideCount[s + 2] == 1) continue;
+      const SizingPatch& sp = P.patches[p];
+      if (sp.sideCount[s] == 1 && sp.sideCount[s + 2] == 1 && !rectRow[2 * p + s]) continue;
       std::vector<std::pair<uint32_t, double>> terms;
-      for (uint32_t i = 0; i < p.sideCount[s]; ++i)
-        terms.push_back({M.varOf[P.sideHalfArcs[p.sideFirst[s] + i]], 1.0});
-      for (uint32_t i = 0; i < p.sideCount[s + 2]; ++i)
-        terms.push_back({M.varOf[P.sideHalfArcs[p.sideFirst[s + 2] + i]], -1.0});
+      for (uint32_t i = 0; i < sp.sideCount[s]; ++i) {
+        const uint32_t h = P.sideHalfArcs[sp.sideFirst[s] + i];
+        terms.push_back({M.varOf[h], M.coef[h]});
+      }
+      for (uint32_t i = 0; i < sp.sideCount[s + 2]; ++i) {
+        const uint32_t h = P.sideHalfArcs[sp.sideFirst[s + 2] + i];
+        terms.push_back({M.varOf[h], -M.coef[h]});
+      }
       addRow(M.rows, std::move(terms));
     }
   for (uint32_t c = 0; c < P.arcConstraints.size(); ++c) {
     const ArcConstraint& a = P.arcConstraints[c];
-    if (active[c] && a.multiplier != 1)
-      addRow(M.rows, {{M.varOf[a.a], double(a.multiplier)}, {M.varOf[a.b], -1.0}});
+    if (active[c] && asRow[c])
+      addRow(M.rows, {{M.varOf[a.a], double(a.multiplier) * M.coef[a.a]},
+                      {M.varOf[a.b], -M.coef[a.b]}});
   }
   return M;
 }
@@ -440,6 +497,12 @@ SizingResult solveIntegerSizes(const SizingProblem& P, const SizeOptions& o) {
   SizingResult R;
   R.drop.assign(P.arcConstraints.size(), ArcDrop::Kept);
   std::vector<uint8_t> active(P.arcConstraints.size(), 1);
+  for (uint32_t c = 0; c < P.arcConstraints.size(); ++c)
+    if (P.arcConstraints[c].forcedVisible) {
+      active[c] = 0;
+      R.drop[c] = ArcDrop::Seam;
+      ++R.relaxedSeam;
+    }
 
   // Half-arcs on a side with T-nodes (more than one half-arc), for the fallback.
   std::vector<uint8_t> onMultiSide(n, 0);
@@ -467,8 +530,14 @@ SizingResult solveIntegerSizes(const SizingProblem& P, const SizeOptions& o) {
       if (C.ofVar[v] == kInvalidIndex) X[v] = bestInteger(M.W[v], M.B[v], o.maxLength), ++R.closedForm;
 
     std::vector<uint32_t> infeasible, failed, windowInfeasible;
+    // Components whose rows carry x2 coefficients (§4.3): CBC's breakpoint form often finds no
+    // integer point there within its limit; they take the windowed MILP directly.
+    std::vector<uint8_t> scaled(C.vars.size(), 0);
+    for (const Row& row : M.rows)
+      for (const auto& [v, a] : row.terms)
+        if (std::abs(a) != 1.0 && C.ofVar[v] != kInvalidIndex) scaled[C.ofVar[v]] = 1;
     for (uint32_t c = 0; c < C.vars.size(); ++c) {
-      if (C.vars[c].size() > o.maxMilpVariables) {
+      if (C.vars[c].size() > o.maxMilpVariables || (scaled[c] && o.windowRadius > 0)) {
         const Milp::Outcome ow =
             o.windowRadius > 0
                 ? solveWindowed(M, C, c, o, X, &R.milpVariables, &R.milpRows)
@@ -546,7 +615,7 @@ SizingResult solveIntegerSizes(const SizingProblem& P, const SizeOptions& o) {
       continue;
     }
     R.length.assign(n, 1);
-    for (uint32_t h = 0; h < n; ++h) R.length[h] = X[M.varOf[h]];
+    for (uint32_t h = 0; h < n; ++h) R.length[h] = int32_t(M.coef[h]) * X[M.varOf[h]];
 
     // Ratio rule (§4.4): a side with a length outside [t/r, t r] loses its arc constraints.
     if (round >= o.maxRounds) break;

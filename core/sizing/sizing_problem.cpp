@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <string>
+#include <utility>
 
 #include "rectatlas/core/check.h"
 #include "rectatlas/core/errors.h"
@@ -137,7 +138,7 @@ std::vector<double> arcLengths(const LayoutResult& layout) {
 }
 
 SizingProblem buildSizingProblem(const LayoutResult& layout, const TargetOptions& options,
-                                 TargetReport* report) {
+                                 TargetReport* report, const std::vector<X2Cut>* x2Cuts) {
   if (!(options.texelsPerUnit >= 0) || !std::isfinite(options.texelsPerUnit))
     throw InvalidInput("texels per unit must be finite and >= 0, got " +
                        std::to_string(options.texelsPerUnit));
@@ -210,12 +211,25 @@ SizingProblem buildSizingProblem(const LayoutResult& layout, const TargetOptions
   // Arc constraints: the two half-arcs of every interior arc between rectangular patches.
   std::vector<uint32_t> firstHalf(L.arcs.size(), kInvalidIndex);
   std::vector<uint8_t> inRect(halfArcs, 0);
-  for (const layout::Patch& patch : L.patches)
-    if (patch.rectangular())
-      for (uint32_t s = 0; s < patch.sideCount; ++s) {
-        const layout::PatchSide& side = L.sides[patch.firstSide + s];
-        for (uint32_t i = 0; i < side.arcCount; ++i) inRect[side.firstArc + i] = 1;
+  std::vector<uint32_t> halfArcPatch(halfArcs, kInvalidIndex);
+  for (uint32_t p = 0; p < L.patches.size(); ++p) {
+    const layout::Patch& patch = L.patches[p];
+    for (uint32_t s = 0; s < patch.sideCount; ++s) {
+      const layout::PatchSide& side = L.sides[patch.firstSide + s];
+      for (uint32_t i = 0; i < side.arcCount; ++i) {
+        inRect[side.firstArc + i] = patch.rectangular();
+        halfArcPatch[side.firstArc + i] = p;
       }
+    }
+  }
+  // Per arc: the coarse patch of its x2 cut (§4.5), else kInvalidIndex.
+  std::vector<uint32_t> x2Coarse(L.arcs.size(), kInvalidIndex);
+  if (x2Cuts)
+    for (const X2Cut& cut : *x2Cuts) {
+      if (cut.arc >= L.arcs.size())
+        throw InvalidInput("x2 cut on arc " + std::to_string(cut.arc) + ": no such arc");
+      x2Coarse[cut.arc] = cut.coarse;
+    }
   for (uint32_t h = 0; h < halfArcs; ++h) {
     if (!inRect[h]) continue;
     const uint32_t arc = L.sideArcs[h] / 2;
@@ -227,6 +241,13 @@ SizingProblem buildSizingProblem(const LayoutResult& layout, const TargetOptions
       c.b = h;
       c.arc = arc;
       c.length = arcLen[arc];
+      if (x2Coarse[arc] != kInvalidIndex) {
+        c.multiplier = 2;
+        if (halfArcPatch[c.b] == x2Coarse[arc]) std::swap(c.a, c.b);
+        if (halfArcPatch[c.a] != x2Coarse[arc])
+          throw InvalidInput("x2 cut on arc " + std::to_string(arc) + ": patch " +
+                             std::to_string(x2Coarse[arc]) + " is on neither side");
+      }
       P.arcConstraints.push_back(c);
     }
   }

@@ -82,8 +82,9 @@
 //
 // Visible cuts (interior arcs whose constraint sizing dropped, §4.4, or that have none: arcs of
 // non-rectangular patches) list no relation; patchA / patchB are the patches of its two half-arcs.
-// No x2 cut exists: patch splitting (§4.3) is not implemented. Arcs on the mesh boundary are no
-// cut.
+// x2 cuts (patch splitting, §4.5: AtlasResult::x2Cuts) get no texel relations yet: they are listed
+// as visible cuts. Patches, sides and arcs are those of atlas.layoutOf(layout) (the split layout).
+// Arcs on the mesh boundary are no cut.
 #pragma once
 
 #include <cstdint>

@@ -34,6 +34,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -43,6 +44,7 @@
 #include "rectatlas/core/pack/max_rects.h"
 #include "rectatlas/core/param/rectangle_map.h"
 #include "rectatlas/core/sizing/integer_sizes.h"
+#include "rectatlas/core/sizing/patch_splitting.h"
 #include "rectatlas/core/sizing/sizing_problem.h"
 
 namespace rectatlas::core {
@@ -77,8 +79,23 @@ struct AtlasFillOptions {
   double goodEnough = 0.90;        // a fitting round covering this fraction stops the rounds
 };
 
+// Parametrization energy threshold (§5, --seam-threshold; the paper's Table 1 uses 50): after
+// each parametrization, a rectangular patch whose energy exceeds `threshold` gets the arc
+// constraints of its longest side (3D length) dropped (ArcDrop::Seam: a visible cut) and the
+// sizes and maps are solved again, at most `rounds` times. The energy of a patch is the 3D-area-
+// weighted mean over its triangles of the symmetric Dirichlet energy s1^2 + s2^2 + s1^-2 + s2^-2
+// of its map after scaling it to the patch's own mean texel density (4 for a map that is an
+// isometry up to scale; a flipped or degenerate triangle counts as +infinity). threshold <= 0:
+// off.
+struct SeamOptions {
+  double threshold = 50;
+  uint32_t rounds = 3;
+};
+
 struct AtlasOptions {
   sizing::TargetOptions targets;       // texel scale and MIP level (§4.1, §5)
+  sizing::SplitOptions split;          // patch splitting into x2 cuts (§4.5)
+  SeamOptions seams;                   // §5 energy threshold
   sizing::SizeOptions sizes;           // integer sizes and relaxations (§4.2-4.4)
   param::RectangleMapOptions param;    // texelsPerUnit is set from the sizing scale
   pack::PackOptions packing;           // §5; maxSize is a level-0 side
@@ -112,6 +129,11 @@ struct AtlasStatistics {
   double mipsMean = 0, mipsP90 = 0;
   double visibleCutRatio = 0;
   double cutLength = 0, visibleCutLength = 0;  // 3D length of interior arcs / of visible ones
+  uint32_t x2Cuts = 0;       // arcs whose x2 constraint (§4.3, from splitting) was kept
+  double x2CutLength = 0;    // their 3D length
+  uint32_t seamPatches = 0;  // patches above the §5 energy threshold in the final maps
+  uint32_t seamArcs = 0;     // arc constraints made visible by the threshold
+  double maxPatchEnergy = 0; // the largest finite patch energy (SeamOptions)
 };
 
 // A placed patch rectangle in texels (lower-left texel (x, y), y up: row y is image row
@@ -122,6 +144,16 @@ struct AtlasRect {
 };
 
 struct AtlasResult {
+  // Patch splitting (§4.5): the split layout, null when nothing was split. Its layout mesh is the
+  // input's (same vertices and faces), its patches are the sub-patches: everything below (maps,
+  // rects, packing, the problem's half-arcs) refers to layoutOf(input).patches, and so must every
+  // consumer that reads patches, sides or arcs together with this atlas (bake/atlas_bake.h).
+  std::shared_ptr<const LayoutResult> splitLayout;
+  std::vector<sizing::X2Cut> x2Cuts;   // arcs of layoutOf(input)
+  sizing::SplitReport split;
+  const LayoutResult& layoutOf(const LayoutResult& input) const {
+    return splitLayout ? *splitLayout : input;
+  }
   sizing::SizingProblem problem;
   sizing::TargetReport targetReport;
   sizing::SizingResult sizes;
@@ -149,7 +181,8 @@ struct AtlasResult {
     return {uv[i].x * width() - 0.5, uv[i].y * height() - 0.5};
   }
 
-  // The first broken invariant: sizing (rectangle constraints, kept arc constraints), the
+  // The first broken invariant: sizing (rectangle constraints, kept arc constraints with their
+  // multiplier, every x2 cut carried by a multiplier-2 constraint), the
   // parametrization (UVs inside their rectangle, no flip), packing (inside, no overlap), a UV
   // outside its placed rectangle; "" when all hold.
   std::string validate() const;
@@ -164,7 +197,8 @@ AtlasResult computeAtlas(const LayoutResult& layout, const AtlasOptions& options
 // The report's atlas part: flipped, overlap_texels (level-0 texels claimed by two patch
 // rectangles), atlas {width, height (level 0), mip_level, level_width, level_height (the packing
 // at level l), utilization, packing_utilization},
-// R10, R90, R_median, r_p10, r_p90, mips_mean, mips_p90, visible_cut_ratio, patches by map kind,
+// R10, R90, R_median, r_p10, r_p90, mips_mean, mips_p90, visible_cut_ratio, splits, x2_cuts,
+// x2_cut_length, split {...}, seams {threshold, patches, arcs, max_energy}, patches by map kind,
 // solver {status, relaxed_arcs, seconds}, seconds per stage, atlas.fill {mode, rounds,
 // target_width, target_height, fallback, seconds}.
 nlohmann::json atlasReportJson(const AtlasResult& atlas);

@@ -5,10 +5,13 @@
 // i.e. the squared relative error (a target below one texel is weighed as one texel: no length
 // can be below 1). Variables are integers >= 1.
 //
-// Method. (1) Equalities of the form x_a = x_b (kept arc constraints with multiplier 1, and
-// rectangle constraints whose two sides are one half-arc each) are merged by union-find: a merged
-// variable carries the summed quadratic. (2) What remains are the rectangle constraints of sides
-// with T-nodes (and x2 arc constraints); they split the merged variables into independent
+// Method. (1) Equalities of the form x_b = m x_a (kept arc constraints, multiplier m = 1 or 2 for
+// the x2 cuts of patch splitting, §4.3/§4.5, and rectangle constraints whose two sides are one
+// half-arc each) are merged by a union-find with power-of-two ratios: every half-arc is c X of a
+// merged variable X (c = 1, 2, 4 ..., X the coarsest member), which carries the summed quadratic
+// sum w (c X - t)^2; an x2 constraint closing an inconsistent cycle stays a row. (2) What remains
+// are the rectangle constraints of sides with T-nodes (coefficients c); they split the merged
+// variables into independent
 // components. A component without constraint is a one-dimensional convex integer problem, solved
 // exactly by comparing floor and ceil of its minimiser. (3) Every other component goes to its own
 // COIN-OR CBC mixed-integer program, fed by an Eigen least-squares relaxation (the equality-
@@ -22,7 +25,9 @@
 // one. Why not an MIQP: CBC has no quadratic objective; the linearisation is exact where it
 // matters and keeps CBC's LP-based branch and bound.
 //
-// (4) A component of more than maxMilpVariables merged variables (CBC's root processing on the
+// (4) A component of more than maxMilpVariables merged variables, or whose rows carry a
+// coefficient other than 1 (x2 cuts: the breakpoint form often found no integer point there
+// within its limit), (CBC's root processing on the
 // breakpoint form ignores its time limit there: 1-4 s per solve at ~400 variables, 3-40 s at
 // ~1,000) gets the windowed MILP instead: the exact optimum over the integers within windowRadius
 // of the relaxation, in the incremental form x = L + sum of binaries with increasing convex
@@ -77,6 +82,7 @@ enum class ArcDrop : uint8_t {
   Infeasible = 1,  // removed by the feasibility relaxation (least total length)
   Ratio = 2,       // removed because a length on its side left [t/2, 2t]
   Fallback = 3,    // removed by the fallback for a component too large or unsolved in time
+  Seam = 4,        // made visible before solving (ArcConstraint::forcedVisible: §5 threshold)
 };
 
 struct SizingResult {
@@ -89,12 +95,15 @@ struct SizingResult {
   uint32_t milpVariables = 0, milpRows = 0;
   uint32_t rounds = 0;           // solves (1 + relaxation rounds)
   uint32_t relaxedInfeasible = 0, relaxedRatio = 0, relaxedFallback = 0;
+  uint32_t relaxedSeam = 0;      // forced visible (§5 parametrization energy threshold)
   uint32_t fallbackComponents = 0;  // components whose arc constraints were all dropped
   uint32_t windowedComponents = 0;  // large components solved by the windowed MILP
   double objective = 0;          // sum w (x - t)^2 at the solution
   double seconds = 0;
 
-  uint32_t relaxedArcs() const { return relaxedInfeasible + relaxedRatio + relaxedFallback; }
+  uint32_t relaxedArcs() const {
+    return relaxedInfeasible + relaxedRatio + relaxedFallback + relaxedSeam;
+  }
 };
 
 // \pre problem.validate() is empty. \throw SolverError when CBC finds no integer solution for a

@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "rectatlas/core/layout.h"
+#include "rectatlas/core/sizing/patch_splitting.h"
 
 namespace rectatlas::core::sizing {
 
@@ -31,6 +32,8 @@ struct ArcConstraint {
   uint32_t multiplier = 1;  // 1 or 2
   uint32_t arc = 0;         // the layout arc (for reports); kInvalidIndex when built by hand
   double length = 0;        // 3D length of the arc: the relaxation's penalty (§4.4)
+  // Made visible before solving by the parametrization energy threshold (§5; ArcDrop::Seam).
+  bool forcedVisible = false;
 };
 
 // One patch as the solver sees it: four sides, each a run of half-arcs, opposite sums equal
@@ -70,9 +73,12 @@ struct TargetReport {
 // Half-arcs, arc constraints (multiplier 1, one per interior arc), patches and targets of a
 // layout. Patches that are not rectangular (open patches may not be, patches.h) take no part:
 // their half-arcs get targets but appear in no patch; their arcs' constraints are left out and
-// such arcs count as visible cuts. \throw InvalidInput when the scale options are out of range.
+// such arcs count as visible cuts. x2Cuts (patch splitting, §4.5; arcs of `layout`): their arc
+// constraints get multiplier 2, a = the coarse patch's half-arc, b = the fine one's.
+// \throw InvalidInput when the scale options are out of range.
 SizingProblem buildSizingProblem(const LayoutResult& layout, const TargetOptions& options,
-                                 TargetReport* report = nullptr);
+                                 TargetReport* report = nullptr,
+                                 const std::vector<X2Cut>* x2Cuts = nullptr);
 
 // 3D length of each layout arc (sum of its edge lengths).
 std::vector<double> arcLengths(const LayoutResult& layout);
