@@ -77,8 +77,22 @@ TexelSamples computeTexelSamples(const BakeAtlas& atlas) {
     const double len = glm::length(nrm);
     s.position[texel] = glm::vec3(pos);
     s.normal[texel] = len > 0 ? glm::vec3(nrm / len) : glm::vec3(atlas.cornerNormals[3 * t]);
-    s.role[texel] = TexelRole::kBaked;
-    ++s.covered;
+  }
+  markTexelRelations(atlas, s);
+  return s;
+}
+
+void markTexelRelations(const BakeAtlas& atlas, TexelSamples& s) {
+  const uint32_t n = atlas.texelCount();
+  RA_CHECK(s.width == atlas.width && s.height == atlas.height && s.triangle.size() == n && s.role.size() == n &&
+           s.source.size() == n);
+  s.covered = 0;
+  s.bakeList.clear();
+  s.midpoints.clear();
+  for (uint32_t texel = 0; texel < n; ++texel) {
+    s.source[texel] = texel;
+    s.role[texel] = s.triangle[texel] == kNoTriangle ? TexelRole::kEmpty : TexelRole::kBaked;
+    s.covered += s.role[texel] == TexelRole::kBaked;
   }
 
   // Copies: one value per group of copies, computed at its smallest covered texel.
@@ -105,7 +119,6 @@ TexelSamples computeTexelSamples(const BakeAtlas& atlas) {
     }
   for (uint32_t texel = 0; texel < n; ++texel)
     if (s.role[texel] == TexelRole::kBaked) s.bakeList.push_back(texel);
-  return s;
 }
 
 }  // namespace rectatlas::bake

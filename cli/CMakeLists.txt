@@ -17,5 +17,5 @@ add_executable(rectatlas
   subprocess.cpp
 )
 target_include_directories(rectatlas PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(rectatlas PRIVATE rectatlas::core rectatlas::bake rectatlas::render CLI11::CLI11 ra_warnings ra_sanitizers)
+target_link_libraries(rectatlas PRIVATE rectatlas::core rectatlas::bake rectatlas::render rectatlas::render_bake CLI11::CLI11 ra_warnings ra_sanitizers)
 install(TARGETS rectatlas)

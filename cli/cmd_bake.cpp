@@ -16,7 +16,10 @@
 // "layout"). --transfer-from OLD.obj resamples OLD's base-colour texture (its MTL's map_Kd, or
 // --transfer-texture) into the atlas: DIR/basecolor.png, map_Kd of DIR/mesh.mtl, and report key
 // "transfer" {old_occupancy, new_occupancy, misses, seconds, ...} (paper §6.1, Fig. 21). Options
-// are checked before anything is read or written.
+// are checked before anything is read or written. --texel-samples cpu|device picks where the texel
+// sample points come from (bake/texel_samples.h on the CPU, the default as the faster on lavapipe,
+// or the Vulkan texel G-buffer, render/device_texel_samples.h); report key "texel_samples"
+// {path, requested, seconds, fallback} (issue 6 item 6).
 #include <unistd.h>
 
 #include <algorithm>
@@ -47,6 +50,7 @@
 #include "rectatlas/core/halfedge_mesh.h"
 #include "rectatlas/core/io.h"
 #include "rectatlas/core/layout.h"
+#include "rectatlas/render/device_texel_samples.h"
 
 namespace rectatlas::cli {
 
@@ -106,6 +110,34 @@ ComputedAtlas computeBakeAtlas(const core::PolygonSoup& low, const BakeOptions& 
   return c;
 }
 
+// The texel sample points by the path asked for; "device" without a usable Vulkan device falls
+// back to the CPU and says why in *fallback.
+bake::TexelSamples texelSamplesOf(const bake::BakeAtlas& atlas, const std::string& path, std::string* used,
+                                  std::string* fallback) {
+  if (path == "device") {
+    render::Context ctx;
+    std::string message;
+    const render::Status status = render::createContext(ctx, {}, &message);
+    if (status == render::Status::Ok) {
+      render::TexelRasterizer rasterizer = render::createTexelRasterizer(ctx);
+      render::DeviceSamplesStats stats;
+      bake::TexelSamples samples = render::deviceTexelSamples(ctx, rasterizer, atlas, &stats);
+      render::destroyTexelRasterizer(ctx, rasterizer);
+      render::destroyContext(ctx);
+      if (stats.boundaryTexels) {
+        *used = "device";
+        return samples;
+      }
+      *fallback = "the Vulkan device lacks fillModeNonSolid (boundary texels)";
+    } else {
+      *fallback = std::string(render::statusName(status)) + ": " + message;
+    }
+    std::fprintf(stderr, "rectatlas: bake: --texel-samples device: %s; using the CPU\n", fallback->c_str());
+  }
+  *used = "cpu";
+  return bake::computeTexelSamples(atlas);
+}
+
 bake::ProgressFn terminalProgress(const char* what) {
   if (!isatty(fileno(stderr))) return {};
   return [what](double fraction) {
@@ -136,6 +168,8 @@ int runBake(const BakeOptions& o) {
   if (o.bits != 8 && o.bits != 16) throw core::InvalidInput("bake: --bits must be 8 or 16");
   if (o.normalSpace != "tangent" && o.normalSpace != "object")
     throw core::InvalidInput("bake: --normal-space must be tangent or object");
+  if (o.texelSamples != "cpu" && o.texelSamples != "device")
+    throw core::InvalidInput("bake: --texel-samples must be cpu or device");
   if (o.layout != "gmcg" && o.layout != "mcg") throw core::InvalidInput("bake: --layout must be gmcg or mcg");
   if (o.outDir.empty()) throw core::InvalidInput("bake: give the output directory (-o DIR)");
   const bool sizeMode = isAtlasSize(o.atlas);
@@ -193,7 +227,10 @@ int runBake(const BakeOptions& o) {
   }
   if (const std::string problem = atlas.validate(); !problem.empty())
     throw core::InvalidInput("bake: the atlas is not usable: " + problem);
-  const TexelSamples samples = computeTexelSamples(atlas);
+  const auto tSamples = std::chrono::steady_clock::now();
+  std::string samplesPath, samplesFallback;
+  const TexelSamples samples = texelSamplesOf(atlas, o.texelSamples, &samplesPath, &samplesFallback);
+  const double samplesSeconds = secondsSince(tSamples);
   const double prepareSeconds = secondsSince(t0);
 
   fs::create_directories(o.outDir);
@@ -242,6 +279,10 @@ int runBake(const BakeOptions& o) {
     report["cuts"]["extended_ends"] = computedAtlas.cuts.extendedEnds;
     report["cuts"]["valence3_nodes"] = computedAtlas.cuts.valence3Nodes;
   }
+  report["texel_samples"] = {{"path", samplesPath},
+                             {"requested", o.texelSamples},
+                             {"seconds", samplesSeconds},
+                             {"fallback", samplesFallback.empty() ? nlohmann::json(nullptr) : nlohmann::json(samplesFallback)}};
   report["samples"] = o.samples;
   BakeStats total;
   if (wantAo) {
@@ -360,6 +401,9 @@ Command addBakeCommand(CLI::App& app) {
   cmd->add_option("--transfer-from", options->transferFrom,
                   "OLD.obj (vt + mtllib with map_Kd): resample its base-colour texture into DIR/basecolor.png");
   cmd->add_option("--transfer-texture", options->transferTexture, "the old texture instead of OLD's map_Kd");
+  cmd->add_option("--texel-samples", options->texelSamples,
+                  "texel sample points: cpu (default, faster on lavapipe) or device (Vulkan texel G-buffer)")
+      ->check(CLI::IsMember({"cpu", "device"}));
   cmd->add_option("-o,--output", options->outDir, "output directory")->required();
   cmd->add_flag("-v,--verbose", options->verbose, "print timings to stderr");
   return {cmd, [options] { return runBake(*options); }};

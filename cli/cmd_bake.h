@@ -35,6 +35,11 @@ struct BakeOptions {
   // Texture transfer (bake/texture_transfer.h): OLD's base colour into DIR/basecolor.png.
   std::string transferFrom;       // OLD.obj with vt and a mtllib whose map_Kd is the texture
   std::string transferTexture;    // the old texture instead of OLD's map_Kd
+  // Where the texel sample points come from (issue 6 item 6): "cpu", bake/'s point location
+  // (computeTexelSamples, the default: faster on lavapipe, tests/bench/bench_texel_samples), or
+  // "device", the texel G-buffer rasterized by Vulkan (render/device_texel_samples.h); without a
+  // Vulkan device "device" falls back to "cpu", counted in the report.
+  std::string texelSamples = "cpu";
   std::string outDir;
   bool verbose = false;
 };

@@ -31,3 +31,11 @@ target_include_directories(rectatlas_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/i
 target_link_libraries(rectatlas_render
   PUBLIC rectatlas::core rectatlas::shaders Vulkan::Vulkan glm::glm
   PRIVATE PkgConfig::RA_RENDER_OIIO ra_warnings ra_vulkan_style ra_sanitizers)
+
+# rectatlas_render_bake: the bridge from the texel G-buffer to bake/'s texel sample points
+# (device_texel_samples.h), kept apart so that render/ needs no bake/ and bake/ no Vulkan.
+add_library(rectatlas_render_bake STATIC device_texel_samples.cpp)
+add_library(rectatlas::render_bake ALIAS rectatlas_render_bake)
+target_link_libraries(rectatlas_render_bake
+  PUBLIC rectatlas::render rectatlas::bake
+  PRIVATE ra_warnings ra_vulkan_style ra_sanitizers)

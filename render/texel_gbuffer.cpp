@@ -18,7 +18,12 @@
 
 namespace rectatlas::render {
 
-static_assert(RA_TEXEL_OUT_COUNT == 3, "TexelGBuffer has three images");
+static_assert(RA_TEXEL_OUT_COUNT == 4, "TexelGBuffer has four images");
+static_assert(sizeof(shader::TexelPushConstants) == 16, "push constants must match GLSL's std430 layout");
+
+// A centre this far (texels) from a corner or edge is on it (texel_gbuffer.h). computeTexelSamples
+// uses 1e-4 in double; the device's float UVs at 1024 texels carry about 1e-4 texel of rounding.
+constexpr float kEdgeTolerance = 1e-3f;
 
 std::vector<TexelVertex> flatTexelVertices(const DisplayMesh& mesh) {
   std::vector<TexelVertex> out;
@@ -125,7 +130,10 @@ VkPipeline createTexelPipeline(Context& context, const TexelRasterizer& r, VkPol
 TexelRasterizer createTexelRasterizer(Context& context) {
   TexelRasterizer r;
   r.renderPass = detail::createColorRenderPass(context, RA_TEXEL_OUT_COUNT, false);
+  const VkPushConstantRange range{VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof(shader::TexelPushConstants)};
   VkPipelineLayoutCreateInfo layoutInfo{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
+  layoutInfo.pushConstantRangeCount = 1;
+  layoutInfo.pPushConstantRanges = &range;
   RA_VK_CHECK(vkCreatePipelineLayout(context.device, &layoutInfo, nullptr, &r.pipelineLayout));
   r.fill = createTexelPipeline(context, r, VK_POLYGON_MODE_FILL);
   if (context.enabledFeatures.fillModeNonSolid) {
@@ -147,6 +155,7 @@ void destroyTexelRasterizer(Context& context, TexelRasterizer& r) {
 TexelGBuffer rasterizeTexels(Context& context, const TexelRasterizer& rasterizer,
                              std::span<const TexelVertex> triangles, uint32_t width, uint32_t height) {
   RA_CHECK_EQ(triangles.size() % 3, 0u);
+  RA_CHECK(triangles.size() / 3 < (size_t(1) << 24));
   RA_CHECK(width > 0 && height > 0);
   const auto t0 = std::chrono::steady_clock::now();
   TexelGBuffer out;
@@ -189,6 +198,8 @@ TexelGBuffer rasterizeTexels(Context& context, const TexelRasterizer& rasterizer
   if (!triangles.empty()) {
     const VkDeviceSize offset = 0;
     vkCmdBindVertexBuffers(cmd, 0, 1, &vertices.buffer, &offset);
+    const shader::TexelPushConstants push{glm::vec2(float(width), float(height)), kEdgeTolerance, 0.0f};
+    vkCmdPushConstants(cmd, rasterizer.pipelineLayout, VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof(push), &push);
     // Corners, then edges, then triangles over them: a texel centre on an edge or a corner keeps
     // the point or line sample only where no triangle covers it.
     for (VkPipeline pipeline : {rasterizer.points, rasterizer.lines}) {
@@ -210,7 +221,7 @@ TexelGBuffer rasterizeTexels(Context& context, const TexelRasterizer& rasterizer
   }
   submitAndWait(context, cmd);
 
-  HostImage* planes[RA_TEXEL_OUT_COUNT] = {&out.position, &out.normal, &out.tangent};
+  HostImage* planes[RA_TEXEL_OUT_COUNT] = {&out.position, &out.normal, &out.tangent, &out.barycentric};
   for (int i = 0; i < RA_TEXEL_OUT_COUNT; ++i) {
     *planes[i] = HostImage(width, height);
     std::memcpy(planes[i]->texels.data(), static_cast<const std::byte*>(readback.mapped) + planeBytes * i, planeBytes);

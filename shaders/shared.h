@@ -44,7 +44,17 @@ using glm::sin;
 #define RA_TEXEL_OUT_POSITION 0       // (position, 1); clear (0, 0, 0, 0) = no surface
 #define RA_TEXEL_OUT_NORMAL 1         // (normal, patch id)
 #define RA_TEXEL_OUT_TANGENT 2        // tangent
-#define RA_TEXEL_OUT_COUNT 3
+#define RA_TEXEL_OUT_BARYCENTRIC 3    // (barycentric of the triangle's corners, triangle index)
+#define RA_TEXEL_OUT_COUNT 4
+
+// Texel G-buffer push constants. The point and line passes rasterize every texel within half a
+// texel of a corner or edge, but only a texel whose centre lies ON it (within edgeTolerance texels
+// of the interpolated UV, which for a line is the centre's projection onto it) keeps the sample.
+struct TexelPushConstants {
+  vec2 targetSize;      // width, height of the G-buffer in texels
+  float edgeTolerance;  // texels
+  float pad0;
+};
 
 // Bits of PushConstants::flags.
 #define RA_FLAG_NONE 0u

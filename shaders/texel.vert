@@ -14,12 +14,20 @@ layout(location = 0) out vec3 vPosition;
 layout(location = 1) out vec3 vNormal;
 layout(location = 2) out vec4 vTangent;
 layout(location = 3) flat out uint vPatchId;
+layout(location = 4) out vec3 vBarycentric;
+layout(location = 5) flat out uint vTriangle;
+layout(location = 6) out vec2 vUv;
 
 void main() {
   vPosition = inPosition;
   vNormal = inNormal;
   vTangent = inTangent;
   vPatchId = inPatchId;
+  vUv = inUv;
+  // The triangle list is drawn with no index buffer: corner k of triangle t is vertex 3 t + k.
+  const int corner = gl_VertexIndex % 3;
+  vBarycentric = vec3(corner == 0 ? 1.0 : 0.0, corner == 1 ? 1.0 : 0.0, corner == 2 ? 1.0 : 0.0);
+  vTriangle = uint(gl_VertexIndex / 3);
   // uv (0, 0) is the top-left corner of texel (0, 0); Vulkan's NDC y = -1 is the top row.
   gl_Position = vec4(inUv * 2.0 - 1.0, 0.0, 1.0);
   gl_PointSize = 1.0;  // the corner pass: a point covers exactly the texel centred on it

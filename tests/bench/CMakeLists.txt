@@ -47,3 +47,9 @@ target_compile_definitions(bench_verify PRIVATE RA_SHARED_DIR="${PROJECT_SOURCE_
 add_executable(bench_transfer bench_transfer.cpp)
 target_link_libraries(bench_transfer PRIVATE rectatlas::bake ra_warnings ra_sanitizers)
 target_compile_definitions(bench_transfer PRIVATE RA_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
+
+# bench_texel_samples: bake/'s CPU texel sample points against the device's texel G-buffer
+# (render/device_texel_samples.h) on GMCG and face atlases, ratio device / CPU and which is faster.
+add_executable(bench_texel_samples bench_texel_samples.cpp)
+target_link_libraries(bench_texel_samples PRIVATE rectatlas::render_bake ra_warnings ra_sanitizers)
+target_compile_definitions(bench_texel_samples PRIVATE RA_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")

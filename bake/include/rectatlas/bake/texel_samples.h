@@ -46,4 +46,11 @@ struct TexelSamples {
 // \pre atlas.validate() is empty.
 TexelSamples computeTexelSamples(const BakeAtlas& atlas);
 
+// The second half of computeTexelSamples, for sample points located elsewhere (the device's texel
+// G-buffer, render/device_texel_samples.h): from triangle (kNoTriangle = not on the surface) of
+// every texel, with barycentric, position and normal filled where it is set, derives role, source,
+// covered, midpoints and bakeList exactly as computeTexelSamples does.
+// \pre width, height and every per-texel array match the atlas.
+void markTexelRelations(const BakeAtlas& atlas, TexelSamples& samples);
+
 }  // namespace rectatlas::bake

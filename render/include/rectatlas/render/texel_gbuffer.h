@@ -9,6 +9,9 @@
 // that order, then the triangles over them: a texel centre on an edge or corner keeps the point or
 // line sample, every other covered texel the triangle's. (Line rasterization alone drops some
 // segment end points: on lavapipe, one corner of a rectangle.)
+// Lines and points rasterize every texel within half a texel of them; only a texel whose centre
+// lies on the edge or corner (within 1e-3 texel) keeps their sample, so that a centre near but off
+// an edge (outside a chart, or on another triangle's edge) takes no projected surface point.
 #pragma once
 
 #include <cstdint>
@@ -52,10 +55,14 @@ struct TexelGBuffer {
   HostImage position;  // (x, y, z, 1) where a surface point was found; (0, 0, 0, 0) elsewhere
   HostImage normal;    // (nx, ny, nz, patch id)
   HostImage tangent;   // (tx, ty, tz, sign)
+  // (w0, w1, w2, t): barycentric coordinates of corners 3t, 3t + 1, 3t + 2 of the triangle list
+  // (t is the triangle's index in it), where position.w = 1.
+  HostImage barycentric;
   bool boundaryTexels = true;  // false: no point/line passes, texels on chart edges may be missing
   double seconds = 0;
 };
 // Rasterizes the triangle list into a width x height texel grid.
+// \pre triangles.size() / 3 < 2^24 (the triangle index travels as a float).
 TexelGBuffer rasterizeTexels(Context& context, const TexelRasterizer& rasterizer,
                              std::span<const TexelVertex> triangles, uint32_t width, uint32_t height);
 
