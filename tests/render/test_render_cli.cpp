@@ -1,10 +1,14 @@
 // `rectatlas render`: a PNG of the requested size from an OBJ with UVs (checker, a given texture,
-// patch colours), one-line exit 1 on bad options and when no Vulkan device exists.
+// patch colours), one-line exit 1 on bad options and when no Vulkan device exists; the layout pass
+// with the T-layout computed in-process shades the fenced regions of `rectatlas layout` (Fig. 7).
 #include <sys/wait.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
 
 #include "rectatlas/render/image_diff.h"
@@ -95,6 +99,72 @@ TEST_F(RenderCli, NoVulkanDeviceExitsOneWithOneLine) {
   EXPECT_NE(r.stderrText.find("rectatlas: render: no Vulkan"), std::string::npos) << r.stderrText;
   EXPECT_EQ(r.stderrText.find('\n'), r.stderrText.size() - 1) << r.stderrText;
   EXPECT_FALSE(std::filesystem::exists(dir + "/none.png"));
+}
+
+// "name N" after `key` in the -v line of the layout pass.
+uint64_t figure(const std::string& text, const std::string& key, const std::string& name) {
+  const size_t at = text.find(key);
+  if (at == std::string::npos) return ~uint64_t(0);
+  std::string pattern(1, ' ');
+  pattern.append(name).push_back(' ');
+  const size_t p = text.find(pattern, at);
+  if (p == std::string::npos) return ~uint64_t(0);
+  return std::stoull(text.substr(p + name.size() + 2));
+}
+
+// Pixels of the PNG in Fig. 7's regular-region green: the overlay is 80% (0.20, 0.78, 0.30) over a
+// pastel patch colour (channels 0.68 .. 0.92), so G - R > 0.3 and G - B > 0.25 there and nowhere else.
+uint64_t greenPixels(const HostImage& image) {
+  uint64_t n = 0;
+  for (uint32_t y = 0; y < image.height; ++y)
+    for (uint32_t x = 0; x < image.width; ++x) {
+      const glm::vec4 c = image.at(x, y);
+      n += c.g - c.r > 0.3f && c.g - c.b > 0.25f;
+    }
+  return n;
+}
+
+// The spot control mesh (16 pentagons, 4 triangles): its GMCG layout has regular and degenerate
+// fenced regions. The layout pass reports exactly `rectatlas layout`'s region counts, and the
+// regular ones are visibly green in the PNG; the MCG layout has no fenced region and no green.
+TEST_F(RenderCli, LayoutPassShadesTheFencedRegionsOfTheLayout) {
+  const std::string input = std::string(RA_SOURCE_DIR) + "/scenes/spot_control_mesh.obj";
+  const std::string report = dir + "/spot_layout.json";
+  std::ostringstream command;
+  command << "'" << RA_CLI << "' layout '" << input << "' --report '" << report << "'";
+  ASSERT_EQ(std::system(command.str().c_str()), 0) << command.str();
+  std::ifstream in(report);
+  const nlohmann::json layout = nlohmann::json::parse(in);
+  const nlohmann::json& regions = layout["fenced_regions"];
+  std::printf("rectatlas layout: %s\n", regions.dump().c_str());
+
+  const std::string out = dir + "/spot_regions.png";
+  const CliResult r = runRender("'" + input + "' --pass layout --layout gmcg --size 384x384 -v -o '" + out + "'");
+  ASSERT_EQ(r.exitCode, 0) << r.stderrText;
+  std::printf("%s", r.stderrText.c_str());
+  const std::string key = "fenced regions:";
+  EXPECT_EQ(figure(r.stderrText, key, "regular"), regions["regular"].get<uint64_t>());
+  EXPECT_EQ(figure(r.stderrText, key, "irregular_valence_lt4") + figure(r.stderrText, key, "irregular_valence_gt4"),
+            regions["irregular"].get<uint64_t>());
+  EXPECT_EQ(figure(r.stderrText, key, "degenerate"), regions["degenerate"].get<uint64_t>());
+  ASSERT_GT(regions["regular"].get<int>(), 0);
+  const uint64_t regularPixels = figure(r.stderrText, "pixels:", "regular");
+  EXPECT_GT(regularPixels, 1000u);
+  EXPECT_GT(figure(r.stderrText, "pixels:", "degenerate"), 0u);
+  EXPECT_GT(figure(r.stderrText, "pixels:", "cut"), 0u);
+  const uint64_t green = greenPixels(readImageFile(out));
+  std::printf("green pixels %llu of %llu regular-region pixels (fences are drawn darker)\n", (unsigned long long)green,
+              (unsigned long long)regularPixels);
+  EXPECT_GE(green, regularPixels * 7 / 10);
+  EXPECT_LE(green, regularPixels);
+
+  // MCG: no fenced region, nothing shaded.
+  const std::string mcg = dir + "/spot_mcg.png";
+  const CliResult m = runRender("'" + input + "' --pass layout --layout mcg --size 384x384 -v -o '" + mcg + "'");
+  ASSERT_EQ(m.exitCode, 0) << m.stderrText;
+  EXPECT_EQ(figure(m.stderrText, key, "regular"), 0u);
+  EXPECT_EQ(figure(m.stderrText, "pixels:", "regular"), 0u);
+  EXPECT_EQ(greenPixels(readImageFile(mcg)), 0u);
 }
 
 }  // namespace
