@@ -85,10 +85,32 @@ struct EdgeSide {
   }
 };
 
-uint32_t nearestTexel(const BakeAtlas& atlas, glm::vec2 uv) {
-  const int64_t i = std::clamp<int64_t>(std::llround(uv.x), 0, int64_t(atlas.width) - 1);
-  const int64_t j = std::clamp<int64_t>(std::llround(uv.y), 0, int64_t(atlas.height) - 1);
-  return atlas.texelIndex(uint32_t(i), uint32_t(j));
+// The texels around a point of a seam edge whose side runs along `axis` (0: u, 1: v): the two
+// texel columns (rows) that bracket it along the edge (one when it sits on a texel centre), each
+// with the nearest texel across, or both where it is within kTie of a tie (points of a cut at
+// MIP level l >= 1 sit half-way between level-0 texels).
+struct Bracket {
+  std::vector<uint32_t> texels[2];  // [0]: the lower position along the edge, [1]: the upper
+};
+
+Bracket bracketTexels(const BakeAtlas& atlas, glm::vec2 uv, int axis) {
+  constexpr float kTie = 1e-3f;
+  const uint32_t size[2] = {atlas.width, atlas.height};
+  const int other = 1 - axis;
+  std::vector<uint32_t> across;
+  const float f = std::floor(uv[other]);
+  if (std::abs(uv[other] - f - 0.5f) <= kTie)
+    across = {clampIndex(int64_t(f), size[other]), clampIndex(int64_t(f) + 1, size[other])};
+  else
+    across = {clampIndex(std::llround(uv[other]), size[other])};
+  const float lo = std::floor(uv[axis] + kTie), hi = std::ceil(uv[axis] - kTie);
+  const uint32_t along[2] = {clampIndex(int64_t(std::min(lo, hi)), size[axis]),
+                             clampIndex(int64_t(std::max(lo, hi)), size[axis])};
+  Bracket b;
+  for (int k = 0; k < 2; ++k)
+    for (uint32_t x : across)
+      b.texels[k].push_back(axis == 0 ? atlas.texelIndex(along[k], x) : atlas.texelIndex(x, along[k]));
+  return b;
 }
 
 // Every triangle side by welded edge (lo, hi, triangle), sorted.
@@ -169,21 +191,40 @@ std::vector<SeamEdge> findSeamEdges(const BakeAtlas& atlas) {
         if (found != cutsOf.end()) {
           // Points inside the edge, not its end points: at l >= 1 the texels at a patch corner
           // belong to no relation (bake/atlas_bake.h).
-          uint32_t nearest[6];
+          Bracket bracketA[3], bracketB[3];
+          const glm::vec2 dA = edge.uvA1 - edge.uvA0, dB = edge.uvB1 - edge.uvB0;
+          const int axisA = std::abs(dA.x) >= std::abs(dA.y) ? 0 : 1;
+          const int axisB = std::abs(dB.x) >= std::abs(dB.y) ? 0 : 1;
           for (int q = 0; q < 3; ++q) {
             const float t = 0.25f * float(q + 1);
-            nearest[2 * q] = nearestTexel(atlas, glm::mix(edge.uvA0, edge.uvA1, t));
-            nearest[2 * q + 1] = nearestTexel(atlas, glm::mix(edge.uvB0, edge.uvB1, t));
+            const glm::vec2 a = glm::mix(edge.uvA0, edge.uvA1, t), b = glm::mix(edge.uvB0, edge.uvB1, t);
+            bracketA[q] = bracketTexels(atlas, a, axisA);
+            bracketB[q] = bracketTexels(atlas, b, axisB);
           }
+          // Votes out of 12: per point and side, 1 for each of the two texels bracketing it along
+          // the edge that is in the cut's relations. An edge on a cut has both (12); a short edge
+          // beside a cut's end has its nearest texels in the cut but not the far bracket, and of
+          // two cuts that share a node's texels the one the edge runs along has more.
           int bestScore = -1, best = -1;
           for (uint32_t c : found->second) {
+            const auto inCut = [&](const std::vector<uint32_t>& texels) {
+              for (uint32_t t : texels)
+                if (std::binary_search(cutTexels[c].begin(), cutTexels[c].end(), t)) return true;
+              return false;
+            };
             int score = 0;
-            for (uint32_t texel : nearest)
-              score += std::binary_search(cutTexels[c].begin(), cutTexels[c].end(), texel) ? 1 : 0;
+            for (int q = 0; q < 3; ++q)
+              for (int k = 0; k < 2; ++k)
+                score += (inCut(bracketA[q].texels[k]) ? 1 : 0) + (inCut(bracketB[q].texels[k]) ? 1 : 0);
             if (score > bestScore) bestScore = score, best = int32_t(c);
           }
-          // The only cut between two different patches is the edge's; otherwise the texels decide.
-          if ((pa != pb && found->second.size() == 1) || bestScore >= 4) {
+          // The texels decide, even for the only cut between two patches: two patches can also
+          // meet along a crack of the input (coincident but unwelded vertices: a boundary of the
+          // layout, so no relation), and such an edge is not on the cut they share elsewhere.
+          // Only an invisible cut with no relation at all (nothing to vote with, itself a defect)
+          // takes the edges between its two patches.
+          const bool onlyEmptyCut = pa != pb && found->second.size() == 1 && cutTexels[size_t(best)].empty();
+          if (bestScore >= 8 || onlyEmptyCut) {
             edge.cut = best;
             edge.kind = atlas.cuts[size_t(best)].kind;
           }

@@ -112,6 +112,32 @@ TEST(SeamCheck, SeamEdgesOfTheX1AtlasAndTheirKinds) {
   }
 }
 
+// Two patches that meet along more than their cut: an x1 cut over the lower half of x = 1 (rows
+// 0..2) takes the mesh edge along it; the upper edge (rows 2..4) touches the cut only at its end
+// texel (2 of 12 votes) and is visible, as where two patches also meet along a crack of the input
+// (coincident, unwelded vertices) that the atlas has no relation for. An earlier rule gave every
+// edge between two patches to their only cut, and failed fg_testpilot on such a crack.
+TEST(SeamCheck, OnlyTheEdgesAlongACutAreOnIt) {
+  BakeAtlas atlas = conformingX1Atlas();
+  atlas.cuts.push_back(makeX1Cut(atlas, 0, {4, 0, 0, 1, 3}, 1, {5, 0, 0, 1, 3}));
+  const std::vector<SeamEdge> edges = findSeamEdges(atlas);
+  ASSERT_EQ(edges.size(), 2u);
+  for (const SeamEdge& e : edges) {
+    const bool lower = std::max(e.uvA0.y, e.uvA1.y) <= 2.0f;
+    EXPECT_EQ(e.kind, lower ? CutKind::kInvisibleX1 : CutKind::kVisible) << e.uvA0.y << " " << e.uvA1.y;
+    EXPECT_EQ(e.cut, lower ? 0 : -1);
+  }
+  // The relation over the whole edge again, but split in two cuts at row 2: each edge is on the
+  // cut it runs along, not on the one that only shares the node texel of row 2.
+  atlas.cuts = {makeX1Cut(atlas, 0, {4, 2, 0, 1, 3}, 1, {5, 2, 0, 1, 3}),
+                makeX1Cut(atlas, 0, {4, 0, 0, 1, 3}, 1, {5, 0, 0, 1, 3})};
+  for (const SeamEdge& e : findSeamEdges(atlas)) {
+    const bool lower = std::max(e.uvA0.y, e.uvA1.y) <= 2.0f;
+    EXPECT_EQ(e.kind, CutKind::kInvisibleX1);
+    EXPECT_EQ(e.cut, lower ? 1 : 0);
+  }
+}
+
 TEST(SeamCheck, X1CutPassesAndEachDefectFails) {
   BakeAtlas atlas = conformingX1Atlas();
   atlas.cuts.push_back(makeX1Cut(atlas, 0, {4, 0, 0, 1, 5}, 1, {5, 0, 0, 1, 5}));

@@ -23,12 +23,16 @@
 //   an edge of three or more triangles is a non-manifold seam and uses its first two; T-junctions
 //   along a cut (an edge of one side split on the other) are not seam edges and are not checked.
 //
-// Kind of a seam edge: the cut of the atlas between the two triangles' patches (either order) when
-// it is the only one; when several cuts join the same two patches, or the seam runs inside one
-// patch, the cut whose relation lists (copies, midpoints) contain the most of the six texels
-// nearest to the points at 1/4, 1/2 and 3/4 of the edge on its two sides, at least four of them
-// (a seam that only touches a cut at a corner is not on it); no such cut: visible. An invisible cut that no seam edge reaches is itself a failure (a cut placed beside
-// the seam it should cover).
+// Kind of a seam edge: among the cuts of the atlas between the two triangles' patches (either
+// order), the one with the most votes of the texels bracketing the points at 1/4, 1/2 and 3/4 of
+// the edge on its two sides (along the edge, 12 texels; a vote when one is in the cut's copies or
+// midpoints), at least 8 of them; no such cut: visible. An edge that only touches a cut at its end
+// gets about half the votes, and of two cuts sharing a node's texels the one the edge runs along
+// gets more. This holds for the only cut between two patches too: they may also meet along a
+// crack of the input (coincident, unwelded vertices, welded here by position) that the atlas has
+// no relation for; only an invisible cut with no relation at all takes such edges unvoted. An
+// invisible cut that no seam edge reaches is itself a failure (a cut placed beside the seam it
+// should cover).
 //
 // Criteria (differences in 8-bit codes, the max over the channels given):
 //   invisible x1: max difference <= kExactTolerance (0 up to double rounding) at every level;
