@@ -1,11 +1,15 @@
 // `rectatlas atlas IN -o OUT.obj [--report R.json] [--texels N | --texels-per-unit X]
 // [--atlas WxH] [--max-size N] [--mip-level l] [--layout gmcg|mcg] [--png ATLAS.png]
-// [--seam-threshold E] [--split] [-v]`: the T-layout (paper §3), integer sizes (§4),
+// [--layout-json L.json] [--seam-threshold E] [--split] [-v]`: the T-layout (paper §3), integer sizes (§4),
 // parametrization and packing (§5) of a mesh. Writes the layout mesh split into the atlas's
 // triangles (each quad by its recorded diagonal) with one texture coordinate per patch vertex,
 // v = 0 at the image's bottom row, and the JSON report (the layout keys plus the atlas's);
-// --png draws the atlas with each patch rectangle in its own colour (its border texels darker).
+// --png draws the atlas with each patch rectangle in its own colour (its border texels darker) and
+// the cuts over the borders (visible red, invisible green, x2 blue); --layout-json writes the
+// patches and cuts (core/atlas.h atlasLayoutJson).
 // Exit code 2 when the layout or the atlas fails its validation.
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -34,6 +38,7 @@ struct AtlasCommandOptions {
   std::string report;  // empty: print the report to stdout
   std::string mode = "gmcg";
   std::string png;           // empty: no image
+  std::string layoutJson;    // empty: no layout JSON
   double texels = 0;         // N_T; 0: the default of sizing::TargetOptions
   double texelsPerUnit = 0;  // 0: use texels
   uint32_t mipLevel = 0;
@@ -41,6 +46,7 @@ struct AtlasCommandOptions {
   uint32_t maxSize = 0;      // largest atlas side (level 0); 0: pack::PackOptions' default
   double seamThreshold = 50;  // §5 parametrization energy threshold (0: off)
   bool split = false;         // patch splitting into x2 cuts (§4.5)
+  double splitRatio = 0;      // 0: sizing::SplitOptions' default
   bool verbose = false;
 };
 
@@ -77,13 +83,31 @@ core::PolygonSoup atlasMesh(const core::LayoutResult& layout, const core::AtlasR
 // level-0 rectangle in a colour hashed from p (deterministic), its border texels at level l
 // (2^l level-0 texels thick) at half brightness, free texels black. Row 0 of the image is the top
 // (v = 1).
-bake::Image atlasImage(const core::AtlasResult& atlas) {
+// Cuts are drawn over the patches' border texels (issue 4 item 6): visible red, invisible green,
+// x2 blue, each half-arc's run of texels in its own patch.
+bake::Image atlasImage(const core::LayoutResult& layout, const core::AtlasResult& atlas) {
   std::vector<bake::PatchRect> patches;
   for (uint32_t p = 0; p < atlas.patchCount(); ++p) {
     const core::AtlasRect at = atlas.patchRect0(p);
     patches.push_back({at.x, atlas.height() - at.y - at.h, at.w, at.h});
   }
-  return bake::patchImage(atlas.width(), atlas.height(), patches, atlas.levelScale());
+  bake::Image image = bake::patchImage(atlas.width(), atlas.height(), patches, atlas.levelScale());
+  const float colour[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};  // CutType order
+  const int64_t W = image.width, H = image.height;
+  for (const core::AtlasCut& cut : core::atlasCuts(layout, atlas))
+    for (const core::AtlasCutSegment& seg : cut.segments) {
+      const double len = std::max(std::abs(seg.to.x - seg.from.x), std::abs(seg.to.y - seg.from.y));
+      const int steps = std::max(1, int(std::ceil(len)));
+      for (int k = 0; k <= steps; ++k) {
+        const double t = double(k) / steps;
+        const int64_t i = int64_t(std::lround(seg.from.x + t * (seg.to.x - seg.from.x)));
+        const int64_t j = int64_t(std::lround(seg.from.y + t * (seg.to.y - seg.from.y)));
+        if (i < 0 || j < 0 || i >= W || j >= H) continue;
+        float* px = image.texel(uint32_t((H - 1 - j) * W + i));
+        for (uint32_t c = 0; c < std::min(3u, image.channels); ++c) px[c] = colour[size_t(cut.type)][c];
+      }
+    }
+  return image;
 }
 
 
@@ -105,6 +129,7 @@ int runAtlas(const AtlasCommandOptions& o) {
   if (o.maxSize > 0) options.packing.maxSize = o.maxSize;
   options.seams.threshold = o.seamThreshold;
   options.split.enabled = o.split;
+  if (o.splitRatio > 0) options.split.splitRatio = o.splitRatio;
 
   const PolygonSoup soup = readMesh(o.input);
   const HalfedgeMesh mesh = HalfedgeMesh::build(soup);
@@ -131,7 +156,8 @@ int runAtlas(const AtlasCommandOptions& o) {
   ObjWriteOptions objOptions;
   objOptions.precision = 0;  // shortest round-trip text: the checker sees our exact UVs
   writeObj(atlasMesh(layout, atlas), o.output, objOptions);
-  if (!o.png.empty()) bake::writeImage(atlasImage(atlas), o.png, bake::PixelFormat::kUint8);
+  if (!o.png.empty()) bake::writeImage(atlasImage(layout, atlas), o.png, bake::PixelFormat::kUint8);
+  if (!o.layoutJson.empty()) writeJson(atlasLayoutJson(layout, atlas), o.layoutJson);
   emitReport(report, o.report);
   if (!report["atlas_valid"].get<bool>()) {
     std::fprintf(stderr, "rectatlas: atlas of %s is invalid: %s\n", o.input.c_str(),
@@ -176,7 +202,11 @@ Command addAtlasCommand(CLI::App& app) {
   cmd->add_option("--layout", options->mode, "layout mode: gmcg (default) or mcg")
       ->check(CLI::IsMember({"gmcg", "mcg"}));
   cmd->add_option("--png", options->png,
-                  "write the atlas image here: each patch rectangle in its own colour");
+                  "write the atlas image here: each patch rectangle in its own colour, visible "
+                  "cuts red, invisible cuts green, x2 cuts blue");
+  cmd->add_option("--layout-json", options->layoutJson,
+                  "write the atlas layout here: patches (rectangle, size, faces) and cuts (type "
+                  "visible / invisible / x2, length, segments in the atlas)");
   cmd->add_option("--seam-threshold", options->seamThreshold,
                   "parametrization energy threshold (paper section 5, default 50): a patch whose "
                   "energy exceeds it gets its longest side as a visible cut; 0 turns it off")
@@ -184,6 +214,10 @@ Command addAtlasCommand(CLI::App& app) {
   cmd->add_flag("--split", options->split,
                 "patch splitting (paper section 4.5): patches whose internal paths differ too much "
                 "are split into sub-patches joined by invisible x2 cuts (report: splits, x2_cuts)");
+  cmd->add_option("--split-ratio", options->splitRatio,
+                  "with --split: the longest / shortest internal path of a patch that makes it a "
+                  "candidate for splitting (default 2)")
+      ->check(CLI::Range(1.0, 1e9));
   cmd->add_flag("-v,--verbose", options->verbose, "print the atlas summary to stderr");
   return {cmd, [options] { return runAtlas(*options); }};
 }

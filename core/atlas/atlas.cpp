@@ -623,4 +623,101 @@ nlohmann::json atlasReportJson(const AtlasResult& A) {
   return j;
 }
 
+const char* toString(CutType type) {
+  switch (type) {
+    case CutType::Visible: return "visible";
+    case CutType::Invisible: return "invisible";
+    case CutType::X2: return "x2";
+  }
+  return "?";
+}
+
+std::vector<AtlasCut> atlasCuts(const LayoutResult& input, const AtlasResult& A) {
+  const LayoutResult& layout = A.layoutOf(input);
+  const HalfedgeMesh& mesh = layout.layoutMesh.mesh();
+  const layout::PatchLayout& L = layout.patches;
+  const std::vector<double> arcLength = sizing::arcLengths(layout);
+  std::vector<int32_t> keptMultiplier(L.arcs.size(), 0);
+  for (size_t i = 0; i < A.problem.arcConstraints.size(); ++i) {
+    const sizing::ArcConstraint& c = A.problem.arcConstraints[i];
+    if (c.arc < L.arcs.size() && A.sizes.drop[i] == sizing::ArcDrop::Kept)
+      keptMultiplier[c.arc] = int32_t(c.multiplier);
+  }
+  std::vector<AtlasCut> cuts;
+  std::vector<int32_t> cutOf(L.arcs.size(), -1);
+  for (uint32_t a = 0; a < L.arcs.size(); ++a) {
+    const layout::Arc& arc = L.arcs[a];
+    if (arc.count == 0 || mesh.isBoundary(HalfedgeMesh::edge(HalfedgeId(L.arcHalfedges[arc.first]))))
+      continue;
+    AtlasCut cut;
+    cut.arc = a;
+    cut.length = arcLength[a];
+    cut.type = keptMultiplier[a] == 2   ? CutType::X2
+               : keptMultiplier[a] == 1 ? CutType::Invisible
+                                        : CutType::Visible;
+    cutOf[a] = int32_t(cuts.size());
+    cuts.push_back(cut);
+  }
+  const double S = A.levelScale();
+  for (uint32_t p = 0; p < L.patches.size() && p < A.maps.patches.size(); ++p) {
+    const layout::Patch& patch = L.patches[p];
+    const param::PatchMap& P = A.maps.patches[p];
+    if (P.kind != param::PatchMapKind::Rectangle || patch.sideCount != 4) continue;
+    const pack::Placement& at = A.packing.placements[p];
+    const double cs[4] = {0, double(P.m), double(P.m), 0}, ct[4] = {0, 0, double(P.n), double(P.n)};
+    const double ds[4] = {1, 0, -1, 0}, dt[4] = {0, 1, 0, -1};
+    auto toTexel = [&](double s0, double t0) {
+      const double s1 = at.rotated ? double(P.n) - t0 : s0, t1 = at.rotated ? s0 : t0;
+      return Vec2d{S * (at.x + 0.5 + s1) - 0.5, S * (at.y + 0.5 + t1) - 0.5};
+    };
+    for (uint32_t s = 0; s < 4; ++s) {
+      const layout::PatchSide& side = L.sides[patch.firstSide + s];
+      double offset = 0;
+      for (uint32_t i = side.firstArc; i < side.firstArc + side.arcCount; ++i) {
+        const double len = A.sizes.length[i];
+        const int32_t c = cutOf[L.sideArcs[i] / 2];
+        if (c >= 0)
+          cuts[size_t(c)].segments.push_back(
+              {p, toTexel(cs[s] + ds[s] * offset, ct[s] + dt[s] * offset),
+               toTexel(cs[s] + ds[s] * (offset + len), ct[s] + dt[s] * (offset + len))});
+        offset += len;
+      }
+    }
+  }
+  return cuts;
+}
+
+nlohmann::json atlasLayoutJson(const LayoutResult& input, const AtlasResult& A) {
+  const LayoutResult& layout = A.layoutOf(input);
+  const layout::PatchLayout& L = layout.patches;
+  nlohmann::json patches = nlohmann::json::array();
+  for (uint32_t p = 0; p < A.patchCount(); ++p) {
+    const AtlasRect r = A.patchRect0(p);
+    const param::PatchMap& P = A.maps.patches[p];
+    std::vector<uint32_t> faces(L.faces.begin() + L.patches[p].firstFace,
+                                L.faces.begin() + L.patches[p].firstFace + L.patches[p].faceCount);
+    patches.push_back({{"rect", {r.x, r.y, r.w, r.h}},
+                       {"size", {P.m, P.n}},
+                       {"kind", param::toString(P.kind)},
+                       {"rotated", r.rotated},
+                       {"faces", faces}});
+  }
+  nlohmann::json cuts = nlohmann::json::array();
+  uint32_t counts[3] = {0, 0, 0};
+  for (const AtlasCut& c : atlasCuts(input, A)) {
+    ++counts[size_t(c.type)];
+    nlohmann::json segments = nlohmann::json::array();
+    for (const AtlasCutSegment& s : c.segments)
+      segments.push_back({{"patch", s.patch}, {"from", {s.from.x, s.from.y}}, {"to", {s.to.x, s.to.y}}});
+    cuts.push_back({{"type", toString(c.type)}, {"length", c.length}, {"arc", c.arc},
+                    {"segments", segments}});
+  }
+  return {{"width", A.width()},
+          {"height", A.height()},
+          {"mip_level", A.mipLevel},
+          {"patches", patches},
+          {"cuts", cuts},
+          {"cut_counts", {{"visible", counts[0]}, {"invisible", counts[1]}, {"x2", counts[2]}}}};
+}
+
 }  // namespace rectatlas::core

@@ -391,7 +391,7 @@ Milp::Outcome solveComponents(const Merged& M, const Components& C,
 // that no solution lies in the box.
 Milp::Outcome solveWindowed(const Merged& M, const Components& C, uint32_t comp,
                             const SizeOptions& o, std::vector<int32_t>& X, uint32_t* milpVars,
-                            uint32_t* milpRows) {
+                            uint32_t* milpRows, bool direct) {
   const std::vector<uint32_t>& vars = C.vars[comp];
   const std::vector<uint32_t>& rows = C.rows[comp];
   std::vector<uint32_t> local(M.W.size(), kInvalidIndex);
@@ -422,7 +422,7 @@ Milp::Outcome solveWindowed(const Merged& M, const Components& C, uint32_t comp,
   if (milpVars) *milpVars += uint32_t(milp.obj.size());
   if (milpRows) *milpRows += uint32_t(milp.rowLo.size());
   std::vector<double> x;
-  const Milp::Outcome out = milp.solve(o.secondsLimit, x, /*direct=*/true);
+  const Milp::Outcome out = milp.solve(o.secondsLimit, x, direct);
   if (out == Milp::Outcome::Optimal || out == Milp::Outcome::TimeLimited)
     for (size_t i = 0; i < n; ++i) {
       int32_t v = base[i];
@@ -531,7 +531,9 @@ SizingResult solveIntegerSizes(const SizingProblem& P, const SizeOptions& o) {
 
     std::vector<uint32_t> infeasible, failed, windowInfeasible;
     // Components whose rows carry x2 coefficients (§4.3): CBC's breakpoint form often finds no
-    // integer point there within its limit; they take the windowed MILP directly.
+    // integer point there within its limit (the rows are no longer unimodular); they take the
+    // windowed MILP directly, through the CbcMain driver (its preprocessing and cuts: optimal in
+    // 0.1-0.3 s on qf_bunny_5k where plain branch and bound hit its 1 s limit).
     std::vector<uint8_t> scaled(C.vars.size(), 0);
     for (const Row& row : M.rows)
       for (const auto& [v, a] : row.terms)
@@ -540,7 +542,7 @@ SizingResult solveIntegerSizes(const SizingProblem& P, const SizeOptions& o) {
       if (C.vars[c].size() > o.maxMilpVariables || (scaled[c] && o.windowRadius > 0)) {
         const Milp::Outcome ow =
             o.windowRadius > 0
-                ? solveWindowed(M, C, c, o, X, &R.milpVariables, &R.milpRows)
+                ? solveWindowed(M, C, c, o, X, &R.milpVariables, &R.milpRows, !scaled[c])
                 : Milp::Outcome::Failed;
         if (ow == Milp::Outcome::Optimal || ow == Milp::Outcome::TimeLimited) {
           ++R.windowedComponents;

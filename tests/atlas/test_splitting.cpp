@@ -236,5 +236,46 @@ TEST(SeamThreshold, SquaresHaveTheIsometricEnergyAndTrapezoidsLoseTheirLongestSi
   EXPECT_EQ(computeAtlas(f->layout, low).stats.seamArcs, 0u);
 }
 
+// The layout JSON and the cuts the PNG draws (issue 4 item 6): on Fig. 14 one x2 cut whose two
+// segments span 10 texels (coarse side) and 20 (fine side) of their rectangles; every other arc
+// is on the mesh boundary (no cut). On the cube every arc is an invisible x1 cut.
+TEST(AtlasLayoutJson, CutsByTypeWithTheirSegments) {
+  const auto b = layoutOf(fig14(kRails, 4));
+  const AtlasResult A = computeAtlas(b->layout, perUnit(10));
+  ASSERT_EQ(A.validate(), "");
+  const std::vector<AtlasCut> cuts = atlasCuts(b->layout, A);
+  ASSERT_EQ(cuts.size(), 1u);
+  EXPECT_EQ(cuts[0].type, CutType::X2);
+  EXPECT_NEAR(cuts[0].length, 1.2, 1e-12);
+  ASSERT_EQ(cuts[0].segments.size(), 2u);
+  for (const AtlasCutSegment& s : cuts[0].segments) {
+    const double len = std::abs(s.to.x - s.from.x) + std::abs(s.to.y - s.from.y);
+    EXPECT_TRUE(s.from.x == s.to.x || s.from.y == s.to.y);  // axis-aligned
+    EXPECT_EQ(len, s.patch == A.x2Cuts[0].coarse ? 10.0 : 20.0);
+    // On the patch's rectangle border (level-0 texel centres of its outermost texels).
+    const AtlasRect r = A.patchRect0(s.patch);
+    for (const Vec2d& q : {s.from, s.to}) {
+      EXPECT_TRUE(q.x == r.x || q.x == r.x + r.w - 1 || q.y == r.y || q.y == r.y + r.h - 1);
+    }
+  }
+  const nlohmann::json j = atlasLayoutJson(b->layout, A);
+  EXPECT_EQ(j["cut_counts"]["x2"], 1);
+  EXPECT_EQ(j["cut_counts"]["invisible"], 0);
+  EXPECT_EQ(j["cut_counts"]["visible"], 0);
+  ASSERT_EQ(j["patches"].size(), 2u);
+  EXPECT_EQ(j["patches"][0]["faces"].size() + j["patches"][1]["faces"].size(), 24u);
+  EXPECT_EQ(j["cuts"][0]["type"], "x2");
+
+  LayoutOptions sixFaces;
+  sixFaces.removeTracks = false;
+  const auto cube = layoutOf(test::subdividedCube(4), sixFaces);
+  const AtlasResult C = computeAtlas(cube->layout, perUnit(2));
+  const nlohmann::json jc = atlasLayoutJson(cube->layout, C);
+  EXPECT_EQ(jc["cut_counts"]["invisible"], 12);  // the cube's 12 edges, all kept
+  EXPECT_EQ(jc["cut_counts"]["visible"], 0);
+  EXPECT_EQ(jc["cut_counts"]["x2"], 0);
+  for (const auto& cut : jc["cuts"]) EXPECT_EQ(cut["segments"].size(), 2u);
+}
+
 }  // namespace
 }  // namespace rectatlas::core

@@ -188,6 +188,32 @@ struct AtlasResult {
   std::string validate() const;
 };
 
+// One cut of the atlas (issue 4 item 6): an interior arc of layoutOf(layout) with its type —
+// visible (no kept arc constraint), invisible (kept, multiplier 1) or x2 (kept, multiplier 2,
+// from patch splitting §4.5) — its 3D length, and per half-arc the segment it occupies in the
+// atlas, in level-0 texel-centre coordinates (texel (i, j) centred at (i, j), y up as texelUv0).
+enum class CutType : uint8_t { Visible = 0, Invisible = 1, X2 = 2 };
+const char* toString(CutType type);
+
+struct AtlasCutSegment {
+  uint32_t patch = 0;
+  Vec2d from, to;
+};
+
+struct AtlasCut {
+  uint32_t arc = 0;
+  CutType type = CutType::Visible;
+  double length = 0;
+  std::vector<AtlasCutSegment> segments;  // one per half-arc in a rectangular patch
+};
+
+std::vector<AtlasCut> atlasCuts(const LayoutResult& layout, const AtlasResult& atlas);
+
+// The layout of the atlas (`rectatlas atlas --layout-json`): patches {rect [x, y, w, h] (level-0
+// texels, y up), size [m, n], rotated, faces (layout-mesh faces)} and cuts {type "visible" |
+// "invisible" | "x2", length, arc, segments [{patch, from, to}]}, plus the counts per type.
+nlohmann::json atlasLayoutJson(const LayoutResult& layout, const AtlasResult& atlas);
+
 // \pre layout.validate() is empty. \throw InvalidInput for scale options out of range (a fixed
 // size of zero, above packing.maxSize, or not a multiple of 2^l; a fixed size together with
 // targets.texelsPerUnit), SolverError when the rectangles cannot be placed: within
