@@ -22,39 +22,55 @@ std::vector<uint8_t> tracedEdges(const layout::MotorcycleGraph& g) {
   return traced;
 }
 
-// Track removal (layout/track_removal.h) on R's final graph and patches.
-void removeTracks(LayoutResult& R, const LayoutOptions& options, const layout::VirtualTurns* vt,
-                  layout::TrackRemovalReport& report) {
+// Track removal (layout/track_removal.h) on a final graph g and its patches P. Returns whether
+// the removal was kept (else it was undone: counted in reverted).
+void removeTracks(const layout::LayoutMesh& lm, const LayoutOptions& options,
+                  const layout::VirtualTurns* vt, layout::MotorcycleGraph& g,
+                  layout::PatchLayout& P, layout::TrackRemovalReport& report, uint32_t& reverted,
+                  double& seconds) {
   report = {};
   if (!options.removeTracks) return;
   const auto t0 = Clock::now();
-  std::vector<uint8_t> traced = tracedEdges(R.graph);
-  const uint32_t before = R.patchCount(), nonRect = R.patches.nonRectangularPatches();
+  std::vector<uint8_t> traced = tracedEdges(g);
+  const uint32_t before = static_cast<uint32_t>(P.patches.size()), nonRect = P.nonRectangularPatches();
   const layout::TrackRemovalReport rep =
-      layout::removeRedundantTracks(R.layoutMesh, R.patches, traced, vt, options.trackOrder);
+      layout::removeRedundantTracks(lm, P, traced, vt, options.trackOrder);
   if (rep.removedTracks) {
-    layout::PatchLayout P = layout::extractPatches(R.layoutMesh, traced, vt);
-    if (P.patches.size() + rep.removedTracks == before && P.nonRectangularPatches() == nonRect) {
-      R.patches = std::move(P);
+    layout::PatchLayout Q = layout::extractPatches(lm, traced, vt);
+    if (Q.patches.size() + rep.removedTracks == before && Q.nonRectangularPatches() == nonRect) {
+      P = std::move(Q);
       for (size_t e = 0; e < traced.size(); ++e)
-        if (!traced[e]) R.graph.edgeMotorcycle[e] = kInvalidIndex;
+        if (!traced[e]) g.edgeMotorcycle[e] = kInvalidIndex;
       report = rep;
     } else {
-      ++R.fallbacks.removalReverted;
+      ++reverted;
     }
   }
-  R.seconds.trackRemoval += secondsSince(t0);
+  seconds += secondsSince(t0);
+}
+
+void removeTracks(LayoutResult& R, const LayoutOptions& options, const layout::VirtualTurns* vt,
+                  layout::TrackRemovalReport& report) {
+  removeTracks(R.layoutMesh, options, vt, R.graph, R.patches, report, R.fallbacks.removalReverted,
+               R.seconds.trackRemoval);
+}
+
+// Whether candidate layout B (patch count, non-rectangular open patches) beats A: fewer patches,
+// then fewer non-rectangular ones; ties keep A.
+bool better(const layout::PatchLayout& B, const layout::PatchLayout& A) {
+  if (B.patches.size() != A.patches.size()) return B.patches.size() < A.patches.size();
+  return B.nonRectangularPatches() < A.nonRectangularPatches();
 }
 
 }  // namespace
 
 namespace {
 
-// The Mcg mode (§3.1) with its respawn fallback, into R.graph and R.patches.
-void computeMcg(LayoutResult& R, const LayoutOptions& options) {
+// The Mcg mode (§3.1) with its respawn fallback, into R.graph and R.patches, with reduced
+// spawning as options.motorcycles says.
+void computeMcgOnce(LayoutResult& R, const LayoutOptions& options, layout::MotorcycleGraphOptions mcg) {
   const HalfedgeMesh& m = R.layoutMesh.mesh();
   std::vector<uint8_t> fullSpawn;
-  layout::MotorcycleGraphOptions mcg = options.motorcycles;
   for (uint32_t round = 0;; ++round) {
     auto t0 = Clock::now();
     R.graph = layout::traceMotorcycleGraph(m, mcg, fullSpawn.empty() ? nullptr : &fullSpawn);
@@ -85,6 +101,75 @@ void computeMcg(LayoutResult& R, const LayoutOptions& options) {
   }
   R.tracedPatches = R.patchCount();
   removeTracks(R, options, nullptr, R.trackRemoval);
+}
+
+// The Mcg mode: reduced spawning, then (spawnAlternative) every motorcycle spawned; the layout
+// with fewer patches after track removal is kept (ties: reduced).
+void computeMcg(LayoutResult& R, const LayoutOptions& options) {
+  computeMcgOnce(R, options, options.motorcycles);
+  R.fullSpawningChosen = !options.motorcycles.reducedSpawning;
+  if (!options.spawnAlternative || !options.removeTracks || !options.motorcycles.reducedSpawning)
+    return;
+  layout::MotorcycleGraph graph = std::move(R.graph);
+  layout::PatchLayout patches = std::move(R.patches);
+  const LayoutFallbacks fallbacks = R.fallbacks;
+  const layout::TrackRemovalReport removal = R.trackRemoval;
+  const uint32_t traced = R.tracedPatches;
+  R.fallbacks.respawnRounds = R.fallbacks.fullSpawning = 0;
+  layout::MotorcycleGraphOptions full = options.motorcycles;
+  full.reducedSpawning = false;
+  computeMcgOnce(R, options, full);
+  if (better(R.patches, patches)) {
+    R.fullSpawningChosen = true;
+    R.fallbacks.removalReverted += fallbacks.removalReverted;
+    return;
+  }
+  R.graph = std::move(graph);
+  R.patches = std::move(patches);
+  const uint32_t reverted = R.fallbacks.removalReverted;
+  R.fallbacks = fallbacks;
+  R.fallbacks.removalReverted = reverted;
+  R.trackRemoval = removal;
+  R.tracedPatches = traced;
+}
+
+// Gmcg's alternative (layout.h, spawnAlternative): on the final fenced regions, every motorcycle
+// spawned, traced once; kept instead of R's layout when it needs no fallback of its own (no
+// region to dissolve, no closed patch that is not a rectangle), passes validate() and has fewer
+// patches after track removal.
+void tryFullSpawning(LayoutResult& R, const LayoutOptions& options,
+                     layout::SpawningOptions spawnOptions, layout::StartCache& starts,
+                     layout::RegionRouter& router) {
+  auto t0 = Clock::now();
+  spawnOptions.reducedSpawning = false;
+  const layout::SpawnPlan plan =
+      layout::planSpawning(R.layoutMesh, R.regions, spawnOptions, nullptr, &starts, &router);
+  if (!plan.unspawnable.empty()) return;
+  layout::GeneralizedTraceOptions traceOptions = options.tracing;
+  traceOptions.ccPenalty = options.ccPenalty;
+  traceOptions.turnPenalty = options.turnPenalty;
+  layout::GeneralizedGraph g =
+      layout::traceGeneralizedGraph(R.layoutMesh, R.regions, plan, traceOptions, &router);
+  R.seconds.motorcycles += secondsSince(t0);
+  if (!g.dissolve.empty()) return;
+  t0 = Clock::now();
+  layout::PatchLayout P = layout::extractPatches(R.layoutMesh, tracedEdges(g.graph), &g.virtualTurns);
+  R.seconds.patches += secondsSince(t0);
+  for (const layout::Patch& p : P.patches)
+    if (!p.open && !p.rectangular()) return;
+  const uint32_t traced = static_cast<uint32_t>(P.patches.size());
+  layout::TrackRemovalReport removal;
+  removeTracks(R.layoutMesh, options, &g.virtualTurns, g.graph, P, removal,
+               R.fallbacks.removalReverted, R.seconds.trackRemoval);
+  if (!better(P, R.patches) || !layout::validate(P, R.layoutMesh).empty()) return;
+  R.graph = std::move(g.graph);
+  R.patches = std::move(P);
+  R.trace = g.trace;
+  R.spawning = plan.report;
+  R.fallbacks.stoppingPairs = g.trace.stoppingPairs;
+  R.tracedPatches = traced;
+  R.trackRemoval = removal;
+  R.fullSpawningChosen = true;
 }
 
 // The Gmcg mode (§3.3-3.8) with its fallback cascade (layout.h). Returns false when it gave up.
@@ -137,6 +222,9 @@ bool computeGmcg(LayoutResult& R, const LayoutOptions& options) {
     auto accept = [&]() {
       R.tracedPatches = R.patchCount();
       removeTracks(R, options, &virtualTurns, R.trackRemoval);
+      R.fullSpawningChosen = !spawnOptions.reducedSpawning;
+      if (options.spawnAlternative && options.removeTracks && spawnOptions.reducedSpawning)
+        tryFullSpawning(R, options, spawnOptions, starts, router);
       return true;
     };
     if (P.nonRectangularPatches() == 0) return accept();
@@ -188,6 +276,7 @@ LayoutResult computeLayout(const HalfedgeMesh& mesh, const LayoutOptions& option
   R.seconds.mcg = secondsSince(t0);
   R.mcgPatches = R.patchCount();
   R.mcgTracedPatches = R.tracedPatches;
+  R.mcgFullSpawningChosen = R.fullSpawningChosen;
   R.mcgTrackRemoval = R.trackRemoval;
   if (options.mode == LayoutMode::Gmcg) {
     layout::MotorcycleGraph mcgGraph = std::move(R.graph);
@@ -207,6 +296,7 @@ LayoutResult computeLayout(const HalfedgeMesh& mesh, const LayoutOptions& option
       R.fallbacks.mcgLayout = 1;
       R.trackRemoval = R.mcgTrackRemoval;
       R.tracedPatches = R.mcgTracedPatches;
+      R.fullSpawningChosen = R.mcgFullSpawningChosen;
       const HalfedgeMesh& m = R.layoutMesh.mesh();
       for (uint32_t r = 0; r < R.regions.regions.size(); ++r) {
         const layout::RegionKind k = R.regions.regions[r].kind;
@@ -296,6 +386,8 @@ nlohmann::json layoutReportJson(const LayoutResult& R) {
   j["traced_patches"] = R.tracedPatches;
   j["mcg_removed_tracks"] = R.mcgTrackRemoval.removedTracks;
   j["mcg_traced_patches"] = R.mcgTracedPatches;
+  j["spawning"] = R.fullSpawningChosen ? "full" : "reduced";
+  j["mcg_spawning"] = R.mcgFullSpawningChosen ? "full" : "reduced";
   j["seconds"] = {{"refinement", R.seconds.refinement},
                   {"motorcycles", R.seconds.motorcycles},
                   {"patches", R.seconds.patches},

@@ -24,10 +24,10 @@ struct Remover {
   std::vector<uint32_t> degree;
   UnionFind patches;
   std::vector<uint8_t> rect;
-  std::vector<std::vector<uint32_t>> perim;  // per patch root: graph halfedges, patch on the left
-  std::vector<uint32_t> chainMark, perimMark;
-  uint32_t stamp = 0;
-  std::vector<uint32_t> chain, back;
+  std::vector<uint32_t> chain, other, back;
+  std::vector<uint32_t> edgePass;  // per edge: the last pass that tested its chain
+  uint32_t pass = 0;
+  static constexpr uint32_t kAny = kInvalidIndex;
   std::deque<uint32_t> queue;
   TrackRemovalReport report;
 
@@ -55,16 +55,7 @@ struct Remover {
       wFaces[h] = faces;
     }
     rect.resize(L.patches.size());
-    perim.resize(L.patches.size());
-    for (uint32_t p = 0; p < L.patches.size(); ++p) {
-      const Patch& P = L.patches[p];
-      rect[p] = P.rectangular();
-      for (uint32_t l = P.firstLoop; l < P.firstLoop + P.loopCount; ++l)
-        for (uint32_t k = L.loops[l].first; k < L.loops[l].first + L.loops[l].count; ++k)
-          perim[p].push_back(L.loopHalfedges[k]);
-    }
-    chainMark.assign(nV, 0);
-    perimMark.assign(nV, 0);
+    for (uint32_t p = 0; p < L.patches.size(); ++p) rect[p] = L.patches[p].rectangular();
   }
 
   // extractPatches' turn count for the wedge from h to g sweeping `faces` faces.
@@ -91,18 +82,18 @@ struct Remover {
     return sweep(h) == 2 && sweep(o ^ 1u) == 2;
   }
 
-  // The chain through h0, from a to b, into `chain`. False for a closed chain or a boundary one.
-  bool walk(uint32_t h0) {
-    chain.clear();
+  // The chain through h0, from a to b, into `out`. False for a closed chain or a boundary one.
+  bool walk(uint32_t h0, std::vector<uint32_t>& out) {
+    out.clear();
     back.clear();
     if (!inGraphH(h0) || m.isBoundary(EdgeId(h0 >> 1))) return false;
     const uint32_t limit = m.edgeCount();
     uint32_t h = h0;
-    chain.push_back(h);
+    out.push_back(h);
     while (passes(h)) {
       h = wNext[h];
-      if (h == h0 || chain.size() > limit) return false;
-      chain.push_back(h);
+      if (h == h0 || out.size() > limit) return false;
+      out.push_back(h);
     }
     h = h0 ^ 1u;
     while (passes(h)) {
@@ -111,67 +102,77 @@ struct Remover {
       back.push_back(h ^ 1u);
     }
     std::reverse(back.begin(), back.end());
-    chain.insert(chain.begin(), back.begin(), back.end());
+    out.insert(out.begin(), back.begin(), back.end());
     return true;
   }
 
-  // Tests the chain in `chain` and removes it when the header's rule allows.
-  bool tryRemove() {
-    ++report.tested;
-    const uint32_t h1 = chain.front(), hk = chain.back();
-    const uint32_t a = m.tail(HalfedgeId(h1)).idx, b = m.head(HalfedgeId(hk)).idx;
-    if (a == b) return false;
-    const uint32_t pl = patches.find(L.facePatch[m.face(HalfedgeId(h1)).idx]);
-    const uint32_t pr = patches.find(L.facePatch[m.face(HalfedgeId(h1 ^ 1u)).idx]);
-    if (pl == pr || !rect[pl] || !rect[pr]) return false;
+  // What a removal of the chain h1 .. hk (from a to b) touches.
+  struct Test {
+    uint32_t h1, hk, a, b, pl, pr;
+    uint32_t g1, p, g2, q;  // the wedges beside the chain at b (g1 after hk, p before twin hk)
+                            // and at a (g2 after twin h1, q before h1)
+  };
+
+  // The header's rule for chain c, without changing anything.
+  bool test(const std::vector<uint32_t>& c, Test& t) {
+    t.h1 = c.front(), t.hk = c.back();
+    t.a = m.tail(HalfedgeId(t.h1)).idx, t.b = m.head(HalfedgeId(t.hk)).idx;
+    if (t.a == t.b) return false;
+    t.pl = patches.find(L.facePatch[m.face(HalfedgeId(t.h1)).idx]);
+    t.pr = patches.find(L.facePatch[m.face(HalfedgeId(t.h1 ^ 1u)).idx]);
+    if (t.pl == t.pr || !rect[t.pl] || !rect[t.pr]) return false;
     // At b: PL's wedge after hk, PR's wedge before twin(hk); at a: PR's after twin(h1), PL's
     // before h1. Each a corner (one face), the merged wedge straight, no dangling edge left.
-    const uint32_t g1 = wNext[hk], p = wPrev[hk ^ 1u];
-    const uint32_t g2 = wNext[h1 ^ 1u], q = wPrev[h1];
-    if (sweep(hk) != 1 || sweep(p) != 1 || sweep(h1 ^ 1u) != 1 || sweep(q) != 1) return false;
-    if (g1 == (p ^ 1u) || g2 == (q ^ 1u)) return false;
-    if (sweepOf(p, g1, wFaces[p] + wFaces[hk]) != 2) return false;
-    if (sweepOf(q, g2, wFaces[q] + wFaces[h1 ^ 1u]) != 2) return false;
-    // The two patches meet along the chain only.
-    ++stamp;
-    chainMark[a] = stamp;
-    for (uint32_t h : chain) chainMark[m.head(HalfedgeId(h)).idx] = stamp;
-    for (uint32_t h : perim[pl])
-      if (inGraphH(h)) perimMark[m.tail(HalfedgeId(h)).idx] = stamp;
-    for (uint32_t h : perim[pr]) {
-      if (!inGraphH(h)) continue;
-      const uint32_t x = m.tail(HalfedgeId(h)).idx;
-      if (perimMark[x] == stamp && chainMark[x] != stamp) return false;
-    }
-    // Remove: the graph, the wedges at both ends, the patches.
-    for (uint32_t h : chain) {
+    t.g1 = wNext[t.hk], t.p = wPrev[t.hk ^ 1u];
+    t.g2 = wNext[t.h1 ^ 1u], t.q = wPrev[t.h1];
+    if (sweep(t.hk) != 1 || sweep(t.p) != 1 || sweep(t.h1 ^ 1u) != 1 || sweep(t.q) != 1) return false;
+    if (t.g1 == (t.p ^ 1u) || t.g2 == (t.q ^ 1u)) return false;
+    if (sweepOf(t.p, t.g1, wFaces[t.p] + wFaces[t.hk]) != 2) return false;
+    if (sweepOf(t.q, t.g2, wFaces[t.q] + wFaces[t.h1 ^ 1u]) != 2) return false;
+    return true;
+  }
+
+  // Removable chains that share a corner wedge with the chain of t at its ends: removing t's
+  // chain makes those wedges straight, so each of them could no longer go.
+  uint32_t conflicts(const Test& t) {
+    uint32_t n = 0;
+    Test u;
+    for (uint32_t x : {t.g1, t.p ^ 1u, t.g2, t.q ^ 1u})
+      if (walk(x, other) && test(other, u)) ++n;
+    return n;
+  }
+
+  void remove(const std::vector<uint32_t>& c, const Test& t) {
+    for (uint32_t h : c) {
       inGraph[h >> 1] = 0;
       traced[h >> 1] = 0;
       --degree[m.head(HalfedgeId(h)).idx];
       --degree[m.tail(HalfedgeId(h)).idx];
     }
-    wNext[p] = g1, wPrev[g1] = p, wFaces[p] += wFaces[hk];
-    wNext[q] = g2, wPrev[g2] = q, wFaces[q] += wFaces[h1 ^ 1u];
-    for (uint32_t h : chain) {
-      wNext[h] = wPrev[h] = wNext[h ^ 1u] = wPrev[h ^ 1u] = kInvalidIndex;
-    }
-    patches.unite(pl, pr);
-    const uint32_t root = patches.find(pl), other = root == pl ? pr : pl;
-    std::vector<uint32_t> merged;
-    merged.reserve(perim[pl].size() + perim[pr].size());
-    for (uint32_t s : {pl, pr})
-      for (uint32_t h : perim[s])
-        if (inGraphH(h)) merged.push_back(h);
-    perim[root] = std::move(merged);
-    perim[other].clear();
-    perim[other].shrink_to_fit();
+    wNext[t.p] = t.g1, wPrev[t.g1] = t.p, wFaces[t.p] += wFaces[t.hk];
+    wNext[t.q] = t.g2, wPrev[t.g2] = t.q, wFaces[t.q] += wFaces[t.h1 ^ 1u];
+    for (uint32_t h : c) wNext[h] = wPrev[h] = wNext[h ^ 1u] = wPrev[h ^ 1u] = kInvalidIndex;
+    patches.unite(t.pl, t.pr);
     ++report.removedTracks;
-    report.removedEdges += static_cast<uint32_t>(chain.size());
+    report.removedEdges += static_cast<uint32_t>(c.size());
     // Only chains ending at a or b can have changed.
-    for (uint32_t v : {a, b})
+    for (uint32_t v : {t.a, t.b})
       m.forEachOutgoing(VertexId(v), [&](HalfedgeId o) {
         if (inGraphH(o.idx) && !m.isBoundary(HalfedgeMesh::edge(o))) queue.push_back(o.idx);
       });
+  }
+
+  // Tests the chain through h and removes it when the rule allows and it has at most maxConflicts
+  // conflicts. Chains tested in this pass are marked so a pass tests each once (unless a removal
+  // next to it queues it again).
+  bool tryRemove(uint32_t h, uint32_t maxConflicts) {
+    if (!walk(h, chain)) return false;
+    for (uint32_t x : chain) edgePass[x >> 1] = pass;
+    ++report.tested;
+    Test t;
+    if (!test(chain, t)) return false;
+    if (maxConflicts != kAny && conflicts(t) > maxConflicts) return false;
+    remove(chain, t);
     return true;
   }
 
@@ -184,15 +185,26 @@ struct Remover {
     else if (order == TrackOrder::ShortestFirst)
       std::stable_sort(arcs.begin(), arcs.end(),
                        [&](uint32_t x, uint32_t y) { return L.arcs[x].count < L.arcs[y].count; });
-    for (uint32_t i : arcs) {
-      const Arc& arc = L.arcs[i];
-      if (arc.closed) continue;
-      queue.push_back(L.arcHalfedges[arc.first]);
-    }
-    while (!queue.empty()) {
-      const uint32_t h = queue.front();
-      queue.pop_front();
-      if (walk(h)) tryRemove();
+    std::vector<uint32_t> starts;
+    for (uint32_t i : arcs)
+      if (!L.arcs[i].closed) starts.push_back(L.arcHalfedges[L.arcs[i].first]);
+    edgePass.assign(m.edgeCount(), 0);
+    // Least-conflict first: chains whose removal blocks no other removable chain go first, then
+    // those blocking one, and so on, one pass per level; the last
+    // level takes every removable chain, in order. A removal queues the chains at its two ends
+    // (the only ones whose test can change) for the same level. Every current chain contains an arc of L, so
+    // the arcs' first halfedges reach them all.
+    for (uint32_t level : {0u, 1u, 2u, kAny}) {
+      ++pass;
+      for (uint32_t h : starts) {
+        if (!inGraphH(h) || edgePass[h >> 1] == pass) continue;
+        tryRemove(h, level);
+        while (!queue.empty()) {
+          const uint32_t g = queue.front();
+          queue.pop_front();
+          tryRemove(g, level);
+        }
+      }
     }
   }
 };

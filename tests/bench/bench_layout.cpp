@@ -7,7 +7,8 @@
 // counts of the traced graphs before track removal (layout/track_removal.h).
 // Then the Gmcg rounds' speed against the previous path (fastRounds) on the largest meshes.
 // Usage: bench_layout [CORPUS_DIR] [--tmax X] [--order 0|1|2] [--no-removal] [--speed-only]
-//        (default ../shared/corpus, T_max 20, track order 0 = arc index)
+//        [--full-spawning] [--only SUBSTRING] [--runs N]
+//        (default ../shared/corpus, T_max 20, track order 0 = arc index, best of 3 runs)
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -51,6 +52,8 @@ int main(int argc, char** argv) {
   fs::path dir = fs::path(RA_SHARED_DIR) / "corpus";
   LayoutOptions options;
   bool speedOnly = false;
+  std::string only;  // substring of the file names to run
+  int runs = 3;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--tmax") && i + 1 < argc)
       options.fencedRegions.tmax = std::atof(argv[++i]);
@@ -60,13 +63,21 @@ int main(int argc, char** argv) {
       options.removeTracks = false;
     else if (!std::strcmp(argv[i], "--speed-only"))
       speedOnly = true;
+    else if (!std::strcmp(argv[i], "--full-spawning"))
+      options.motorcycles.reducedSpawning = false;
+    else if (!std::strcmp(argv[i], "--only") && i + 1 < argc)
+      only = argv[++i];
+    else if (!std::strcmp(argv[i], "--runs") && i + 1 < argc)
+      runs = std::max(1, std::atoi(argv[++i]));
     else
       dir = argv[i];
   }
   std::vector<fs::path> files;
   for (const auto& entry : fs::directory_iterator(dir)) {
     const std::string ext = entry.path().extension().string();
-    if (ext == ".obj" || ext == ".ply" || ext == ".gltf" || ext == ".glb") files.push_back(entry.path());
+    if ((ext == ".obj" || ext == ".ply" || ext == ".gltf" || ext == ".glb") &&
+        entry.path().filename().string().find(only) != std::string::npos)
+      files.push_back(entry.path());
   }
   std::sort(files.begin(), files.end());
   if (speedOnly) files.clear();
@@ -79,7 +90,7 @@ int main(int argc, char** argv) {
       const HalfedgeMesh mesh = HalfedgeMesh::build(readMesh(file.string()));
       double best = 1e300;
       LayoutResult result;
-      for (int i = 0; i < 3; ++i) {
+      for (int i = 0; i < runs; ++i) {
         const auto t0 = Clock::now();
         result = computeLayout(mesh, options);
         best = std::min(best, std::chrono::duration<double>(Clock::now() - t0).count());
@@ -108,7 +119,7 @@ int main(int argc, char** argv) {
               "fast wall", "prev cpu", "fast cpu", "wall x", "cpu x", "same graph");
   for (const char* name : {"fg_cg57_hd_86k.ply", "vox_armadillo_225k.ply", "t2q_bunny_hr_33k.obj"}) {
     const fs::path file = dir / name;
-    if (!fs::exists(file)) continue;
+    if (!fs::exists(file) || std::string(name).find(only) == std::string::npos) continue;
     const HalfedgeMesh mesh = HalfedgeMesh::build(readMesh(file.string()));
     double wall[2] = {1e300, 1e300}, cpu[2] = {1e300, 1e300};
     LayoutResult result[2];

@@ -22,13 +22,14 @@ struct Built {
 };
 
 std::unique_ptr<Built> layoutOf(const PolygonSoup& soup, LayoutMode mode = LayoutMode::Gmcg,
-                                bool removeTracks = true) {
+                                bool removeTracks = true, bool spawnAlternative = true) {
   auto b = std::make_unique<Built>();
   b->mesh = HalfedgeMesh::build(soup);
   EXPECT_EQ(b->mesh.validateConnectivity(), "");
   LayoutOptions options;
   options.mode = mode;
   options.removeTracks = removeTracks;
+  options.spawnAlternative = spawnAlternative;
   b->result = computeLayout(b->mesh, options);
   return b;
 }
@@ -156,10 +157,17 @@ TEST(LayoutGmcg, HoleKeepsItsLoop) {
 TEST(LayoutGmcg, Group3355ExactMcgCount) {
   // Pure quad, no refinement. Mcg: (4,4) and (4,5) have valence 3 and spawn 2 motorcycles each,
   // (3,4) and (5,5) valence 5 and spawn 3 each; the grid corners spawn nothing. Whatever the
-  // collisions, the 10 motorcycles cut the grid; Gmcg spawns none.
-  auto mcg = layoutOf(group3355(), LayoutMode::Mcg);
+  // collisions, the 10 motorcycles cut the grid; Gmcg spawns none. With the spawning
+  // alternative (layout.h) Mcg also traces all 3 + 3 + 5 + 5 = 16 motorcycles and keeps that
+  // layout only when track removal leaves it with fewer patches.
+  auto mcg = layoutOf(group3355(), LayoutMode::Mcg, true, false);
   EXPECT_EQ(mcg->result.graph.report.singularities, 8u);  // 4 grid corners + the group
   EXPECT_EQ(mcg->result.graph.report.motorcycles, 10u);
+  EXPECT_FALSE(mcg->result.fullSpawningChosen);
+  auto best = layoutOf(group3355(), LayoutMode::Mcg);
+  EXPECT_EQ(best->result.validate(), "");
+  EXPECT_LE(best->result.patchCount(), mcg->result.patchCount());
+  EXPECT_EQ(best->result.graph.report.motorcycles, best->result.fullSpawningChosen ? 16u : 10u);
   auto g = layoutOf(group3355());
   EXPECT_EQ(g->result.graph.report.motorcycles, 0u);
   EXPECT_EQ(regionCounts(g->result).singularities, 8u);

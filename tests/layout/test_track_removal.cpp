@@ -1,7 +1,7 @@
 // Track removal (layout/track_removal.h, the authors' post-pass of METHOD-NOTES after §3.8):
 // exact answers on hand-traced graphs and on meshes built in code, removable chains and chains
-// that must stay (a T's bar before its stem, a concave corner's track, two patches that meet
-// along two chains).
+// that must stay (a T's bar before its stem, a concave corner's track), and a tube whose two
+// patches meet along two chains.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -124,15 +124,20 @@ TEST(TrackRemoval, PinwheelStays) {
   std::vector<uint8_t> edges = t.edges;
   const layout::TrackRemovalReport r = layout::removeRedundantTracks(t.lm, before, edges);
   EXPECT_EQ(r.removedTracks, 0u);
-  EXPECT_EQ(r.tested, 8u);  // the boundary arcs are not candidates
+  EXPECT_EQ(r.tested, 4u * 8u);  // each of the 4 conflict levels (track_removal.h) tests the 8
+                                 // inner arcs once; the boundary arcs are not candidates
   EXPECT_EQ(edges, t.edges);
 }
 
-TEST(TrackRemoval, TwoPatchesMeetingAlongTwoChainsStay) {
+TEST(TrackRemoval, TubeCutTwiceBecomesOneRectangle) {
   // An open tube cut by two lines from end to end (i = 0 and i = 4 of 8): two open rectangles,
-  // each line a whole side of both (corners where it meets the end circles). Removing either line
-  // would merge the two along one chain while they still meet along the other: an annulus, not
-  // a rectangle. The shared-boundary rule keeps both.
+  // each line a whole side of both (corners where it meets the end circles). Removing one line
+  // merges the two along it while they still meet along the other: the merged patch's contour
+  // (§3.9, traced on halfedges) is one loop that runs up the remaining line on one side and down
+  // on the other, with four corners at its two ends: a topological rectangle (the tube cut open
+  // along one line), as Gmcg's artificial singularity makes of an open tube. (This test used to
+  // keep both lines, calling the merge an annulus: as faces it is, but cut along the remaining
+  // line it is a disk.) The last line separates one patch from itself: it stays.
   Traced t(tube(8, 3));
   t.trace({0, 8, 16, 24});
   t.trace({4, 12, 20, 28});
@@ -141,18 +146,22 @@ TEST(TrackRemoval, TwoPatchesMeetingAlongTwoChainsStay) {
   ASSERT_EQ(before.nonRectangularPatches(), 0u);
   std::vector<uint8_t> edges = t.edges;
   const layout::TrackRemovalReport r = layout::removeRedundantTracks(t.lm, before, edges);
-  EXPECT_EQ(r.removedTracks, 0u);
-  EXPECT_EQ(r.tested, 2u);
-  EXPECT_EQ(edges, t.edges);
-  // A third line (i = 2): three patches; the line i = 2 separates patches that meet only along
-  // it, so exactly it may go, back to the two patches above.
+  EXPECT_EQ(r.removedTracks, 1u);
+  EXPECT_EQ(r.removedEdges, 3u);
+  const layout::PatchLayout one = layout::extractPatches(t.lm, edges);
+  ASSERT_EQ(one.patches.size(), 1u);
+  EXPECT_TRUE(one.patches[0].rectangular());
+  EXPECT_EQ(layout::validate(one, t.lm), "");
+  // A third line (i = 2): three patches; two of the lines go, one patch again.
   t.trace({2, 10, 18, 26});
   const layout::PatchLayout three = t.extract();
   ASSERT_EQ(three.patches.size(), 3u);
   edges = t.edges;
   const layout::TrackRemovalReport r3 = layout::removeRedundantTracks(t.lm, three, edges);
-  EXPECT_EQ(r3.removedTracks, 1u);
-  EXPECT_EQ(layout::extractPatches(t.lm, edges).patches.size(), 2u);
+  EXPECT_EQ(r3.removedTracks, 2u);
+  const layout::PatchLayout again = layout::extractPatches(t.lm, edges);
+  EXPECT_EQ(again.patches.size(), 1u);
+  EXPECT_EQ(layout::validate(again, t.lm), "");
 }
 
 TEST(TrackRemoval, ConcaveCornerTrackStays) {

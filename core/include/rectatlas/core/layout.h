@@ -32,6 +32,18 @@
 //  The paper's first tracing fallback (cancel a motorcycle and re-choose its vertex's spawn subset)
 //  is not implemented: the respawn rounds restore omitted motorcycles instead.
 //
+// Spawning alternative (both modes, spawnAlternative, with reduced spawning and track removal
+// on). Eppstein's reduced spawning fixes which half of a singularity's motorcycles run before
+// any is traced; the authors' code instead traces all of them and then removes the redundant
+// tracks (METHOD-NOTES). Each run does both: Mcg traces again with every motorcycle spawned; Gmcg,
+// once its cascade has settled the fenced regions, traces them once more with every motorcycle
+// of every degenerate region and star spawned (kept only if that trace needs no fallback of its
+// own and validates). After track removal the layout with fewer patches wins (ties: reduced);
+// report key `spawning` / `mcg_spawning` says which. Track removal never leaves two consecutive
+// untraced edges around a singular vertex (a merged wedge sweeps exactly two faces), so the
+// full-spawning result still has Eppstein's property: one motorcycle on every two consecutive
+// edges.
+//
 // Track removal (both modes, removeTracks). The final graph loses every chain of edges that
 // nothing depends on (layout/track_removal.h: a chain that is a whole side of the two rectangles
 // beside it), as the authors' code does after tracing all motorcycles (METHOD-NOTES), and the
@@ -78,6 +90,11 @@ struct LayoutOptions {
   // the previous path, kept as the benchmark's in-process baseline.
   bool fastRounds = true;
   layout::TrackOrder trackOrder = layout::TrackOrder::ArcIndex;
+  // Spawning alternative (both modes, with reducedSpawning and removeTracks): also trace with
+  // every motorcycle
+  // spawned and keep the layout with fewer patches after track removal (ties: reduced). See
+  // the header comment.
+  bool spawnAlternative = true;
 };
 
 // Fallbacks taken, each counted (STYLE.md: never silent). See the header comment.
@@ -116,6 +133,8 @@ struct LayoutResult {
   layout::TrackRemovalReport mcgTrackRemoval;  // the Mcg run's (Gmcg: the one behind mcgPatches)
   uint32_t tracedPatches = 0;     // patches of the traced graph, before track removal
   uint32_t mcgTracedPatches = 0;  // the same for the Mcg run
+  bool fullSpawningChosen = false;     // this layout was traced with every motorcycle spawned
+  bool mcgFullSpawningChosen = false;  // the same for the Mcg run
   LayoutFallbacks fallbacks;
   LayoutTimings seconds;
 

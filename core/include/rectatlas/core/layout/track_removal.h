@@ -14,17 +14,22 @@
 //    depends on it": no T-node ends on the chain (it would be a node inside it, where one side is
 //    straight), and each end is a T-node on a straight line, a crossing, a corner of the boundary
 //    or a point of the boundary (§3.5's padded face counts as in patches.h);
-//  - a and b are distinct and each keeps graph degree >= 2 (no dangling edge is left);
-//  - PL and PR share no boundary vertex besides the chain's own: the union of two disks along one
-//    boundary segment is a disk, along more it would be an annulus or pinched.
+//  - a and b are distinct and each keeps graph degree >= 2 (no dangling edge is left).
+// PL and PR may meet elsewhere too (along another chain, at a vertex): the chain is once on each
+// contour, so the merged contour is one loop, and two disks glued along one boundary segment
+// are a disk once cut along the graph edges that remain (a tube cut along one line is a
+// rectangle; the atlas splits vertices along graph edges inside a patch, rectangle_map.h).
 // Removal never breaks validate(): every patch stays a topological rectangle (or keeps its
 // non-rectangular open shape untouched). Singular vertices that end up inside a merged patch have
 // zero net index (its boundary turns by four corners), as inside a regular fenced region.
 //
-// Order. Candidates are tried in a fixed order (arcs of the extracted layout in index order,
-// then the edges around each removal's two ends, first in first out); removing one chain can only
-// change the tests of chains ending at its ends, so one pass reaches a maximal removal. The
-// result is deterministic. Which maximal set is reached depends on the order; `order` picks it.
+// Order. Removing a chain makes the wedges at its ends straight, so a removable chain that
+// shares a corner wedge with it can no longer go: that chain is a conflict. Candidates go in
+// levels of conflicts, least first: a pass over the arcs of the extracted layout (in `order`)
+// removes the chains with no removable chain in conflict, the next pass those with at most one,
+// then two, then any. Removing one chain can only change the tests of chains ending at its ends:
+// those are queued and tested at once at the same level, so the last pass reaches a maximal
+// removal. The result is deterministic; which maximal set is reached depends on the order.
 #pragma once
 
 #include <cstdint>
