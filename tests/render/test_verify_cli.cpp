@@ -4,7 +4,8 @@
 // fine face, one visible cut and T-nodes at its corners; copies paired by 3D position, x2
 // midpoints between them. Unmodified, verify passes (exit 0); it must fail (exit 2) when one x1
 // cut's texels are shifted by one texel, when the replication of one x2 cut is dropped, and when
-// one patch's UVs are moved by half a texel in the OBJ. (Dropping an x1 cut's replication cannot
+// one patch's UVs are moved by half a texel in the OBJ, and (a two-patch strip at MIP level 1) when
+// one patch is mis-aligned for level l: moved by one level-0 texel. (Dropping an x1 cut's replication cannot
 // fail with an analytic signal: both sides are baked at the same 3D points and agree anyway; the
 // bake tests cover it with noisy AO.) End to end: `rectatlas bake` of the spot control mesh, then
 // verify on its mesh.obj, atlas.json and ao.png.
@@ -274,6 +275,114 @@ TEST_F(VerifyCli, MustFailPatchUvsMovedByHalfATexel) {
   // Not only the description check: the seams themselves show it, in texture space and rendered.
   EXPECT_FALSE(report["texture_space"]["passed"].get<bool>());
   EXPECT_GT(report["kinds"]["x1"]["failed_frames"].get<int>() + report["kinds"]["x2"]["failed_frames"].get<int>(), 0);
+}
+
+// Two patches A = [0,1] x [0,1] and B = [1,2] x [0,1] at z = 0 sharing the invisible x1 cut x = 1,
+// atlas at MIP level l = 1 as bake/atlas_bake.h lays it out: each patch m x m level-1 texels, a
+// level-0 rectangle of (m + 1) 2 texels a side, the boundary along level-0 texel edges (u = x0 + 0.5
+// + 2 s' - 0.5 for s' in [0, m]) with one padding layer outside it, and across the cut A's padding
+// column copies B's first inside column and B's padding A's last inside column (rows along the arc;
+// the arc ends are on the mesh boundary: no corner copies). The image has two spare columns so that
+// `shiftB` = 1 can move patch B (rectangle, UVs and copies) by one level-0 texel: its corners stay on
+// level-0 texel edges, the 3D points of its copies are unchanged, but it is no longer on the level-1
+// grid (DESIGN.md: "mis-align for MIP level l"). Writes DIR/strip.obj and DIR/atlas.json.
+void writeMipStrip(const std::string& dir, uint32_t shiftB) {
+  constexpr uint32_t m = 8, S = 2, g = 4, side = (m + 1) * S;
+  const uint32_t W = 2 * side + 2, H = side;
+  const uint32_t ax = 0, bx = side + shiftB;
+  std::ostringstream obj;
+  obj.precision(10);
+  std::map<std::pair<long long, long long>, uint32_t> vertexOf;
+  std::vector<std::string> faceLines;
+  uint32_t vt = 0;
+  for (const auto& [x0, ox] : {std::pair<uint32_t, double>{ax, 0.0}, std::pair<uint32_t, double>{bx, 1.0}}) {
+    std::vector<uint32_t> vid, tid;
+    for (uint32_t b = 0; b <= g; ++b)
+      for (uint32_t a = 0; a <= g; ++a) {
+        const double s = double(a) / g, t = double(b) / g;
+        auto [it, fresh] = vertexOf.emplace(std::pair{std::llround((ox + s) * 1e6), std::llround(t * 1e6)},
+                                            uint32_t(vertexOf.size() + 1));
+        if (fresh) obj << "v " << ox + s << " " << t << " 0\n";
+        vid.push_back(it->second);
+        const double u = x0 + S * (0.5 + m * s) - 0.5, v = S * (0.5 + m * (1.0 - t)) - 0.5;  // row 0 at the top
+        obj << "vt " << (u + 0.5) / W << " " << 1.0 - (v + 0.5) / H << "\n";
+        tid.push_back(++vt);
+      }
+    for (uint32_t b = 0; b < g; ++b)
+      for (uint32_t a = 0; a < g; ++a) {
+        std::ostringstream line;
+        line << "f";
+        for (uint32_t c : {b * (g + 1) + a, b * (g + 1) + a + 1, (b + 1) * (g + 1) + a + 1, (b + 1) * (g + 1) + a})
+          line << " " << vid[c] << "/" << tid[c];
+        faceLines.push_back(line.str());
+      }
+  }
+  for (const std::string& l : faceLines) obj << l << "\n";
+  std::ofstream(dir + "/strip.obj") << obj.str();
+  const uint32_t aIn = ax + m * S, aPad = aIn + 1, bPad = bx, bIn = bx + 1;
+  nlohmann::json copies = nlohmann::json::array();
+  for (uint32_t j = 1; j <= m * S; ++j) {
+    copies.push_back({j * W + aPad, j * W + bIn});
+    copies.push_back({j * W + aIn, j * W + bPad});
+  }
+  const nlohmann::json atlas = {
+      {"format", "rectatlas-atlas"}, {"version", 1}, {"mesh", "strip.obj"}, {"width", W}, {"height", H},
+      {"mip_level", 1},
+      {"patches", {{{"x", ax}, {"y", 0}, {"w", side}, {"h", side}}, {{"x", bx}, {"y", 0}, {"w", side}, {"h", side}}}},
+      {"cuts", {{{"kind", "x1"}, {"patch_a", 0}, {"patch_b", 1}, {"copies", copies}, {"midpoints", nlohmann::json::array()}}}}};
+  std::ofstream(dir + "/atlas.json") << atlas.dump(1) << "\n";
+}
+
+nlohmann::json verifyMipStrip(const std::string& name, uint32_t shiftB, int* exitCode) {
+  const std::string dir = (std::filesystem::temp_directory_path() / ("rectatlas_verify_" + name)).string();
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  writeMipStrip(dir, shiftB);
+  std::ostringstream args;
+  args << "verify '" << dir << "/strip.obj' --atlas '" << dir << "/atlas.json' -o '" << dir << "/out' --no-images";
+  const CliResult r = run(args.str());
+  std::printf("%s: exit %d: %s", name.c_str(), r.exitCode, r.output.c_str());
+  *exitCode = r.exitCode;
+  std::ifstream in(dir + "/out/report.json");
+  return in ? nlohmann::json::parse(in) : nlohmann::json();
+}
+
+// Frames of invisible-cut cameras by (level, invisible).
+std::map<std::pair<int, bool>, int> framesByLevel(const nlohmann::json& report) {
+  std::map<std::pair<int, bool>, int> out;
+  for (const nlohmann::json& camera : report["cameras"])
+    for (const nlohmann::json& frame : camera["frames"])
+      if (camera["kind"] == "x1") ++out[{frame["level"].get<int>(), frame["invisible"].get<bool>()}];
+  return out;
+}
+
+TEST_F(VerifyCli, MipLevelOneStripPasses) {
+  int exitCode = -1;
+  const nlohmann::json report = verifyMipStrip("mip_strip", 0, &exitCode);
+  ASSERT_EQ(exitCode, 0);
+  printKinds(report);
+  EXPECT_TRUE(report["passed"].get<bool>());
+  EXPECT_EQ(report["mip_level"], 1);
+  EXPECT_EQ(report["texture_space"]["levels"], 2);
+  EXPECT_EQ(report["texture_space"]["x1"]["max"], 0.0);
+  const auto frames = framesByLevel(report);
+  EXPECT_GT(frames.count({1, true}) ? frames.at({1, true}) : 0, 0);
+  EXPECT_EQ(frames.count({0, false}) + frames.count({1, false}), 0u);
+}
+
+TEST_F(VerifyCli, MustFailPatchMisalignedForMipLevelL) {
+  int exitCode = -1;
+  const nlohmann::json report = verifyMipStrip("mip_strip_misaligned", 1, &exitCode);
+  EXPECT_EQ(exitCode, 2);
+  printKinds(report);
+  EXPECT_FALSE(report["passed"].get<bool>());
+  // Level 0 is still seamless (the copies pair the same 3D points): the failure is level l's.
+  EXPECT_FALSE(report["texture_space"]["x1"]["passed"].get<bool>());
+  EXPECT_NE(report["texture_space"]["first_failure"].get<std::string>().find("MIP level 1"), std::string::npos)
+      << report["texture_space"]["first_failure"];
+  const auto frames = framesByLevel(report);
+  EXPECT_EQ(frames.count({0, false}), 0u) << "a level-0 frame failed";
+  EXPECT_GT(frames.count({1, false}) ? frames.at({1, false}) : 0, 0) << "no level-1 frame failed";
 }
 
 // `bake --maps analytic` writes verify's reference signal: at interior texels of the z = 1 face,
