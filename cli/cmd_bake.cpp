@@ -1,4 +1,4 @@
-// `rectatlas bake LOW [--high HIGH] [--atlas atlas.json | --atlas WxH | --face-atlas N]
+// `rectatlas bake LOW [--high HIGH] [--atlas atlas.json | --uv-image WxH | --face-atlas N]
 // [--texels N | --texels-per-unit X] [--mip-level l] [--layout gmcg|mcg] --maps ao,normal
 // --samples N -o DIR` (issue 5): bakes ambient occlusion and high-to-low normals into a texture
 // atlas with Embree (bake/). The atlas, by the options:
@@ -6,7 +6,8 @@
 //     and packing §5) and converted by bakeAtlasOf (bake/atlas_bake.h: invisible x1 cuts with
 //     their texel copies, MIP level l padding);
 //   --atlas atlas.json: a description written by an earlier bake (bake/atlas_json.h) and its OBJ;
-//   --atlas WxH: LOW's own UVs (or --atlas-obj's), OBJ convention, as one patch covering the image;
+//   --uv-image WxH (deprecated spelling --atlas WxH): LOW's own UVs (or --atlas-obj's), OBJ
+//   convention, as one patch covering the image;
 //   --face-atlas N: a trivial atlas of one N x N patch per face.
 // Writes DIR/mesh.obj (the atlas triangles with vt in OBJ convention, v = 0 at the bottom row, and
 // vn), DIR/atlas.json, DIR/atlas.png (patch rectangles coloured as `rectatlas atlas --png` draws
@@ -178,7 +179,7 @@ int runBake(const BakeOptions& o) {
   if (o.faceAtlas != 0 && (!o.atlas.empty() || !o.atlasObj.empty()))
     throw core::InvalidInput("bake: --face-atlas makes its own atlas; it excludes --atlas and --atlas-obj");
   if (!o.atlasObj.empty() && !sizeMode)
-    throw core::InvalidInput("bake: --atlas-obj gives UVs to bake into; it needs the image size --atlas WxH");
+    throw core::InvalidInput("bake: --atlas-obj gives UVs to bake into; it needs the image size --uv-image WxH");
   if (!computed && (o.texels > 0 || o.texelsPerUnit > 0 || o.mipLevel != 0 || o.layout != "gmcg"))
     throw core::InvalidInput("bake: --texels, --texels-per-unit, --mip-level and --layout size the atlas bake "
                              "computes; they exclude --atlas and --face-atlas");
@@ -191,7 +192,7 @@ int runBake(const BakeOptions& o) {
     std::istringstream in(o.atlas);
     if (!(in >> width >> x >> height) || x != 'x' || width == 0 || height == 0 || width > 32768 ||
         height > 32768 || !in.eof())
-      throw core::InvalidInput("bake: --atlas WxH needs 1 <= W, H <= 32768, got '" + o.atlas + "'");
+      throw core::InvalidInput("bake: --uv-image WxH needs 1 <= W, H <= 32768, got '" + o.atlas + "'");
   }
   if (jsonMode && !fs::is_regular_file(o.atlas))
     throw core::InvalidInput("bake: --atlas '" + o.atlas +
@@ -369,16 +370,38 @@ Command addBakeCommand(CLI::App& app) {
       "Bake ambient occlusion and high-to-low normals into a texture atlas with Embree.\n"
       "Without an atlas option the atlas is computed from LOW (T-layout, integer sizes,\n"
       "parametrization, packing; invisible cuts get their texel copies). --atlas atlas.json\n"
-      "bakes into an atlas an earlier bake described, --atlas WxH into LOW's own UVs (the whole\n"
-      "image one patch), --face-atlas N into one square patch per face. Writes DIR/mesh.obj,\n"
+      "bakes into an atlas an earlier bake described, --uv-image WxH into LOW's own UVs (the\n"
+      "whole image one patch; --atlas WxH is its deprecated spelling), --face-atlas N into one\n"
+      "square patch per face. Writes DIR/mesh.obj,\n"
       "DIR/atlas.json, DIR/atlas.png, DIR/ao.png, DIR/normal.png and DIR/report.json;\n"
       "--transfer-from OLD.obj also DIR/basecolor.png, OLD's texture resampled into the atlas.");
   cmd->add_option("low", options->low, "the low mesh (.obj, .ply, .gltf, .glb)")->required();
   cmd->add_option("--high", options->high, "high mesh: normal-map source and AO occluders (default: LOW)");
   cmd->add_option("--atlas-obj", options->atlasObj, "LOW with the UVs to bake into (default: LOW's own)");
-  cmd->add_option("--atlas", options->atlas,
-                  "atlas.json of an earlier bake, or WxH: the image size of LOW's own UVs "
-                  "(default: compute the atlas)");
+  // --uv-image WxH names what --atlas WxH meant (LOW's own UVs in an image of that size), which
+  // `rectatlas atlas --atlas WxH` (fill an atlas of that size) does not: --atlas WxH stays as a
+  // deprecated alias, with a warning.
+  CLI::Option* atlasOption =
+      cmd->add_option("--atlas", options->atlas,
+                      "atlas.json of an earlier bake (default: compute the atlas); WxH is the "
+                      "deprecated spelling of --uv-image WxH")
+          ->each([](const std::string& value) {
+            if (isAtlasSize(value))
+              std::fprintf(stderr,
+                           "rectatlas: bake: --atlas WxH is deprecated (it is not `rectatlas atlas "
+                           "--atlas WxH`, which fills an atlas of that size): use --uv-image %s\n",
+                           value.c_str());
+          });
+  cmd->add_option_function<std::string>(
+         "--uv-image",
+         [options](const std::string& value) {
+           if (!isAtlasSize(value))
+             throw CLI::ValidationError("--uv-image", "expects an image size WxH, got '" + value + "'");
+           options->atlas = value;
+         },
+         "WxH: bake into LOW's own UVs (or --atlas-obj's) in a W x H image, the whole image one "
+         "patch")
+      ->excludes(atlasOption);
   cmd->add_option("--face-atlas", options->faceAtlas, "one N x N texel patch per face instead of UVs");
   cmd->add_option("--texels", options->texels, "computed atlas: texel budget N_T at MIP level 0 (default 2^20)")
       ->check(CLI::PositiveNumber);

@@ -50,6 +50,31 @@ int runCapture(const std::string& args, const fs::path& err) {
   const int status = std::system((std::string(RA_CLI) + " " + args + " 2>'" + err.string() + "'").c_str());
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
+// --uv-image WxH (LOW's own UVs in a W x H image) is the new name of bake's --atlas WxH, which
+// stays as a deprecated alias (a warning on stderr): same maps; --uv-image needs a size and
+// excludes --atlas (exit 1, nothing written).
+TEST(BakeCli, UvImageIsTheNewNameOfAtlasWxH) {
+  const fs::path dir = fs::temp_directory_path() / "rectatlas_test_bake_cli_uv_image";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::ofstream(dir / "quad.obj") << "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\n"
+                                     "vt 0.03125 0.03125\nvt 0.96875 0.03125\nvt 0.96875 0.96875\nvt 0.03125 0.96875\n"
+                                     "f 1/1 2/2 3/3 4/4\n";
+  const std::string quad = (dir / "quad.obj").string();
+  ASSERT_EQ(runCapture("bake " + quad + " --uv-image 16x16 --samples 4 -o " + (dir / "new").string(), dir / "new.err"), 0);
+  ASSERT_EQ(runCapture("bake " + quad + " --atlas 16x16 --samples 4 -o " + (dir / "old").string(), dir / "old.err"), 0);
+  auto slurp = [](const fs::path& p) {
+    std::ifstream f(p, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(f), {});
+  };
+  EXPECT_EQ(slurp(dir / "new" / "ao.png"), slurp(dir / "old" / "ao.png"));
+  EXPECT_FALSE(slurp(dir / "new" / "ao.png").empty());
+  EXPECT_EQ(slurp(dir / "new.err").find("deprecated"), std::string::npos);
+  EXPECT_NE(slurp(dir / "old.err").find("--atlas WxH is deprecated"), std::string::npos);
+  EXPECT_EQ(run("bake " + quad + " --uv-image 16 -o " + (dir / "bad").string()), 1);
+  EXPECT_EQ(run("bake " + quad + " --uv-image 16x16 --atlas 16x16 -o " + (dir / "bad").string()), 1);
+  EXPECT_FALSE(fs::exists(dir / "bad"));
+}
 
 std::string slurp(const fs::path& p) {
   std::ifstream in(p);
