@@ -28,6 +28,7 @@ add_library(rectatlas_core STATIC
   mesh/tjunctions.cpp
   pack/max_rects.cpp
   param/rectangle_map.cpp
+  param/symmetric_dirichlet.cpp
   sizing/integer_sizes.cpp
   sizing/patch_splitting.cpp
   sizing/sizing_problem.cpp

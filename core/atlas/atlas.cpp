@@ -606,6 +606,13 @@ nlohmann::json atlasReportJson(const AtlasResult& A) {
                 {"non_embeddable", A.maps.nonEmbeddable},
                 {"collapsed_triangles", A.maps.collapsedTriangles},
                 {"diagonals_swapped", A.maps.diagonalsSwapped},
+                {"fold_diagonals_swapped", A.maps.foldDiagonalsSwapped},
+                {"lifted_side_vertices", A.maps.liftedSideVertices},
+                {"distortion_skipped", A.maps.distortionSkipped},
+                {"distortion_unconverged", A.maps.distortionUnconverged},
+                {"distortion_iterations", A.maps.distortionIterations},
+                {"slide_fallback_arcs", A.maps.slideFallbackArcs},
+                {"first_pass_flipped", A.maps.firstPassFlipped},
                 {"untraced_patches", A.targetReport.untracedPatches}};
   j["solver"] = {{"status", sizing::toString(A.sizes.status)},
                  {"relaxed_arcs", A.sizes.relaxedArcs()},

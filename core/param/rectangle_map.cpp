@@ -6,8 +6,10 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 
 #include "rectatlas/core/check.h"
+#include "rectatlas/core/param/symmetric_dirichlet.h"
 #include "rectatlas/core/union_find.h"
 
 namespace rectatlas::core::param {
@@ -158,11 +160,20 @@ std::vector<double> startFractions(const std::vector<double>& len) {
   return start;
 }
 
-}  // namespace
+// Per layout arc: the first of its count + 1 vertex slots (arc vertex j, in arc direction).
+std::vector<uint32_t> arcSlots(const layout::PatchLayout& L) {
+  std::vector<uint32_t> base(L.arcs.size() + 1, 0);
+  for (size_t a = 0; a < L.arcs.size(); ++a) base[a + 1] = base[a] + L.arcs[a].count + 1;
+  return base;
+}
 
-RectangleMaps mapPatches(const LayoutResult& layout, const sizing::SizingResult& sizes,
-                         const RectangleMapOptions& options) {
-  const auto t0 = std::chrono::steady_clock::now();
+// One pass over all patches. synced: per arc slot, the fraction of its half-arc's interval where
+// the vertex sits (NaN: by 3D length); slide: side vertices slide on their side in the distortion
+// minimization, and their final fractions are added to fractionSum / fractionCount.
+RectangleMaps mapPass(const LayoutResult& layout, const sizing::SizingResult& sizes,
+                      const RectangleMapOptions& options, const std::vector<double>* synced,
+                      bool slide, std::vector<double>* fractionSum,
+                      std::vector<uint32_t>* fractionCount) {
   const HalfedgeMesh& mesh = layout.layoutMesh.mesh();
   const layout::PatchLayout& L = layout.patches;
   RA_CHECK_EQ(sizes.length.size(), L.sideArcs.size());
@@ -184,8 +195,9 @@ RectangleMaps mapPatches(const LayoutResult& layout, const sizing::SizingResult&
   std::vector<uint32_t> rootLocal(mesh.halfedgeCount(), kInvalidIndex);
 
   const double scale = options.texelsPerUnit > 0 ? options.texelsPerUnit : 1;
+  const std::vector<uint32_t> slotBase = arcSlots(L);
   std::vector<Vec3d> pos;
-  std::vector<uint8_t> fixed;
+  std::vector<uint8_t> fixed, keep;
   R.patches.resize(L.patches.size());
   for (uint32_t pi = 0; pi < L.patches.size(); ++pi) {
     const layout::Patch& patch = L.patches[pi];
@@ -229,6 +241,7 @@ RectangleMaps mapPatches(const LayoutResult& layout, const sizing::SizingResult&
     for (uint32_t i = 0; i < P.vertexCount; ++i)
       pos[i] = mesh.position(VertexId(R.vertexOf[P.firstVertex + i]));
     fixed.assign(P.vertexCount, 0);
+    keep.assign(P.vertexCount, 0);
 
     // Euler characteristic of the patch cut along its graph edges: 1 for a disk.
     const int64_t edges = innerHalfedges / 2 + (halfedges - innerHalfedges);
@@ -263,12 +276,20 @@ RectangleMaps mapPatches(const LayoutResult& layout, const sizing::SizingResult&
             len[j] = norm(mesh.position(mesh.head(h)) - mesh.position(mesh.tail(h)));
           }
           const std::vector<double> start = startFractions(len);
+          const uint32_t arc = L.sideArcs[i] / 2;
+          const bool against = L.sideArcs[i] & 1;
           for (uint32_t j = 0; j < count; ++j, ++k) {
             const HalfedgeId h(L.loopHalfedges[k]);
-            const double q = offset + sizes.length[i] * start[j];
+            double f = start[j];
+            if (synced && j > 0) {
+              const double g = (*synced)[slotBase[arc] + (against ? count - j : j)];
+              if (!std::isnan(g)) f = against ? 1 - g : g;
+            }
+            const double q = offset + sizes.length[i] * f;
             const uint32_t v = localOfTail(h.idx);
             R.uv[P.firstVertex + v] = {cornerUv[s].x + dir[s].x * q, cornerUv[s].y + dir[s].y * q};
             fixed[v] = 1;
+            keep[v] = j == 0 ? 3 : (s % 2 == 0 ? 2 : 1);
           }
           offset += sizes.length[i];
         }
@@ -318,21 +339,92 @@ RectangleMaps mapPatches(const LayoutResult& layout, const sizing::SizingResult&
           if (!fixed[v - P.firstVertex]) return false;
         return std::abs(signedArea(R.uv[tri[0]], R.uv[tri[1]], R.uv[tri[2]])) <= 1e-12;
       };
+      auto setDiagonal = [&](uint32_t k, int a) {
+        const uint32_t f = L.faces[patch.firstFace + k];
+        const auto& local = R.faceCornerVertex[f];
+        R.faceDiagonal[f] = static_cast<uint8_t>(a);
+        R.triangles[P.firstTriangle + 2 * k] = {local[a], local[a + 1], local[(a + 2) % 4]};
+        R.triangles[P.firstTriangle + 2 * k + 1] = {local[a], local[(a + 2) % 4], local[(a + 3) % 4]};
+      };
+      auto otherDiagonalCollinear = [&](uint32_t k) {
+        const auto& local = R.faceCornerVertex[L.faces[patch.firstFace + k]];
+        const int a = 1 - R.faceDiagonal[L.faces[patch.firstFace + k]];
+        return collinearFixed({local[a], local[a + 1], local[(a + 2) % 4]}) ||
+               collinearFixed({local[a], local[(a + 2) % 4], local[(a + 3) % 4]});
+      };
+      std::vector<uint32_t> allOnOneLine;  // faces (k) whose two diagonals are both collinear
       for (uint32_t k = 0; k < patch.faceCount; ++k) {
         const uint32_t f = L.faces[patch.firstFace + k];
-        auto& first = R.triangles[P.firstTriangle + 2 * k];
-        auto& second = R.triangles[P.firstTriangle + 2 * k + 1];
-        if (!collinearFixed(first) && !collinearFixed(second)) continue;
-        const auto& local = R.faceCornerVertex[f];
-        const int a = 1 - R.faceDiagonal[f];
-        const std::array<uint32_t, 3> n0 = {local[a], local[a + 1], local[(a + 2) % 4]};
-        const std::array<uint32_t, 3> n1 = {local[a], local[(a + 2) % 4], local[(a + 3) % 4]};
-        if (collinearFixed(n0) || collinearFixed(n1)) continue;
-        R.faceDiagonal[f] = static_cast<uint8_t>(a);
-        first = n0;
-        second = n1;
+        if (!collinearFixed(R.triangles[P.firstTriangle + 2 * k]) &&
+            !collinearFixed(R.triangles[P.firstTriangle + 2 * k + 1]))
+          continue;
+        if (otherDiagonalCollinear(k)) {
+          allOnOneLine.push_back(k);
+          continue;
+        }
+        setDiagonal(k, 1 - R.faceDiagonal[f]);
         ++R.diagonalsSwapped;
       }
+
+      // Folds: two faces whose triangles share all three vertices (two quads glued along two
+      // edges round a vertex of valence 2, e.g. opposite duplicate triangles refined into quads,
+      // fg_a4f_tanker). The two coincident triangles cannot both be positive; the diagonals
+      // through the valence-2 vertex give it four triangle neighbours, and the pair is then
+      // embeddable (one quad a dart). Counted in foldDiagonalsSwapped.
+      {
+        std::vector<std::pair<std::array<uint32_t, 3>, uint32_t>> keyed;
+        keyed.reserve(P.triangleCount);
+        for (uint32_t t = 0; t < P.triangleCount; ++t) {
+          std::array<uint32_t, 3> key = R.triangles[P.firstTriangle + t];
+          std::sort(key.begin(), key.end());
+          keyed.push_back({key, t});
+        }
+        std::sort(keyed.begin(), keyed.end());
+        std::vector<uint32_t> swap;
+        for (size_t i = 1; i < keyed.size(); ++i)
+          if (keyed[i].first == keyed[i - 1].first && keyed[i].second / 2 != keyed[i - 1].second / 2) {
+            swap.push_back(keyed[i].second / 2);
+            swap.push_back(keyed[i - 1].second / 2);
+          }
+        std::sort(swap.begin(), swap.end());
+        swap.erase(std::unique(swap.begin(), swap.end()), swap.end());
+        for (uint32_t k : swap) {
+          if (otherDiagonalCollinear(k)) continue;
+          setDiagonal(k, 1 - R.faceDiagonal[L.faces[patch.firstFace + k]]);
+          ++R.foldDiagonalsSwapped;
+        }
+      }
+
+      // A quad with all four corners on one side (three of its edges on the side, the fourth a
+      // chord between two side vertices: the side detours round it) has zero area in any map
+      // that keeps its corners on the side: with both chord ends on the side's line the quad lies
+      // between the chord and the side. Lifting a middle vertex inwards flips it (the quad would
+      // have to bulge out of the rectangle); lifting a chord end that is neither a corner nor a
+      // T-node into the patch (a free vertex, placed by the map) gives it positive area, with
+      // the diagonal through that end. Counted in liftedSideVertices: the cut is no longer
+      // exactly in sync with its other copy at that vertex.
+      for (uint32_t k : allOnOneLine) {
+        const FaceId f(L.faces[patch.firstFace + k]);
+        std::array<uint32_t, 4> edgeOf{};
+        int c = 0;
+        mesh.forEachHalfedge(f, [&](HalfedgeId h) { edgeOf[c++] = HalfedgeMesh::edge(h).idx; });
+        const auto& local = R.faceCornerVertex[f.idx];
+        int lifted = -1;
+        for (int e = 0; e < 4 && lifted < 0; ++e) {
+          if (L.edgeInGraph[edgeOf[e]]) continue;
+          for (int end : {e, (e + 1) % 4}) {
+            const uint32_t v = local[end];
+            if (L.vertexIsNode[R.vertexOf[v]] || !fixed[v - P.firstVertex]) continue;
+            lifted = end;
+            break;
+          }
+        }
+        if (lifted < 0) continue;
+        fixed[local[lifted] - P.firstVertex] = 0;
+        setDiagonal(k, lifted % 2);
+        ++R.liftedSideVertices;
+      }
+
       bool solved = solveInterior(R.triangles, P.firstTriangle, P.triangleCount, P.firstVertex,
                                   P.vertexCount, pos, fixed, options.meanValueWeights, R.uv);
       if (!solved && options.meanValueWeights)
@@ -343,6 +435,46 @@ RectangleMaps mapPatches(const LayoutResult& layout, const sizing::SizingResult&
         ++R.nonEmbeddable;
         for (uint32_t i = 0; i < P.vertexCount; ++i)
           if (!fixed[i]) R.uv[P.firstVertex + i] = {0.5 * P.m, 0.5 * P.n};
+      } else if (options.minimizeDistortion) {
+        for (uint32_t i = 0; i < P.vertexCount; ++i)
+          keep[i] = !fixed[i] ? 0 : (slide && keep[i] ? keep[i] : 3);
+        const DistortionResult d =
+            minimizeSymmetricDirichlet(R.triangles, P.firstTriangle, P.triangleCount,
+                                       P.firstVertex, P.vertexCount, pos, keep, R.uv,
+                                       options.distortion);
+        P.energyBefore = d.initialEnergy;
+        P.energyAfter = d.finalEnergy;
+        R.distortionIterations += d.iterations;
+        if (d.skipped)
+          ++R.distortionSkipped;
+        else if (!d.converged)
+          ++R.distortionUnconverged;
+      }
+      if (slide && fractionSum && P.kind == PatchMapKind::Rectangle) {
+        const Vec2d cornerUv[4] = {{0, 0}, {double(P.m), 0}, {double(P.m), double(P.n)},
+                                   {0, double(P.n)}};
+        const Vec2d dir[4] = {{1, 0}, {0, 1}, {-1, 0}, {0, -1}};
+        for (int sd = 0; sd < 4; ++sd) {
+          const layout::PatchSide& side = L.sides[patch.firstSide + sd];
+          uint32_t k = side.first;
+          double offset = 0;
+          for (uint32_t i = side.firstArc; i < side.firstArc + side.arcCount; ++i) {
+            const uint32_t arc = L.sideArcs[i] / 2, count = L.arcs[arc].count;
+            const bool against = L.sideArcs[i] & 1;
+            for (uint32_t j = 0; j < count; ++j, ++k) {
+              if (j == 0) continue;
+              const uint32_t v = localOfTail(L.loopHalfedges[k]);
+              if (!fixed[v]) continue;  // a lifted chord end
+              const Vec2d q = R.uv[P.firstVertex + v];
+              const double along = (q.x - cornerUv[sd].x) * dir[sd].x + (q.y - cornerUv[sd].y) * dir[sd].y;
+              const double f = (along - offset) / sizes.length[i];
+              const uint32_t slot = slotBase[arc] + (against ? count - j : j);
+              (*fractionSum)[slot] += against ? 1 - f : f;
+              ++(*fractionCount)[slot];
+            }
+            offset += sizes.length[i];
+          }
+        }
       }
     }
     for (uint32_t t = P.firstTriangle; t < P.firstTriangle + P.triangleCount; ++t) {
@@ -353,6 +485,53 @@ RectangleMaps mapPatches(const LayoutResult& layout, const sizing::SizingResult&
       R.collapsedTriangles += P.flipped;
     else
       R.flipped += P.flipped;
+  }
+  return R;
+}
+
+}  // namespace
+
+RectangleMaps mapPatches(const LayoutResult& layout, const sizing::SizingResult& sizes,
+                         const RectangleMapOptions& options) {
+  const auto t0 = std::chrono::steady_clock::now();
+  RectangleMaps R;
+  if (!options.minimizeDistortion || !options.slideSides) {
+    R = mapPass(layout, sizes, options, nullptr, false, nullptr, nullptr);
+  } else {
+    // Pass 1: side vertices slide on their sides, each patch on its own. The copies of an arc
+    // then take the mean of their fractions (the paper's "same barycentric position", §5), and
+    // pass 2 maps every patch again with its sides fixed there.
+    const layout::PatchLayout& L = layout.patches;
+    const std::vector<uint32_t> slotBase = arcSlots(L);
+    std::vector<double> sum(slotBase.back(), 0.0);
+    std::vector<uint32_t> count(slotBase.back(), 0);
+    const RectangleMaps first = mapPass(layout, sizes, options, nullptr, true, &sum, &count);
+    std::vector<double> synced(slotBase.back(), std::nan(""));
+    uint32_t fallbackArcs = 0;
+    for (size_t a = 0; a < L.arcs.size(); ++a) {
+      const uint32_t n = L.arcs[a].count;
+      bool anyCopy = false;
+      for (uint32_t j = 1; j < n; ++j) anyCopy = anyCopy || count[slotBase[a] + j] > 0;
+      if (!anyCopy) continue;  // no side of a rectangle slid on it
+      bool usable = true;
+      double last = 0;
+      for (uint32_t j = 1; j < n && usable; ++j) {
+        const uint32_t slot = slotBase[a] + j;
+        const double f = count[slot] ? sum[slot] / count[slot] : -1;
+        usable = count[slot] > 0 && f > last && f < 1;
+        last = f;
+      }
+      if (!usable) {
+        ++fallbackArcs;  // keep the 3D-length spacing on this arc
+        continue;
+      }
+      for (uint32_t j = 1; j < n; ++j)
+        synced[slotBase[a] + j] = sum[slotBase[a] + j] / count[slotBase[a] + j];
+    }
+    R = mapPass(layout, sizes, options, &synced, false, nullptr, nullptr);
+    R.slideFallbackArcs = fallbackArcs;
+    R.firstPassFlipped = first.flipped;
+    R.distortionIterations += first.distortionIterations;
   }
   R.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return R;

@@ -44,6 +44,7 @@
 #include <vector>
 
 #include "rectatlas/core/layout.h"
+#include "rectatlas/core/param/symmetric_dirichlet.h"
 #include "rectatlas/core/sizing/integer_sizes.h"
 #include "rectatlas/core/vec.h"
 
@@ -54,6 +55,12 @@ struct RectangleMapOptions {
   // Texels per unit of 3D length at the solved MIP level: sizes the bounding square of a patch
   // that is not a rectangle.
   double texelsPerUnit = 1;
+  // Lower the symmetric Dirichlet energy from the harmonic start (symmetric_dirichlet.h).
+  bool minimizeDistortion = true;
+  // Side vertices slide on their sides (two passes: slide per patch, then every copy of an arc at
+  // the mean of the copies' fractions, fixed). Needs minimizeDistortion.
+  bool slideSides = true;
+  DistortionOptions distortion;
 };
 
 enum class PatchMapKind : uint8_t {
@@ -69,6 +76,9 @@ struct PatchMap {
   uint32_t firstVertex = 0, vertexCount = 0;      // into RectangleMaps::uv / vertexOf
   uint32_t firstTriangle = 0, triangleCount = 0;  // into RectangleMaps::triangles
   uint32_t flipped = 0;  // triangles with signed UV area <= 0 (non-embeddable patches apart)
+  // Symmetric Dirichlet energy / area (4 = isometric) of the harmonic start and of the final map
+  // (0 when the minimization was skipped or not run).
+  double energyBefore = 0, energyAfter = 0;
 };
 
 struct RectangleMaps {
@@ -86,6 +96,16 @@ struct RectangleMaps {
   uint32_t boundingSquare = 0, nonEmbeddable = 0;
   uint32_t collapsedTriangles = 0;  // triangles of non-embeddable patches (zero UV area)
   uint32_t diagonalsSwapped = 0;  // faces given the longer diagonal (see the header comment)
+  uint32_t foldDiagonalsSwapped = 0;  // faces of a fold given the diagonal through its vertex
+  uint32_t liftedSideVertices = 0;    // chord ends of all-on-one-side quads freed from their side
+  // Symmetric Dirichlet minimization: patches left at their harmonic start because it was not
+  // strictly flip-free, patches stopped by maxIterations, iterations over all patches.
+  uint32_t distortionSkipped = 0, distortionUnconverged = 0;
+  uint64_t distortionIterations = 0;
+  // Sliding sides: arcs whose copies' mean fractions were not strictly increasing or not all
+  // present (a lifted chord end): kept at the 3D-length spacing; flipped triangles of pass 1
+  // (must be 0: the line search keeps every triangle positive).
+  uint32_t slideFallbackArcs = 0, firstPassFlipped = 0;
   double seconds = 0;
 };
 
