@@ -6,7 +6,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdlib>
 
 #include "rectatlas/core/check.h"
 #include "rectatlas/core/param/symmetric_dirichlet.h"

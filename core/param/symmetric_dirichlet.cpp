@@ -140,6 +140,7 @@ DistortionResult minimizeSymmetricDirichlet(const std::vector<std::array<uint32_
     return out;
   }
   std::vector<Eigen::Triplet<double>> entries;
+  entries.reserve(T.size() * 36 + size_t(n));
   Eigen::VectorXd b(n), current(n);
   Eigen::SimplicialLLT<Eigen::SparseMatrix<double>> solver;
   std::vector<Vec2d> trial(x.size());
@@ -162,28 +163,35 @@ DistortionResult minimizeSymmetricDirichlet(const std::vector<std::array<uint32_
       }
       const Eigen::Matrix2d W = U * w.asDiagonal() * U.transpose();
       const Eigen::Matrix2d WR = W * R;
+      // The triangle's 6 x 6 block of the normal equations, summed over its four rows.
+      double block[6][6] = {};
+      double rhsBlock[6] = {};
+      int32_t at[6];
+      for (int j = 0; j < 3; ++j) at[2 * j] = index[2 * t.v[j]], at[2 * j + 1] = index[2 * t.v[j] + 1];
       for (int k = 0; k < 2; ++k)
         for (int c = 0; c < 2; ++c) {
           // Row: sum_j W(k,0) g[c][j] u_j + W(k,1) g[c][j] v_j = WR(k,c).
           double coef[6];
-          int32_t at[6];
           double rhs = WR(k, c);
           for (int j = 0; j < 3; ++j) {
             coef[2 * j] = W(k, 0) * t.g[c][j];
             coef[2 * j + 1] = W(k, 1) * t.g[c][j];
-            at[2 * j] = index[2 * t.v[j]];
-            at[2 * j + 1] = index[2 * t.v[j] + 1];
             if (at[2 * j] < 0) rhs -= coef[2 * j] * x[t.v[j]].x;
             if (at[2 * j + 1] < 0) rhs -= coef[2 * j + 1] * x[t.v[j]].y;
           }
           for (int p = 0; p < 6; ++p) {
             if (at[p] < 0) continue;
-            b[at[p]] += t.area * coef[p] * rhs;
-            for (int q = 0; q < 6; ++q)
-              if (at[q] >= 0) entries.emplace_back(at[p], at[q], t.area * coef[p] * coef[q]);
-            diagonal += t.area * coef[p] * coef[p];
+            rhsBlock[p] += coef[p] * rhs;
+            for (int q = 0; q < 6; ++q) block[p][q] += coef[p] * coef[q];
           }
         }
+      for (int p = 0; p < 6; ++p) {
+        if (at[p] < 0) continue;
+        b[at[p]] += t.area * rhsBlock[p];
+        diagonal += t.area * block[p][p];
+        for (int q = 0; q < 6; ++q)
+          if (at[q] >= 0) entries.emplace_back(at[p], at[q], t.area * block[p][q]);
+      }
     }
     // A small proximal term keeps vertices with only degenerate triangles where they are.
     const double mu = 1e-9 * std::max(diagonal / n, 1e-300);
@@ -197,7 +205,8 @@ DistortionResult minimizeSymmetricDirichlet(const std::vector<std::array<uint32_
     }
     Eigen::SparseMatrix<double> H(n, n);
     H.setFromTriplets(entries.begin(), entries.end());
-    solver.compute(H);
+    if (iter == 0) solver.analyzePattern(H);  // the pattern is the same every iteration
+    solver.factorize(H);
     if (solver.info() != Eigen::Success) break;
     const Eigen::VectorXd target = solver.solve(b);
     if (solver.info() != Eigen::Success || !target.allFinite()) break;

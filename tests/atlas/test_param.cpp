@@ -1,0 +1,270 @@
+// Paper §5, parametrization (core/param): the symmetric Dirichlet minimization (exact isometry
+// recovered on a flat grid, a flipped start left alone), the two configurations that flipped on
+// the corpus (a quad with all four corners on one side, t2q_stanford_bunny_37k; a fold of two
+// quads round a valence-2 vertex, fg_a4f_tanker), and sliding sides kept in sync across cuts.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+#include <memory>
+#include <utility>
+#include <vector>
+
+#include "../mesh_builders.h"
+#include "rectatlas/core/atlas.h"
+#include "rectatlas/core/halfedge_mesh.h"
+#include "rectatlas/core/layout.h"
+#include "rectatlas/core/layout/patches.h"
+#include "rectatlas/core/layout/refinement.h"
+#include "rectatlas/core/param/rectangle_map.h"
+#include "rectatlas/core/param/symmetric_dirichlet.h"
+
+namespace rectatlas::core {
+namespace {
+
+double signedArea(const Vec2d& a, const Vec2d& b, const Vec2d& c) {
+  return 0.5 * ((b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x));
+}
+
+// A 3 x 3 grid of unit quads (16 vertices, 18 triangles), boundary at its own (x, y), the four
+// interior vertices moved off their grid points but still flip-free.
+struct GridStart {
+  std::vector<std::array<uint32_t, 3>> tris;
+  std::vector<Vec3d> pos;
+  std::vector<Vec2d> uv;
+  std::vector<uint8_t> fixed;
+};
+
+GridStart gridStart() {
+  GridStart g;
+  for (uint32_t j = 0; j <= 3; ++j)
+    for (uint32_t i = 0; i <= 3; ++i) {
+      g.pos.push_back({double(i), double(j), 0});
+      g.uv.push_back({double(i), double(j)});
+      g.fixed.push_back(i == 0 || j == 0 || i == 3 || j == 3 ? 3 : 0);
+    }
+  for (uint32_t j = 0; j < 3; ++j)
+    for (uint32_t i = 0; i < 3; ++i) {
+      const uint32_t a = j * 4 + i;
+      g.tris.push_back({a, a + 1, a + 5});
+      g.tris.push_back({a, a + 5, a + 4});
+    }
+  g.uv[5] = {1.3, 0.8};
+  g.uv[6] = {2.2, 1.25};
+  g.uv[9] = {0.9, 2.3};
+  g.uv[10] = {1.7, 1.9};
+  return g;
+}
+
+TEST(SymmetricDirichlet, RecoversTheIsometryOfAFlatGrid) {
+  GridStart g = gridStart();
+  const param::DistortionResult d = param::minimizeSymmetricDirichlet(
+      g.tris, 0, uint32_t(g.tris.size()), 0, uint32_t(g.pos.size()), g.pos, g.fixed, g.uv,
+      {200, 1e-14});
+  EXPECT_FALSE(d.skipped);
+  EXPECT_GT(d.initialEnergy, 4.2);
+  EXPECT_NEAR(d.finalEnergy, 4.0, 1e-9);  // 4 = isometric
+  for (uint32_t v : {5u, 6u, 9u, 10u}) {
+    EXPECT_NEAR(g.uv[v].x, g.pos[v].x, 1e-5) << v;
+    EXPECT_NEAR(g.uv[v].y, g.pos[v].y, 1e-5) << v;
+  }
+  for (const auto& t : g.tris) EXPECT_GT(signedArea(g.uv[t[0]], g.uv[t[1]], g.uv[t[2]]), 0);
+}
+
+TEST(SymmetricDirichlet, SlidingVertexStaysOnItsLine) {
+  GridStart g = gridStart();
+  g.uv[1] = {1.4, 0};  // bottom side vertex, v kept (bit 1): slides along y = 0
+  g.fixed[1] = 2;
+  const param::DistortionResult d = param::minimizeSymmetricDirichlet(
+      g.tris, 0, uint32_t(g.tris.size()), 0, uint32_t(g.pos.size()), g.pos, g.fixed, g.uv,
+      {200, 1e-14});
+  EXPECT_FALSE(d.skipped);
+  EXPECT_EQ(g.uv[1].y, 0.0);
+  EXPECT_NEAR(g.uv[1].x, 1.0, 1e-5);
+  EXPECT_NEAR(d.finalEnergy, 4.0, 1e-9);
+}
+
+TEST(SymmetricDirichlet, MustSkipAFlippedStart) {
+  GridStart g = gridStart();
+  g.uv[5] = {2.5, 2.5};  // beyond its neighbours: triangles round it flip
+  const std::vector<Vec2d> before = g.uv;
+  const param::DistortionResult d = param::minimizeSymmetricDirichlet(
+      g.tris, 0, uint32_t(g.tris.size()), 0, uint32_t(g.pos.size()), g.pos, g.fixed, g.uv);
+  EXPECT_TRUE(d.skipped);
+  for (size_t i = 0; i < before.size(); ++i) {
+    EXPECT_EQ(g.uv[i].x, before[i].x);
+    EXPECT_EQ(g.uv[i].y, before[i].y);
+  }
+}
+
+// A layout built by hand: the input (pure quads: used as it is) cut only along its boundary,
+// with virtual turns where given, and the atlas at one texel per unit.
+struct HandLayout {
+  HalfedgeMesh mesh;
+  LayoutResult layout;
+};
+
+HalfedgeId halfedgeFromTo(const HalfedgeMesh& mesh, uint32_t from, uint32_t to) {
+  HalfedgeId found;
+  mesh.forEachOutgoing(VertexId(from), [&](HalfedgeId h) {
+    if (mesh.head(h).idx == to) found = h;
+  });
+  EXPECT_TRUE(found.valid()) << from << " -> " << to;
+  return found;
+}
+
+std::unique_ptr<HandLayout> handLayout(
+    const PolygonSoup& soup,
+    const std::vector<std::pair<uint32_t, std::array<std::pair<uint32_t, int>, 2>>>& straight) {
+  auto b = std::make_unique<HandLayout>();
+  b->mesh = HalfedgeMesh::build(soup);
+  b->layout.layoutMesh = layout::refineForLayout(b->mesh);
+  const HalfedgeMesh& m = b->layout.layoutMesh.mesh();
+  layout::VirtualTurns turns;
+  turns.vertexValence.assign(m.vertexCount(), 0);
+  turns.halfedgeSlot.assign(m.halfedgeCount(), -1);
+  for (const auto& [v, slots] : straight) {
+    turns.vertexValence[v] = 4;
+    for (const auto& [to, slot] : slots) turns.halfedgeSlot[halfedgeFromTo(m, v, to).idx] = int8_t(slot);
+  }
+  const std::vector<uint8_t> traced(m.edgeCount(), 0);
+  b->layout.patches = layout::extractPatches(b->layout.layoutMesh, traced, &turns);
+  EXPECT_EQ(b->layout.validate(), "");
+  return b;
+}
+
+AtlasOptions perUnit() {
+  AtlasOptions o;
+  o.targets.texelsPerUnit = 1;
+  return o;
+}
+
+// The 3 x 2 grid [0,3] x [0,2] with a quad Q = [1,2] x [-1,0] below its bottom row: the bottom
+// side detours round Q (a = (1,0), b = (1,-1), c = (2,-1), d = (2,0)), and virtual turns (as at
+// the singular vertices where t2q_stanford_bunny_37k's traced paths pass) make the detour
+// straight, so the patch is one rectangle whose bottom side holds all four corners of Q and
+// Q's top edge a-d is a chord inside the patch.
+TEST(RectangleMap, QuadWithAllFourCornersOnOneSideIsLiftedNotFlipped) {
+  PolygonSoup soup = test::grid(3, 2);  // vertex (i, j) = 4 j + i
+  const uint32_t a = 1, d = 2;
+  const uint32_t bv = uint32_t(soup.positions.size()), cv = bv + 1;
+  soup.positions.push_back({1, -1, 0});
+  soup.positions.push_back({2, -1, 0});
+  soup.addFace({bv, cv, d, a});
+  // Loop along the bottom: 0 -> a -> b -> c -> d -> 3; each step sweeps 2 virtual faces.
+  const auto b = handLayout(soup, {{a, {{{0, 2}, {bv, 0}}}},
+                                   {bv, {{{a, 2}, {cv, 0}}}},
+                                   {cv, {{{bv, 2}, {d, 0}}}},
+                                   {d, {{{cv, 2}, {3, 0}}}}});
+  const layout::PatchLayout& L = b->layout.patches;
+  ASSERT_EQ(L.patches.size(), 1u);
+  ASSERT_TRUE(L.patches[0].rectangular());
+  const AtlasResult A = computeAtlas(b->layout, perUnit());
+  const param::PatchMap& P = A.maps.patches[0];
+  EXPECT_EQ(P.kind, param::PatchMapKind::Rectangle);
+  EXPECT_EQ(A.maps.liftedSideVertices, 1u);
+  EXPECT_EQ(A.maps.flipped, 0u);
+  EXPECT_EQ(A.stats.flipped, 0u);
+  EXPECT_EQ(param::validate(b->layout, A.sizes, A.maps), "");
+  EXPECT_EQ(A.validate(), "");
+  for (const auto& t : A.maps.triangles)
+    EXPECT_GT(signedArea(A.maps.uv[t[0]], A.maps.uv[t[1]], A.maps.uv[t[2]]), 1e-6);
+
+}
+
+// Two quads glued along the two edges round a valence-2 vertex v, folded onto each other in 3D
+// (fg_a4f_tanker's duplicate opposite triangles, refined): A = (v, p, x, q), B = (v, q, y, p)
+// with y above x. Both quads' shorter 3D diagonal is p-q, which makes the two triangles (p, q, v)
+// and (q, p, v): they cannot both be positive. The diagonals through v make the pair
+// embeddable (B a dart).
+TEST(RectangleMap, FoldRoundAValenceTwoVertexTakesTheDiagonalsThroughIt) {
+  PolygonSoup soup;
+  soup.positions = {{0, 0, 0}, {1, 0, 0}, {1.5, 1.5, 0}, {0, 1, 0}, {1.5, 1.5, 0.1}};
+  const uint32_t v = 0, p = 1, x = 2, q = 3, y = 4;
+  soup.addFace({v, p, x, q});
+  soup.addFace({v, q, y, p});
+  const auto b = handLayout(soup, {});
+  ASSERT_EQ(b->layout.patches.patches.size(), 1u);
+  const AtlasResult A = computeAtlas(b->layout, perUnit());
+  EXPECT_EQ(A.maps.foldDiagonalsSwapped, 2u);
+  EXPECT_EQ(A.maps.nonEmbeddable, 0u);
+  EXPECT_EQ(A.maps.flipped, 0u);
+  EXPECT_EQ(A.stats.flipped, 0u);
+  for (const auto& t : A.maps.triangles)
+    EXPECT_GT(signedArea(A.maps.uv[t[0]], A.maps.uv[t[1]], A.maps.uv[t[2]]), 1e-6);
+  EXPECT_EQ(param::validate(b->layout, A.sizes, A.maps), "");
+}
+
+// Sliding sides (§5): every copy of an arc has its vertices at the same fraction of its
+// half-arc's interval, on a mesh with invisible cuts: a 6 x 6 subdivided cube blown halfway to
+// its circumscribed sphere (curved faces, so the sides do slide; six patches, every arc shared
+// by two sides).
+TEST(RectangleMap, SlidingSidesKeepEveryArcsCopiesInSync) {
+  PolygonSoup soup = test::subdividedCube(6);
+  for (Vec3d& p : soup.positions) {
+    const Vec3d d = p - Vec3d{3, 3, 3};
+    p = Vec3d{3, 3, 3} + d * (0.5 + 0.5 * 3 * std::sqrt(3.0) / norm(d));
+  }
+  const HalfedgeMesh mesh = HalfedgeMesh::build(soup);
+  const LayoutResult layout = computeLayout(mesh);
+  ASSERT_EQ(layout.validate(), "");
+  const AtlasResult A = computeAtlas(layout, perUnit());
+  ASSERT_EQ(A.validate(), "");
+  EXPECT_EQ(A.maps.flipped, 0u);
+  const layout::PatchLayout& L = layout.patches;
+  const HalfedgeMesh& m = layout.layoutMesh.mesh();
+  // (arc, vertex index along the arc) -> fractions seen by its copies.
+  std::map<std::pair<uint32_t, uint32_t>, std::vector<double>> seen;
+  uint32_t moved = 0;
+  for (uint32_t pi = 0; pi < L.patches.size(); ++pi) {
+    const layout::Patch& patch = L.patches[pi];
+    const param::PatchMap& P = A.maps.patches[pi];
+    if (P.kind != param::PatchMapKind::Rectangle) continue;
+    const Vec2d corner[4] = {{0, 0}, {double(P.m), 0}, {double(P.m), double(P.n)}, {0, double(P.n)}};
+    const Vec2d dir[4] = {{1, 0}, {0, 1}, {-1, 0}, {0, -1}};
+    for (int s = 0; s < 4; ++s) {
+      const layout::PatchSide& side = L.sides[patch.firstSide + s];
+      uint32_t k = side.first;
+      double offset = 0;
+      for (uint32_t i = side.firstArc; i < side.firstArc + side.arcCount; ++i) {
+        const uint32_t arc = L.sideArcs[i] / 2, count = L.arcs[arc].count;
+        const bool against = L.sideArcs[i] & 1;
+        std::vector<double> len(count);
+        double total = 0;
+        for (uint32_t j = 0; j < count; ++j) {
+          const HalfedgeId h(L.loopHalfedges[k + j]);
+          total += len[j] = norm(m.position(m.head(h)) - m.position(m.tail(h)));
+        }
+        double along3d = 0;
+        for (uint32_t j = 0; j < count; ++j, ++k) {
+          const HalfedgeId h(L.loopHalfedges[k]);
+          if (j > 0) {
+            // The local vertex of this side vertex: the corner of the patch face left of h.
+            const auto& local = A.maps.faceCornerVertex[m.face(h).idx];
+            uint32_t c = 0;
+            HalfedgeId g = m.halfedge(m.face(h));
+            while (g != h) g = m.next(g), ++c;
+            const Vec2d uv = A.maps.uv[local[c]];
+            const double q = (uv.x - corner[s].x) * dir[s].x + (uv.y - corner[s].y) * dir[s].y;
+            const double f = (q - offset) / A.sizes.length[i];
+            seen[{arc, against ? count - j : j}].push_back(against ? 1 - f : f);
+            if (std::abs(f - along3d / total) > 1e-3) ++moved;
+          }
+          along3d += len[j];
+        }
+        offset += A.sizes.length[i];
+      }
+    }
+  }
+  uint32_t pairs = 0;
+  for (const auto& [key, fractions] : seen) {
+    if (fractions.size() < 2) continue;
+    ++pairs;
+    EXPECT_NEAR(fractions[0], fractions[1], 1e-9) << "arc " << key.first << " vertex " << key.second;
+  }
+  EXPECT_GT(pairs, 0u);
+  EXPECT_GT(moved, 0u);  // the sides did slide (not just the 3D-length spacing)
+}
+
+}  // namespace
+}  // namespace rectatlas::core
