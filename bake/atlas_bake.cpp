@@ -241,13 +241,13 @@ BakeAtlas bakeAtlasOf(const core::LayoutResult& input, const core::AtlasResult& 
       ++R.unpairedArcs;
       if (!halves.empty()) {
         const uint32_t p = halfArcs[halves[0]].patch;
-        atlas.cuts.push_back({CutKind::kVisible, p, p, {}, {}});
+        atlas.cuts.push_back({CutKind::kVisible, p, p, {}, {}, {}});
       }
       continue;
     }
     const HalfArc& ha = halfArcs[halves[0]];
     const HalfArc& hb = halfArcs[halves[1]];
-    Cut cut{CutKind::kVisible, ha.patch, hb.patch, {}, {}};
+    Cut cut{CutKind::kVisible, ha.patch, hb.patch, {}, {}, {}};
     const bool rectangles = maps.patches[ha.patch].kind == core::param::PatchMapKind::Rectangle &&
                             maps.patches[hb.patch].kind == core::param::PatchMapKind::Rectangle &&
                             ha.side < 4 && hb.side < 4;
@@ -267,6 +267,21 @@ BakeAtlas bakeAtlasOf(const core::LayoutResult& input, const core::AtlasResult& 
             const double e = (d + 0.5) / S;
             cut.copies.push_back({texelOn(ha, int32_t(k), n, -e), texelOn(hb, int32_t(k), n, e)});
             cut.copies.push_back({texelOn(ha, int32_t(k), n, e), texelOn(hb, int32_t(k), n, -e)});
+          }
+        // Pads (atlas_bake.h "Padding at the continued point"): every level-(l-1) padding texel
+        // of the strip but the first and the last (their texels take part in the node relations
+        // below), its 4^(l-1) level-0 pads in Morton order (texel_grid.h).
+        const uint32_t P = S / 2, units = n / P;
+        for (uint32_t u = 1; u + 1 < units; ++u)
+          for (uint32_t i = 0; i < P * P; ++i) {
+            uint32_t x = 0, y = 0;
+            for (uint32_t b = 0; (1u << (2 * b)) < P * P; ++b) {
+              x |= ((i >> (2 * b)) & 1u) << b;
+              y |= ((i >> (2 * b + 1)) & 1u) << b;
+            }
+            const int32_t k = int32_t(u * P + x);
+            const double e = (y + 0.5) / S;
+            cut.pads.push_back({texelOn(ha, k, n, -e), texelOn(hb, k, n, e), texelOn(hb, k, n, -e), texelOn(ha, k, n, e)});
           }
         // Flat nodes: the relation continues P positions past the arc's end (atlas_bake.h).
         const core::HalfedgeId first(L.arcHalfedges[a.first]), last(L.arcHalfedges[a.first + a.count - 1]);
@@ -338,7 +353,7 @@ BakeAtlas bakeAtlasOf(const core::LayoutResult& input, const core::AtlasResult& 
       }
     ++R.valence3Nodes;
   }
-  for (const Cut& cut : atlas.cuts) R.copies += uint32_t(cut.copies.size());
+  for (const Cut& cut : atlas.cuts) R.copies += uint32_t(cut.copies.size()), R.pads += uint32_t(cut.pads.size());
 
   atlas.cornerUvs.reserve(3 * maps.triangles.size());
   atlas.cornerNormals.reserve(3 * maps.triangles.size());

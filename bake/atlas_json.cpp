@@ -83,6 +83,11 @@ std::string atlasJsonText(const AtlasDescription& d, const std::string& mesh) {
     for (const TexelMidpoint& m : cut.midpoints) midpoints.push_back({m.texel, m.a, m.b});
     j["copies"] = std::move(copies);
     j["midpoints"] = std::move(midpoints);
+    if (!cut.pads.empty()) {
+      nlohmann::json pads = nlohmann::json::array();
+      for (const TexelPad& pad : cut.pads) pads.push_back({pad.padA, pad.inB, pad.padB, pad.inA});
+      j["pads"] = std::move(pads);
+    }
     s << (c ? ",\n  " : "\n  ") << j.dump();
   }
   s << (d.cuts.empty() ? "]\n}\n" : "\n ]\n}\n");
@@ -182,6 +187,21 @@ AtlasFile parseAtlasJson(const nlohmann::json& j, const std::string& source) {
       if (!inPatch(m.texel, cut.patchB) || !inPatch(m.a, cut.patchB) || !inPatch(m.b, cut.patchB))
         bad(source, w + " is not inside the fine patch " + std::to_string(cut.patchB));
       cut.midpoints.push_back(m);
+    }
+    const nlohmann::json& pads = jc.contains("pads") ? jc["pads"] : empty;
+    if (!pads.is_array()) bad(source, where + " \"pads\" is not an array");
+    const size_t unit = d.mipLevel == 0 ? 0 : size_t(1) << (2 * (d.mipLevel - 1));
+    if (!pads.empty() && (cut.kind != CutKind::kInvisibleX1 || unit == 0 || pads.size() % unit != 0))
+      bad(source, where + " lists pads but is not a x1 cut at mip_level >= 1 with whole units of 4^(l-1)");
+    for (size_t k = 0; k < pads.size(); ++k) {
+      const std::string w = where + " pad " + std::to_string(k);
+      if (!pads[k].is_array() || pads[k].size() != 4) bad(source, w + " is not [padA, inB, padB, inA]");
+      const TexelPad pad{texelAt(pads[k][0], texels, source, w), texelAt(pads[k][1], texels, source, w),
+                         texelAt(pads[k][2], texels, source, w), texelAt(pads[k][3], texels, source, w)};
+      if (!inPatch(pad.padA, cut.patchA) || !inPatch(pad.inA, cut.patchA) || !inPatch(pad.padB, cut.patchB) ||
+          !inPatch(pad.inB, cut.patchB))
+        bad(source, w + " is not inside patches " + std::to_string(cut.patchA) + " and " + std::to_string(cut.patchB));
+      cut.pads.push_back(pad);
     }
     d.cuts.push_back(std::move(cut));
   }

@@ -2,6 +2,8 @@
 #include "rectatlas/bake/bake_image.h"
 
 #include <algorithm>
+#include <array>
+#include <cmath>
 
 #include "parallel_texels.h"
 #include "rectatlas/core/check.h"
@@ -72,7 +74,7 @@ void dilate(const TexelSamples& s, Image& image, std::vector<uint8_t>& filled, A
 
 }  // namespace
 
-void finishTexels(const BakeAtlas& atlas, const TexelSamples& s, Image& image) {
+void finishTexels(const BakeAtlas& atlas, const TexelSamples& s, Image& image, const std::vector<float>* padValues) {
   RA_CHECK_EQ(image.width, s.width);
   RA_CHECK_EQ(image.height, s.height);
   const uint32_t n = s.width * s.height, ch = image.channels;
@@ -81,6 +83,20 @@ void finishTexels(const BakeAtlas& atlas, const TexelSamples& s, Image& image) {
   for (const TexelMidpoint& m : s.midpoints)
     for (uint32_t c = 0; c < ch; ++c)
       image.texel(m.texel)[c] = 0.5f * (image.texel(m.a)[c] + image.texel(m.b)[c]);
+  if (padValues) {
+    RA_CHECK_EQ(padValues->size(), 2 * s.pads.size() * ch);
+    for (size_t p = 0; p < s.pads.size(); ++p) {
+      if (s.padTriangle[2 * p] == kNoTriangle || s.padTriangle[2 * p + 1] == kNoTriangle) continue;
+      const TexelPad& pad = s.pads[p];
+      for (uint32_t c = 0; c < ch; ++c) {
+        const float inA = image.texel(pad.inA)[c], inB = image.texel(pad.inB)[c];
+        const float a = (*padValues)[2 * p * ch + c], b = (*padValues)[(2 * p + 1) * ch + c];
+        const float delta = 0.5f * ((a - inB) + (b - inA));
+        image.texel(pad.padA)[c] = inB + delta;
+        image.texel(pad.padB)[c] = inA + delta;
+      }
+    }
+  }
 
   std::vector<uint32_t> owner(n, kNoPatch);
   for (uint32_t p = static_cast<uint32_t>(atlas.patches.size()); p-- > 0;) {
@@ -104,7 +120,10 @@ Image bakeSurfaceFunction(const BakeAtlas& atlas, const TexelSamples& s, uint32_
   detail::forEachTexel(s.bakeList, 256, {}, stats, [&](uint32_t texel, detail::TileCounters&) {
     fn(s.position[texel], s.normal[texel], image.texel(texel));
   });
-  finishTexels(atlas, s, image);
+  std::vector<float> padValues(s.padTriangle.size() * channels, 0.0f);
+  for (size_t k = 0; k < s.padTriangle.size(); ++k)
+    if (s.padTriangle[k] != kNoTriangle) fn(s.padPosition[k], s.padNormal[k], padValues.data() + k * channels);
+  finishTexels(atlas, s, image, &padValues);
   return image;
 }
 
@@ -113,6 +132,113 @@ void enforceMidpointCodes(const TexelSamples& s, uint32_t channels, std::vector<
     for (uint32_t c = 0; c < channels; ++c) {
       const uint32_t a = codes[size_t(m.a) * channels + c], b = codes[size_t(m.b) * channels + c];
       codes[size_t(m.texel) * channels + c] = static_cast<uint16_t>((a + b + 1) / 2);
+    }
+}
+
+namespace {
+
+// Rounds half toward zero, so that offsets within half a code of 0 stay 0 (plain copies).
+int64_t roundHalfToZero(double x) { return x >= 0 ? int64_t(std::ceil(x - 0.5)) : int64_t(std::floor(x + 0.5)); }
+
+// Integer offsets for the leaves [first, first + 4^depth) of one block whose value (mean of the
+// leaves, a whole number at every inner level) is `value`: children get integers within their
+// feasible ranges, nearest to their targets, summing to 4 x value; then each child recursively.
+void distribute(const std::vector<double>& target, const std::vector<int64_t>& lo, const std::vector<int64_t>& hi,
+                size_t first, uint32_t depth, int64_t value, std::vector<int64_t>& out) {
+  if (depth == 0) {
+    out[first] = value;
+    return;
+  }
+  const size_t size = size_t(1) << (2 * (depth - 1));
+  // Feasible range and target of each child (mean of its leaves; range [ceil(sum lo / 4^d), ...]).
+  std::array<int64_t, 4> a{}, b{}, c{};
+  std::array<double, 4> t{};
+  for (int k = 0; k < 4; ++k) {
+    const size_t f = first + k * size;
+    // The feasible range of a block of 4^d leaves, by levels (exact for nested sums of 4).
+    std::vector<int64_t> l(lo.begin() + long(f), lo.begin() + long(f + size)), h(hi.begin() + long(f), hi.begin() + long(f + size));
+    while (l.size() > 1) {
+      std::vector<int64_t> l2, h2;
+      for (size_t q = 0; q < l.size(); q += 4) {
+        const int64_t sl = l[q] + l[q + 1] + l[q + 2] + l[q + 3], sh = h[q] + h[q + 1] + h[q + 2] + h[q + 3];
+        l2.push_back(sl >= 0 ? (sl + 3) / 4 : -((-sl) / 4));  // ceil(sl / 4)
+        h2.push_back(sh >= 0 ? sh / 4 : -((-sh + 3) / 4));    // floor(sh / 4)
+      }
+      l.swap(l2), h.swap(h2);
+    }
+    a[size_t(k)] = l[0], b[size_t(k)] = h[0];
+    double sum = 0;
+    for (size_t q = f; q < f + size; ++q) sum += target[q];
+    t[size_t(k)] = sum / double(size);
+    c[size_t(k)] = std::clamp(roundHalfToZero(t[size_t(k)]), a[size_t(k)], b[size_t(k)]);
+  }
+  int64_t sum = c[0] + c[1] + c[2] + c[3];
+  while (sum != 4 * value) {  // feasible: 4 value lies in [sum a, sum b]
+    int best = -1;
+    for (int k = 0; k < 4; ++k) {
+      const size_t u = size_t(k);
+      if (sum < 4 * value ? c[u] >= b[u] : c[u] <= a[u]) continue;
+      const double gain = sum < 4 * value ? t[u] - double(c[u]) : double(c[u]) - t[u];
+      if (best < 0 || gain > (sum < 4 * value ? t[size_t(best)] - double(c[size_t(best)]) : double(c[size_t(best)]) - t[size_t(best)]))
+        best = k;
+    }
+    RA_CHECK_GE(best, 0);
+    c[size_t(best)] += sum < 4 * value ? 1 : -1;
+    sum += sum < 4 * value ? 1 : -1;
+  }
+  for (int k = 0; k < 4; ++k) distribute(target, lo, hi, first + k * size, depth - 1, c[size_t(k)], out);
+}
+
+}  // namespace
+
+void enforcePadCodes(const TexelSamples& s, const Image& image, uint32_t maxCode, std::vector<uint16_t>& codes) {
+  if (s.pads.empty() || s.padUnit == 0) return;
+  RA_CHECK_EQ(s.pads.size() % s.padUnit, size_t(0));
+  const uint32_t ch = image.channels;
+  uint32_t depth = 0;
+  while ((1u << (2 * depth)) < s.padUnit) ++depth;
+  const auto value = [&](uint32_t texel, uint32_t c) {
+    const float v = image.texel(texel)[c];
+    return std::isfinite(v) ? double(v) : 0.0;  // unclamped: the codes' range is the bounds' job
+  };
+  std::vector<double> target(s.padUnit);
+  std::vector<int64_t> lo(s.padUnit), hi(s.padUnit), out(s.padUnit);
+  for (size_t first = 0; first < s.pads.size(); first += s.padUnit)
+    for (uint32_t c = 0; c < ch; ++c) {
+      bool holds = true;
+      for (size_t i = 0; i < s.padUnit && holds; ++i) {
+        const TexelPad& p = s.pads[first + i];
+        holds = std::abs((value(p.padA, c) - value(p.inB, c)) - (value(p.padB, c) - value(p.inA, c))) <= 1e-5;
+      }
+      if (!holds) continue;
+      for (size_t i = 0; i < s.padUnit; ++i) {
+        const TexelPad& p = s.pads[first + i];
+        const int64_t inA = codes[size_t(p.inA) * ch + c], inB = codes[size_t(p.inB) * ch + c];
+        target[i] = 0.5 * ((value(p.padA, c) * maxCode - double(inB)) + (value(p.padB, c) * maxCode - double(inA)));
+        lo[i] = -std::min(inA, inB);
+        hi[i] = int64_t(maxCode) - std::max(inA, inB);
+      }
+      // The unit's own value: any whole number in its feasible range (level l needs no constraint).
+      std::vector<int64_t> l(lo), h(hi);
+      while (l.size() > 1) {
+        std::vector<int64_t> l2, h2;
+        for (size_t q = 0; q < l.size(); q += 4) {
+          const int64_t sl = l[q] + l[q + 1] + l[q + 2] + l[q + 3], sh = h[q] + h[q + 1] + h[q + 2] + h[q + 3];
+          l2.push_back(sl >= 0 ? (sl + 3) / 4 : -((-sl) / 4));
+          h2.push_back(sh >= 0 ? sh / 4 : -((-sh + 3) / 4));
+        }
+        l.swap(l2), h.swap(h2);
+      }
+      double mean = 0;
+      for (double t : target) mean += t;
+      mean /= double(s.padUnit);
+      distribute(target, lo, hi, 0, depth, std::clamp(roundHalfToZero(mean), l[0], h[0]), out);
+      for (size_t i = 0; i < s.padUnit; ++i) {
+        const TexelPad& p = s.pads[first + i];
+        const int64_t inA = codes[size_t(p.inA) * ch + c], inB = codes[size_t(p.inB) * ch + c];
+        codes[size_t(p.padA) * ch + c] = uint16_t(inB + out[i]);
+        codes[size_t(p.padB) * ch + c] = uint16_t(inA + out[i]);
+      }
     }
 }
 

@@ -16,7 +16,10 @@ std::vector<uint16_t> quantize(const Image& image, uint32_t maxCode, const Texel
     const float v = std::isfinite(image.pixels[k]) ? std::clamp(image.pixels[k], 0.0f, 1.0f) : 0.0f;
     codes[k] = static_cast<uint16_t>(std::lround(double(v) * maxCode));
   }
-  if (relations) enforceMidpointCodes(*relations, image.channels, codes);
+  if (relations) {
+    enforceMidpointCodes(*relations, image.channels, codes);
+    enforcePadCodes(*relations, image, maxCode, codes);
+  }
   return codes;
 }
 

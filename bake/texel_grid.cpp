@@ -95,6 +95,18 @@ std::string BakeAtlas::validate() const {
         return (s << "cut " << c << " midpoint texel " << m.texel
                   << " is not between two adjacent texels of the fine patch",
                 s.str());
+    if (!cut.pads.empty()) {
+      const size_t unit = mipLevel == 0 ? 0 : size_t(1) << (2 * (mipLevel - 1));
+      if (cut.kind != CutKind::kInvisibleX1 || unit == 0 || cut.pads.size() % unit != 0)
+        return (s << "cut " << c << " lists pads but is not a x1 cut at MIP level >= 1 with whole units of 4^(l-1)",
+                s.str());
+      for (const TexelPad& pad : cut.pads)
+        if (!inPatch(pad.padA, cut.patchA) || !inPatch(pad.inA, cut.patchA) || !inPatch(pad.padB, cut.patchB) ||
+            !inPatch(pad.inB, cut.patchB))
+          return (s << "cut " << c << " pad (" << pad.padA << ", " << pad.inB << ", " << pad.padB << ", " << pad.inA
+                    << ") is not inside its patches",
+                  s.str());
+    }
     if (cut.kind != CutKind::kInvisibleX2 && !cut.midpoints.empty())
       return (s << "cut " << c << " has midpoints but is not a x2 cut", s.str());
   }
@@ -104,7 +116,7 @@ std::string BakeAtlas::validate() const {
 Cut makeX1Cut(const BakeAtlas& atlas, uint32_t patchA, TexelRun a, uint32_t patchB, TexelRun b) {
   RA_CHECK_EQ(a.count, b.count);
   const std::vector<uint32_t> ta = runTexels(atlas, a), tb = runTexels(atlas, b);
-  Cut cut{CutKind::kInvisibleX1, patchA, patchB, {}, {}};
+  Cut cut{CutKind::kInvisibleX1, patchA, patchB, {}, {}, {}};
   for (uint32_t k = 0; k < a.count; ++k) cut.copies.push_back({ta[k], tb[k]});
   return cut;
 }
@@ -114,7 +126,7 @@ Cut makeX2Cut(const BakeAtlas& atlas, uint32_t coarsePatch, TexelRun coarse, uin
   RA_CHECK_GE(coarse.count, 2u);
   RA_CHECK_EQ(fine.count, 2 * coarse.count - 1);
   const std::vector<uint32_t> tc = runTexels(atlas, coarse), tf = runTexels(atlas, fine);
-  Cut cut{CutKind::kInvisibleX2, coarsePatch, finePatch, {}, {}};
+  Cut cut{CutKind::kInvisibleX2, coarsePatch, finePatch, {}, {}, {}};
   for (uint32_t k = 0; k < coarse.count; ++k) cut.copies.push_back({tc[k], tf[2 * k]});
   for (uint32_t k = 0; k + 1 < coarse.count; ++k)
     cut.midpoints.push_back({tf[2 * k + 1], tf[2 * k], tf[2 * k + 2]});

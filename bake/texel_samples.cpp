@@ -14,6 +14,24 @@
 
 namespace rectatlas::bake {
 
+namespace {
+
+// UV (texel units) to 3D Jacobian of triangle t: columns d/du, d/dv.
+bool jacobianOf(const BakeAtlas& atlas, uint32_t t, glm::dvec3& du, glm::dvec3& dv) {
+  const glm::dvec2 a(atlas.cornerUvs[3 * t]), b(atlas.cornerUvs[3 * t + 1]), c(atlas.cornerUvs[3 * t + 2]);
+  const auto& tri = atlas.triangles[t];
+  const glm::dvec3 p0(atlas.positions[tri[0]]), p1(atlas.positions[tri[1]]), p2(atlas.positions[tri[2]]);
+  const glm::dvec2 e1 = b - a, e2 = c - a;
+  const double det = e1.x * e2.y - e1.y * e2.x;
+  if (std::abs(det) < 1e-12) return false;
+  const glm::dvec3 d1 = p1 - p0, d2 = p2 - p0;
+  du = (d1 * e2.y - d2 * e1.y) / det;
+  dv = (d2 * e1.x - d1 * e2.x) / det;
+  return true;
+}
+
+}  // namespace
+
 TexelSamples computeTexelSamples(const BakeAtlas& atlas) {
   RA_CHECK_EQ(atlas.validate(), std::string());
   const uint32_t n = atlas.texelCount();
@@ -119,6 +137,35 @@ void markTexelRelations(const BakeAtlas& atlas, TexelSamples& s) {
     }
   for (uint32_t texel = 0; texel < n; ++texel)
     if (s.role[texel] == TexelRole::kBaked) s.bakeList.push_back(texel);
+
+  // Pads: the continued points (texel_samples.h).
+  s.padUnit = atlas.mipLevel == 0 ? 0 : 1u << (2 * (atlas.mipLevel - 1));
+  s.pads.clear();
+  s.padTriangle.clear(), s.padPosition.clear(), s.padNormal.clear();
+  for (const Cut& cut : atlas.cuts) s.pads.insert(s.pads.end(), cut.pads.begin(), cut.pads.end());
+  if (s.pads.empty()) return;
+  const auto centre = [&](uint32_t texel) { return glm::dvec2(texel % atlas.width, texel / atlas.width); };
+  s.padTriangle.assign(2 * s.pads.size(), kNoTriangle);
+  s.padPosition.assign(2 * s.pads.size(), glm::vec3(0));
+  s.padNormal.assign(2 * s.pads.size(), glm::vec3(0));
+  // The continued point of `pad`: its own patch's map (the triangle holding `inside`, the texel
+  // of the same arc position and layer inside the patch) extended affinely across the cut.
+  const auto continued = [&](uint32_t pad, uint32_t inside, size_t slot) {
+    const uint32_t t = s.triangle[inside];
+    glm::dvec3 du, dv;
+    if (t == kNoTriangle || !jacobianOf(atlas, t, du, dv)) return;
+    const glm::dvec2 off = centre(pad) - centre(inside);
+    s.padTriangle[slot] = t;
+    s.padPosition[slot] = glm::vec3(glm::dvec3(s.position[inside]) + du * off.x + dv * off.y);
+    s.padNormal[slot] = s.normal[inside];
+  };
+  size_t p = 0;
+  for (const Cut& cut : atlas.cuts)
+    for (const TexelPad& pad : cut.pads) {
+      continued(pad.padA, pad.inA, 2 * p);
+      continued(pad.padB, pad.inB, 2 * p + 1);
+      ++p;
+    }
 }
 
 }  // namespace rectatlas::bake

@@ -125,7 +125,7 @@ uint32_t growPatchesOverTheirUvs(bake::BakeAtlas& atlas, std::string* first) {
 // texel centres along one row or column are invisible x1 cuts, their texels paired as copies.
 void inferX1Cuts(bake::BakeAtlas& atlas) {
   const std::vector<bake::SeamEdge> edges = bake::findSeamEdges(atlas);
-  bake::Cut cut{bake::CutKind::kInvisibleX1, 0, 0, {}, {}};
+  bake::Cut cut{bake::CutKind::kInvisibleX1, 0, 0, {}, {}, {}};
   std::set<std::pair<uint32_t, uint32_t>> seen;
   const auto onCentre = [](glm::vec2 uv) {
     return std::abs(uv.x - std::round(uv.x)) < 1e-3f && std::abs(uv.y - std::round(uv.y)) < 1e-3f;

@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <map>
@@ -129,12 +130,20 @@ std::vector<Image> mipChain(const Image& level0, uint32_t levels) {
 
 // Per MIP level j: how many level-j texel pairs the x1 copies relate completely (all 4^j level-0
 // texels of one block copied into one block of the other side) and how many of those differ.
+// Pads (texel_grid.h TexelPad, l >= 1): their padding texels are the partner plus an offset, so a
+// pair of level-j blocks j < l holding pad texels is checked with the pad relation (padA - inB ==
+// padB - inA, on the other pair of the same pads) instead, and at level l (equal sums of different
+// values) to float rounding, 1e-6.
 struct LevelCheck {
   std::vector<uint64_t> pairs, mismatches;
+  uint64_t padPairs = 0;  // pairs of any level checked through the pad relation
 };
 
 LevelCheck checkCopies(const BakeAtlas& atlas, const std::vector<Image>& chain) {
   LevelCheck r;
+  std::vector<uint8_t> isPad(atlas.texelCount(), 0);
+  for (const Cut& cut : atlas.cuts)
+    for (const TexelPad& p : cut.pads) isPad[p.padA] = isPad[p.padB] = 1;
   for (uint32_t j = 0; j < chain.size(); ++j) {
     const uint32_t w = atlas.width, bw = w >> j;
     const auto block = [&](uint32_t t) { return uint64_t((t / w) >> j) * bw + ((t % w) >> j); };
@@ -142,12 +151,35 @@ LevelCheck checkCopies(const BakeAtlas& atlas, const std::vector<Image>& chain) 
     for (const Cut& cut : atlas.cuts) {
       if (cut.kind != CutKind::kInvisibleX1) continue;
       std::map<std::pair<uint64_t, uint64_t>, uint32_t> count;
-      for (const TexelCopy& c : cut.copies) ++count[{block(c.a), block(c.b)}];
+      std::map<std::pair<uint64_t, uint64_t>, bool> padded;
+      for (const TexelCopy& c : cut.copies) {
+        ++count[{block(c.a), block(c.b)}];
+        padded[{block(c.a), block(c.b)}] |= isPad[c.a] || isPad[c.b];
+      }
+      std::map<uint64_t, std::array<uint64_t, 3>> padOf;  // padA block -> inB, padB, inA blocks
+      for (const TexelPad& p : cut.pads) padOf[block(p.padA)] = {block(p.inB), block(p.padB), block(p.inA)};
       for (const auto& [key, n] : count) {
         if (n != (1u << (2 * j))) continue;
-        ++pairs;
         const float* a = chain[j].texel(uint32_t(key.first));
         const float* b = chain[j].texel(uint32_t(key.second));
+        if (padded[key]) {
+          ++r.padPairs;
+          const auto it = padOf.find(key.first);
+          if (j + 1 < chain.size() && it == padOf.end()) continue;  // (inA, padB): checked with its padA
+          pairs += j + 1 < chain.size() ? 2 : 1;                   // the relation covers both pairs
+          for (uint32_t ch = 0; ch < chain[j].channels; ++ch) {
+            const float d = j + 1 < chain.size()
+                                ? (a[ch] - b[ch]) - (chain[j].texel(uint32_t(it->second[1]))[ch] -
+                                                     chain[j].texel(uint32_t(it->second[2]))[ch])
+                                : a[ch] - b[ch];
+            if (std::abs(d) > 1e-6f) {
+              ++mismatches;
+              break;
+            }
+          }
+          continue;
+        }
+        ++pairs;
         for (uint32_t ch = 0; ch < chain[j].channels; ++ch)
           if (a[ch] != b[ch]) {
             ++mismatches;
@@ -292,6 +324,9 @@ TEST(AtlasBake, BakedCopiesAreBitIdenticalAtEveryMipLevel) {
         if (l == 0) EXPECT_EQ(r.pairs[j], expected) << (cube ? "cube" : "spot");
         else EXPECT_GE(r.pairs[j], expected) << (cube ? "cube" : "spot") << " l = " << l << " level " << j;
         EXPECT_EQ(r.mismatches[j], 0u) << (cube ? "cube" : "spot") << " l = " << l << " level " << j;
+      }
+      if (l > 0) {
+        EXPECT_GT(r.padPairs, 0u) << (cube ? "cube" : "spot") << " l = " << l;
       }
 
       // Every group of copies holds at most one texel covered by a triangle at l >= 1 (padding

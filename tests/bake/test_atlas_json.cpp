@@ -81,7 +81,7 @@ void expectSameAtlas(const BakeAtlas& a, const BakeAtlas& b) {
 
 TEST(AtlasJson, RoundTripOfAnX1AndAnX2Atlas) {
   BakeAtlas x1 = test::twoPatchX1Atlas();
-  x1.cuts.push_back({CutKind::kVisible, 1, 0, {}, {}});
+  x1.cuts.push_back({CutKind::kVisible, 1, 0, {}, {}, {}});
   expectSameAtlas(x1, roundTrip(x1, scratch("x1")));
   const BakeAtlas x2 = test::fig13X2Atlas();
   ASSERT_EQ(x2.cuts[0].midpoints.size(), 3u);

@@ -1,7 +1,9 @@
 // The GMCG atlas (core/atlas.h: sizing §4, parametrization and packing §5) as the input of the
 // bake (texel_grid.h): triangles, positions, smooth normals, texel-centre UVs at MIP level 0, one
 // texel rectangle per patch and one Cut per interior layout arc, with the texel copies that make
-// the cuts whose arc constraint was kept invisible (§4.2-4.3, Fig. 13).
+// the cuts whose arc constraint was kept invisible (§4.2-4.3, Fig. 13), and at MIP level l >= 1
+// the padding values that keep them accurate as well as continuous (§5; "Padding at the
+// continued point" below).
 //
 // Triangles are the atlas's (each layout face split once by RectangleMaps::faceDiagonal), in
 // RectangleMaps::triangles order, over the layout mesh's vertices. Corner normals: one
@@ -60,6 +62,40 @@
 //  Equal sets give bit-identical means when the filter's sum does not depend on the order (tests
 //  sort the four values); a fixed-order GPU filter agrees to float rounding. Above level l no
 //  claim: blocks straddle patches.
+// Padding at the continued point (l >= 1; TexelPad in texel_grid.h). Copies make every level
+// continuous, but not accurate: a lookup on A's side within half a level-0 texel of the cut
+// interpolates in_A(k, 0) and pad_A(k, 0) along A's map, and in_B(k, 0) is B's texel at B's
+// distance, in B's direction: where the two maps differ in scale or shear across the cut (both
+// common: qf_bunny_5k's longest x1 cut has cos 0.19 against 0.61 between the cut and the across
+// direction), that value is not the one A's interpolation needs, and the lookup is biased on a
+// band of one texel (a smooth bias, no jump: continuous, wrong). The value A needs is f at the
+// continued point a* = P(in_A) + J_A (uv(pad_A) - uv(in_A)) (A's triangle's affine map extended
+// across the cut, in A's plane: A's triangles carry A's plane right up to the cut, so that is
+// where its interpolation points; the surface point across a crease is not). So for every pad
+// (arc position k, layer d): pad_A = in_B + delta, pad_B = in_A + delta, delta = ((f(a*) - in_B)
+// + (f(b*) - in_A)) / 2. Why this is both exact and accurate:
+//  - level 0, on the cut: A's lookup weighs in_A and pad_A 1/2 each, B's in_B and pad_B: the sums
+//    are in_A + in_B + delta on both sides, whatever delta: continuous.
+//  - accuracy: with C the cut point and a, b the two inward steps of layer d, f(a*) - in_B =
+//    f(C - a) - f(C + b) and f(b*) - in_A = f(C - b) - f(C + a) are both -g.(a + b) to first order
+//    and their second-order terms are opposite, so delta = -g.(a + b) + O(h^3) and pad_A = f(a*)
+//    + (b H b - a H a) / 2: A's side interpolates towards its own continuation up to the
+//    difference of the two curvature terms, the same order as the bilinear error inside.
+//  - levels 1 .. l: the box filter is linear and maps level-(j-1) blocks of the strip onto
+//    level-j blocks with the pairing kept (above), so pad_A^(j) = in_B^(j) + delta^(j) and pad_B^(j)
+//    = in_A^(j) + delta^(j) with delta^(j) the block mean: the level-0 argument again at every
+//    level j < l, and at level l A's boundary texel averages P inside layers and P padding layers
+//    = in_A + in_B + delta over the same blocks as B's: equal.
+//  - stored codes: quantization rounds the four texels independently, so the relation is put back
+//    on the codes (image_io.h, enforcePadCodes): code(pad_A) = code(in_B) + D, code(pad_B) =
+//    code(in_A) + D with integer D whose level-(j-1) block sums are multiples of 4 for every
+//    j < l; then (sum + 2) / 4 moves both sides by the same whole number at every level, tie
+//    rounding included, and level l sees equal sums.
+//  - where: every level-(l-1) padding texel of the strip (P x P level-0 texels) except the first
+//    and the last, whose texels the node relations below also reach (extensions, valence-3 corner
+//    squares): those stay plain copies (delta = 0, the old bias within P level-0 texels of a node).
+//  - only a bake that can evaluate its function at a* (bakeSurfaceFunction: the analytic signal)
+//    uses it; AO, normal and transfer bakes keep the copies (finishTexels without pad values).
 // Corners and T-nodes (l >= 1). Near a node the lookups also read the P x P padding square
 // outside a patch corner, which no arc's strip covers. Where it is well defined it gets copies too:
 //  - flat nodes (interior, only rectangles around, four quarter turns: an X-node of four corners
@@ -98,6 +134,7 @@ namespace rectatlas::bake {
 struct AtlasBakeReport {
   uint32_t x1Cuts = 0, visibleCuts = 0;
   uint32_t copies = 0;             // texel pairs over all x1 cuts
+  uint32_t pads = 0;               // padding pairs over all x1 cuts at l >= 1 (texel_grid.h TexelPad)
   uint32_t unpairedArcs = 0;       // interior arcs without exactly two half-arcs (a visible cut
                                    // when they have one; not in visibleCuts)
   uint32_t lengthMismatches = 0;   // kept arcs whose half-arcs differ in length (visible, counted)

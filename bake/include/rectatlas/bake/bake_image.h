@@ -30,12 +30,17 @@ struct Image {
 //    neighbours filled in earlier layers, first only from texels of the same patch, then (for
 //    texels outside every patch, or patches with no covered texel reachable) from any texel. Every
 //    texel of the image ends up defined, which covers all MIP levels.
+// 2b. pads (texel_samples.h), when padValues is given (2 x channels floats per pad: the function
+//    at the continued points of padA and padB, in samples.pads order): padA = inB + delta,
+//    padB = inA + delta, delta = ((a* - inB) + (b* - inA)) / 2, before the dilation reads them;
+//    pads without a continued point, and every pad without padValues, stay copies;
 // Deterministic: layers are processed in ascending texel order and read only earlier layers.
-void finishTexels(const BakeAtlas& atlas, const TexelSamples& samples, Image& image);
+void finishTexels(const BakeAtlas& atlas, const TexelSamples& samples, Image& image,
+                  const std::vector<float>* padValues = nullptr);
 
 // Bakes a function of the surface point: fn(position, unit normal, out[channels]) at every kBaked
-// texel (in parallel; fn must be thread-safe), then finishTexels. For smooth analytic signals
-// (seam verification, DESIGN.md) and tests.
+// texel (in parallel; fn must be thread-safe) and at every pad's continued points, then
+// finishTexels with those. For smooth analytic signals (seam verification, DESIGN.md) and tests.
 using SurfaceFn = std::function<void(const glm::vec3& position, const glm::vec3& normal, float* out)>;
 Image bakeSurfaceFunction(const BakeAtlas& atlas, const TexelSamples& samples, uint32_t channels,
                           const SurfaceFn& fn);
@@ -44,5 +49,17 @@ Image bakeSurfaceFunction(const BakeAtlas& atlas, const TexelSamples& samples, u
 // (255 or 65535): code(texel) = (code(a) + code(b) + 1) / 2, which is within half an LSB of the
 // exact average (the most any integer can be). Copies are already bit-identical.
 void enforceMidpointCodes(const TexelSamples& samples, uint32_t channels, std::vector<uint16_t>& codes);
+
+// Re-applies the pad relation after quantization (atlas_bake.h "Padding at the continued point"):
+// per unit of samples.padUnit pads and channel where the float image satisfies it (|(padA - inB) -
+// (padB - inA)| <= 1e-5 on every pad: finishTexels wrote it, or the pads are plain copies; a map
+// that writes its padding otherwise, such as a tangent-space normal map, is left alone), one
+// integer offset D per pad with code(padA) = code(inB) + D and code(padB) = code(inA) + D, the D
+// nearest to the float offsets under the constraint that every level-j block of the unit (j = 1 ..
+// l-1, 4^j pads in Morton order) sums to a multiple of 4^j, level by level: then the box filter
+// (sum + 2) / 4 of levels 1 .. l-1 maps the relation onto itself with D' = sum / 4 and level l
+// sees equal sums on both sides, whatever the codes (tie rounding too). Codes stay in 0 .. maxCode
+// (D = 0 is always allowed). image is the float image the codes were quantized from.
+void enforcePadCodes(const TexelSamples& samples, const Image& image, uint32_t maxCode, std::vector<uint16_t>& codes);
 
 }  // namespace rectatlas::bake

@@ -46,6 +46,20 @@ struct TexelCopy {
   uint32_t a = 0, b = 0;
 };
 
+// Padding texels of an invisible x1 cut at MIP level l >= 1 (atlas_bake.h "Padding at the
+// continued point"): padA (outside patch A, across the cut) and inA (inside A) at one arc position
+// and layer, inB and padB the same on B's side. They are also listed as copies (padA of inB, padB
+// of inA), which is what they are without a better value; with the bake's value at each padding
+// texel's continued point (a* for padA, b* for padB, texel_samples.h) they become
+//   padA = inB + delta, padB = inA + delta, delta = ((a* - inB) + (b* - inA)) / 2,
+// which keeps inA + padA = inB + padB (a lookup on the cut is the same on both sides) and the box
+// sums of every MIP level 1..l (atlas_bake.h). Listed in units of 4^(l-1) pads (one level-(l-1)
+// padding texel: 2^(l-1) arc positions x 2^(l-1) layers) in Morton order, x (arc) bit first: pad
+// 4u + i of a unit with i = x + 2 y is the level-1 block (x, y) of the unit's level-2 block, etc.
+struct TexelPad {
+  uint32_t padA = 0, inB = 0, padB = 0, inA = 0;
+};
+
 // A fine-side texel of a x2 cut whose value is the average of texels a and b (its two neighbours
 // along the cut, each a copy of a coarse texel).
 struct TexelMidpoint {
@@ -60,6 +74,7 @@ struct Cut {
   uint32_t patchA = kNoPatch, patchB = kNoPatch;  // for x2: A is the coarse side
   std::vector<TexelCopy> copies;                  // x1 and x2
   std::vector<TexelMidpoint> midpoints;           // x2 only
+  std::vector<TexelPad> pads;                     // x1 at MIP level l >= 1 only (above)
 };
 
 struct BakeAtlas {
@@ -85,7 +100,8 @@ struct BakeAtlas {
 
   // The first broken invariant, or "" when none: array sizes, finite values, unit normals, patch
   // rectangles inside the image, each triangle's UVs inside its patch rectangle (1e-3 texel slack),
-  // cut texels inside their cut's patches, midpoints adjacent to both of their texels.
+  // cut texels inside their cut's patches, midpoints adjacent to both of their texels, pads only on
+// x1 cuts at l >= 1, in whole units of 4^(l-1), each pad's four texels in their patches.
   std::string validate() const;
 };
 

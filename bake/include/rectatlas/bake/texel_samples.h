@@ -34,6 +34,17 @@ struct TexelSamples {
   std::vector<uint32_t> bakeList;     // the kBaked texels, ascending: what a bake computes
   std::vector<TexelMidpoint> midpoints;  // every x2 midpoint, in cut order
   uint32_t covered = 0;               // texels on a triangle (kBaked + kCopy + kMidpoint)
+
+  // Pads of x1 cuts at MIP level l >= 1 (texel_grid.h TexelPad), in cut order, and per pad p the
+  // point where its two padding texels continue their own patch's map across the cut: entry 2 p
+  // for padA (A's map continued), 2 p + 1 for padB (B's). kNoTriangle: none (the pad stays a pair
+  // of copies). A bake that evaluates its function there passes the values to finishTexels
+  // (bakeSurfaceFunction does).
+  std::vector<TexelPad> pads;
+  uint32_t padUnit = 0;                    // pads per unit, 4^(l-1) (0 at l = 0)
+  std::vector<uint32_t> padTriangle;       // 2 per pad: the triangle whose map is continued
+  std::vector<glm::vec3> padPosition, padNormal;  // 2 per pad: the point (object space), the
+                                                  // inside texel's normal
 };
 
 // Locates every texel centre of every patch in the patch's triangles (in triangle order; a centre
@@ -43,13 +54,20 @@ struct TexelSamples {
 // it; midpoint texels are not baked. A copy on no triangle (the padding outside a patch boundary
 // at MIP level l >= 1, atlas_bake.h) thus takes its group's covered texel's value and counts as
 // covered; a group with no covered texel at all stays empty and is dilated.
+// Pads: padA's continued point is P(inA) + J (uv(padA) - uv(inA)), J the UV-to-3D Jacobian of the
+// triangle holding inA: the affine continuation of A's own map across the cut, in A's plane, so a
+// 3D point off the surface where the cut is a crease. That is the point whose value a bilinear
+// lookup on A's side interpolates towards (A's triangles carry A's plane up to the cut), which the
+// neighbour's surface point is not (atlas_bake.h). padB likewise from inB. Not a texel role:
+// padding texels stay kCopy.
 // \pre atlas.validate() is empty.
 TexelSamples computeTexelSamples(const BakeAtlas& atlas);
 
 // The second half of computeTexelSamples, for sample points located elsewhere (the device's texel
 // G-buffer, render/device_texel_samples.h): from triangle (kNoTriangle = not on the surface) of
 // every texel, with barycentric, position and normal filled where it is set, derives role, source,
-// covered, midpoints and bakeList exactly as computeTexelSamples does.
+// covered, midpoints and bakeList exactly as computeTexelSamples does, and the pads with their
+// continued points (from the triangle, position and normal of each pad's inside texels).
 // \pre width, height and every per-texel array match the atlas.
 void markTexelRelations(const BakeAtlas& atlas, TexelSamples& samples);
 
