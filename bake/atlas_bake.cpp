@@ -269,10 +269,16 @@ BakeAtlas bakeAtlasOf(const core::LayoutResult& input, const core::AtlasResult& 
             cut.copies.push_back({texelOn(ha, int32_t(k), n, e), texelOn(hb, int32_t(k), n, -e)});
           }
         // Pads (atlas_bake.h "Padding at the continued point"): every level-(l-1) padding texel
-        // of the strip but the first and the last (their texels take part in the node relations
-        // below), its 4^(l-1) level-0 pads in Morton order (texel_grid.h).
+        // of the strip but the first and the last where their texels take part in a node relation
+        // below (a flat node's extension or, possibly, a valence-3 node's corner squares), its
+        // 4^(l-1) level-0 pads in Morton order (texel_grid.h).
+        const core::HalfedgeId first(L.arcHalfedges[a.first]), last(L.arcHalfedges[a.first + a.count - 1]);
+        const auto related = [&](uint32_t v) {
+          return nodes.flat(v) || (!nodes.bad[v] && nodes.turns[v] == 3 && nodes.corners[v].size() == 3);
+        };
         const uint32_t P = S / 2, units = n / P;
-        for (uint32_t u = 1; u + 1 < units; ++u)
+        const uint32_t u0 = related(mesh.tail(first).idx) ? 1 : 0, u1 = related(mesh.head(last).idx) ? units - 1 : units;
+        for (uint32_t u = u0; u < u1; ++u)
           for (uint32_t i = 0; i < P * P; ++i) {
             uint32_t x = 0, y = 0;
             for (uint32_t b = 0; (1u << (2 * b)) < P * P; ++b) {
@@ -284,7 +290,6 @@ BakeAtlas bakeAtlasOf(const core::LayoutResult& input, const core::AtlasResult& 
             cut.pads.push_back({texelOn(ha, k, n, -e), texelOn(hb, k, n, e), texelOn(hb, k, n, -e), texelOn(ha, k, n, e)});
           }
         // Flat nodes: the relation continues P positions past the arc's end (atlas_bake.h).
-        const core::HalfedgeId first(L.arcHalfedges[a.first]), last(L.arcHalfedges[a.first + a.count - 1]);
         const bool ends[2] = {nodes.flat(mesh.tail(first).idx), nodes.flat(mesh.head(last).idx)};
         for (int end = 0; end < 2; ++end) {
           if (!ends[end]) continue;

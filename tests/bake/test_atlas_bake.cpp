@@ -390,6 +390,11 @@ TEST(AtlasBake, SpotRoundTripThroughAtlasJson) {
         EXPECT_EQ(back.cuts[c].copies[k].a, b->bake.cuts[c].copies[k].a);
         EXPECT_EQ(back.cuts[c].copies[k].b, b->bake.cuts[c].copies[k].b);
       }
+      ASSERT_EQ(back.cuts[c].pads.size(), b->bake.cuts[c].pads.size());
+      for (size_t k = 0; k < back.cuts[c].pads.size(); ++k) {
+        const TexelPad &x = back.cuts[c].pads[k], &y = b->bake.cuts[c].pads[k];
+        EXPECT_TRUE(x.padA == y.padA && x.inB == y.inB && x.padB == y.padB && x.inA == y.inA) << "cut " << c << " pad " << k;
+      }
     }
     float maxUv = 0;
     for (size_t c = 0; c < back.cornerUvs.size(); ++c)
@@ -483,6 +488,17 @@ TEST(AtlasBake, RealAtlasBakesPassTheSeamCheck) {
     code = uint8_t(code < 128 ? code + 20 : code - 20);
     if (cube || l == 0) {
       EXPECT_FALSE(checkSeams(b->bake, broken, options).kind(CutKind::kInvisibleX1).passed) << "must-fail";
+    }
+    // Must-fail (l >= 1, pads): the codes rounded without re-applying the pad relation
+    // (enforcePadCodes) differ across the cut at some level.
+    if (cube && l > 0) {
+      const TexelSamples s = computeTexelSamples(b->bake);
+      ASSERT_FALSE(s.pads.empty());
+      const std::vector<uint16_t> raw = quantize(bakeSurfaceFunction(b->bake, s, 2, signal), 255, nullptr);
+      StoredTexels unenforced{b->bake.width, b->bake.height, 2, {}};
+      for (uint16_t c : raw) unenforced.codes.push_back(uint8_t(c));
+      EXPECT_FALSE(checkSeams(b->bake, unenforced, options).kind(CutKind::kInvisibleX1).passed)
+          << "must-fail: pads without enforcePadCodes, l = " << l;
     }
   }
 }

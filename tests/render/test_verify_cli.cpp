@@ -8,7 +8,8 @@
 // one patch is mis-aligned for level l: moved by one level-0 texel. (Dropping an x1 cut's replication cannot
 // fail with an analytic signal: both sides are baked at the same 3D points and agree anyway; the
 // bake tests cover it with noisy AO.) End to end: `rectatlas bake` of the spot control mesh, then
-// verify on its mesh.obj, atlas.json and ao.png.
+// verify on its mesh.obj, atlas.json and ao.png; and qf_bunny_5k at MIP level 2 with and without
+// its padding offsets (pads).
 #include <sys/wait.h>
 
 #include <algorithm>
@@ -453,6 +454,58 @@ TEST_F(VerifyCli, BakedSpotAtlasVerifiesAndAShiftedCutFails) {
                             "/W' --no-images");
   std::printf("spot shifted: exit %d: %s", bad.exitCode, bad.output.c_str());
   EXPECT_EQ(bad.exitCode, 2) << bad.output;
+}
+
+// A real atlas at MIP level 2 (atlas_bake.h "Padding at the continued point"): qf_bunny_5k at
+// 512 x 512, whose x1 cuts are sheared and scaled differently on their two sides. bake + verify
+// pass at levels 0..2; the same atlas without its pads (padding as plain copies, what the bake
+// wrote before) must fail: a smooth bias in the band at level 0 (x1_0 at 32 pixels per texel:
+// band p99 0.0104 against interior 0.0052 + 1/255 when measured), while the texture-space check
+// still passes (copies are continuous, only inaccurate).
+TEST_F(VerifyCli, BunnyAtMipLevelTwoVerifiesAndFailsWithoutPads) {
+  const std::filesystem::path mesh = std::filesystem::path(RA_SHARED_DIR) / "corpus" / "qf_bunny_5k.obj";
+  if (!std::filesystem::exists(mesh)) GTEST_SKIP() << "no corpus mesh " << mesh;
+  const std::string dir = (std::filesystem::temp_directory_path() / "rectatlas_verify_bunny_l2").string();
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const CliResult baked = run("bake '" + mesh.string() + "' --mip-level 2 --texels 262144 --maps analytic -o '" + dir + "/D'");
+  ASSERT_EQ(baked.exitCode, 0) << baked.output;
+  std::ifstream atlasIn(dir + "/D/atlas.json");
+  nlohmann::json atlas = nlohmann::json::parse(atlasIn);
+  ASSERT_EQ(atlas["mip_level"], 2);
+  size_t pads = 0;
+  for (nlohmann::json& cut : atlas["cuts"])
+    if (cut.contains("pads")) {
+      EXPECT_EQ(cut["kind"], "x1");
+      EXPECT_EQ(cut["pads"].size() % 4, 0u) << "whole units of 4^(l-1) = 4";
+      pads += cut["pads"].size();
+      cut.erase("pads");
+    }
+  EXPECT_GT(pads, 1000u);
+  const CliResult ok = run("verify '" + dir + "/D/mesh.obj' --atlas '" + dir + "/D/atlas.json' --maps '" + dir +
+                           "/D' -o '" + dir + "/V' --no-images");
+  std::printf("bunny l = 2: exit %d: %s", ok.exitCode, ok.output.c_str());
+  ASSERT_EQ(ok.exitCode, 0) << ok.output;
+  std::ifstream in(dir + "/V/report.json");
+  const nlohmann::json report = nlohmann::json::parse(in);
+  printKinds(report);
+  EXPECT_TRUE(report["passed"].get<bool>());
+  EXPECT_EQ(report["mip_level"], 2);
+  EXPECT_EQ(report["texture_space"]["x1"]["max"], 0.0);
+  EXPECT_TRUE(report["maps"]["analytic.png"]["passed"].get<bool>());
+  EXPECT_GT(report["kinds"]["x1"]["cameras"].get<int>(), 0);
+  EXPECT_EQ(report["kinds"]["x1"]["failed_frames"], 0);
+
+  // Must-fail: the same atlas with its padding as plain copies.
+  std::ofstream(dir + "/D/copies.json") << atlas.dump() << "\n";
+  const CliResult bad = run("verify '" + dir + "/D/mesh.obj' --atlas '" + dir + "/D/copies.json' -o '" + dir +
+                            "/W' --no-images");
+  std::printf("bunny l = 2 without pads: exit %d: %s", bad.exitCode, bad.output.c_str());
+  EXPECT_EQ(bad.exitCode, 2) << bad.output;
+  std::ifstream badIn(dir + "/W/report.json");
+  const nlohmann::json badReport = nlohmann::json::parse(badIn);
+  EXPECT_EQ(badReport["texture_space"]["x1"]["max"], 0.0) << "copies are continuous, only biased";
+  EXPECT_GT(badReport["kinds"]["x1"]["failed_frames"].get<int>(), 0);
 }
 
 // `rectatlas render --pass layout`: two unit quads with their own UV rectangles (two charts) seen

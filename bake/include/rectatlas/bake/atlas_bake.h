@@ -92,8 +92,12 @@
 //    j < l; then (sum + 2) / 4 moves both sides by the same whole number at every level, tie
 //    rounding included, and level l sees equal sums.
 //  - where: every level-(l-1) padding texel of the strip (P x P level-0 texels) except the first
-//    and the last, whose texels the node relations below also reach (extensions, valence-3 corner
-//    squares): those stay plain copies (delta = 0, the old bias within P level-0 texels of a node).
+//    or the last when its node is flat or has three corners: the node relations below reach its
+//    texels (extensions; valence-3 corner squares, whose equality needs the same delta on the
+//    three cuts at the node), so those stay plain copies (delta = 0: the copy bias remains within
+//    P level-0 texels, half a level-l texel, of such nodes; verify reports it apart, cmd_verify.h).
+//    At the other nodes (five or more corners, mesh boundary, beside a visible cut) no relation
+//    reaches the end unit and it gets pads too.
 //  - only a bake that can evaluate its function at a* (bakeSurfaceFunction: the analytic signal)
 //    uses it; AO, normal and transfer bakes keep the copies (finishTexels without pad values).
 // Corners and T-nodes (l >= 1). Near a node the lookups also read the P x P padding square
