@@ -620,6 +620,7 @@ nlohmann::json atlasReportJson(const AtlasResult& A) {
                  {"relaxed_ratio", A.sizes.relaxedRatio},
                  {"relaxed_fallback", A.sizes.relaxedFallback},
                  {"relaxed_seam", A.sizes.relaxedSeam},
+                 {"x2_fallback", A.sizes.x2Fallback},
                  {"windowed_components", A.sizes.windowedComponents},
                  {"fallback_components", A.sizes.fallbackComponents},
                  {"seconds", A.sizes.seconds}};

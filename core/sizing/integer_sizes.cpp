@@ -582,14 +582,19 @@ SizingResult solveIntegerSizes(const SizingProblem& P, const SizeOptions& o) {
       R.status = SolverStatus::Fallback;
       for (uint32_t comp : failed) {
         ++R.fallbackComponents;
-        std::vector<uint32_t> inComp, onTSide;
+        std::vector<uint32_t> inComp, onTSide, x2;
         for (uint32_t c = 0; c < P.arcConstraints.size(); ++c)
           if (active[c] && C.ofVar[M.varOf[P.arcConstraints[c].a]] == comp) {
             inComp.push_back(c);
             if (onMultiSide[P.arcConstraints[c].a] || onMultiSide[P.arcConstraints[c].b])
               onTSide.push_back(c);
+            if (P.arcConstraints[c].multiplier != 1) x2.push_back(c);
           }
-        for (uint32_t c : onTSide.empty() ? inComp : onTSide) {
+        // A component with x2 constraints first loses only those (its rows become unimodular
+        // again, which CBC solves at once): the x2 cuts turn visible, the other cuts stay.
+        const std::vector<uint32_t>& drop = !x2.empty() ? x2 : onTSide.empty() ? inComp : onTSide;
+        R.x2Fallback += uint32_t(x2.size());
+        for (uint32_t c : drop) {
           active[c] = 0;
           R.drop[c] = ArcDrop::Fallback;
           ++R.relaxedFallback;

@@ -34,7 +34,9 @@
 // costs and only the component's equalities as rows (qf_armadillo_10k: 0.2 s, the same visible
 // cuts as the full MILP, where the fallback made 91-99% of the cut length visible). No
 // solution in the window: the feasibility relaxation below decides; when it drops nothing, the
-// fallback (counted in windowedComponents / fallbackComponents).
+// fallback (counted in windowedComponents / fallbackComponents): a component with x2 constraints
+// loses those first (x2Fallback; its rows are then unimodular and solve at once), any other its
+// arc constraints on sides with T-nodes, then all of them.
 //
 // Relaxation (§4.4). (a) A component the MILP proves infeasible gets a feasibility relaxation:
 // a second MILP over its raw half-arcs with one binary per arc constraint (big-M), minimising the
@@ -96,6 +98,8 @@ struct SizingResult {
   uint32_t rounds = 0;           // solves (1 + relaxation rounds)
   uint32_t relaxedInfeasible = 0, relaxedRatio = 0, relaxedFallback = 0;
   uint32_t relaxedSeam = 0;      // forced visible (§5 parametrization energy threshold)
+  uint32_t x2Fallback = 0;       // x2 constraints dropped by the fallback (in relaxedFallback): a
+                                 // failed component with x2 rows loses only those first
   uint32_t fallbackComponents = 0;  // components whose arc constraints were all dropped
   uint32_t windowedComponents = 0;  // large components solved by the windowed MILP
   double objective = 0;          // sum w (x - t)^2 at the solution
