@@ -52,8 +52,11 @@
 namespace rectatlas::core::sizing {
 
 struct SplitOptions {
-  // Off by default for now: with x2 coefficients the sizing MILP takes the windowed path and often
-  // its time limit (qf_bunny_5k: sizing 0.15 s -> 2.9 s per fill round). `rectatlas atlas --split`.
+  // Off by default (`rectatlas atlas --split`): on the class C corpus meshes it is about neutral
+  // (qf_armadillo_10k: 11 splits, 16 x2 cuts, MIPS 2.116 -> 2.117, R90 1.375 -> 1.392; an x2 cut
+  // jumps the texel density by 2 across it, so area ratios tighten only when a patch's rails
+  // differ by well over 2), and x2 rows make the sizing MILP slower (vox_bunny_9k 12 s -> 42 s).
+  // On the Fig. 14 case it lowers MIPS (tests/atlas/test_splitting.cpp).
   bool enabled = false;
   double splitRatio = 2.0;  // longest / shortest rail of a direction that triggers splitting
   double minGain = 0.25;    // relative energy reduction required to split
