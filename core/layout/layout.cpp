@@ -31,10 +31,21 @@ void removeTracks(const layout::LayoutMesh& lm, const LayoutOptions& options,
   report = {};
   if (!options.removeTracks) return;
   const auto t0 = Clock::now();
-  std::vector<uint8_t> traced = tracedEdges(g);
+  const std::vector<uint8_t> original = tracedEdges(g);
   const uint32_t before = static_cast<uint32_t>(P.patches.size()), nonRect = P.nonRectangularPatches();
-  const layout::TrackRemovalReport rep =
+  // The chosen order first, then (tryTrackOrders) the two others; most removals win, ties the
+  // earlier (the authors keep the best of several attempts, METHOD-NOTES).
+  std::vector<uint8_t> traced = original, trial;
+  layout::TrackRemovalReport rep =
       layout::removeRedundantTracks(lm, P, traced, vt, options.trackOrder);
+  if (options.tryTrackOrders)
+    for (layout::TrackOrder order : {layout::TrackOrder::ArcIndex, layout::TrackOrder::LongestFirst,
+                                     layout::TrackOrder::ShortestFirst}) {
+      if (order == options.trackOrder) continue;
+      trial = original;
+      const layout::TrackRemovalReport r = layout::removeRedundantTracks(lm, P, trial, vt, order);
+      if (r.removedTracks > rep.removedTracks) rep = r, traced.swap(trial);
+    }
   if (rep.removedTracks) {
     layout::PatchLayout Q = layout::extractPatches(lm, traced, vt);
     if (Q.patches.size() + rep.removedTracks == before && Q.nonRectangularPatches() == nonRect) {

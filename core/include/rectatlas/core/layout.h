@@ -47,7 +47,9 @@
 // Track removal (both modes, removeTracks). The final graph loses every chain of edges that
 // nothing depends on (layout/track_removal.h: a chain that is a whole side of the two rectangles
 // beside it), as the authors' code does after tracing all motorcycles (METHOD-NOTES), and the
-// patches are extracted again. Counted: removed_tracks; tracedPatches keeps the count before.
+// patches are extracted again. With tryTrackOrders the three candidate orders of
+// track_removal.h are all run and the one removing most chains is kept (the authors keep the
+// best of several random attempts). Counted: removed_tracks; tracedPatches keeps the count before.
 // The re-extracted layout must have exactly `removed` fewer patches and the same non-rectangular
 // ones, else the removal is undone (removalReverted, a fallback).
 #pragma once
@@ -90,6 +92,9 @@ struct LayoutOptions {
   // the previous path, kept as the benchmark's in-process baseline.
   bool fastRounds = true;
   layout::TrackOrder trackOrder = layout::TrackOrder::ArcIndex;
+  // Track removal also tries the two other orders and keeps the one removing most (ties:
+  // trackOrder first, then arc index, longest, shortest first).
+  bool tryTrackOrders = true;
   // Spawning alternative (both modes, with reducedSpawning and removeTracks): also trace with
   // every motorcycle
   // spawned and keep the layout with fewer patches after track removal (ties: reduced). See
