@@ -166,6 +166,29 @@ std::vector<uint32_t> arcSlots(const layout::PatchLayout& L) {
   return base;
 }
 
+// Whether the closed polygon crosses or touches itself (two non-adjacent edges meet). O(n^2).
+bool selfOverlapping(const std::vector<Vec2d>& ring) {
+  const size_t n = ring.size();
+  auto orient = [](const Vec2d& a, const Vec2d& b, const Vec2d& c) {
+    const double v = (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x);
+    return (v > 0) - (v < 0);
+  };
+  for (size_t i = 0; i < n; ++i) {
+    const Vec2d &a = ring[i], &b = ring[(i + 1) % n];
+    for (size_t j = i + 2; j < n; ++j) {
+      if (i == 0 && j == n - 1) continue;  // adjacent through the wrap
+      const Vec2d &c = ring[j], &d = ring[(j + 1) % n];
+      const int o1 = orient(a, b, c), o2 = orient(a, b, d), o3 = orient(c, d, a), o4 = orient(c, d, b);
+      if (o1 != o2 && o3 != o4) return true;
+      if (o1 == 0 && o2 == 0 && o3 == 0 && o4 == 0 &&  // collinear: overlapping extents
+          std::max(std::min(a.x, b.x), std::min(c.x, d.x)) <= std::min(std::max(a.x, b.x), std::max(c.x, d.x)) &&
+          std::max(std::min(a.y, b.y), std::min(c.y, d.y)) <= std::min(std::max(a.y, b.y), std::max(c.y, d.y)))
+        return true;
+    }
+  }
+  return false;
+}
+
 // One pass over all patches. synced: per arc slot, the fraction of its half-arc's interval where
 // the vertex sits (NaN: by 3D length); slide: side vertices slide on their side in the distortion
 // minimization, and their final fractions are added to fractionSum / fractionCount.
@@ -435,12 +458,28 @@ RectangleMaps mapPass(const LayoutResult& layout, const sizing::SizingResult& si
         for (uint32_t i = 0; i < P.vertexCount; ++i)
           if (!fixed[i]) R.uv[P.firstVertex + i] = {0.5 * P.m, 0.5 * P.n};
       } else if (options.minimizeDistortion) {
+        // A non-rectangular disk has no side to keep: its boundary is free (one vertex kept
+        // against translation), then checked for self-overlap and its square shrunk to the map's
+        // bounding rectangle (§5: open patches packed by their bounding rectangle).
+        const bool freeBoundary = P.kind == PatchMapKind::BoundingSquare && options.freeBoundary;
+        std::vector<Vec2d> circle;
+        if (freeBoundary)
+          circle.assign(R.uv.begin() + P.firstVertex, R.uv.begin() + P.firstVertex + P.vertexCount);
         for (uint32_t i = 0; i < P.vertexCount; ++i)
           keep[i] = !fixed[i] ? 0 : (slide && keep[i] ? keep[i] : 3);
+        if (freeBoundary) {
+          std::fill(keep.begin(), keep.end(), uint8_t(0));
+          keep[localOfTail(L.loopHalfedges[L.loops[patch.firstLoop].first])] = 3;
+        }
+        DistortionOptions distortion = options.distortion;
+        if (freeBoundary) {  // few patches, and their size comes from the map: converge further
+          distortion.texelsPerUnit = scale;
+          distortion.relativeTolerance = std::min(distortion.relativeTolerance, 1e-7);
+          distortion.maxIterations = std::max(distortion.maxIterations, 200u);
+        }
         const DistortionResult d =
             minimizeSymmetricDirichlet(R.triangles, P.firstTriangle, P.triangleCount,
-                                       P.firstVertex, P.vertexCount, pos, keep, R.uv,
-                                       options.distortion);
+                                       P.firstVertex, P.vertexCount, pos, keep, R.uv, distortion);
         P.energyBefore = d.initialEnergy;
         P.energyAfter = d.finalEnergy;
         R.distortionIterations += d.iterations;
@@ -448,6 +487,52 @@ RectangleMaps mapPass(const LayoutResult& layout, const sizing::SizingResult& si
           ++R.distortionSkipped;
         else if (!d.converged)
           ++R.distortionUnconverged;
+        if (freeBoundary && !d.skipped) {
+          const layout::PatchLoop& loop = L.loops[patch.firstLoop];
+          std::vector<Vec2d> ring(loop.count);
+          for (uint32_t j = 0; j < loop.count; ++j)
+            ring[j] = R.uv[P.firstVertex + localOfTail(L.loopHalfedges[loop.first + j])];
+          if (selfOverlapping(ring)) {
+            std::copy(circle.begin(), circle.end(), R.uv.begin() + P.firstVertex);
+            ++R.freeBoundaryReverted;
+          } else {
+            // Turn it so that its bounding rectangle is the smallest (a side of the smallest
+            // one lies on an edge of the convex hull, so on a boundary edge's direction).
+            double bestArea = HUGE_VAL, bestC = 1, bestS = 0;
+            for (uint32_t j = 0; j < loop.count; ++j) {
+              const Vec2d &a = ring[j], &b = ring[(j + 1) % loop.count];
+              const double len = std::hypot(b.x - a.x, b.y - a.y);
+              if (!(len > 0)) continue;
+              const double c = (b.x - a.x) / len, sn = (b.y - a.y) / len;
+              double lx = HUGE_VAL, ly = HUGE_VAL, hx = -HUGE_VAL, hy = -HUGE_VAL;
+              for (const Vec2d& q : ring) {
+                const double x = c * q.x + sn * q.y, y = -sn * q.x + c * q.y;
+                lx = std::min(lx, x), ly = std::min(ly, y), hx = std::max(hx, x), hy = std::max(hy, y);
+              }
+              const double area = (hx - lx) * (hy - ly);
+              if (area < bestArea * (1 - 1e-12)) bestArea = area, bestC = c, bestS = sn;
+            }
+            for (uint32_t i = 0; i < P.vertexCount; ++i) {
+              Vec2d& q = R.uv[P.firstVertex + i];
+              q = {bestC * q.x + bestS * q.y, -bestS * q.x + bestC * q.y};
+            }
+            double x0 = HUGE_VAL, y0 = HUGE_VAL, x1 = -HUGE_VAL, y1 = -HUGE_VAL;
+            for (uint32_t i = 0; i < P.vertexCount; ++i) {
+              const Vec2d& q = R.uv[P.firstVertex + i];
+              x0 = std::min(x0, q.x), y0 = std::min(y0, q.y);
+              x1 = std::max(x1, q.x), y1 = std::max(y1, q.y);
+            }
+            // Up to 1/50 texel over an integer is the minimization's tolerance (the energy is
+            // flat in scale near an isometry): clamped into the rectangle.
+            P.m = std::max<int32_t>(1, int32_t(std::ceil(x1 - x0 - 0.02)));
+            P.n = std::max<int32_t>(1, int32_t(std::ceil(y1 - y0 - 0.02)));
+            for (uint32_t i = 0; i < P.vertexCount; ++i) {
+              Vec2d& q = R.uv[P.firstVertex + i];
+              q = {std::clamp(q.x - x0, 0.0, double(P.m)), std::clamp(q.y - y0, 0.0, double(P.n))};
+            }
+            ++R.freeBoundaryPatches;
+          }
+        }
       }
       if (slide && fractionSum && P.kind == PatchMapKind::Rectangle) {
         const Vec2d cornerUv[4] = {{0, 0}, {double(P.m), 0}, {double(P.m), double(P.n)},
@@ -486,6 +571,62 @@ RectangleMaps mapPass(const LayoutResult& layout, const sizing::SizingResult& si
       R.flipped += P.flipped;
   }
   return R;
+}
+
+// MIPS (s1/s2 + s2/s1) of triangle (a, b, c) from its 3D frame to its UV; +inf when either has
+// no area.
+double triangleMips(const Vec3d& p0, const Vec3d& p1, const Vec3d& p2, const Vec2d& q0,
+                    const Vec2d& q1, const Vec2d& q2) {
+  const Vec3d e1 = p1 - p0, e2 = p2 - p0;
+  const double l1 = norm(e1), nn = norm(cross(e1, e2));
+  const double det2 = (q1.x - q0.x) * (q2.y - q0.y) - (q1.y - q0.y) * (q2.x - q0.x);
+  if (!(l1 > 0) || !(nn > 0) || !(det2 > 0)) return HUGE_VAL;
+  const double qx = dot(e2, e1) / l1, qy = nn / l1;
+  const double ux = q1.x - q0.x, uy = q1.y - q0.y, vx = q2.x - q0.x, vy = q2.y - q0.y;
+  const double j00 = ux / l1, j10 = uy / l1;
+  const double j01 = (-ux * qx / l1 + vx) / qy, j11 = (-uy * qx / l1 + vy) / qy;
+  const double det = j00 * j11 - j01 * j10;
+  return (j00 * j00 + j01 * j01 + j10 * j10 + j11 * j11) / det;
+}
+
+// With every vertex placed, each quad of an embeddable patch takes the diagonal whose two
+// triangles have the lower MIPS sum, provided both stay strictly positive (the vertices do not
+// move, so no triangle flips). Small patches have most triangles on three side vertices, fixed:
+// there the diagonal is the only freedom left (vox_bunny_9k: two thirds of its triangles), and
+// the other diagonal avoids a 3D sliver.
+void chooseDiagonalsByMips(const LayoutResult& layout, RectangleMaps& R) {
+  const HalfedgeMesh& mesh = layout.layoutMesh.mesh();
+  const layout::PatchLayout& L = layout.patches;
+  for (uint32_t pi = 0; pi < R.patches.size(); ++pi) {
+    const PatchMap& P = R.patches[pi];
+    if (P.kind == PatchMapKind::NonEmbeddable) continue;
+    const layout::Patch& patch = L.patches[pi];
+    for (uint32_t k = 0; k < patch.faceCount; ++k) {
+      const uint32_t f = L.faces[patch.firstFace + k];
+      const auto& local = R.faceCornerVertex[f];
+      Vec3d p[4];
+      Vec2d q[4];
+      for (int c = 0; c < 4; ++c) {
+        p[c] = mesh.position(VertexId(R.vertexOf[local[c]]));
+        q[c] = R.uv[local[c]];
+      }
+      auto cost = [&](int a) {
+        const int b = a + 1, c = (a + 2) % 4, d = (a + 3) % 4;
+        return triangleMips(p[a], p[b], p[c], q[a], q[b], q[c]) +
+               triangleMips(p[a], p[c], p[d], q[a], q[c], q[d]);
+      };
+      const int now = R.faceDiagonal[f], other = 1 - now;
+      const double area = std::max(1e-12, 1e-9 * double(P.m) * P.n);
+      const int b = other + 1, c = (other + 2) % 4, d = (other + 3) % 4;
+      if (!(signedArea(q[other], q[b], q[c]) > area && signedArea(q[other], q[c], q[d]) > area))
+        continue;
+      if (!(cost(other) < cost(now))) continue;
+      R.faceDiagonal[f] = static_cast<uint8_t>(other);
+      R.triangles[P.firstTriangle + 2 * k] = {local[other], local[b], local[c]};
+      R.triangles[P.firstTriangle + 2 * k + 1] = {local[other], local[c], local[d]};
+      ++R.diagonalsByMips;
+    }
+  }
 }
 
 }  // namespace
@@ -529,6 +670,7 @@ RectangleMaps mapPatches(const LayoutResult& layout, const sizing::SizingResult&
     }
     R = mapPass(layout, sizes, options, &synced, false, nullptr, nullptr);
     R.slideFallbackArcs = fallbackArcs;
+    chooseDiagonalsByMips(layout, R);
     R.firstPassFlipped = first.flipped;
     R.distortionIterations += first.distortionIterations;
   }

@@ -100,7 +100,8 @@ DistortionResult minimizeSymmetricDirichlet(const std::vector<std::array<uint32_
     return out;
   }
   // Scale the 3D frame to the texel area: gradients by 1 / s, areas by s^2.
-  const double s2 = areaUv / area3, s = std::sqrt(s2);
+  const double s = options.texelsPerUnit > 0 ? options.texelsPerUnit : std::sqrt(areaUv / area3);
+  const double s2 = s * s;
   for (Tri& t : T) {
     if (!t.active) continue;
     t.area *= s2;

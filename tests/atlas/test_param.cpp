@@ -195,6 +195,35 @@ TEST(RectangleMap, FoldRoundAValenceTwoVertexTakesTheDiagonalsThroughIt) {
   EXPECT_EQ(param::validate(b->layout, A.sizes, A.maps), "");
 }
 
+// A flat L of three unit quads, cut only along its boundary: one open patch with a concave
+// turn, so not a rectangle (BoundingSquare). With its boundary free the map is an isometry at
+// the atlas' texel scale (every triangle's MIPS 2, the patch 2 x 2 texels); the circle of the bounding square alone
+// (the old map) distorts it.
+TEST(RectangleMap, OpenNonRectangularPatchGetsAFreeBoundary) {
+  PolygonSoup soup = test::grid(2, 2);  // vertex (i, j) = 3 j + i
+  soup.faceStart.pop_back();            // drop the top-right quad
+  soup.corners.resize(soup.faceStart.back());
+  const auto b = handLayout(soup, {});
+  ASSERT_EQ(b->layout.patches.patches.size(), 1u);
+  ASSERT_FALSE(b->layout.patches.patches[0].rectangular());
+  const AtlasResult A = computeAtlas(b->layout, perUnit());
+  const param::PatchMap& P = A.maps.patches[0];
+  EXPECT_EQ(P.kind, param::PatchMapKind::BoundingSquare);
+  EXPECT_EQ(A.maps.freeBoundaryPatches, 1u);
+  EXPECT_EQ(A.maps.freeBoundaryReverted, 0u);
+  EXPECT_EQ(P.m, 2);
+  EXPECT_EQ(P.n, 2);
+  EXPECT_NEAR(A.stats.mipsMean, 2.0, 1e-4);
+  EXPECT_EQ(A.stats.flipped, 0u);
+  EXPECT_EQ(A.validate(), "");
+
+  AtlasOptions circle = perUnit();
+  circle.param.freeBoundary = false;
+  const AtlasResult C = computeAtlas(b->layout, circle);
+  EXPECT_EQ(C.maps.freeBoundaryPatches, 0u);
+  EXPECT_GT(C.stats.mipsMean, 2.05);
+}
+
 // Sliding sides (§5): every copy of an arc has its vertices at the same fraction of its
 // half-arc's interval, on a mesh with invisible cuts: a 6 x 6 subdivided cube blown halfway to
 // its circumscribed sphere (curved faces, so the sides do slide; six patches, every arc shared

@@ -60,6 +60,10 @@ struct RectangleMapOptions {
   // Side vertices slide on their sides (two passes: slide per patch, then every copy of an arc at
   // the mean of the copies' fractions, fixed). Needs minimizeDistortion.
   bool slideSides = true;
+  // Non-rectangular disks (BoundingSquare): the minimization frees their boundary (one vertex
+  // kept), reverts to the circle map if the boundary then overlaps itself, and sizes the patch
+  // to the map's bounding rectangle. Needs minimizeDistortion.
+  bool freeBoundary = true;
   DistortionOptions distortion;
 };
 
@@ -98,6 +102,10 @@ struct RectangleMaps {
   uint32_t diagonalsSwapped = 0;  // faces given the longer diagonal (see the header comment)
   uint32_t foldDiagonalsSwapped = 0;  // faces of a fold given the diagonal through its vertex
   uint32_t liftedSideVertices = 0;    // chord ends of all-on-one-side quads freed from their side
+  uint32_t diagonalsByMips = 0;       // faces given the other diagonal for a lower MIPS sum
+  // Non-rectangular disks mapped with a free boundary, and those reverted to the circle map
+  // because their free boundary overlapped itself.
+  uint32_t freeBoundaryPatches = 0, freeBoundaryReverted = 0;
   // Symmetric Dirichlet minimization: patches left at their harmonic start because it was not
   // strictly flip-free, patches stopped by maxIterations, iterations over all patches.
   uint32_t distortionSkipped = 0, distortionUnconverged = 0;

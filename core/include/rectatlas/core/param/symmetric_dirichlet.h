@@ -34,6 +34,9 @@ struct DistortionOptions {
   uint32_t maxIterations = 40;
   // Stop when an iteration lowers the energy by less than this fraction of it.
   double relativeTolerance = 1e-4;
+  // Texels per unit of 3D length for the 3D frame; 0: the start's texel area over its 3D area
+  // (a fixed boundary fixes the area). A free boundary takes the atlas' texel scale.
+  double texelsPerUnit = 0;
 };
 
 struct DistortionResult {
