@@ -374,8 +374,9 @@ render::ErrorStats statsOf(std::vector<float> values) {
 FrameFigures analyse(const render::Frame& frame, const std::vector<uint32_t>& charts, float bandPixels,
                      float interiorFrom, render::ScalarImage* errorOut) {
   const render::ScalarImage error = render::absDifference(frame.textured, frame.analytic);
+  // Uncovered pixels carry a negative id (never one of the charts; no conversion to unsigned).
   const auto mine = [&](float id) {
-    return charts.empty() || std::find(charts.begin(), charts.end(), uint32_t(id)) != charts.end();
+    return charts.empty() || (id >= 0.0f && std::find(charts.begin(), charts.end(), uint32_t(id)) != charts.end());
   };
   render::HostImage ownPatches = frame.patch;
   for (size_t i = 0; i < ownPatches.texelCount(); ++i)
