@@ -11,23 +11,11 @@
 #include <utility>
 
 #include "rectatlas/core/check.h"
+#include "rectatlas/core/mesh_measure.h"
 
 namespace rectatlas::core::sizing {
 
 namespace {
-
-double edgeLength(const HalfedgeMesh& m, HalfedgeId h) {
-  return norm(m.position(m.head(h)) - m.position(m.tail(h)));
-}
-
-double quadArea(const HalfedgeMesh& m, FaceId f) {
-  const HalfedgeId h0 = m.halfedge(f);
-  const Vec3d& p0 = m.position(m.tail(h0));
-  double area = 0;
-  for (HalfedgeId h = m.next(h0); m.next(h) != h0; h = m.next(h))
-    area += 0.5 * norm(cross(m.position(m.tail(h)) - p0, m.position(m.head(h)) - p0));
-  return area;
-}
 
 // One quad strip from a side halfedge to the opposite side (§3.8 straight tracing).
 struct Strip {
@@ -60,7 +48,7 @@ std::vector<Strip> traceStrips(const HalfedgeMesh& m, const layout::PatchLayout&
       strip.bottoms.push_back(h);
       strip.left += edgeLength(m, m.prev(h));
       strip.right += edgeLength(m, m.next(h));
-      strip.area += quadArea(m, m.face(h));
+      strip.area += faceArea(m, m.face(h));
       const HalfedgeId across = m.next(m.next(h));
       if (L.edgeInGraph[HalfedgeMesh::edge(across).idx]) {
         if (L.facePatch[m.face(across).idx] != p || halfedgeSide[across.idx] != (s + 2) % 4) return {};
@@ -427,7 +415,7 @@ SplitResult splitPatches(const LayoutResult& layout, const SplitOptions& o) {
       double area = 0;
       for (uint32_t f = L.patches[a.plan.patch].firstFace;
            f < L.patches[a.plan.patch].firstFace + L.patches[a.plan.patch].faceCount; ++f)
-        area += quadArea(m, FaceId(L.faces[f]));
+        area += faceArea(m, FaceId(L.faces[f]));
       rep.energyBefore += area * a.plan.energyBefore;
       rep.energyAfter += area * a.plan.energyAfter;
       result.plans.push_back(std::move(a.plan));

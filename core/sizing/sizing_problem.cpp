@@ -7,23 +7,11 @@
 
 #include "rectatlas/core/check.h"
 #include "rectatlas/core/errors.h"
+#include "rectatlas/core/mesh_measure.h"
 
 namespace rectatlas::core::sizing {
 
 namespace {
-
-double edgeLength(const HalfedgeMesh& m, HalfedgeId h) {
-  return norm(m.position(m.head(h)) - m.position(m.tail(h)));
-}
-
-double faceArea(const HalfedgeMesh& m, FaceId f) {
-  const HalfedgeId h0 = m.halfedge(f);
-  const Vec3d& p0 = m.position(m.tail(h0));
-  double area = 0;
-  for (HalfedgeId h = m.next(h0); m.next(h) != h0; h = m.next(h))
-    area += 0.5 * norm(cross(m.position(m.tail(h)) - p0, m.position(m.head(h)) - p0));
-  return area;
-}
 
 // Side index (0..3) of every loop halfedge of a rectangular patch, kInvalidIndex elsewhere, and
 // the patch of every such halfedge.
