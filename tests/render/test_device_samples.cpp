@@ -187,6 +187,22 @@ TEST_F(DeviceSamplesTest, BakeCommandDevicePathMatchesCpu) {
   EXPECT_LE(differing, a.pixels.size() / 1000);
 }
 
+// The sanitizer build (clang ASan + UBSan, 5-10x slower) runs the GMCG atlas comparison on the
+// meshes under 900 faces only: it is there to find memory and UB defects in the same code paths,
+// and the agreement figures over the whole corpus come from the release build. All computed
+// atlases under ASan took 8 of the CI's 26 minutes (vox_bunny_9k alone 130 s).
+#if defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define RA_TEST_UNDER_ASAN 1
+#endif
+#endif
+#if defined(__SANITIZE_ADDRESS__) || defined(RA_TEST_UNDER_ASAN)
+constexpr bool kUnderSanitizers = true;
+#else
+constexpr bool kUnderSanitizers = false;
+#endif
+constexpr uint32_t kSanitizedAtlasFaces = 900;
+
 // Every public corpus mesh (CATALOG.md), with its face count class.
 struct CorpusMesh {
   const char* file;
@@ -221,6 +237,10 @@ TEST_P(CorpusSamples, DeviceAgreesWithCpu) {
   EXPECT_EQ(face.onlyDevice, 0u);
   EXPECT_EQ(face.roleMismatch, 0u);
   if (!GetParam().computedAtlas) return;
+  if (kUnderSanitizers && soup.faceCount() > kSanitizedAtlasFaces) {
+    std::printf("%s: GMCG atlas compared in the release build only (sanitizer build)\n", GetParam().file);
+    return;
+  }
 
   const core::HalfedgeMesh mesh = core::HalfedgeMesh::build(soup);
   const core::LayoutResult layout = core::computeLayout(mesh, {});
