@@ -15,4 +15,24 @@ VkShaderModule createShaderModule(Context& context, const uint32_t* code, size_t
 // TRANSFER_SRC_OPTIMAL for read-back) and, when withDepth, a cleared D32 depth attachment.
 VkRenderPass createColorRenderPass(Context& context, uint32_t colorCount, bool withDepth);
 
+// What differs between the graphics pipelines of render/: shaders, vertex layout, polygon mode,
+// depth test and the number of colour attachments. Everything else is fixed: triangle lists, no
+// culling (charts may be mirrored in UV space), one sample, no blending, dynamic viewport and
+// scissor.
+struct GraphicsPipelineDesc {
+  const uint32_t* vertSpirv = nullptr;
+  size_t vertBytes = 0;
+  const uint32_t* fragSpirv = nullptr;
+  size_t fragBytes = 0;
+  const VkPipelineVertexInputStateCreateInfo* vertexInput = nullptr;
+  VkPolygonMode polygonMode = VK_POLYGON_MODE_FILL;
+  bool depthTest = false;  // LESS_OR_EQUAL, with writes
+  uint32_t colorCount = 1;
+  VkPipelineLayout layout = VK_NULL_HANDLE;
+  VkRenderPass renderPass = VK_NULL_HANDLE;
+};
+
+// The pipeline of `desc`; its shader modules are destroyed before return.
+VkPipeline createGraphicsPipeline(Context& context, const GraphicsPipelineDesc& desc);
+
 }  // namespace rectatlas::render::detail

@@ -57,17 +57,6 @@ std::vector<TexelVertex> flatTexelVertices(const DisplayMesh& mesh) {
 namespace {
 
 VkPipeline createTexelPipeline(Context& context, const TexelRasterizer& r, VkPolygonMode mode) {
-  VkShaderModule vert = detail::createShaderModule(context, kTexelVertSpirv, sizeof(kTexelVertSpirv));
-  VkShaderModule frag = detail::createShaderModule(context, kTexelFragSpirv, sizeof(kTexelFragSpirv));
-  VkPipelineShaderStageCreateInfo stages[2]{};
-  stages[0].sType = stages[1].sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO;
-  stages[0].stage = VK_SHADER_STAGE_VERTEX_BIT;
-  stages[0].module = vert;
-  stages[0].pName = "main";
-  stages[1].stage = VK_SHADER_STAGE_FRAGMENT_BIT;
-  stages[1].module = frag;
-  stages[1].pName = "main";
-
   const VkVertexInputBindingDescription binding{0, sizeof(TexelVertex), VK_VERTEX_INPUT_RATE_VERTEX};
   const VkVertexInputAttributeDescription attributes[5] = {
       {RA_TEXEL_LOCATION_POSITION, 0, VK_FORMAT_R32G32B32_SFLOAT, uint32_t(offsetof(TexelVertex, position))},
@@ -81,48 +70,18 @@ VkPipeline createTexelPipeline(Context& context, const TexelRasterizer& r, VkPol
   vertexInput.pVertexBindingDescriptions = &binding;
   vertexInput.vertexAttributeDescriptionCount = 5;
   vertexInput.pVertexAttributeDescriptions = attributes;
-  VkPipelineInputAssemblyStateCreateInfo assembly{VK_STRUCTURE_TYPE_PIPELINE_INPUT_ASSEMBLY_STATE_CREATE_INFO};
-  assembly.topology = VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST;
-  VkPipelineViewportStateCreateInfo viewport{VK_STRUCTURE_TYPE_PIPELINE_VIEWPORT_STATE_CREATE_INFO};
-  viewport.viewportCount = 1;
-  viewport.scissorCount = 1;
-  VkPipelineRasterizationStateCreateInfo raster{VK_STRUCTURE_TYPE_PIPELINE_RASTERIZATION_STATE_CREATE_INFO};
-  raster.polygonMode = mode;
-  raster.cullMode = VK_CULL_MODE_NONE;  // charts may be mirrored in UV space
-  raster.frontFace = VK_FRONT_FACE_COUNTER_CLOCKWISE;
-  raster.lineWidth = 1.0f;
-  VkPipelineMultisampleStateCreateInfo multisample{VK_STRUCTURE_TYPE_PIPELINE_MULTISAMPLE_STATE_CREATE_INFO};
-  multisample.rasterizationSamples = VK_SAMPLE_COUNT_1_BIT;
-  VkPipelineColorBlendAttachmentState blend[RA_TEXEL_OUT_COUNT]{};
-  for (auto& b : blend)
-    b.colorWriteMask = VK_COLOR_COMPONENT_R_BIT | VK_COLOR_COMPONENT_G_BIT | VK_COLOR_COMPONENT_B_BIT |
-                       VK_COLOR_COMPONENT_A_BIT;
-  VkPipelineColorBlendStateCreateInfo colorBlend{VK_STRUCTURE_TYPE_PIPELINE_COLOR_BLEND_STATE_CREATE_INFO};
-  colorBlend.attachmentCount = RA_TEXEL_OUT_COUNT;
-  colorBlend.pAttachments = blend;
-  const VkDynamicState dynamicStates[2] = {VK_DYNAMIC_STATE_VIEWPORT, VK_DYNAMIC_STATE_SCISSOR};
-  VkPipelineDynamicStateCreateInfo dynamic{VK_STRUCTURE_TYPE_PIPELINE_DYNAMIC_STATE_CREATE_INFO};
-  dynamic.dynamicStateCount = 2;
-  dynamic.pDynamicStates = dynamicStates;
-
-  VkGraphicsPipelineCreateInfo info{VK_STRUCTURE_TYPE_GRAPHICS_PIPELINE_CREATE_INFO};
-  info.stageCount = 2;
-  info.pStages = stages;
-  info.pVertexInputState = &vertexInput;
-  info.pInputAssemblyState = &assembly;
-  info.pViewportState = &viewport;
-  info.pRasterizationState = &raster;
-  info.pMultisampleState = &multisample;
-  info.pColorBlendState = &colorBlend;
-  info.pDynamicState = &dynamic;
-  info.layout = r.pipelineLayout;
-  info.renderPass = r.renderPass;
-  VkPipeline pipeline = VK_NULL_HANDLE;
-  const VkResult result = vkCreateGraphicsPipelines(context.device, VK_NULL_HANDLE, 1, &info, nullptr, &pipeline);
-  vkDestroyShaderModule(context.device, vert, nullptr);
-  vkDestroyShaderModule(context.device, frag, nullptr);
-  RA_VK_CHECK(result);
-  return pipeline;
+  detail::GraphicsPipelineDesc desc;
+  desc.vertSpirv = kTexelVertSpirv;
+  desc.vertBytes = sizeof(kTexelVertSpirv);
+  desc.fragSpirv = kTexelFragSpirv;
+  desc.fragBytes = sizeof(kTexelFragSpirv);
+  desc.vertexInput = &vertexInput;
+  desc.polygonMode = mode;
+  desc.depthTest = false;
+  desc.colorCount = RA_TEXEL_OUT_COUNT;
+  desc.layout = r.pipelineLayout;
+  desc.renderPass = r.renderPass;
+  return detail::createGraphicsPipeline(context, desc);
 }
 
 }  // namespace
