@@ -9,6 +9,7 @@
 #include <string>
 
 #include "rectatlas/render/context.h"
+#include "rectatlas/render/texel_gbuffer.h"
 
 namespace rectatlas::render::test {
 
@@ -44,6 +45,21 @@ class VulkanTest : public ::testing::Test {
 
   Context ctx;
   Status status_ = Status::NoDevice;
+};
+
+// VulkanTest plus the texel G-buffer's rasterizer (render/texel_gbuffer.h).
+class TexelRasterizerTest : public VulkanTest {
+ protected:
+  void SetUp() override {
+    VulkanTest::SetUp();
+    if (IsSkipped() || HasFatalFailure()) return;
+    rasterizer = createTexelRasterizer(ctx);
+  }
+  void TearDown() override {
+    if (ctx.device) destroyTexelRasterizer(ctx, rasterizer);
+    VulkanTest::TearDown();
+  }
+  TexelRasterizer rasterizer;
 };
 
 }  // namespace rectatlas::render::test

@@ -63,17 +63,8 @@ Agreement compare(const bake::BakeAtlas& atlas, const bake::TexelSamples& cpu, c
   return a;
 }
 
-class DeviceSamplesTest : public VulkanTest {
+class DeviceSamplesTest : public TexelRasterizerTest {
  protected:
-  void SetUp() override {
-    VulkanTest::SetUp();
-    if (IsSkipped() || HasFatalFailure()) return;
-    rasterizer = createTexelRasterizer(ctx);
-  }
-  void TearDown() override {
-    if (ctx.device) destroyTexelRasterizer(ctx, rasterizer);
-    VulkanTest::TearDown();
-  }
   // Both paths on one atlas; the figures printed and checked against the contract.
   Agreement check(const std::string& what, const bake::BakeAtlas& atlas) {
     const auto t0 = std::chrono::steady_clock::now();
@@ -96,7 +87,6 @@ class DeviceSamplesTest : public VulkanTest {
     EXPECT_LE(a.maxNormal, 1e-2) << what;
     return a;
   }
-  TexelRasterizer rasterizer;
 };
 
 // Known answer: two 4 x 4 patches side by side sharing an invisible x1 cut (bake_test_util.h).

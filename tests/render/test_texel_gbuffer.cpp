@@ -26,19 +26,7 @@ void addPatch(std::vector<TexelVertex>& out, float i0, float j0, float i1, float
   for (const TexelVertex& v : {a, b, c, a, c, d}) out.push_back(v);
 }
 
-class TexelTest : public VulkanTest {
- protected:
-  void SetUp() override {
-    VulkanTest::SetUp();
-    if (IsSkipped() || HasFatalFailure()) return;
-    rasterizer = createTexelRasterizer(ctx);
-  }
-  void TearDown() override {
-    if (ctx.device) destroyTexelRasterizer(ctx, rasterizer);
-    VulkanTest::TearDown();
-  }
-  TexelRasterizer rasterizer;
-};
+class TexelTest : public TexelRasterizerTest {};
 
 TEST_F(TexelTest, RectanglePatchCoversItsTexelsBoundaryIncluded) {
   std::vector<TexelVertex> tris;
