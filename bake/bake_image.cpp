@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <utility>
 
 #include "parallel_texels.h"
 #include "rectatlas/core/check.h"
@@ -14,10 +15,11 @@ namespace {
 
 // Layered dilation: each layer is the set of unfilled texels with an allowed filled neighbour; its
 // values are the mean of those neighbours (left, right, up, down order), read before the layer is
-// marked filled, so the result depends on nothing but the image.
+// marked filled, so the result depends on nothing but the image. Returns the number of layers.
 template <typename Allowed>
-void dilate(const TexelSamples& s, Image& image, std::vector<uint8_t>& filled, Allowed allowed) {
-  const uint32_t w = s.width, h = s.height, ch = image.channels;
+uint32_t dilate(uint32_t w, uint32_t h, Image& image, std::vector<uint8_t>& filled, Allowed allowed,
+                uint64_t& texels) {
+  const uint32_t ch = image.channels;
   const auto neighbours = [&](uint32_t t, uint32_t out[4]) {
     uint32_t k = 0;
     const uint32_t i = t % w, j = t / w;
@@ -40,7 +42,10 @@ void dilate(const TexelSamples& s, Image& image, std::vector<uint8_t>& filled, A
   }
   std::vector<float> values;
   std::vector<uint32_t> next;
+  uint32_t layers = 0;
   while (!layer.empty()) {
+    ++layers;
+    texels += layer.size();
     values.assign(layer.size() * ch, 0.0f);
     for (size_t l = 0; l < layer.size(); ++l) {
       uint32_t nb[4];
@@ -70,7 +75,10 @@ void dilate(const TexelSamples& s, Image& image, std::vector<uint8_t>& filled, A
     next.erase(std::unique(next.begin(), next.end()), next.end());
     layer.swap(next);
   }
+  return layers;
 }
+
+thread_local const Dilator* activeDilator = nullptr;
 
 }  // namespace
 
@@ -98,20 +106,49 @@ void finishTexels(const BakeAtlas& atlas, const TexelSamples& s, Image& image, c
     }
   }
 
-  std::vector<uint32_t> owner(n, kNoPatch);
+  const DilationInput input = dilationInput(atlas, s);
+  if (activeDilator) (*activeDilator)(input, image);
+  else dilateTexels(input, image);
+  // An image with no covered texel at all stays zero.
+}
+
+DilationInput dilationInput(const BakeAtlas& atlas, const TexelSamples& s) {
+  const uint32_t n = s.width * s.height;
+  DilationInput input;
+  input.width = s.width;
+  input.height = s.height;
+  input.owner.assign(n, kNoPatch);
   for (uint32_t p = static_cast<uint32_t>(atlas.patches.size()); p-- > 0;) {
     const PatchRect& r = atlas.patches[p];
     for (uint32_t j = r.y; j < r.y + r.h; ++j)
-      for (uint32_t i = r.x; i < r.x + r.w; ++i) owner[j * s.width + i] = p;  // first patch wins
+      for (uint32_t i = r.x; i < r.x + r.w; ++i) input.owner[j * s.width + i] = p;  // first patch wins
   }
-  std::vector<uint8_t> filled(n);
-  for (uint32_t t = 0; t < n; ++t) filled[t] = s.role[t] != TexelRole::kEmpty;
-  dilate(s, image, filled, [&](uint32_t t, uint32_t from) {
-    return owner[t] != kNoPatch && owner[from] == owner[t];
-  });
-  dilate(s, image, filled, [](uint32_t, uint32_t) { return true; });
-  // An image with no covered texel at all stays zero.
+  input.filled.resize(n);
+  for (uint32_t t = 0; t < n; ++t) input.filled[t] = s.role[t] != TexelRole::kEmpty;
+  return input;
 }
+
+DilationLayers dilateTexels(const DilationInput& input, Image& image) {
+  RA_CHECK_EQ(image.width, input.width);
+  RA_CHECK_EQ(image.height, input.height);
+  RA_CHECK_EQ(input.filled.size(), size_t(input.width) * input.height);
+  RA_CHECK_EQ(input.owner.size(), input.filled.size());
+  const std::vector<uint32_t>& owner = input.owner;
+  std::vector<uint8_t> filled = input.filled;
+  DilationLayers layers;
+  layers.withinPatch = dilate(input.width, input.height, image, filled, [&](uint32_t t, uint32_t from) {
+    return owner[t] != kNoPatch && owner[from] == owner[t];
+  }, layers.texels);
+  layers.anywhere = dilate(input.width, input.height, image, filled, [](uint32_t, uint32_t) { return true; },
+                           layers.texels);
+  return layers;
+}
+
+ScopedDilator::ScopedDilator(Dilator dilator) : dilator_(std::move(dilator)), previous_(activeDilator) {
+  activeDilator = &dilator_;
+}
+
+ScopedDilator::~ScopedDilator() { activeDilator = previous_; }
 
 Image bakeSurfaceFunction(const BakeAtlas& atlas, const TexelSamples& s, uint32_t channels,
                           const SurfaceFn& fn) {

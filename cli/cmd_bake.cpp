@@ -20,7 +20,11 @@
 // are checked before anything is read or written. --texel-samples cpu|device picks where the texel
 // sample points come from (bake/texel_samples.h on the CPU, the default as the faster on lavapipe,
 // or the Vulkan texel G-buffer, render/device_texel_samples.h); report key "texel_samples"
-// {path, requested, seconds, fallback} (issue 6 item 6).
+// {path, requested, seconds, fallback} (issue 6 item 6). --dilation cpu|device likewise picks where
+// the dilation of every map runs (bake/bake_image.h dilateTexels, or the compute shader of
+// render/device_dilation.h: the same texels; cpu the default, the faster on lavapipe,
+// tests/bench/bench_dilation); report key "dilation" {path, requested, seconds (all dilations of
+// the bake), calls, setup_seconds (device context and pipeline), fallback}.
 #include <unistd.h>
 
 #include <algorithm>
@@ -51,6 +55,7 @@
 #include "rectatlas/core/halfedge_mesh.h"
 #include "rectatlas/core/io.h"
 #include "rectatlas/core/layout.h"
+#include "rectatlas/render/device_dilation.h"
 #include "rectatlas/render/device_texel_samples.h"
 
 namespace rectatlas::cli {
@@ -139,6 +144,50 @@ bake::TexelSamples texelSamplesOf(const bake::BakeAtlas& atlas, const std::strin
   return bake::computeTexelSamples(atlas);
 }
 
+// The dilation of every finishTexels of the bake, on the path asked for, timed; "device" without a
+// usable Vulkan device falls back to the CPU and says why in fallback. Lives as long as the bake.
+class BakeDilation {
+ public:
+  explicit BakeDilation(const std::string& requested) {
+    if (requested == "device") {
+      const auto t0 = std::chrono::steady_clock::now();
+      std::string message;
+      const render::Status status = render::createContext(ctx_, {}, &message);
+      if (status == render::Status::Ok) {
+        dilator_ = render::createTexelDilator(ctx_);
+        path = "device";
+      } else {
+        fallback = std::string(render::statusName(status)) + ": " + message;
+        std::fprintf(stderr, "rectatlas: bake: --dilation device: %s; using the CPU\n", fallback.c_str());
+      }
+      setupSeconds = secondsSince(t0);
+    }
+    scope_ = std::make_unique<bake::ScopedDilator>([this](const bake::DilationInput& input, bake::Image& image) {
+      const auto t0 = std::chrono::steady_clock::now();
+      if (path == "device") render::dilateOnDevice(ctx_, dilator_, input, image);
+      else bake::dilateTexels(input, image);
+      seconds += secondsSince(t0);
+      ++calls;
+    });
+  }
+  ~BakeDilation() {
+    scope_.reset();
+    if (ctx_.device != VK_NULL_HANDLE) render::destroyTexelDilator(ctx_, dilator_);
+    render::destroyContext(ctx_);
+  }
+  BakeDilation(const BakeDilation&) = delete;
+  BakeDilation& operator=(const BakeDilation&) = delete;
+
+  std::string path = "cpu", fallback;
+  double seconds = 0, setupSeconds = 0;
+  uint32_t calls = 0;
+
+ private:
+  render::Context ctx_;
+  render::TexelDilator dilator_;
+  std::unique_ptr<bake::ScopedDilator> scope_;
+};
+
 bake::ProgressFn terminalProgress(const char* what) {
   if (!isatty(fileno(stderr))) return {};
   return [what](double fraction) {
@@ -171,6 +220,8 @@ int runBake(const BakeOptions& o) {
     throw core::InvalidInput("bake: --normal-space must be tangent or object");
   if (o.texelSamples != "cpu" && o.texelSamples != "device")
     throw core::InvalidInput("bake: --texel-samples must be cpu or device");
+  if (o.dilation != "cpu" && o.dilation != "device")
+    throw core::InvalidInput("bake: --dilation must be cpu or device");
   if (o.layout != "gmcg" && o.layout != "mcg") throw core::InvalidInput("bake: --layout must be gmcg or mcg");
   if (o.outDir.empty()) throw core::InvalidInput("bake: give the output directory (-o DIR)");
   const bool sizeMode = isAtlasSize(o.atlas);
@@ -285,6 +336,7 @@ int runBake(const BakeOptions& o) {
                              {"seconds", samplesSeconds},
                              {"fallback", samplesFallback.empty() ? nlohmann::json(nullptr) : nlohmann::json(samplesFallback)}};
   report["samples"] = o.samples;
+  BakeDilation dilation(o.dilation);
   BakeStats total;
   if (wantAo) {
     AoOptions ao;
@@ -340,6 +392,12 @@ int runBake(const BakeOptions& o) {
     total.rays += r.stats.rays;
     total.seconds += r.stats.seconds;
   }
+  report["dilation"] = {{"path", dilation.path},
+                         {"requested", o.dilation},
+                         {"seconds", dilation.seconds},
+                         {"calls", dilation.calls},
+                         {"setup_seconds", dilation.setupSeconds},
+                         {"fallback", dilation.fallback.empty() ? nlohmann::json(nullptr) : nlohmann::json(dilation.fallback)}};
   core::ObjWriteOptions objOptions;
   objOptions.mtlName = "mesh.mtl";
   if (wantTransfer && !o.exr) objOptions.diffuseMap = "basecolor.png";
@@ -426,6 +484,9 @@ Command addBakeCommand(CLI::App& app) {
   cmd->add_option("--transfer-texture", options->transferTexture, "the old texture instead of OLD's map_Kd");
   cmd->add_option("--texel-samples", options->texelSamples,
                   "texel sample points: cpu (default, faster on lavapipe) or device (Vulkan texel G-buffer)")
+      ->check(CLI::IsMember({"cpu", "device"}));
+  cmd->add_option("--dilation", options->dilation,
+                  "where the dilation runs: cpu (default, faster on lavapipe) or device (Vulkan compute)")
       ->check(CLI::IsMember({"cpu", "device"}));
   cmd->add_option("-o,--output", options->outDir, "output directory")->required();
   cmd->add_flag("-v,--verbose", options->verbose, "print timings to stderr");

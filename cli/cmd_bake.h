@@ -40,6 +40,10 @@ struct BakeOptions {
   // "device", the texel G-buffer rasterized by Vulkan (render/device_texel_samples.h); without a
   // Vulkan device "device" falls back to "cpu", counted in the report.
   std::string texelSamples = "cpu";
+  // Where finishTexels' dilation runs (issue 6 item 6): "cpu", bake/bake_image.h dilateTexels, or
+  // "device", the compute shader of render/device_dilation.h (the same texels); without a Vulkan
+  // device "device" falls back to "cpu", counted in the report.
+  std::string dilation = "cpu";
   std::string outDir;
   bool verbose = false;
 };

@@ -34,7 +34,7 @@ target_link_libraries(rectatlas_render
 
 # rectatlas_render_bake: the bridge from the texel G-buffer to bake/'s texel sample points
 # (device_texel_samples.h), kept apart so that render/ needs no bake/ and bake/ no Vulkan.
-add_library(rectatlas_render_bake STATIC device_texel_samples.cpp)
+add_library(rectatlas_render_bake STATIC device_dilation.cpp device_texel_samples.cpp)
 add_library(rectatlas::render_bake ALIAS rectatlas_render_bake)
 target_link_libraries(rectatlas_render_bake
   PUBLIC rectatlas::render rectatlas::bake

@@ -25,6 +25,7 @@ ra_compile_shader(mesh.vert kMeshVertSpirv)
 ra_compile_shader(mesh.frag kMeshFragSpirv)
 ra_compile_shader(texel.vert kTexelVertSpirv)
 ra_compile_shader(texel.frag kTexelFragSpirv)
+ra_compile_shader(dilate.comp kDilateCompSpirv)
 
 add_custom_target(rectatlas_shaders_spirv DEPENDS ${ra_spirv_headers})
 add_library(rectatlas_shaders INTERFACE)

@@ -56,6 +56,22 @@ struct TexelPushConstants {
   float pad0;
 };
 
+// Dilation on the device (render::dilateOnDevice, shaders/dilate.comp): one dispatch per layer of
+// bake's layered dilation (bake/bake_image.h dilateTexels), ping-pong between two state buffers.
+#define RA_DILATE_BINDING_VALUES 0     // float[texels * channels], written in place (see dilate.comp)
+#define RA_DILATE_BINDING_STATE_IN 1   // uint per texel: 1 filled before this layer, 0 not
+#define RA_DILATE_BINDING_STATE_OUT 2  // uint per texel: the state after this layer
+#define RA_DILATE_BINDING_OWNER 3      // uint per texel: patch whose rectangle holds it, or RA_NO_PATCH
+#define RA_DILATE_BINDING_COUNTERS 4   // uint per layer of a submission: texels it filled
+#define RA_DILATE_GROUP 8              // work group RA_DILATE_GROUP x RA_DILATE_GROUP texels
+#define RA_NO_PATCH 0xffffffffu        // bake::kNoPatch
+
+struct DilatePushConstants {
+  uint width, height, channels;
+  uint anywhere;  // 0: only neighbours of the texel's own patch (phase 1), 1: any neighbour
+  uint slot;      // index in the counters buffer of this layer
+};
+
 // Bits of PushConstants::flags.
 #define RA_FLAG_NONE 0u
 

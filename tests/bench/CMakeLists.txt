@@ -53,3 +53,9 @@ target_compile_definitions(bench_transfer PRIVATE RA_SHARED_DIR="${PROJECT_SOURC
 add_executable(bench_texel_samples bench_texel_samples.cpp)
 target_link_libraries(bench_texel_samples PRIVATE rectatlas::render_bake ra_warnings ra_sanitizers)
 target_compile_definitions(bench_texel_samples PRIVATE RA_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
+
+# bench_dilation: bake/'s CPU dilation against the device's compute dilation
+# (render/device_dilation.h) on GMCG atlases, ratio device / CPU and which is faster.
+add_executable(bench_dilation bench_dilation.cpp)
+target_link_libraries(bench_dilation PRIVATE rectatlas::render_bake ra_warnings ra_sanitizers)
+target_compile_definitions(bench_dilation PRIVATE RA_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")

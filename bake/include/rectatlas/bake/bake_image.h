@@ -38,6 +38,47 @@ struct Image {
 void finishTexels(const BakeAtlas& atlas, const TexelSamples& samples, Image& image,
                   const std::vector<float>* padValues = nullptr);
 
+// Step 3 of finishTexels as data, so that it can run elsewhere (the device, render/device_dilation.h):
+// per texel whether it holds a value when the dilation starts (role != kEmpty) and the patch whose
+// rectangle holds it (the first in atlas order; kNoPatch outside every patch). Layer 1 of the first
+// phase is every unfilled texel inside a patch with a filled 4-neighbour of the same patch; layer
+// k + 1 every unfilled one with a neighbour of layer k; each takes the mean of its neighbours filled
+// before its layer (allowed ones only, left, right, up, down summed in that order from 0, then
+// divided by their count in float). The second phase repeats that with every neighbour allowed.
+struct DilationInput {
+  uint32_t width = 0, height = 0;
+  std::vector<uint8_t> filled;  // per texel, 1: has a value before the dilation
+  std::vector<uint32_t> owner;  // per texel: the patch whose rectangle holds it, or kNoPatch
+};
+DilationInput dilationInput(const BakeAtlas& atlas, const TexelSamples& samples);
+
+// How many layers each phase of a dilation filled (the last layer is the last non-empty one).
+struct DilationLayers {
+  uint32_t withinPatch = 0, anywhere = 0;
+  uint64_t texels = 0;  // texels filled by both phases
+};
+
+// The dilation on the CPU (finishTexels' step 3); image holds input.width x input.height texels.
+DilationLayers dilateTexels(const DilationInput& input, Image& image);
+
+// A replacement of step 3 (the device's: render/device_dilation.h), which must write the texels
+// dilateTexels writes. While a ScopedDilator lives, every finishTexels called on the thread that
+// made it (every bake of this library: AO, normals, transfer, bakeSurfaceFunction) dilates through
+// it; `rectatlas bake --dilation device` installs one around its bakes. Scopes nest (the inner
+// one wins until it ends).
+using Dilator = std::function<void(const DilationInput& input, Image& image)>;
+class ScopedDilator {
+ public:
+  explicit ScopedDilator(Dilator dilator);
+  ~ScopedDilator();
+  ScopedDilator(const ScopedDilator&) = delete;
+  ScopedDilator& operator=(const ScopedDilator&) = delete;
+
+ private:
+  Dilator dilator_;
+  const Dilator* previous_;
+};
+
 // Bakes a function of the surface point: fn(position, unit normal, out[channels]) at every kBaked
 // texel (in parallel; fn must be thread-safe) and at every pad's continued points, then
 // finishTexels with those. For smooth analytic signals (seam verification, DESIGN.md) and tests.
