@@ -5,10 +5,15 @@
 // placed on seams of every kind (invisible x1, x2, visible, T-nodes) at 32, 256 and 1024 pixels per
 // texel at every MIP level 0..l, plus one whole-object view at free MIP level, comparing the
 // textured lookup with the analytic reference in a 2-pixel band around cuts and inside patches.
+// Each kind's band measures only its own cuts: a band pixel whose nearest cut in texture space is
+// of another kind (a visible cut beside an x1 camera's cut) is left out and counted
+// (band_other_kind, render/verify_band.h).
 //
 // Invisible means band p99 <= interior p99 + 1/255 (render/seam_errors.h); a frame with fewer than
-// 256 interior pixels of its own is judged against the median interior p99 of the frames at the
-// same magnification and level (reported as pooled_reference_frames; ungated_frames when none).
+// 256 interior pixels of its own is judged against the interior p99 of the same camera's frame at
+// the same level and the next lower magnification that has one (the same neighbourhood of the
+// surface; camera_reference_frames), else against the median interior p99 of the frames at the
+// same magnification and level (pooled_reference_frames; ungated_frames when none).
 // Cuts come from the atlas
 // description (--atlas, bake/atlas_json.h; its mesh entry is ignored: MESH is the mesh verified,
 // and UVs that leave their patch rectangle are a failure, exit 2, not bad input); without it the whole image is one patch,
@@ -47,6 +52,7 @@
 #include "rectatlas/render/resources.h"
 #include "rectatlas/render/seam_errors.h"
 #include "rectatlas/render/texture.h"
+#include "rectatlas/render/verify_band.h"
 #include "rectatlas/render/vk_check.h"
 
 namespace rectatlas::cli {
@@ -158,6 +164,15 @@ void inferX1Cuts(bake::BakeAtlas& atlas) {
 enum class CameraKind : uint8_t { kX1, kX2, kVisible, kTNode, kWhole };
 constexpr const char* kKindNames[] = {"x1", "x2", "visible", "t_node", "whole"};
 
+render::BandCutKind bandKind(bake::CutKind k) {
+  switch (k) {
+    case bake::CutKind::kInvisibleX1: return render::BandCutKind::kX1;
+    case bake::CutKind::kInvisibleX2: return render::BandCutKind::kX2;
+    case bake::CutKind::kVisible: return render::BandCutKind::kVisible;
+  }
+  return render::BandCutKind::kVisible;
+}
+
 CameraKind cameraKind(bake::CutKind k) {
   switch (k) {
     case bake::CutKind::kInvisibleX1: return CameraKind::kX1;
@@ -174,6 +189,7 @@ struct SeamPoint {
   glm::vec3 point{0.0f}, normal{0.0f, 0.0f, 1.0f}, up{0.0f, 1.0f, 0.0f};
   float texelWorld = 0.0f;   // world length of one level-0 texel (the finer side)
   std::vector<uint32_t> charts;  // the charts whose cuts the camera is about (the band's)
+  uint32_t bandKinds = render::kAllBandKinds;  // the band keeps pixels whose nearest cut is of these kinds
   nlohmann::json where;      // edge or vertex, for the report
 };
 
@@ -219,6 +235,7 @@ std::vector<SeamPoint> placeCameras(const bake::BakeAtlas& atlas, const std::vec
       SeamPoint p;
       p.kind = cameraKind(kind);
       p.gated = kind != bake::CutKind::kVisible;
+      p.bandKinds = render::bandKindBit(bandKind(kind));  // its own kind's cuts only (issue 6)
       p.name = std::string(kKindNames[size_t(p.kind)]) + "_" + std::to_string(points.size());
       const glm::vec3 a = atlas.positions[edge.v0], b = atlas.positions[edge.v1];
       p.point = 0.5f * (a + b);
@@ -267,6 +284,8 @@ std::vector<SeamPoint> placeCameras(const bake::BakeAtlas& atlas, const std::vec
     SeamPoint p;
     p.kind = CameraKind::kTNode;
     p.gated = gateTNodes && allInvisible[v];
+    // A node of invisible cuts only: the band of its invisible cuts (a visible cut in view is not its).
+    if (allInvisible[v]) p.bandKinds = render::bandKindBit(render::BandCutKind::kX1) | render::bandKindBit(render::BandCutKind::kX2);
     p.name = "t_node_" + std::to_string(points.size());
     p.point = atlas.positions[v];
     glm::vec3 n(0.0f);
@@ -288,135 +307,9 @@ std::vector<SeamPoint> placeCameras(const bake::BakeAtlas& atlas, const std::vec
   return points;
 }
 
-// ---- frame analysis ----
+// ---- frame figures (render/verify_band.h) ----
 
-// Squared Euclidean distance transform of one row/column (Felzenszwalb and Huttenlocher).
-void edt1d(const std::vector<float>& f, std::vector<float>& d, std::vector<int>& v, std::vector<float>& z) {
-  const int n = int(f.size());
-  constexpr float kInf = std::numeric_limits<float>::infinity();
-  int k = 0;
-  v[0] = 0;
-  z[0] = -kInf, z[1] = kInf;
-  for (int q = 1; q < n; ++q) {
-    if (f[q] == kInf) continue;
-    if (f[v[0]] == kInf) {
-      v[0] = q;
-      continue;
-    }
-    float s = ((f[q] + float(q) * q) - (f[v[k]] + float(v[k]) * v[k])) / (2.0f * (q - v[k]));
-    while (k > 0 && s <= z[k]) {
-      --k;
-      s = ((f[q] + float(q) * q) - (f[v[k]] + float(v[k]) * v[k])) / (2.0f * (q - v[k]));
-    }
-    ++k;
-    v[k] = q, z[k] = s, z[k + 1] = kInf;
-  }
-  k = 0;
-  for (int q = 0; q < n; ++q) {
-    while (z[k + 1] < float(q)) ++k;
-    const float dq = float(q - v[k]);
-    d[q] = f[v[k]] == kInf ? kInf : dq * dq + f[v[k]];
-  }
-}
-
-// Distance from every pixel to the nearest covered pixel with a covered 4-neighbour of another
-// patch id. The distance to the nearest pixel of another id is within one pixel of it.
-std::vector<float> distanceToCutPixels(const render::HostImage& patch) {
-  const uint32_t w = patch.width, h = patch.height;
-  constexpr float kInf = std::numeric_limits<float>::infinity();
-  const auto covered = [&](uint32_t x, uint32_t y) { return patch.texels[(size_t(y) * w + x) * 4 + 3] > 0.5f; };
-  const auto id = [&](uint32_t x, uint32_t y) { return patch.texels[(size_t(y) * w + x) * 4]; };
-  std::vector<float> grid(size_t(w) * h, kInf);
-  for (uint32_t y = 0; y < h; ++y)
-    for (uint32_t x = 0; x < w; ++x) {
-      if (!covered(x, y)) continue;
-      const bool cut = (x + 1 < w && covered(x + 1, y) && id(x + 1, y) != id(x, y)) ||
-                       (x > 0 && covered(x - 1, y) && id(x - 1, y) != id(x, y)) ||
-                       (y + 1 < h && covered(x, y + 1) && id(x, y + 1) != id(x, y)) ||
-                       (y > 0 && covered(x, y - 1) && id(x, y - 1) != id(x, y));
-      if (cut) grid[size_t(y) * w + x] = 0.0f;
-    }
-  const uint32_t n = std::max(w, h);
-  std::vector<float> f(n), d(n), z(n + 1);
-  std::vector<int> v(n);
-  for (uint32_t x = 0; x < w; ++x) {
-    f.resize(h), d.resize(h);
-    for (uint32_t y = 0; y < h; ++y) f[y] = grid[size_t(y) * w + x];
-    edt1d(f, d, v, z);
-    for (uint32_t y = 0; y < h; ++y) grid[size_t(y) * w + x] = d[y];
-  }
-  for (uint32_t y = 0; y < h; ++y) {
-    f.resize(w), d.resize(w);
-    for (uint32_t x = 0; x < w; ++x) f[x] = grid[size_t(y) * w + x];
-    edt1d(f, d, v, z);
-    for (uint32_t x = 0; x < w; ++x) grid[size_t(y) * w + x] = std::sqrt(d[x]);
-  }
-  return grid;
-}
-
-struct FrameFigures {
-  render::ErrorStats band, interior, jump, interiorDifference;
-  bool invisible = false;
-  double seconds = 0;
-};
-
-render::ErrorStats statsOf(std::vector<float> values) {
-  render::ScalarImage image{uint32_t(values.size()), 1, std::move(values)};
-  return render::errorStats(image);
-}
-
-// Band = covered pixels within bandPixels of a pixel of another id (render::distanceToCut, exact),
-// both of the camera's charts (empty: any), so that another cut in view does not count for this
-// one; interior = covered pixels more than interiorFrom + 1 pixels from every cut pixel (so more
-// than interiorFrom from any pixel of another id). Jump = max over R, G, B of the textured
-// difference of 4-adjacent pixels of two of the camera's charts; interior differences = the same
-// over interior pairs.
-FrameFigures analyse(const render::Frame& frame, const std::vector<uint32_t>& charts, float bandPixels,
-                     float interiorFrom, render::ScalarImage* errorOut) {
-  const render::ScalarImage error = render::absDifference(frame.textured, frame.analytic);
-  // Uncovered pixels carry a negative id (never one of the charts; no conversion to unsigned).
-  const auto mine = [&](float id) {
-    return charts.empty() || (id >= 0.0f && std::find(charts.begin(), charts.end(), uint32_t(id)) != charts.end());
-  };
-  render::HostImage ownPatches = frame.patch;
-  for (size_t i = 0; i < ownPatches.texelCount(); ++i)
-    if (!mine(ownPatches.texels[i * 4])) ownPatches.texels[i * 4 + 3] = 0.0f;
-  const render::ScalarImage near = render::distanceToCut(ownPatches, bandPixels);
-  const std::vector<float> far = distanceToCutPixels(frame.patch);
-  const uint32_t w = frame.patch.width, h = frame.patch.height;
-  std::vector<uint8_t> band(error.values.size()), interior(error.values.size());
-  for (size_t i = 0; i < band.size(); ++i) {
-    const bool covered = frame.patch.texels[i * 4 + 3] > 0.5f;
-    band[i] = ownPatches.texels[i * 4 + 3] > 0.5f && near.values[i] <= bandPixels;
-    interior[i] = covered && far[i] > std::max(bandPixels, interiorFrom) + 1.0f;
-  }
-  FrameFigures f;
-  f.band = render::errorStats(error, band);
-  f.interior = render::errorStats(error, interior);
-  std::vector<float> jumps, diffs;
-  const auto diff = [&](size_t a, size_t b) {
-    float m = 0;
-    for (int c = 0; c < 3; ++c) m = std::max(m, std::abs(frame.textured.texels[a * 4 + c] - frame.textured.texels[b * 4 + c]));
-    return m;
-  };
-  for (uint32_t y = 0; y < h; ++y)
-    for (uint32_t x = 0; x < w; ++x) {
-      const size_t i = size_t(y) * w + x;
-      if (frame.patch.texels[i * 4 + 3] <= 0.5f) continue;
-      for (size_t j : {x + 1 < w ? i + 1 : i, y + 1 < h ? i + w : i}) {
-        if (j == i || frame.patch.texels[j * 4 + 3] <= 0.5f) continue;
-        if (frame.patch.texels[i * 4] != frame.patch.texels[j * 4]) {
-          if (mine(frame.patch.texels[i * 4]) && mine(frame.patch.texels[j * 4])) jumps.push_back(diff(i, j));
-        }
-        else if (interior[i] && interior[j]) diffs.push_back(diff(i, j));
-      }
-    }
-  f.jump = statsOf(std::move(jumps));
-  f.interiorDifference = statsOf(std::move(diffs));
-  f.invisible = f.band.count > 0 && f.band.p99 <= f.interior.p99 + render::kInvisibleTolerance;
-  if (errorOut) *errorOut = error;
-  return f;
-}
+using FrameFigures = render::BandFigures;
 
 nlohmann::json statsJson(const render::ErrorStats& s) {
   return {{"count", s.count}, {"p99", s.p99}, {"max", s.max}, {"mean", s.mean}};
@@ -426,12 +319,15 @@ nlohmann::json statsJson(const render::ErrorStats& s) {
 struct KindSummary {
   size_t cameras = 0, frames = 0, framesWithBand = 0, failedFrames = 0;
   size_t pooledFrames = 0, ungatedFrames = 0;  // frames without an interior of their own (below)
+  size_t cameraReferenceFrames = 0;            // those judged by their camera's lower magnification
+  size_t bandOtherKind = 0;  // band pixels left out, their nearest cut of another kind (verify_band.h)
   bool gated = false;
   double bandP99 = 0, bandMax = 0, interiorP99 = 0, interiorMax = 0, jumpP99 = 0, jumpMax = 0;
   double interiorDiffP99 = 0, interiorDiffMax = 0, seconds = 0;
   void add(const FrameFigures& f) {
     ++frames;
     if (f.band.count > 0) ++framesWithBand;
+    bandOtherKind += f.bandOtherKind;
     bandP99 = std::max(bandP99, f.band.p99), bandMax = std::max(bandMax, f.band.max);
     interiorP99 = std::max(interiorP99, f.interior.p99), interiorMax = std::max(interiorMax, f.interior.max);
     jumpP99 = std::max(jumpP99, f.jump.p99), jumpMax = std::max(jumpMax, f.jump.max);
@@ -587,6 +483,13 @@ int runVerify(const VerifyOptions& o) {
     for (uint32_t& c : charts) c = index.emplace(c, uint32_t(index.size())).first->second;
   }
   const std::vector<SeamPoint> points = placeCameras(atlas, check.edges, charts, o.camerasPerKind, mipLevel == 0);
+  // Both sides of every classified seam edge in its chart's texture space: the kind of the cut
+  // nearest to a band pixel (render/verify_band.h).
+  render::CutSides cutSides(atlas.width, atlas.height);
+  for (const bake::SeamEdge& e : check.edges) {
+    cutSides.add(charts[e.triangleA], e.uvA0, e.uvA1, bandKind(e.kind));
+    cutSides.add(charts[e.triangleB], e.uvB0, e.uvB1, bandKind(e.kind));
+  }
 
   std::filesystem::create_directories(o.outDir);
   const std::filesystem::path dir(o.outDir);
@@ -603,10 +506,13 @@ int runVerify(const VerifyOptions& o) {
   std::array<KindSummary, 5> kinds;
   nlohmann::json cameras = nlohmann::json::array();
   // A frame whose view is nearly all band (narrow patches around a T-node, high magnification)
-  // has no interior of its own to compare with: it is judged against the median interior p99 of
-  // the frames at the same magnification and MIP level that have one (the interior error of the
-  // bake does not depend on where the camera looks), once every camera has rendered; with no such
-  // frame it is reported as ungated.
+  // has no interior of its own to compare with. The error of the lookup at a surface point does
+  // not depend on the magnification, so the same camera's frame at the same level and the next
+  // lower magnification with an interior of its own is the reference of the same neighbourhood
+  // (its view contains this one). Without one, the median interior p99 of the frames at the same
+  // magnification and MIP level that have one, once every camera has rendered (the bake's interior
+  // error elsewhere on the surface: on fg_testpilot's node of 12 charts, where the texels are
+  // stretched, 0.0073 against 0.0503 of its own neighbourhood); with no such frame, ungated.
   constexpr size_t kMinInteriorPixels = 256;
   struct Deferred {
     size_t camera = 0, frame = 0, kind = 0;
@@ -617,6 +523,8 @@ int runVerify(const VerifyOptions& o) {
   };
   std::vector<Deferred> deferred;
   std::map<std::pair<uint32_t, uint32_t>, std::vector<double>> interiorByView;
+  // (camera, level) -> (pixels per texel, interior p99) of its frames with an interior of their own.
+  std::map<std::pair<size_t, uint32_t>, std::vector<std::pair<uint32_t, double>>> interiorOfCamera;
   double renderSeconds = 0;
   int exitCode = kExitOk;
   try {
@@ -648,11 +556,17 @@ int runVerify(const VerifyOptions& o) {
     const uint32_t levels = std::min<uint32_t>(mipLevel + 1, uint32_t(chain.size()));
 
     const auto renderOne = [&](const std::string& name, const DrawParams& params, const std::vector<uint32_t>& own,
-                               float interiorFrom) {
+                               float interiorFrom, uint32_t bandKinds) {
       const Frame frame = renderFrame(ctx, renderer, target, mesh, texture, params);
       const auto t0 = Clock::now();
       ScalarImage error;
-      FrameFigures f = analyse(frame, own, 2.0f, interiorFrom, &error);
+      BandOptions band;
+      band.charts = own;
+      band.bandPixels = 2.0f;
+      band.interiorFrom = interiorFrom;
+      band.sides = &cutSides;
+      band.kinds = bandKinds;
+      FrameFigures f = analyseFrame(frame, band, &error);
       if (o.writeImages) {
         writePng((dir / (name + "_render.png")).string(), onBackground(frame.textured, frame.patch));
         writePng((dir / (name + "_reference.png")).string(), onBackground(frame.analytic, frame.patch));
@@ -682,10 +596,13 @@ int runVerify(const VerifyOptions& o) {
         for (uint32_t level = 0; level < levels; ++level) {
           params.mipLevel = float(level);
           const std::string name = p.name + "_ppt" + std::to_string(ppt) + "_L" + std::to_string(level);
-          const FrameFigures f = renderOne(name, params, p.charts, interiorFrom);
+          const FrameFigures f = renderOne(name, params, p.charts, interiorFrom, p.bandKinds);
           summary.add(f);
           const bool ownReference = f.interior.count >= kMinInteriorPixels;
-          if (ownReference) interiorByView[{ppt, level}].push_back(f.interior.p99);
+          if (ownReference) {
+            interiorByView[{ppt, level}].push_back(f.interior.p99);
+            interiorOfCamera[{cameras.size(), level}].push_back({ppt, f.interior.p99});
+          }
           else if (f.band.count > 0)
             deferred.push_back({cameras.size(), frames.size(), size_t(p.kind), ppt, level, f.band.p99, p.gated, name});
           const bool failed = ownReference && p.gated && f.band.count > 0 && !f.invisible;
@@ -703,7 +620,7 @@ int runVerify(const VerifyOptions& o) {
           frames.push_back({{"name", name}, {"pixels_per_texel", ppt}, {"level", level}, {"band", statsJson(f.band)},
                             {"interior", statsJson(f.interior)}, {"jump", statsJson(f.jump)},
                             {"interior_difference", statsJson(f.interiorDifference)}, {"invisible", f.invisible},
-                            {"seconds", f.seconds}});
+                            {"band_other_kind", f.bandOtherKind}, {"seconds", f.seconds}});
         }
       }
       summary.seconds += cameraSeconds;
@@ -719,17 +636,23 @@ int runVerify(const VerifyOptions& o) {
     for (const Deferred& d : deferred) {
       KindSummary& summary = kinds[d.kind];
       nlohmann::json& frame = cameras[d.camera]["frames"][d.frame];
-      std::vector<double> pool = interiorByView[{d.ppt, d.level}];
-      if (pool.empty()) {
+      const InteriorReference ref =
+          deferredReference(d.ppt, interiorOfCamera[{d.camera, d.level}], interiorByView[{d.ppt, d.level}]);
+      if (ref.source == InteriorReference::Source::kNone) {
         ++summary.ungatedFrames;
         frame["reference"] = "none";
         continue;
       }
-      std::sort(pool.begin(), pool.end());
-      const double reference = pool[pool.size() / 2];
+      const double reference = ref.p99;
+      const std::string kindOfReference = ref.source == InteriorReference::Source::kCamera ? "camera" : "pooled";
+      if (ref.source == InteriorReference::Source::kCamera) {
+        ++summary.cameraReferenceFrames;
+        frame["reference_pixels_per_texel"] = ref.pixelsPerTexel;
+      } else {
+        ++summary.pooledFrames;
+      }
       const bool invisible = d.bandP99 <= reference + render::kInvisibleTolerance;
-      ++summary.pooledFrames;
-      frame["reference"] = "pooled";
+      frame["reference"] = kindOfReference;
       frame["reference_interior_p99"] = reference;
       frame["invisible"] = invisible;
       if (d.gated && !invisible) {
@@ -737,7 +660,8 @@ int runVerify(const VerifyOptions& o) {
         cameras[d.camera]["passed"] = false;
         if (passed) {
           std::ostringstream s;
-          s << d.name << ": band p99 " << d.bandP99 << " > pooled interior p99 " << reference << " + 1/255";
+          s << d.name << ": band p99 " << d.bandP99 << " > " << kindOfReference << " interior p99 " << reference
+            << " + 1/255";
           firstFailure = s.str();
         }
         passed = false;
@@ -753,7 +677,7 @@ int runVerify(const VerifyOptions& o) {
       params.viewProjection = perspectiveViewProjection(camera, 1.0f, nearPlane, farPlane);
       params.mipLevel = -1.0f;
       params.analyticK = wave;
-      const FrameFigures f = renderOne("whole", params, {}, 2.0f);
+      const FrameFigures f = renderOne("whole", params, {}, 2.0f, kAllBandKinds);
       kinds[size_t(CameraKind::kWhole)].add(f);
       kinds[size_t(CameraKind::kWhole)].cameras = 1;
       kinds[size_t(CameraKind::kWhole)].seconds = f.seconds;
@@ -792,6 +716,8 @@ int runVerify(const VerifyOptions& o) {
     nlohmann::json j = {{"cameras", s.cameras}, {"frames", s.frames}, {"frames_with_band", s.framesWithBand},
                         {"gated", s.gated}, {"failed_frames", s.failedFrames},
                         {"pooled_reference_frames", s.pooledFrames}, {"ungated_frames", s.ungatedFrames},
+                        {"camera_reference_frames", s.cameraReferenceFrames},
+                        {"band_other_kind_pixels", s.bandOtherKind},
                         {"band_p99", s.bandP99}, {"band_max", s.bandMax},
                         {"interior_p99", s.interiorP99}, {"interior_max", s.interiorMax},
                         {"jump_p99", s.jumpP99}, {"jump_max", s.jumpMax},

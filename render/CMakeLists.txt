@@ -25,6 +25,7 @@ add_library(rectatlas_render STATIC
   seam_errors.cpp
   texel_gbuffer.cpp
   texture.cpp
+  verify_band.cpp
 )
 add_library(rectatlas::render ALIAS rectatlas_render)
 target_include_directories(rectatlas_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -1,0 +1,96 @@
+// The figures of one verification frame (issue 6 item 4; DESIGN.md "Verification of seam
+// invisibility"; paper §4.3 and §5, Fig. 13): the error of the texture lookup against the analytic
+// reference in a band of bandPixels around the camera's cuts and inside patches, the value jump
+// across the cut line and the interior finite differences. `rectatlas verify` judges every camera
+// frame with analyseFrame.
+//
+// Each kind's band measures only its own cuts: a patch-id boundary in the frame may be made of cuts
+// of several kinds (on vox_bunny_9k two small patches meet along an x1 cut and a visible one in the
+// same view), and the error next to a visible cut is not an invisible cut's. With CutSides given,
+// a band pixel is kept only when the cut side nearest to it in texture space, among the sides of
+// its own chart (the seam check's classified edges, bake/seam_check.h), is of one of the camera's
+// kinds; the others are counted in BandFigures::bandOtherKind. Texture space is exact for this
+// (no projection, no occlusion): the frame's patch attachment carries each pixel's UV.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "rectatlas/render/image_diff.h"
+#include "rectatlas/render/renderer.h"
+
+namespace rectatlas::render {
+
+// The cut kinds of bake::CutKind, in its order (render/ does not depend on bake/).
+enum class BandCutKind : uint8_t { kX1 = 0, kX2 = 1, kVisible = 2 };
+constexpr uint32_t bandKindBit(BandCutKind k) { return 1u << uint32_t(k); }
+inline constexpr uint32_t kAllBandKinds = 7;
+
+// The cut sides of every chart in texture space, in texel-centre units of level 0 (texel (i, j)'s
+// centre at (i, j), rows top first: the display mesh's UV times the atlas size minus 0.5).
+class CutSides {
+ public:
+  CutSides(uint32_t atlasWidth, uint32_t atlasHeight) : width_(atlasWidth), height_(atlasHeight) {}
+  void add(uint32_t chart, glm::vec2 a, glm::vec2 b, BandCutKind kind);
+  // The side of `chart` nearest to uv (texel-centre units): its kind and distance (texels). Among
+  // sides at the same distance (their common end) one of `preferred` kinds wins. False when the
+  // chart has no side.
+  bool nearest(uint32_t chart, glm::vec2 uv, uint32_t preferred, BandCutKind* kind, float* distance) const;
+  // The frame's patch attachment (x = chart, y, z = normalized UV) in texel-centre units.
+  glm::vec2 texelUv(float u, float v) const { return {u * float(width_) - 0.5f, v * float(height_) - 0.5f}; }
+  size_t sideCount() const;
+
+ private:
+  struct Side {
+    glm::vec2 a, b;
+    BandCutKind kind;
+  };
+  uint32_t width_ = 0, height_ = 0;
+  std::vector<std::vector<Side>> byChart_;
+};
+
+struct BandOptions {
+  std::vector<uint32_t> charts;     // the camera's charts; the band is around cuts between them (empty: any)
+  float bandPixels = 2.0f;
+  float interiorFrom = 0.0f;        // interior: farther than max(bandPixels, interiorFrom) + 1 from every cut pixel
+  const CutSides* sides = nullptr;  // null: every patch-id boundary of the charts is in the band
+  uint32_t kinds = kAllBandKinds;   // with sides: band pixels whose nearest cut side is of these kinds
+};
+
+struct BandFigures {
+  ErrorStats band, interior, jump, interiorDifference;
+  size_t bandOtherKind = 0;  // pixels within bandPixels of the charts' cuts left out: nearest cut of another kind
+  bool invisible = false;    // a band exists and band.p99 <= interior.p99 + kInvisibleTolerance
+  double seconds = 0;        // not set here (the caller's timing)
+};
+
+// Error = absDifference(frame.textured, frame.analytic). Band = covered pixels of the charts within
+// bandPixels of a pixel of another of the charts (distanceToCut, exact), filtered by kind as above;
+// interior = covered pixels more than max(bandPixels, interiorFrom) + 1 pixels from every pixel
+// with a 4-neighbour of another id (any chart: no other cut's spread in the reference). Jump = max
+// over R, G, B of the textured difference of 4-adjacent pixels of two of the charts, both in the
+// band; interior differences = the same over pairs of interior pixels of one id.
+BandFigures analyseFrame(const Frame& frame, const BandOptions& options, ScalarImage* errorOut = nullptr);
+
+// The interior reference of a frame with too few interior pixels of its own (a view that is nearly
+// all band: narrow patches around a node at high magnification). The error of the lookup at a
+// surface point does not depend on the magnification, so the same camera's frame at the same MIP
+// level and the next lower magnification with an interior of its own (its view contains this one)
+// is the reference of the same neighbourhood: source kCamera. Without one, the median of `pool`
+// (the interior p99 of every frame at this magnification and level that has one): kPooled; with an
+// empty pool, kNone (the frame is not gated).
+struct InteriorReference {
+  enum class Source : uint8_t { kCamera, kPooled, kNone };
+  Source source = Source::kNone;
+  double p99 = 0;
+  uint32_t pixelsPerTexel = 0;  // kCamera: the magnification of the reference frame
+};
+// cameraFrames: (pixels per texel, interior p99) of the camera's frames at this level with an interior.
+InteriorReference deferredReference(uint32_t pixelsPerTexel,
+                                    const std::vector<std::pair<uint32_t, double>>& cameraFrames,
+                                    std::vector<double> pool);
+
+}  // namespace rectatlas::render

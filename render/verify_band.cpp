@@ -1,0 +1,198 @@
+// The band, interior, jump and interior-difference figures of one verification frame, each
+// kind's band around its own cuts only (verify_band.h; issue 6 item 4; DESIGN.md "Verification of
+// seam invisibility"; paper §4.3, §5).
+#include "rectatlas/render/verify_band.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "rectatlas/render/seam_errors.h"
+
+namespace rectatlas::render {
+
+void CutSides::add(uint32_t chart, glm::vec2 a, glm::vec2 b, BandCutKind kind) {
+  if (chart >= byChart_.size()) byChart_.resize(size_t(chart) + 1);
+  byChart_[chart].push_back({a, b, kind});
+}
+
+size_t CutSides::sideCount() const {
+  size_t n = 0;
+  for (const std::vector<Side>& s : byChart_) n += s.size();
+  return n;
+}
+
+bool CutSides::nearest(uint32_t chart, glm::vec2 uv, uint32_t preferred, BandCutKind* kind, float* distance) const {
+  if (chart >= byChart_.size() || byChart_[chart].empty()) return false;
+  // Squared distances; a tie (within a relative 1e-6, the sides' common end) goes to a preferred kind.
+  float best = std::numeric_limits<float>::infinity();
+  BandCutKind bestKind = BandCutKind::kVisible;
+  for (const Side& s : byChart_[chart]) {
+    const glm::vec2 ab = s.b - s.a;
+    const float len2 = glm::dot(ab, ab);
+    const float t = len2 > 0 ? std::clamp(glm::dot(uv - s.a, ab) / len2, 0.0f, 1.0f) : 0.0f;
+    const glm::vec2 q = s.a + t * ab - uv;
+    const float d2 = glm::dot(q, q);
+    const float slack = 1e-6f * d2;
+    if (!(best < std::numeric_limits<float>::infinity()) || d2 < best - slack ||
+        (d2 <= best + slack && (preferred & bandKindBit(s.kind)) && !(preferred & bandKindBit(bestKind)))) {
+      best = std::min(best, d2);
+      bestKind = s.kind;
+    }
+  }
+  *kind = bestKind;
+  *distance = std::sqrt(best);
+  return true;
+}
+
+namespace {
+
+// Squared Euclidean distance transform of one row/column (Felzenszwalb and Huttenlocher).
+void edt1d(const std::vector<float>& f, std::vector<float>& d, std::vector<int>& v, std::vector<float>& z) {
+  const int n = int(f.size());
+  constexpr float kInf = std::numeric_limits<float>::infinity();
+  int k = 0;
+  v[0] = 0;
+  z[0] = -kInf, z[1] = kInf;
+  for (int q = 1; q < n; ++q) {
+    if (f[q] == kInf) continue;
+    if (f[v[0]] == kInf) {
+      v[0] = q;
+      continue;
+    }
+    float s = ((f[q] + float(q) * q) - (f[v[k]] + float(v[k]) * v[k])) / (2.0f * (q - v[k]));
+    while (k > 0 && s <= z[k]) {
+      --k;
+      s = ((f[q] + float(q) * q) - (f[v[k]] + float(v[k]) * v[k])) / (2.0f * (q - v[k]));
+    }
+    ++k;
+    v[k] = q, z[k] = s, z[k + 1] = kInf;
+  }
+  k = 0;
+  for (int q = 0; q < n; ++q) {
+    while (z[k + 1] < float(q)) ++k;
+    const float dq = float(q - v[k]);
+    d[q] = f[v[k]] == kInf ? kInf : dq * dq + f[v[k]];
+  }
+}
+
+// Distance from every pixel to the nearest covered pixel with a covered 4-neighbour of another
+// patch id. The distance to the nearest pixel of another id is within one pixel of it.
+std::vector<float> distanceToCutPixels(const HostImage& patch) {
+  const uint32_t w = patch.width, h = patch.height;
+  constexpr float kInf = std::numeric_limits<float>::infinity();
+  const auto covered = [&](uint32_t x, uint32_t y) { return patch.texels[(size_t(y) * w + x) * 4 + 3] > 0.5f; };
+  const auto id = [&](uint32_t x, uint32_t y) { return patch.texels[(size_t(y) * w + x) * 4]; };
+  std::vector<float> grid(size_t(w) * h, kInf);
+  for (uint32_t y = 0; y < h; ++y)
+    for (uint32_t x = 0; x < w; ++x) {
+      if (!covered(x, y)) continue;
+      const bool cut = (x + 1 < w && covered(x + 1, y) && id(x + 1, y) != id(x, y)) ||
+                       (x > 0 && covered(x - 1, y) && id(x - 1, y) != id(x, y)) ||
+                       (y + 1 < h && covered(x, y + 1) && id(x, y + 1) != id(x, y)) ||
+                       (y > 0 && covered(x, y - 1) && id(x, y - 1) != id(x, y));
+      if (cut) grid[size_t(y) * w + x] = 0.0f;
+    }
+  const uint32_t n = std::max(w, h);
+  std::vector<float> f(n), d(n), z(n + 1);
+  std::vector<int> v(n);
+  for (uint32_t x = 0; x < w; ++x) {
+    f.resize(h), d.resize(h);
+    for (uint32_t y = 0; y < h; ++y) f[y] = grid[size_t(y) * w + x];
+    edt1d(f, d, v, z);
+    for (uint32_t y = 0; y < h; ++y) grid[size_t(y) * w + x] = d[y];
+  }
+  for (uint32_t y = 0; y < h; ++y) {
+    f.resize(w), d.resize(w);
+    for (uint32_t x = 0; x < w; ++x) f[x] = grid[size_t(y) * w + x];
+    edt1d(f, d, v, z);
+    for (uint32_t x = 0; x < w; ++x) grid[size_t(y) * w + x] = std::sqrt(d[x]);
+  }
+  return grid;
+}
+
+
+ErrorStats statsOf(std::vector<float> values) {
+  ScalarImage image{uint32_t(values.size()), 1, std::move(values)};
+  return errorStats(image);
+}
+
+}  // namespace
+
+BandFigures analyseFrame(const Frame& frame, const BandOptions& o, ScalarImage* errorOut) {
+  const ScalarImage error = absDifference(frame.textured, frame.analytic);
+  // Uncovered pixels carry a negative id (never one of the charts; no conversion to unsigned).
+  const auto mine = [&](float id) {
+    return o.charts.empty() ||
+           (id >= 0.0f && std::find(o.charts.begin(), o.charts.end(), uint32_t(id)) != o.charts.end());
+  };
+  HostImage ownPatches = frame.patch;
+  for (size_t i = 0; i < ownPatches.texelCount(); ++i)
+    if (!mine(ownPatches.texels[i * 4])) ownPatches.texels[i * 4 + 3] = 0.0f;
+  const ScalarImage near = distanceToCut(ownPatches, o.bandPixels);
+  const std::vector<float> far = distanceToCutPixels(frame.patch);
+  const uint32_t w = frame.patch.width, h = frame.patch.height;
+  BandFigures f;
+  std::vector<uint8_t> band(error.values.size()), interior(error.values.size());
+  for (size_t i = 0; i < band.size(); ++i) {
+    const bool covered = frame.patch.texels[i * 4 + 3] > 0.5f;
+    band[i] = ownPatches.texels[i * 4 + 3] > 0.5f && near.values[i] <= o.bandPixels;
+    interior[i] = covered && far[i] > std::max(o.bandPixels, o.interiorFrom) + 1.0f;
+    if (band[i] && o.sides && o.kinds != kAllBandKinds) {
+      BandCutKind kind = BandCutKind::kVisible;
+      float distance = 0;
+      const float* p = &frame.patch.texels[i * 4];
+      // A chart without sides (none classified) keeps its pixels: nothing to tell them from.
+      if (o.sides->nearest(uint32_t(p[0]), o.sides->texelUv(p[1], p[2]), o.kinds, &kind, &distance) &&
+          !(o.kinds & bandKindBit(kind))) {
+        band[i] = 0;
+        ++f.bandOtherKind;
+      }
+    }
+  }
+  f.band = errorStats(error, band);
+  f.interior = errorStats(error, interior);
+  std::vector<float> jumps, diffs;
+  const auto diff = [&](size_t a, size_t b) {
+    float m = 0;
+    for (int c = 0; c < 3; ++c) m = std::max(m, std::abs(frame.textured.texels[a * 4 + c] - frame.textured.texels[b * 4 + c]));
+    return m;
+  };
+  for (uint32_t y = 0; y < h; ++y)
+    for (uint32_t x = 0; x < w; ++x) {
+      const size_t i = size_t(y) * w + x;
+      if (frame.patch.texels[i * 4 + 3] <= 0.5f) continue;
+      for (size_t j : {x + 1 < w ? i + 1 : i, y + 1 < h ? i + w : i}) {
+        if (j == i || frame.patch.texels[j * 4 + 3] <= 0.5f) continue;
+        if (frame.patch.texels[i * 4] != frame.patch.texels[j * 4]) {
+          if (band[i] && band[j]) jumps.push_back(diff(i, j));
+        } else if (interior[i] && interior[j]) {
+          diffs.push_back(diff(i, j));
+        }
+      }
+    }
+  f.jump = statsOf(std::move(jumps));
+  f.interiorDifference = statsOf(std::move(diffs));
+  f.invisible = f.band.count > 0 && f.band.p99 <= f.interior.p99 + kInvisibleTolerance;
+  if (errorOut) *errorOut = error;
+  return f;
+}
+
+InteriorReference deferredReference(uint32_t pixelsPerTexel,
+                                    const std::vector<std::pair<uint32_t, double>>& cameraFrames,
+                                    std::vector<double> pool) {
+  InteriorReference r;
+  for (const std::pair<uint32_t, double>& f : cameraFrames)
+    if (f.first < pixelsPerTexel && (r.source != InteriorReference::Source::kCamera || f.first > r.pixelsPerTexel)) {
+      r.source = InteriorReference::Source::kCamera;
+      r.pixelsPerTexel = f.first;
+      r.p99 = f.second;
+    }
+  if (r.source == InteriorReference::Source::kCamera || pool.empty()) return r;
+  std::sort(pool.begin(), pool.end());
+  r.source = InteriorReference::Source::kPooled;
+  r.p99 = pool[pool.size() / 2];
+  return r;
+}
+
+}  // namespace rectatlas::render

@@ -1,0 +1,177 @@
+// The band of one kind's cuts in a verification frame (render/verify_band.h; issue 6 item 4;
+// DESIGN.md "Verification of seam invisibility"; paper §4.3, §5): known answers and must-fail
+// cases on synthetic frames, no device needed. Two charts meet along one patch-id boundary, the
+// pixel column x = 31 | 32 of a 64 x 64 frame at 8 pixels per texel: its upper half (rows 0..31,
+// texture v in [0, 4]) is an invisible x1 cut, its lower half (rows 32..63) a visible cut, as on
+// vox_bunny_9k where two small patches meet along both kinds in one view. The textured lookup is
+// off the reference by 0.002 everywhere (the interior error) and by 0.05 in a 4 x 16 pixel block
+// beside the boundary: next to the visible part it must not fail the x1 band (it did before: the
+// band was taken around every patch-id boundary), next to the x1 part it must.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "rectatlas/render/seam_errors.h"
+#include "rectatlas/render/verify_band.h"
+
+namespace rectatlas::render {
+namespace {
+
+constexpr uint32_t kSize = 64, kAtlas = 64;
+constexpr float kPixelsPerTexel = 8.0f, kBase = 0.002f, kDefect = 0.05f;
+
+// Chart 0 (x < 32) at texture u = 0..4 (texel-centre units), chart 1 (x >= 32) at u = 10..14.
+glm::vec2 texelUvOf(uint32_t x, uint32_t y) {
+  const float v = (float(y) + 0.5f) / kPixelsPerTexel;
+  return x < 32 ? glm::vec2((float(x) + 0.5f) / kPixelsPerTexel, v) : glm::vec2(10.0f + (float(x) - 31.5f) / kPixelsPerTexel, v);
+}
+
+// The frame with the defect block at rows [defectRow, defectRow + 16) of columns 30..33.
+Frame frameWithDefect(uint32_t defectRow) {
+  Frame f{HostImage(kSize, kSize), HostImage(kSize, kSize), HostImage(kSize, kSize), 0.0};
+  for (uint32_t y = 0; y < kSize; ++y)
+    for (uint32_t x = 0; x < kSize; ++x) {
+      const glm::vec2 t = texelUvOf(x, y);
+      f.patch.set(x, y, glm::vec4(x < 32 ? 0.0f : 1.0f, (t.x + 0.5f) / kAtlas, (t.y + 0.5f) / kAtlas, 1.0f));
+      f.analytic.set(x, y, glm::vec4(0.5f, 0.5f, 0.5f, 1.0f));
+      const bool defect = x >= 30 && x <= 33 && y >= defectRow && y < defectRow + 16;
+      const float e = defect ? kDefect : kBase;
+      f.textured.set(x, y, glm::vec4(0.5f + e, 0.5f, 0.5f - e, 1.0f));
+    }
+  return f;
+}
+
+// The seam check's two classified edges, each with its side in both charts.
+CutSides twoKindBoundary() {
+  CutSides s(kAtlas, kAtlas);
+  s.add(0, {4, 0}, {4, 4}, BandCutKind::kX1);
+  s.add(1, {10, 0}, {10, 4}, BandCutKind::kX1);
+  s.add(0, {4, 4}, {4, 8}, BandCutKind::kVisible);
+  s.add(1, {10, 4}, {10, 8}, BandCutKind::kVisible);
+  return s;
+}
+
+BandOptions optionsFor(const CutSides* sides, uint32_t kinds) {
+  BandOptions o;
+  o.charts = {0, 1};
+  o.bandPixels = 2.0f;
+  o.sides = sides;
+  o.kinds = kinds;
+  return o;
+}
+
+constexpr uint32_t kX1 = bandKindBit(BandCutKind::kX1), kVisible = bandKindBit(BandCutKind::kVisible);
+
+TEST(VerifyBand, NearestSideInTextureSpace) {
+  const CutSides s = twoKindBoundary();
+  EXPECT_EQ(s.sideCount(), 4u);
+  BandCutKind kind = BandCutKind::kX2;
+  float d = -1;
+  ASSERT_TRUE(s.nearest(0, {3.5f, 1.0f}, kX1, &kind, &d));
+  EXPECT_EQ(kind, BandCutKind::kX1);
+  EXPECT_FLOAT_EQ(d, 0.5f);
+  ASSERT_TRUE(s.nearest(0, {3.5f, 6.0f}, kX1, &kind, &d));
+  EXPECT_EQ(kind, BandCutKind::kVisible);
+  EXPECT_FLOAT_EQ(d, 0.5f);
+  ASSERT_TRUE(s.nearest(1, {10.25f, 3.9f}, kX1, &kind, &d));
+  EXPECT_EQ(kind, BandCutKind::kX1);
+  EXPECT_FLOAT_EQ(d, 0.25f);
+  // The common end (4, 4) is as near on both sides: the preferred kind wins, either way.
+  ASSERT_TRUE(s.nearest(0, {3.0f, 4.0f}, kX1, &kind, &d));
+  EXPECT_EQ(kind, BandCutKind::kX1);
+  ASSERT_TRUE(s.nearest(0, {3.0f, 4.0f}, kVisible, &kind, &d));
+  EXPECT_EQ(kind, BandCutKind::kVisible);
+  EXPECT_FLOAT_EQ(d, 1.0f);
+  EXPECT_FALSE(s.nearest(2, {0.0f, 0.0f}, kX1, &kind, &d)) << "chart 2 has no side";
+  EXPECT_EQ(s.texelUv((4.5f) / kAtlas, (0.5f) / kAtlas), glm::vec2(4.0f, 0.0f));
+}
+
+// Known answer: the defect beside the visible part, rows 40..55.
+TEST(VerifyBand, VisibleCutBesideNoLongerPollutesTheX1Band) {
+  const Frame frame = frameWithDefect(40);
+  const CutSides sides = twoKindBoundary();
+  // Before (every patch-id boundary of the two charts in the band): 4 columns x 64 rows, 64 of
+  // them the defect; the x1 camera fails on the visible cut's error.
+  const BandFigures all = analyseFrame(frame, optionsFor(nullptr, kAllBandKinds));
+  EXPECT_EQ(all.band.count, 256u);
+  EXPECT_FLOAT_EQ(float(all.band.p99), 0.5f + kDefect - 0.5f);
+  EXPECT_FALSE(all.invisible);
+  EXPECT_EQ(all.bandOtherKind, 0u);
+  // Interior: columns 0..27 and 36..63 (more than 3 pixels from the cut pixels 31 and 32).
+  EXPECT_EQ(all.interior.count, 56u * 64u);
+  EXPECT_NEAR(all.interior.p99, kBase, 1e-6);
+
+  // The x1 band: rows 0..31 only (row 32's texel v is 4.06, nearer the visible side).
+  const BandFigures x1 = analyseFrame(frame, optionsFor(&sides, kX1));
+  EXPECT_EQ(x1.band.count, 128u);
+  EXPECT_EQ(x1.bandOtherKind, 128u);
+  EXPECT_NEAR(x1.band.max, kBase, 1e-6);
+  EXPECT_TRUE(x1.invisible);
+  EXPECT_EQ(x1.interior.count, all.interior.count) << "the interior does not depend on the kinds";
+  // Jumps across the cut: the pairs (31, 32) of rows 0..31, both at the base error: no jump.
+  EXPECT_EQ(x1.jump.count, 32u);
+  EXPECT_NEAR(x1.jump.max, 0.0, 1e-6);
+
+  // The visible camera's band is the other half, and sees the defect.
+  const BandFigures visible = analyseFrame(frame, optionsFor(&sides, kVisible));
+  EXPECT_EQ(visible.band.count, 128u);
+  EXPECT_NEAR(visible.band.max, kDefect, 1e-6);
+  EXPECT_FALSE(visible.invisible);
+}
+
+// Must fail: the same defect beside the x1 part, rows 8..23, fails the x1 band (64 of its 128 pixels).
+TEST(VerifyBand, MustFailDefectBesideTheX1Cut) {
+  const Frame frame = frameWithDefect(8);
+  const CutSides sides = twoKindBoundary();
+  const BandFigures x1 = analyseFrame(frame, optionsFor(&sides, kX1));
+  EXPECT_EQ(x1.band.count, 128u);
+  EXPECT_NEAR(x1.band.p99, kDefect, 1e-6);
+  EXPECT_NEAR(x1.interior.p99, kBase, 1e-6);
+  EXPECT_FALSE(x1.invisible);
+  // The visible band does not see it.
+  const BandFigures visible = analyseFrame(frame, optionsFor(&sides, kVisible));
+  EXPECT_NEAR(visible.band.max, kBase, 1e-6);
+  EXPECT_TRUE(visible.invisible);
+}
+
+// Without sides, and for the camera of every kind, the band is the old one: every patch-id
+// boundary of the camera's charts; a third chart's pixels are outside the band.
+TEST(VerifyBand, WithoutSidesEveryBoundaryOfTheChartsCounts) {
+  Frame frame = frameWithDefect(8);
+  for (uint32_t y = 48; y < kSize; ++y)
+    for (uint32_t x = 32; x < kSize; ++x) frame.patch.texels[(size_t(y) * kSize + x) * 4] = 2.0f;  // chart 2
+  const CutSides sides = twoKindBoundary();
+  const BandFigures f = analyseFrame(frame, optionsFor(&sides, kAllBandKinds));
+  // Rows 0..47 of columns 30..33 (chart 0 | 1) and (31, 48), 1.41 pixels from chart 1's (32, 47);
+  // nothing else around chart 2 (not the camera's).
+  EXPECT_EQ(f.band.count, 4u * 48u + 1u);
+  EXPECT_EQ(f.bandOtherKind, 0u);
+  // The same as seamErrors' masks on a frame with the two charts only.
+  const BandFigures none = analyseFrame(frameWithDefect(8), optionsFor(nullptr, kAllBandKinds));
+  const SeamErrors old = seamErrors(frameWithDefect(8), 2.0f);
+  EXPECT_EQ(none.band.count, old.band.count);
+  EXPECT_DOUBLE_EQ(none.band.p99, old.band.p99);
+}
+
+// A frame without an interior of its own takes its camera's next lower magnification at the same
+// level (fg_testpilot's node of 12 charts: band 0.0116 at 256 px per texel, its own neighbourhood's
+// interior 0.0503 at 32, the corpus-wide median 0.0073), else the pooled median, else none.
+TEST(VerifyBand, DeferredFrameReference) {
+  using Source = InteriorReference::Source;
+  const std::vector<std::pair<uint32_t, double>> camera = {{32, 0.0503}, {64, 0.02}, {1024, 0.001}};
+  InteriorReference r = deferredReference(256, camera, {0.0073, 0.009, 0.001});
+  EXPECT_EQ(r.source, Source::kCamera);
+  EXPECT_EQ(r.pixelsPerTexel, 64u) << "the next lower magnification, not the lowest";
+  EXPECT_DOUBLE_EQ(r.p99, 0.02);
+  r = deferredReference(32, camera, {0.0073, 0.009, 0.001});
+  EXPECT_EQ(r.source, Source::kPooled) << "no lower magnification of its own";
+  EXPECT_DOUBLE_EQ(r.p99, 0.0073);
+  r = deferredReference(32, {}, {});
+  EXPECT_EQ(r.source, Source::kNone);
+  // Must fail: testpilot's band against the pooled median, passes against its own neighbourhood.
+  EXPECT_GT(0.0116, deferredReference(256, {}, {0.0073}).p99 + kInvisibleTolerance);
+  EXPECT_LE(0.0116, deferredReference(256, {{32, 0.0503}}, {0.0073}).p99 + kInvisibleTolerance);
+}
+
+}  // namespace
+}  // namespace rectatlas::render
