@@ -321,6 +321,7 @@ struct KindSummary {
   size_t pooledFrames = 0, ungatedFrames = 0;  // frames without an interior of their own (below)
   size_t cameraReferenceFrames = 0;            // those judged by their camera's lower magnification
   size_t bandOtherKind = 0;  // band pixels left out, their nearest cut of another kind (verify_band.h)
+  size_t bandSameChart = 0;  // band pixels beside a seam inside one chart only (verify_band.h)
   bool gated = false;
   double bandP99 = 0, bandMax = 0, interiorP99 = 0, interiorMax = 0, jumpP99 = 0, jumpMax = 0;
   double interiorDiffP99 = 0, interiorDiffMax = 0, seconds = 0;
@@ -328,6 +329,7 @@ struct KindSummary {
     ++frames;
     if (f.band.count > 0) ++framesWithBand;
     bandOtherKind += f.bandOtherKind;
+    bandSameChart += f.bandSameChart;
     bandP99 = std::max(bandP99, f.band.p99), bandMax = std::max(bandMax, f.band.max);
     interiorP99 = std::max(interiorP99, f.interior.p99), interiorMax = std::max(interiorMax, f.interior.max);
     jumpP99 = std::max(jumpP99, f.jump.p99), jumpMax = std::max(jumpMax, f.jump.max);
@@ -566,6 +568,7 @@ int runVerify(const VerifyOptions& o) {
       band.interiorFrom = interiorFrom;
       band.sides = &cutSides;
       band.kinds = bandKinds;
+      band.uvJumpTexels = 1.0f;  // a patch glued to itself (vox_bunny_9k's x1 cut 4859: column 310 to 251)
       FrameFigures f = analyseFrame(frame, band, &error);
       if (o.writeImages) {
         writePng((dir / (name + "_render.png")).string(), onBackground(frame.textured, frame.patch));
@@ -620,7 +623,8 @@ int runVerify(const VerifyOptions& o) {
           frames.push_back({{"name", name}, {"pixels_per_texel", ppt}, {"level", level}, {"band", statsJson(f.band)},
                             {"interior", statsJson(f.interior)}, {"jump", statsJson(f.jump)},
                             {"interior_difference", statsJson(f.interiorDifference)}, {"invisible", f.invisible},
-                            {"band_other_kind", f.bandOtherKind}, {"seconds", f.seconds}});
+                            {"band_other_kind", f.bandOtherKind}, {"band_same_chart", f.bandSameChart},
+                            {"seconds", f.seconds}});
         }
       }
       summary.seconds += cameraSeconds;
@@ -717,7 +721,7 @@ int runVerify(const VerifyOptions& o) {
                         {"gated", s.gated}, {"failed_frames", s.failedFrames},
                         {"pooled_reference_frames", s.pooledFrames}, {"ungated_frames", s.ungatedFrames},
                         {"camera_reference_frames", s.cameraReferenceFrames},
-                        {"band_other_kind_pixels", s.bandOtherKind},
+                        {"band_other_kind_pixels", s.bandOtherKind}, {"band_same_chart_pixels", s.bandSameChart},
                         {"band_p99", s.bandP99}, {"band_max", s.bandMax},
                         {"interior_p99", s.interiorP99}, {"interior_max", s.interiorMax},
                         {"jump_p99", s.jumpP99}, {"jump_max", s.jumpMax},

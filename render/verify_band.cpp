@@ -76,23 +76,12 @@ void edt1d(const std::vector<float>& f, std::vector<float>& d, std::vector<int>&
   }
 }
 
-// Distance from every pixel to the nearest covered pixel with a covered 4-neighbour of another
-// patch id. The distance to the nearest pixel of another id is within one pixel of it.
-std::vector<float> distanceToCutPixels(const HostImage& patch) {
-  const uint32_t w = patch.width, h = patch.height;
+// Euclidean distance from every pixel to the nearest source pixel (+infinity without one).
+std::vector<float> distanceToSources(const std::vector<uint8_t>& source, uint32_t w, uint32_t h) {
   constexpr float kInf = std::numeric_limits<float>::infinity();
-  const auto covered = [&](uint32_t x, uint32_t y) { return patch.texels[(size_t(y) * w + x) * 4 + 3] > 0.5f; };
-  const auto id = [&](uint32_t x, uint32_t y) { return patch.texels[(size_t(y) * w + x) * 4]; };
   std::vector<float> grid(size_t(w) * h, kInf);
-  for (uint32_t y = 0; y < h; ++y)
-    for (uint32_t x = 0; x < w; ++x) {
-      if (!covered(x, y)) continue;
-      const bool cut = (x + 1 < w && covered(x + 1, y) && id(x + 1, y) != id(x, y)) ||
-                       (x > 0 && covered(x - 1, y) && id(x - 1, y) != id(x, y)) ||
-                       (y + 1 < h && covered(x, y + 1) && id(x, y + 1) != id(x, y)) ||
-                       (y > 0 && covered(x, y - 1) && id(x, y - 1) != id(x, y));
-      if (cut) grid[size_t(y) * w + x] = 0.0f;
-    }
+  for (size_t i = 0; i < grid.size(); ++i)
+    if (source[i]) grid[i] = 0.0f;
   const uint32_t n = std::max(w, h);
   std::vector<float> f(n), d(n), z(n + 1);
   std::vector<int> v(n);
@@ -111,6 +100,52 @@ std::vector<float> distanceToCutPixels(const HostImage& patch) {
   return grid;
 }
 
+// Covered pixels with a covered 4-neighbour of another patch id. The distance to the nearest
+// pixel of another id is within one pixel of the distance to these.
+std::vector<uint8_t> idCutPixels(const HostImage& patch) {
+  const uint32_t w = patch.width, h = patch.height;
+  const auto covered = [&](uint32_t x, uint32_t y) { return patch.texels[(size_t(y) * w + x) * 4 + 3] > 0.5f; };
+  const auto id = [&](uint32_t x, uint32_t y) { return patch.texels[(size_t(y) * w + x) * 4]; };
+  std::vector<uint8_t> cut(size_t(w) * h, 0);
+  for (uint32_t y = 0; y < h; ++y)
+    for (uint32_t x = 0; x < w; ++x) {
+      if (!covered(x, y)) continue;
+      cut[size_t(y) * w + x] = (x + 1 < w && covered(x + 1, y) && id(x + 1, y) != id(x, y)) ||
+                               (x > 0 && covered(x - 1, y) && id(x - 1, y) != id(x, y)) ||
+                               (y + 1 < h && covered(x, y + 1) && id(x, y + 1) != id(x, y)) ||
+                               (y > 0 && covered(x, y - 1) && id(x, y - 1) != id(x, y));
+    }
+  return cut;
+}
+
+// Seams inside one chart (a patch glued to itself, such as a strip whose two ends are one x1 cut:
+// the chart id does not change across it): 4-adjacent covered pixels of one id whose texture
+// positions are more than max(minTexels, 8 x the frame's median step between such neighbours)
+// level-0 texels apart. Marks both pixels of each such pair; returns the threshold (0: none).
+float uvJumpPixels(const HostImage& patch, const CutSides& sides, float minTexels, std::vector<uint8_t>* marked) {
+  const uint32_t w = patch.width, h = patch.height;
+  marked->assign(size_t(w) * h, 0);
+  const auto covered = [&](size_t i) { return patch.texels[i * 4 + 3] > 0.5f; };
+  const auto uv = [&](size_t i) { return sides.texelUv(patch.texels[i * 4 + 1], patch.texels[i * 4 + 2]); };
+  std::vector<float> steps;
+  const auto forPairs = [&](auto&& visit) {
+    for (uint32_t y = 0; y < h; ++y)
+      for (uint32_t x = 0; x < w; ++x) {
+        const size_t i = size_t(y) * w + x;
+        if (!covered(i)) continue;
+        for (size_t j : {x + 1 < w ? i + 1 : i, y + 1 < h ? i + w : i})
+          if (j != i && covered(j) && patch.texels[i * 4] == patch.texels[j * 4]) visit(i, j, glm::length(uv(i) - uv(j)));
+      }
+  };
+  forPairs([&](size_t, size_t, float step) { steps.push_back(step); });
+  if (steps.empty()) return 0.0f;
+  std::nth_element(steps.begin(), steps.begin() + steps.size() / 2, steps.end());
+  const float threshold = std::max(minTexels, 8.0f * steps[steps.size() / 2]);
+  forPairs([&](size_t i, size_t j, float step) {
+    if (step > threshold) (*marked)[i] = (*marked)[j] = 1;
+  });
+  return threshold;
+}
 
 ErrorStats statsOf(std::vector<float> values) {
   ScalarImage image{uint32_t(values.size()), 1, std::move(values)};
@@ -130,13 +165,30 @@ BandFigures analyseFrame(const Frame& frame, const BandOptions& o, ScalarImage* 
   for (size_t i = 0; i < ownPatches.texelCount(); ++i)
     if (!mine(ownPatches.texels[i * 4])) ownPatches.texels[i * 4 + 3] = 0.0f;
   const ScalarImage near = distanceToCut(ownPatches, o.bandPixels);
-  const std::vector<float> far = distanceToCutPixels(frame.patch);
   const uint32_t w = frame.patch.width, h = frame.patch.height;
+  std::vector<uint8_t> cutPixels = idCutPixels(frame.patch);
+  // Seams inside one chart: their pixels are cut pixels (for the interior), and those of the
+  // camera's charts have a band of their own: within bandPixels - 1 of a marked pixel, which is
+  // what the patch-id band is for a cut between two ids (the pixel beside the cut is 1 from the other).
+  std::vector<uint8_t> jumps;
+  std::vector<float> nearJump;
+  const float jumpThreshold = o.sides && o.uvJumpTexels > 0 ? uvJumpPixels(frame.patch, *o.sides, o.uvJumpTexels, &jumps) : 0.0f;
+  if (jumpThreshold > 0) {
+    std::vector<uint8_t> ownJumps(jumps.size(), 0);
+    for (size_t i = 0; i < jumps.size(); ++i) {
+      cutPixels[i] = cutPixels[i] || jumps[i];
+      ownJumps[i] = jumps[i] && ownPatches.texels[i * 4 + 3] > 0.5f;
+    }
+    nearJump = distanceToSources(ownJumps, w, h);
+  }
+  const std::vector<float> far = distanceToSources(cutPixels, w, h);
   BandFigures f;
   std::vector<uint8_t> band(error.values.size()), interior(error.values.size());
   for (size_t i = 0; i < band.size(); ++i) {
     const bool covered = frame.patch.texels[i * 4 + 3] > 0.5f;
-    band[i] = ownPatches.texels[i * 4 + 3] > 0.5f && near.values[i] <= o.bandPixels;
+    const bool own = ownPatches.texels[i * 4 + 3] > 0.5f;
+    const bool besideJump = !nearJump.empty() && nearJump[i] <= o.bandPixels - 1.0f;
+    band[i] = own && (near.values[i] <= o.bandPixels || besideJump);
     interior[i] = covered && far[i] > std::max(o.bandPixels, o.interiorFrom) + 1.0f;
     if (band[i] && o.sides && o.kinds != kAllBandKinds) {
       BandCutKind kind = BandCutKind::kVisible;
@@ -149,10 +201,11 @@ BandFigures analyseFrame(const Frame& frame, const BandOptions& o, ScalarImage* 
         ++f.bandOtherKind;
       }
     }
+    if (band[i] && !(near.values[i] <= o.bandPixels)) ++f.bandSameChart;
   }
   f.band = errorStats(error, band);
   f.interior = errorStats(error, interior);
-  std::vector<float> jumps, diffs;
+  std::vector<float> valueJumps, diffs;
   const auto diff = [&](size_t a, size_t b) {
     float m = 0;
     for (int c = 0; c < 3; ++c) m = std::max(m, std::abs(frame.textured.texels[a * 4 + c] - frame.textured.texels[b * 4 + c]));
@@ -164,14 +217,19 @@ BandFigures analyseFrame(const Frame& frame, const BandOptions& o, ScalarImage* 
       if (frame.patch.texels[i * 4 + 3] <= 0.5f) continue;
       for (size_t j : {x + 1 < w ? i + 1 : i, y + 1 < h ? i + w : i}) {
         if (j == i || frame.patch.texels[j * 4 + 3] <= 0.5f) continue;
-        if (frame.patch.texels[i * 4] != frame.patch.texels[j * 4]) {
-          if (band[i] && band[j]) jumps.push_back(diff(i, j));
+        const bool acrossJump = jumpThreshold > 0 && jumps[i] && jumps[j] &&
+                                frame.patch.texels[i * 4] == frame.patch.texels[j * 4] &&
+                                glm::length(o.sides->texelUv(frame.patch.texels[i * 4 + 1], frame.patch.texels[i * 4 + 2]) -
+                                            o.sides->texelUv(frame.patch.texels[j * 4 + 1], frame.patch.texels[j * 4 + 2])) >
+                                    jumpThreshold;
+        if (frame.patch.texels[i * 4] != frame.patch.texels[j * 4] || acrossJump) {
+          if (band[i] && band[j]) valueJumps.push_back(diff(i, j));
         } else if (interior[i] && interior[j]) {
           diffs.push_back(diff(i, j));
         }
       }
     }
-  f.jump = statsOf(std::move(jumps));
+  f.jump = statsOf(std::move(valueJumps));
   f.interiorDifference = statsOf(std::move(diffs));
   f.invisible = f.band.count > 0 && f.band.p99 <= f.interior.p99 + kInvisibleTolerance;
   if (errorOut) *errorOut = error;

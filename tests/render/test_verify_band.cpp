@@ -153,6 +153,40 @@ TEST(VerifyBand, WithoutSidesEveryBoundaryOfTheChartsCounts) {
   EXPECT_DOUBLE_EQ(none.band.p99, old.band.p99);
 }
 
+// A patch glued to itself (vox_bunny_9k's x1 cut 4859 joins its patch's columns 310 and 251): both
+// halves of the frame are chart 0, the texture jumps from u = 4 to u = 10 across the column
+// 31 | 32. Without the texture-space seam the band is empty and the camera cannot fail; with it
+// the band is the 4 columns beside the seam, and the defect beside its x1 part fails it.
+TEST(VerifyBand, SeamInsideOneChartHasABand) {
+  Frame frame = frameWithDefect(8);
+  for (size_t i = 0; i < frame.patch.texelCount(); ++i) frame.patch.texels[i * 4] = 0.0f;
+  CutSides sides(kAtlas, kAtlas);
+  sides.add(0, {4, 0}, {4, 4}, BandCutKind::kX1);
+  sides.add(0, {10, 0}, {10, 4}, BandCutKind::kX1);
+  sides.add(0, {4, 4}, {4, 8}, BandCutKind::kVisible);
+  sides.add(0, {10, 4}, {10, 8}, BandCutKind::kVisible);
+  BandOptions o = optionsFor(&sides, kX1);
+  o.charts = {0};
+  const BandFigures blind = analyseFrame(frame, o);
+  EXPECT_EQ(blind.band.count, 0u) << "one id: no patch-id boundary";
+  EXPECT_FALSE(blind.invisible);
+  o.uvJumpTexels = 1.0f;
+  const BandFigures x1 = analyseFrame(frame, o);
+  EXPECT_EQ(x1.band.count, 4u * 32u) << "columns 30..33 of the x1 half";
+  EXPECT_EQ(x1.bandOtherKind, 4u * 32u) << "the visible half";
+  EXPECT_EQ(x1.bandSameChart, 4u * 32u);
+  EXPECT_NEAR(x1.band.p99, kDefect, 1e-6);
+  EXPECT_FALSE(x1.invisible);
+  EXPECT_EQ(x1.interior.count, 56u * 64u) << "the seam's pixels are cut pixels for the interior";
+  EXPECT_EQ(x1.jump.count, 32u);
+  // The same frame without the defect passes.
+  Frame clean = frameWithDefect(200);
+  for (size_t i = 0; i < clean.patch.texelCount(); ++i) clean.patch.texels[i * 4] = 0.0f;
+  const BandFigures ok = analyseFrame(clean, o);
+  EXPECT_EQ(ok.band.count, 4u * 32u);
+  EXPECT_TRUE(ok.invisible);
+}
+
 // A frame without an interior of its own takes its camera's next lower magnification at the same
 // level (fg_testpilot's node of 12 charts: band 0.0116 at 256 px per texel, its own neighbourhood's
 // interior 0.0503 at 32, the corpus-wide median 0.0073), else the pooled median, else none.

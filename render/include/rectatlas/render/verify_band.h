@@ -58,21 +58,28 @@ struct BandOptions {
   float interiorFrom = 0.0f;        // interior: farther than max(bandPixels, interiorFrom) + 1 from every cut pixel
   const CutSides* sides = nullptr;  // null: every patch-id boundary of the charts is in the band
   uint32_t kinds = kAllBandKinds;   // with sides: band pixels whose nearest cut side is of these kinds
+  // With sides, > 0: seams inside one chart count as cuts too (a patch glued to itself, whose render
+  // id does not change across the seam): 4-adjacent pixels of one id more than max(uvJumpTexels,
+  // 8 x the frame's median neighbour step) level-0 texels apart in texture space.
+  float uvJumpTexels = 0.0f;
 };
 
 struct BandFigures {
   ErrorStats band, interior, jump, interiorDifference;
   size_t bandOtherKind = 0;  // pixels within bandPixels of the charts' cuts left out: nearest cut of another kind
+  size_t bandSameChart = 0;  // band pixels beside a seam inside one chart only (uvJumpTexels)
   bool invisible = false;    // a band exists and band.p99 <= interior.p99 + kInvisibleTolerance
   double seconds = 0;        // not set here (the caller's timing)
 };
 
 // Error = absDifference(frame.textured, frame.analytic). Band = covered pixels of the charts within
-// bandPixels of a pixel of another of the charts (distanceToCut, exact), filtered by kind as above;
+// bandPixels of a pixel of another of the charts (distanceToCut, exact), or within bandPixels - 1
+// of a pixel of a seam inside one of the charts (uvJumpTexels), filtered by kind as above;
 // interior = covered pixels more than max(bandPixels, interiorFrom) + 1 pixels from every pixel
-// with a 4-neighbour of another id (any chart: no other cut's spread in the reference). Jump = max
-// over R, G, B of the textured difference of 4-adjacent pixels of two of the charts, both in the
-// band; interior differences = the same over pairs of interior pixels of one id.
+// with a 4-neighbour of another id or across a seam inside a chart (any chart: no other cut's
+// spread in the reference). Jump = max over R, G, B of the textured difference of 4-adjacent pixels
+// across a cut (two of the charts, or one across its own seam), both in the band; interior
+// differences = the same over pairs of interior pixels of one id.
 BandFigures analyseFrame(const Frame& frame, const BandOptions& options, ScalarImage* errorOut = nullptr);
 
 // The interior reference of a frame with too few interior pixels of its own (a view that is nearly
