@@ -1,6 +1,8 @@
 // Dilation on the device (device_dilation.h; issue 6 item 6, paper Fig. 13): bake's layered
-// dilation (bake/bake_image.h dilateTexels) as shaders/dilate.comp, one dispatch per layer, layers
-// submitted in batches whose per-layer counters tell the host when a phase has run out of texels.
+// dilation (bake/bake_image.h dilateTexels) as shaders/dilate.comp on work lists: a seed dispatch
+// per phase, then per layer the indirect size of its list, the means, and the marking that queues
+// the next layer; layers submitted in batches whose per-layer list lengths tell the host when a
+// phase has run out of texels.
 #include "rectatlas/render/device_dilation.h"
 
 #include <algorithm>
@@ -22,14 +24,14 @@ namespace rectatlas::render {
 namespace {
 
 using PushConstants = shader::DilatePushConstants;
-static_assert(sizeof(PushConstants) == 20);
+static_assert(sizeof(PushConstants) == 24);
 static_assert(RA_NO_PATCH == bake::kNoPatch);
 
-constexpr uint32_t kBindings = 5;
+constexpr uint32_t kBindings = 8;
 // Layers per submission: the first batches are short (most atlases need a few layers inside
-// patches), later ones longer (wide gutters outside every patch); each empty layer after a phase's
-// last one is a dispatch that changes nothing.
-constexpr uint32_t kFirstBatch = 4, kMaxBatch = 64;
+// patches), later ones longer (wide gutters outside every patch); a layer after a phase's last one
+// costs three empty dispatches.
+constexpr uint32_t kFirstBatch = 8, kMaxBatch = 64;
 
 // Storage buffer holding `bytes` (or uninitialized `size` bytes when bytes is empty): mapped
 // host memory on a device whose memory is the host's (lavapipe, integrated), else device-local
@@ -136,14 +138,17 @@ void dilateOnDevice(Context& context, const TexelDilator& dilator, const bake::D
   const bool unified = context.properties.deviceType == VK_PHYSICAL_DEVICE_TYPE_CPU ||
                        context.properties.deviceType == VK_PHYSICAL_DEVICE_TYPE_INTEGRATED_GPU;
 
-  std::vector<uint32_t> state(input.filled.begin(), input.filled.end());
+  const std::vector<uint32_t> filled(input.filled.begin(), input.filled.end());
   Buffer values = storageBuffer(context, unified, valueBytes, bytesOf(image.pixels));
-  Buffer states[2] = {storageBuffer(context, unified, n * 4, bytesOf(state)),
-                      storageBuffer(context, unified, n * 4, {})};
+  Buffer filledBuffer = storageBuffer(context, unified, n * 4, bytesOf(filled));
+  Buffer queued = storageBuffer(context, unified, n * 4, bytesOf(filled));  // the filled are queued
   Buffer owner = storageBuffer(context, unified, n * 4, bytesOf(input.owner));
-  Buffer counters = createBuffer(context, kMaxBatch * 4, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, true);
+  Buffer lists[2] = {storageBuffer(context, unified, n * 4, {}), storageBuffer(context, unified, n * 4, {})};
+  Buffer counts = createBuffer(context, (kMaxBatch + 1) * 4, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, true);
+  Buffer args = createBuffer(context, kMaxBatch * sizeof(VkDispatchIndirectCommand),
+                             VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT, false);
 
-  // Set s reads states[s] and writes states[1 - s].
+  // Set s reads lists[s] and appends to lists[1 - s].
   RA_VK_CHECK(vkResetDescriptorPool(context.device, dilator.pool, 0));
   VkDescriptorSet sets[2];
   const VkDescriptorSetLayout layouts[2] = {dilator.setLayout, dilator.setLayout};
@@ -156,10 +161,13 @@ void dilateOnDevice(Context& context, const TexelDilator& dilator, const bake::D
   VkWriteDescriptorSet writes[2 * kBindings];
   for (uint32_t s = 0; s < 2; ++s) {
     infos[s][RA_DILATE_BINDING_VALUES] = {values.buffer, 0, VK_WHOLE_SIZE};
-    infos[s][RA_DILATE_BINDING_STATE_IN] = {states[s].buffer, 0, VK_WHOLE_SIZE};
-    infos[s][RA_DILATE_BINDING_STATE_OUT] = {states[1 - s].buffer, 0, VK_WHOLE_SIZE};
+    infos[s][RA_DILATE_BINDING_FILLED] = {filledBuffer.buffer, 0, VK_WHOLE_SIZE};
+    infos[s][RA_DILATE_BINDING_QUEUED] = {queued.buffer, 0, VK_WHOLE_SIZE};
     infos[s][RA_DILATE_BINDING_OWNER] = {owner.buffer, 0, VK_WHOLE_SIZE};
-    infos[s][RA_DILATE_BINDING_COUNTERS] = {counters.buffer, 0, VK_WHOLE_SIZE};
+    infos[s][RA_DILATE_BINDING_LIST_IN] = {lists[s].buffer, 0, VK_WHOLE_SIZE};
+    infos[s][RA_DILATE_BINDING_LIST_OUT] = {lists[1 - s].buffer, 0, VK_WHOLE_SIZE};
+    infos[s][RA_DILATE_BINDING_COUNTS] = {counts.buffer, 0, VK_WHOLE_SIZE};
+    infos[s][RA_DILATE_BINDING_ARGS] = {args.buffer, 0, VK_WHOLE_SIZE};
     for (uint32_t b = 0; b < kBindings; ++b) {
       VkWriteDescriptorSet& write = writes[s * kBindings + b];
       write = {VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
@@ -172,42 +180,58 @@ void dilateOnDevice(Context& context, const TexelDilator& dilator, const bake::D
   }
   vkUpdateDescriptorSets(context.device, 2 * kBindings, writes, 0, nullptr);
 
-  uint32_t current = 0;  // the state buffer holding the state after the last dispatch
-  uint32_t* count = static_cast<uint32_t*>(counters.mapped);
+  uint32_t* count = static_cast<uint32_t*>(counts.mapped);
+  uint32_t parity = 0;  // the list the next layer reads: lists[parity], through sets[parity]
+  VkCommandBuffer commands = VK_NULL_HANDLE;
+  const auto dispatch = [&](uint32_t mode, uint32_t anywhere, uint32_t slot) {
+    vkCmdBindDescriptorSets(commands, VK_PIPELINE_BIND_POINT_COMPUTE, dilator.pipelineLayout, 0, 1, &sets[parity],
+                            0, nullptr);
+    const PushConstants push{w, h, ch, anywhere, slot, mode};
+    vkCmdPushConstants(commands, dilator.pipelineLayout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof(push), &push);
+    if (mode == RA_DILATE_SEED)
+      vkCmdDispatch(commands, (w + RA_DILATE_GROUP - 1) / RA_DILATE_GROUP, h, 1);
+    else if (mode == RA_DILATE_ARGS)
+      vkCmdDispatch(commands, 1, 1, 1);
+    else
+      vkCmdDispatchIndirect(commands, args.buffer, slot * sizeof(VkDispatchIndirectCommand));
+    ++st.dispatches;
+    // What this dispatch wrote is read by the next one (as data or as its indirect size).
+    VkMemoryBarrier barrier{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
+    barrier.srcAccessMask = VK_ACCESS_SHADER_WRITE_BIT;
+    barrier.dstAccessMask = VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT |
+                            VK_ACCESS_INDIRECT_COMMAND_READ_BIT | VK_ACCESS_HOST_READ_BIT |
+                            VK_ACCESS_TRANSFER_READ_BIT;
+    vkCmdPipelineBarrier(commands, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
+                         VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_DRAW_INDIRECT_BIT |
+                             VK_PIPELINE_STAGE_HOST_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT,
+                         0, 1, &barrier, 0, nullptr, 0, nullptr);
+  };
+  const auto begin = [&] {
+    commands = beginCommands(context);
+    vkCmdBindPipeline(commands, VK_PIPELINE_BIND_POINT_COMPUTE, dilator.pipeline);
+  };
+  const auto submit = [&] {
+    submitAndWait(context, commands);
+    commands = VK_NULL_HANDLE;
+    ++st.submissions;
+  };
   for (uint32_t anywhere = 0; anywhere < 2; ++anywhere) {
     uint32_t layers = 0, batch = kFirstBatch;
+    if (maxLayers == 0) continue;
+    std::fill_n(count, kMaxBatch + 1, 0u);
+    begin();
+    dispatch(RA_DILATE_SEED, anywhere, 0);  // into lists[1 - parity], count[0]
+    parity = 1 - parity;
     bool done = false;
-    while (!done && layers < maxLayers) {
+    while (true) {
       const uint32_t b = std::min(batch, maxLayers - layers);
-      std::fill_n(count, b, 0u);
-      VkCommandBuffer commands = beginCommands(context);
-      vkCmdBindPipeline(commands, VK_PIPELINE_BIND_POINT_COMPUTE, dilator.pipeline);
       for (uint32_t k = 0; k < b; ++k) {
-        if (k > 0) {
-          VkMemoryBarrier barrier{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
-          barrier.srcAccessMask = VK_ACCESS_SHADER_WRITE_BIT;
-          barrier.dstAccessMask = VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT;
-          vkCmdPipelineBarrier(commands, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
-                               0, 1, &barrier, 0, nullptr, 0, nullptr);
-        }
-        vkCmdBindDescriptorSets(commands, VK_PIPELINE_BIND_POINT_COMPUTE, dilator.pipelineLayout, 0, 1,
-                                &sets[current], 0, nullptr);
-        const PushConstants push{w, h, ch, anywhere, k};
-        vkCmdPushConstants(commands, dilator.pipelineLayout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof(push), &push);
-        vkCmdDispatch(commands, (w + RA_DILATE_GROUP - 1) / RA_DILATE_GROUP, (h + RA_DILATE_GROUP - 1) / RA_DILATE_GROUP,
-                      1);
-        current = 1 - current;
+        dispatch(RA_DILATE_ARGS, anywhere, k);
+        dispatch(RA_DILATE_MEAN, anywhere, k);
+        dispatch(RA_DILATE_MARK, anywhere, k);  // into lists[1 - parity], count[k + 1]
+        parity = 1 - parity;
       }
-      VkMemoryBarrier barrier{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
-      barrier.srcAccessMask = VK_ACCESS_SHADER_WRITE_BIT;
-      barrier.dstAccessMask = VK_ACCESS_HOST_READ_BIT | VK_ACCESS_TRANSFER_READ_BIT | VK_ACCESS_SHADER_READ_BIT;
-      vkCmdPipelineBarrier(commands, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
-                           VK_PIPELINE_STAGE_HOST_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT |
-                               VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
-                           0, 1, &barrier, 0, nullptr, 0, nullptr);
-      submitAndWait(context, commands);
-      st.dispatches += b;
-      ++st.submissions;
+      submit();
       for (uint32_t k = 0; k < b && !done; ++k) {
         if (count[k] == 0) {
           done = true;
@@ -215,6 +239,18 @@ void dilateOnDevice(Context& context, const TexelDilator& dilator, const bake::D
         }
         ++layers;
         st.layers.texels += count[k];
+      }
+      if (done) break;
+      const uint32_t pending = count[b];  // the next layer, in lists[parity]
+      if (pending == 0) break;
+      std::fill_n(count, kMaxBatch + 1, 0u);
+      count[0] = pending;
+      begin();
+      if (layers == maxLayers) {  // cut short: the queued texels are left to the next phase
+        dispatch(RA_DILATE_ARGS, anywhere, 0);
+        dispatch(RA_DILATE_UNQUEUE, anywhere, 0);
+        submit();
+        break;
       }
       batch = std::min(2 * batch, kMaxBatch);
     }
@@ -227,10 +263,13 @@ void dilateOnDevice(Context& context, const TexelDilator& dilator, const bake::D
     const std::vector<std::byte> bytes = readBuffer(context, values);
     std::memcpy(image.pixels.data(), bytes.data(), valueBytes);
   }
-  destroyBuffer(context, counters);
+  destroyBuffer(context, args);
+  destroyBuffer(context, counts);
+  destroyBuffer(context, lists[1]);
+  destroyBuffer(context, lists[0]);
   destroyBuffer(context, owner);
-  destroyBuffer(context, states[1]);
-  destroyBuffer(context, states[0]);
+  destroyBuffer(context, queued);
+  destroyBuffer(context, filledBuffer);
   destroyBuffer(context, values);
   st.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (stats) *stats = st;

@@ -1,55 +1,98 @@
-// Dilation on the device, one layer per dispatch (render/device_dilation.h; bake/bake_image.h
-// dilateTexels, the CPU original; paper Fig. 13 needs every texel defined for bilinear lookup at
-// every MIP level). A texel not yet filled (stateIn 0) with at least one filled allowed 4-neighbour
-// takes the mean of those neighbours, summed left, right, up, down from 0 and divided by their
-// count, exactly as the CPU does it; allowed: any neighbour (anywhere = 1) or one of the same patch
-// (owner equal and not RA_NO_PATCH). The state ping-pongs (stateIn -> stateOut), the values do not
-// need to: a texel's value is written only by the layer that fills it and read only by layers
-// after it, so no invocation reads a value another invocation of the same dispatch writes.
+// Dilation on the device (render/device_dilation.h; bake/bake_image.h dilateTexels is the CPU
+// original; paper Fig. 13 needs every texel defined for bilinear lookup at every MIP level), on
+// work lists so that each layer costs its own texels, not the image's. Per layer three dispatches,
+// each reading what the one before wrote (barriers between them):
+//   ARGS: the indirect dispatch size of the layer's list;
+//   MEAN: every texel t of the list takes the mean of its filled allowed 4-neighbours, summed left,
+//     right, up, down from 0 and divided by their count in float, exactly as the CPU does it;
+//     allowed: any neighbour (anywhere = 1) or one of t's patch (owner equal, not RA_NO_PATCH);
+//   MARK: t becomes filled, and each allowed neighbour not yet queued is queued (compare-and-swap,
+//     so once) and appended to the next list. The next list's order depends on the schedule, its
+//     set does not, and no value depends on the order.
+// SEED starts a phase: every texel neither filled nor queued with a filled allowed neighbour.
+// No data race: MEAN writes the values of list texels and reads only filled ones'; filled is
+// written only by MARK (each invocation its own texel) and read by the other modes; queued is
+// written by SEED only for the invocation's own texel (and read only there), by MARK only through
+// atomics.
 #version 450
 #extension GL_GOOGLE_include_directive : require
 #include "shared.h"
 
-layout(local_size_x = RA_DILATE_GROUP, local_size_y = RA_DILATE_GROUP) in;
+layout(local_size_x = RA_DILATE_GROUP) in;
 
 layout(push_constant) uniform Push { DilatePushConstants push; };
 
 layout(std430, set = 0, binding = RA_DILATE_BINDING_VALUES) buffer Values { float values[]; };
-layout(std430, set = 0, binding = RA_DILATE_BINDING_STATE_IN) readonly buffer StateIn { uint stateIn[]; };
-layout(std430, set = 0, binding = RA_DILATE_BINDING_STATE_OUT) writeonly buffer StateOut { uint stateOut[]; };
+layout(std430, set = 0, binding = RA_DILATE_BINDING_FILLED) buffer Filled { uint filled[]; };
+layout(std430, set = 0, binding = RA_DILATE_BINDING_QUEUED) buffer Queued { uint queued[]; };
 layout(std430, set = 0, binding = RA_DILATE_BINDING_OWNER) readonly buffer Owner { uint owner[]; };
-layout(std430, set = 0, binding = RA_DILATE_BINDING_COUNTERS) buffer Counters { uint counters[]; };
+layout(std430, set = 0, binding = RA_DILATE_BINDING_LIST_IN) readonly buffer ListIn { uint listIn[]; };
+layout(std430, set = 0, binding = RA_DILATE_BINDING_LIST_OUT) writeonly buffer ListOut { uint listOut[]; };
+layout(std430, set = 0, binding = RA_DILATE_BINDING_COUNTS) buffer Counts { uint counts[]; };
+layout(std430, set = 0, binding = RA_DILATE_BINDING_ARGS) writeonly buffer Args { uint args[]; };
+
+// May texel t take a value from its neighbour `from`? (The relation is symmetric.)
+bool allowed(uint t, uint from) {
+  return push.anywhere != 0u || (owner[t] != RA_NO_PATCH && owner[t] == owner[from]);
+}
 
 void main() {
-  const uint i = gl_GlobalInvocationID.x, j = gl_GlobalInvocationID.y;
-  if (i >= push.width || j >= push.height) return;
-  const uint t = j * push.width + i;
-  if (stateIn[t] != 0u) {
-    stateOut[t] = 1u;
+  if (push.mode == RA_DILATE_SEED) {
+    const uint i = gl_GlobalInvocationID.x, j = gl_GlobalInvocationID.y;
+    if (i >= push.width || j >= push.height) return;
+    const uint t = j * push.width + i;
+    if (queued[t] != 0u) return;
+    bool seed = false;
+    if (i > 0u) seed = seed || (filled[t - 1u] != 0u && allowed(t, t - 1u));
+    if (i + 1u < push.width) seed = seed || (filled[t + 1u] != 0u && allowed(t, t + 1u));
+    if (j > 0u) seed = seed || (filled[t - push.width] != 0u && allowed(t, t - push.width));
+    if (j + 1u < push.height) seed = seed || (filled[t + push.width] != 0u && allowed(t, t + push.width));
+    if (!seed) return;
+    queued[t] = 1u;
+    listOut[atomicAdd(counts[push.slot], 1u)] = t;
     return;
   }
-  const uint own = owner[t];
+  if (push.mode == RA_DILATE_ARGS) {
+    if (gl_GlobalInvocationID.x != 0u) return;
+    const uint groups = (counts[push.slot] + RA_DILATE_GROUP - 1u) / RA_DILATE_GROUP;
+    const uint x = min(groups, 65535u);
+    args[3u * push.slot] = x;
+    args[3u * push.slot + 1u] = x == 0u ? 1u : (groups + x - 1u) / x;
+    args[3u * push.slot + 2u] = 1u;
+    return;
+  }
+  const uint index = (gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x) * RA_DILATE_GROUP +
+                     gl_LocalInvocationID.x;
+  if (index >= counts[push.slot]) return;
+  const uint t = listIn[index];
+  if (push.mode == RA_DILATE_UNQUEUE) {
+    queued[t] = 0u;
+    return;
+  }
+  const uint i = t % push.width, j = t / push.width;
   uint nb[4];
   uint k = 0u;
   if (i > 0u) nb[k++] = t - 1u;
   if (i + 1u < push.width) nb[k++] = t + 1u;
   if (j > 0u) nb[k++] = t - push.width;
   if (j + 1u < push.height) nb[k++] = t + push.width;
-  uint used[4];
-  uint count = 0u;
-  if (push.anywhere != 0u || own != RA_NO_PATCH)
+  if (push.mode == RA_DILATE_MEAN) {
+    uint used[4];
+    uint count = 0u;
     for (uint q = 0u; q < k; ++q)
-      if (stateIn[nb[q]] != 0u && (push.anywhere != 0u || owner[nb[q]] == own)) used[count++] = nb[q];
-  if (count == 0u) {
-    stateOut[t] = 0u;
+      if (filled[nb[q]] != 0u && allowed(t, nb[q])) used[count++] = nb[q];
+    // count >= 1: t was queued by a filled allowed neighbour.
+    const float divisor = float(count);
+    for (uint c = 0u; c < push.channels; ++c) {
+      precise float sum = 0.0;
+      for (uint q = 0u; q < count; ++q) sum += values[used[q] * push.channels + c];
+      values[t * push.channels + c] = sum / divisor;
+    }
     return;
   }
-  const float divisor = float(count);
-  for (uint c = 0u; c < push.channels; ++c) {
-    precise float sum = 0.0;
-    for (uint q = 0u; q < count; ++q) sum += values[used[q] * push.channels + c];
-    values[t * push.channels + c] = sum / divisor;
-  }
-  stateOut[t] = 1u;
-  atomicAdd(counters[push.slot], 1u);
+  // RA_DILATE_MARK
+  filled[t] = 1u;
+  for (uint q = 0u; q < k; ++q)
+    if (allowed(nb[q], t) && atomicCompSwap(queued[nb[q]], 0u, 1u) == 0u)
+      listOut[atomicAdd(counts[push.slot + 1u], 1u)] = nb[q];
 }

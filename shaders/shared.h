@@ -56,20 +56,31 @@ struct TexelPushConstants {
   float pad0;
 };
 
-// Dilation on the device (render::dilateOnDevice, shaders/dilate.comp): one dispatch per layer of
-// bake's layered dilation (bake/bake_image.h dilateTexels), ping-pong between two state buffers.
-#define RA_DILATE_BINDING_VALUES 0     // float[texels * channels], written in place (see dilate.comp)
-#define RA_DILATE_BINDING_STATE_IN 1   // uint per texel: 1 filled before this layer, 0 not
-#define RA_DILATE_BINDING_STATE_OUT 2  // uint per texel: the state after this layer
-#define RA_DILATE_BINDING_OWNER 3      // uint per texel: patch whose rectangle holds it, or RA_NO_PATCH
-#define RA_DILATE_BINDING_COUNTERS 4   // uint per layer of a submission: texels it filled
-#define RA_DILATE_GROUP 8              // work group RA_DILATE_GROUP x RA_DILATE_GROUP texels
-#define RA_NO_PATCH 0xffffffffu        // bake::kNoPatch
+// Dilation on the device (render::dilateOnDevice, shaders/dilate.comp): bake's layered dilation
+// (bake/bake_image.h dilateTexels) on work lists, each layer the list of texels its predecessor
+// queued, the lists ping-ponging between two buffers.
+#define RA_DILATE_BINDING_VALUES 0    // float[texels * channels], written in place (see dilate.comp)
+#define RA_DILATE_BINDING_FILLED 1    // uint per texel: 1 has a value (before this layer), 0 not
+#define RA_DILATE_BINDING_QUEUED 2    // uint per texel: 1 filled or in a list, 0 neither
+#define RA_DILATE_BINDING_OWNER 3     // uint per texel: patch whose rectangle holds it, or RA_NO_PATCH
+#define RA_DILATE_BINDING_LIST_IN 4   // uint[]: the texels of this layer
+#define RA_DILATE_BINDING_LIST_OUT 5  // uint[]: the texels of the next layer
+#define RA_DILATE_BINDING_COUNTS 6    // uint per layer of a submission: the length of its list
+#define RA_DILATE_BINDING_ARGS 7      // VkDispatchIndirectCommand per layer of a submission
+#define RA_DILATE_GROUP 64            // invocations per work group (x)
+#define RA_NO_PATCH 0xffffffffu       // bake::kNoPatch
+// DilatePushConstants::mode, one dispatch each (see dilate.comp).
+#define RA_DILATE_SEED 0     // whole image: the first layer of a phase into listOut, counts[slot]
+#define RA_DILATE_ARGS 1     // one invocation: args[slot] from counts[slot]
+#define RA_DILATE_MEAN 2     // listIn: the mean of the filled allowed neighbours
+#define RA_DILATE_MARK 3     // listIn: filled, and the unqueued allowed neighbours into listOut
+#define RA_DILATE_UNQUEUE 4  // listIn: back to not queued (a phase cut short by maxLayers)
 
 struct DilatePushConstants {
   uint width, height, channels;
   uint anywhere;  // 0: only neighbours of the texel's own patch (phase 1), 1: any neighbour
-  uint slot;      // index in the counters buffer of this layer
+  uint slot;      // this layer's index in counts and args
+  uint mode;      // RA_DILATE_*
 };
 
 // Bits of PushConstants::flags.

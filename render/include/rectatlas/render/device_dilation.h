@@ -1,12 +1,16 @@
 // Dilation on the device (issue 6, item 6): bake/'s layered dilation (bake/bake_image.h
 // dilateTexels, finishTexels' step 3, which makes every texel defined so that bilinear lookup at
 // every MIP level reads no undefined texel; paper Fig. 13) as a compute shader (shaders/
-// dilate.comp), one dispatch per layer, the filled-texel state ping-ponging between two buffers,
-// the coverage mask (bake::DilationInput: filled, owner) as input. Same texels as the CPU: each
-// layer sums the same neighbours in the same order and divides by their count, in float; on
-// lavapipe (LLVM, IEEE division) the result is bit-identical (tests/render/test_device_dilation).
-// Vulkan allows OpFDiv 2.5 ULP, so another device may differ by that much per layer (a mean keeps
-// relative errors bounded: at most about 3 ULP per layer, relative, of the largest input value).
+// dilate.comp) with the coverage mask (bake::DilationInput: filled, owner) as input. Each layer is
+// a work list that ping-pongs between two buffers: one dispatch computes the layer's means, the
+// next marks it filled and queues the next layer (a third sizes the indirect dispatches), so a
+// layer costs its own texels, not the whole image (one dispatch per layer over the whole image,
+// the first version, was 900-2800x slower than the CPU at 1024^2 on lavapipe: 186 layers of 1M
+// invocations). Same texels as the CPU: each texel sums the same neighbours in the same order and
+// divides by their count, in float; on lavapipe (LLVM, IEEE division) the result is bit-identical
+// (tests/render/test_device_dilation). Vulkan allows OpFDiv 2.5 ULP, so another device may differ
+// by that much per layer (a mean keeps the error relative to the largest input value: about
+// 3 ULP per layer at most).
 //
 // Lives in rectatlas_render_bake (with device_texel_samples.h) so that render/ needs no bake/ and
 // bake/ no Vulkan. `rectatlas bake --dilation device` uses it through bake::ScopedDilator.
@@ -20,7 +24,7 @@
 
 namespace rectatlas::render {
 
-// The compute pipeline and its descriptor pool (two sets: state A -> B and B -> A).
+// The compute pipeline and its descriptor pool (two sets: list A -> B and B -> A).
 struct TexelDilator {
   VkDescriptorSetLayout setLayout = VK_NULL_HANDLE;
   VkPipelineLayout pipelineLayout = VK_NULL_HANDLE;
@@ -34,14 +38,14 @@ void destroyTexelDilator(Context& context, TexelDilator& dilator);
 struct DeviceDilationStats {
   double seconds = 0;          // the whole call: buffers, upload, dispatches, read-back
   bake::DilationLayers layers; // as dilateTexels counts them (texels: filled by both phases)
-  uint32_t dispatches = 0;     // layers dispatched, the empty ones that end each phase included
+  uint32_t dispatches = 0;     // seeds, and 3 per layer recorded (the empty ones that end a phase too)
   uint32_t submissions = 0;    // command buffers submitted (a batch of layers each)
 };
 
 // dilateTexels on the device: fills image's texels that input marks unfilled. maxLayers limits
 // each phase to that many layers (the must-fail test: one layer short leaves texels at their
 // input value); the default runs each phase until a layer fills nothing.
-// \pre image is input.width x input.height with 1 .. 4 channels.
+// \pre image is input.width x input.height with at least 1 channel.
 // \throw VulkanError on a failed Vulkan call, or an image larger than the device's storage
 // buffer range (VK_ERROR_OUT_OF_DEVICE_MEMORY).
 void dilateOnDevice(Context& context, const TexelDilator& dilator, const bake::DilationInput& input,
