@@ -1,7 +1,7 @@
 // Dilation on the device (device_dilation.h; issue 6 item 6, paper Fig. 13): bake's layered
 // dilation (bake/bake_image.h dilateTexels) as shaders/dilate.comp on work lists: a seed dispatch
-// per phase, then per layer the indirect size of its list, the means, and the marking that queues
-// the next layer; layers submitted in batches whose per-layer list lengths tell the host when a
+// per phase, then per layer the indirect size of its list and the layer itself (means, marking,
+// queueing the next layer); layers submitted in batches whose per-layer list lengths tell the host when a
 // phase has run out of texels.
 #include "rectatlas/render/device_dilation.h"
 
@@ -24,13 +24,13 @@ namespace rectatlas::render {
 namespace {
 
 using PushConstants = shader::DilatePushConstants;
-static_assert(sizeof(PushConstants) == 24);
+static_assert(sizeof(PushConstants) == 28);
 static_assert(RA_NO_PATCH == bake::kNoPatch);
 
 constexpr uint32_t kBindings = 8;
 // Layers per submission: the first batches are short (most atlases need a few layers inside
 // patches), later ones longer (wide gutters outside every patch); a layer after a phase's last one
-// costs three empty dispatches.
+// costs two empty dispatches.
 constexpr uint32_t kFirstBatch = 8, kMaxBatch = 64;
 
 // Storage buffer holding `bytes` (or uninitialized `size` bytes when bytes is empty): mapped
@@ -138,10 +138,14 @@ void dilateOnDevice(Context& context, const TexelDilator& dilator, const bake::D
   const bool unified = context.properties.deviceType == VK_PHYSICAL_DEVICE_TYPE_CPU ||
                        context.properties.deviceType == VK_PHYSICAL_DEVICE_TYPE_INTEGRATED_GPU;
 
-  const std::vector<uint32_t> filled(input.filled.begin(), input.filled.end());
+  std::vector<uint32_t> filled(n), queuedInit(n);  // layer 0: given; the given are queued
+  for (uint64_t t = 0; t < n; ++t) {
+    filled[t] = input.filled[t] ? 0u : 0xffffffffu;
+    queuedInit[t] = input.filled[t] ? 1u : 0u;
+  }
   Buffer values = storageBuffer(context, unified, valueBytes, bytesOf(image.pixels));
   Buffer filledBuffer = storageBuffer(context, unified, n * 4, bytesOf(filled));
-  Buffer queued = storageBuffer(context, unified, n * 4, bytesOf(filled));  // the filled are queued
+  Buffer queued = storageBuffer(context, unified, n * 4, bytesOf(queuedInit));
   Buffer owner = storageBuffer(context, unified, n * 4, bytesOf(input.owner));
   Buffer lists[2] = {storageBuffer(context, unified, n * 4, {}), storageBuffer(context, unified, n * 4, {})};
   Buffer counts = createBuffer(context, (kMaxBatch + 1) * 4, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, true);
@@ -183,10 +187,11 @@ void dilateOnDevice(Context& context, const TexelDilator& dilator, const bake::D
   uint32_t* count = static_cast<uint32_t*>(counts.mapped);
   uint32_t parity = 0;  // the list the next layer reads: lists[parity], through sets[parity]
   VkCommandBuffer commands = VK_NULL_HANDLE;
+  uint32_t layerNumber = 0;  // of the last layer recorded, over both phases
   const auto dispatch = [&](uint32_t mode, uint32_t anywhere, uint32_t slot) {
     vkCmdBindDescriptorSets(commands, VK_PIPELINE_BIND_POINT_COMPUTE, dilator.pipelineLayout, 0, 1, &sets[parity],
                             0, nullptr);
-    const PushConstants push{w, h, ch, anywhere, slot, mode};
+    const PushConstants push{w, h, ch, anywhere, slot, mode, layerNumber};
     vkCmdPushConstants(commands, dilator.pipelineLayout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof(push), &push);
     if (mode == RA_DILATE_SEED)
       vkCmdDispatch(commands, (w + RA_DILATE_GROUP - 1) / RA_DILATE_GROUP, h, 1);
@@ -226,9 +231,9 @@ void dilateOnDevice(Context& context, const TexelDilator& dilator, const bake::D
     while (true) {
       const uint32_t b = std::min(batch, maxLayers - layers);
       for (uint32_t k = 0; k < b; ++k) {
+        ++layerNumber;
         dispatch(RA_DILATE_ARGS, anywhere, k);
-        dispatch(RA_DILATE_MEAN, anywhere, k);
-        dispatch(RA_DILATE_MARK, anywhere, k);  // into lists[1 - parity], count[k + 1]
+        dispatch(RA_DILATE_LAYER, anywhere, k);  // into lists[1 - parity], count[k + 1]
         parity = 1 - parity;
       }
       submit();

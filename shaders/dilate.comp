@@ -1,19 +1,20 @@
 // Dilation on the device (render/device_dilation.h; bake/bake_image.h dilateTexels is the CPU
 // original; paper Fig. 13 needs every texel defined for bilinear lookup at every MIP level), on
-// work lists so that each layer costs its own texels, not the image's. Per layer three dispatches,
-// each reading what the one before wrote (barriers between them):
+// work lists so that each layer costs its own texels, not the image's. Per layer two dispatches,
+// the second reading what the first wrote (a barrier between them, and after each):
 //   ARGS: the indirect dispatch size of the layer's list;
-//   MEAN: every texel t of the list takes the mean of its filled allowed 4-neighbours, summed left,
-//     right, up, down from 0 and divided by their count in float, exactly as the CPU does it;
-//     allowed: any neighbour (anywhere = 1) or one of t's patch (owner equal, not RA_NO_PATCH);
-//   MARK: t becomes filled, and each allowed neighbour not yet queued is queued (compare-and-swap,
-//     so once) and appended to the next list. The next list's order depends on the schedule, its
-//     set does not, and no value depends on the order.
+//   LAYER: every texel t of the list takes the mean of its allowed 4-neighbours filled before this
+//     layer, summed left, right, up, down from 0 and divided by their count in float, exactly as
+//     the CPU does it (allowed: any neighbour when anywhere = 1, else one of t's patch: owner
+//     equal, not RA_NO_PATCH); then t is filled at this layer, and each allowed neighbour not yet
+//     queued is queued (compare-and-swap, so once) and appended to the next list. The next list's
+//     order depends on the schedule, its set does not, and no value depends on the order.
 // SEED starts a phase: every texel neither filled nor queued with a filled allowed neighbour.
-// No data race: MEAN writes the values of list texels and reads only filled ones'; filled is
-// written only by MARK (each invocation its own texel) and read by the other modes; queued is
-// written by SEED only for the invocation's own texel (and read only there), by MARK only through
-// atomics.
+// No data race: LAYER writes the values of list texels and reads only those of texels filled
+// before (whose values earlier dispatches wrote); `filled` is read and written by LAYER only
+// through atomics (a neighbour of the same layer reads this layer's number or ~0u, neither earlier
+// than the layer: not used, whatever the schedule), by SEED only read; `queued` is written by SEED
+// only for the invocation's own texel, by LAYER only through atomics.
 #version 450
 #extension GL_GOOGLE_include_directive : require
 #include "shared.h"
@@ -31,6 +32,8 @@ layout(std430, set = 0, binding = RA_DILATE_BINDING_LIST_OUT) writeonly buffer L
 layout(std430, set = 0, binding = RA_DILATE_BINDING_COUNTS) buffer Counts { uint counts[]; };
 layout(std430, set = 0, binding = RA_DILATE_BINDING_ARGS) writeonly buffer Args { uint args[]; };
 
+const uint kNotFilled = 0xffffffffu;
+
 // May texel t take a value from its neighbour `from`? (The relation is symmetric.)
 bool allowed(uint t, uint from) {
   return push.anywhere != 0u || (owner[t] != RA_NO_PATCH && owner[t] == owner[from]);
@@ -43,10 +46,10 @@ void main() {
     const uint t = j * push.width + i;
     if (queued[t] != 0u) return;
     bool seed = false;
-    if (i > 0u) seed = seed || (filled[t - 1u] != 0u && allowed(t, t - 1u));
-    if (i + 1u < push.width) seed = seed || (filled[t + 1u] != 0u && allowed(t, t + 1u));
-    if (j > 0u) seed = seed || (filled[t - push.width] != 0u && allowed(t, t - push.width));
-    if (j + 1u < push.height) seed = seed || (filled[t + push.width] != 0u && allowed(t, t + push.width));
+    if (i > 0u) seed = seed || (filled[t - 1u] != kNotFilled && allowed(t, t - 1u));
+    if (i + 1u < push.width) seed = seed || (filled[t + 1u] != kNotFilled && allowed(t, t + 1u));
+    if (j > 0u) seed = seed || (filled[t - push.width] != kNotFilled && allowed(t, t - push.width));
+    if (j + 1u < push.height) seed = seed || (filled[t + push.width] != kNotFilled && allowed(t, t + push.width));
     if (!seed) return;
     queued[t] = 1u;
     listOut[atomicAdd(counts[push.slot], 1u)] = t;
@@ -69,6 +72,7 @@ void main() {
     queued[t] = 0u;
     return;
   }
+  // RA_DILATE_LAYER
   const uint i = t % push.width, j = t / push.width;
   uint nb[4];
   uint k = 0u;
@@ -76,22 +80,18 @@ void main() {
   if (i + 1u < push.width) nb[k++] = t + 1u;
   if (j > 0u) nb[k++] = t - push.width;
   if (j + 1u < push.height) nb[k++] = t + push.width;
-  if (push.mode == RA_DILATE_MEAN) {
-    uint used[4];
-    uint count = 0u;
-    for (uint q = 0u; q < k; ++q)
-      if (filled[nb[q]] != 0u && allowed(t, nb[q])) used[count++] = nb[q];
-    // count >= 1: t was queued by a filled allowed neighbour.
-    const float divisor = float(count);
-    for (uint c = 0u; c < push.channels; ++c) {
-      precise float sum = 0.0;
-      for (uint q = 0u; q < count; ++q) sum += values[used[q] * push.channels + c];
-      values[t * push.channels + c] = sum / divisor;
-    }
-    return;
+  uint used[4];
+  uint count = 0u;
+  for (uint q = 0u; q < k; ++q)
+    if (atomicAdd(filled[nb[q]], 0u) < push.layer && allowed(t, nb[q])) used[count++] = nb[q];
+  // count >= 1: t was queued by an allowed neighbour filled before this layer.
+  const float divisor = float(count);
+  for (uint c = 0u; c < push.channels; ++c) {
+    precise float sum = 0.0;
+    for (uint q = 0u; q < count; ++q) sum += values[used[q] * push.channels + c];
+    values[t * push.channels + c] = sum / divisor;
   }
-  // RA_DILATE_MARK
-  filled[t] = 1u;
+  atomicExchange(filled[t], push.layer);
   for (uint q = 0u; q < k; ++q)
     if (allowed(nb[q], t) && atomicCompSwap(queued[nb[q]], 0u, 1u) == 0u)
       listOut[atomicAdd(counts[push.slot + 1u], 1u)] = nb[q];

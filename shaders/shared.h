@@ -60,7 +60,7 @@ struct TexelPushConstants {
 // (bake/bake_image.h dilateTexels) on work lists, each layer the list of texels its predecessor
 // queued, the lists ping-ponging between two buffers.
 #define RA_DILATE_BINDING_VALUES 0    // float[texels * channels], written in place (see dilate.comp)
-#define RA_DILATE_BINDING_FILLED 1    // uint per texel: 1 has a value (before this layer), 0 not
+#define RA_DILATE_BINDING_FILLED 1    // uint per texel: the layer that filled it, 0 given, ~0u none
 #define RA_DILATE_BINDING_QUEUED 2    // uint per texel: 1 filled or in a list, 0 neither
 #define RA_DILATE_BINDING_OWNER 3     // uint per texel: patch whose rectangle holds it, or RA_NO_PATCH
 #define RA_DILATE_BINDING_LIST_IN 4   // uint[]: the texels of this layer
@@ -72,15 +72,16 @@ struct TexelPushConstants {
 // DilatePushConstants::mode, one dispatch each (see dilate.comp).
 #define RA_DILATE_SEED 0     // whole image: the first layer of a phase into listOut, counts[slot]
 #define RA_DILATE_ARGS 1     // one invocation: args[slot] from counts[slot]
-#define RA_DILATE_MEAN 2     // listIn: the mean of the filled allowed neighbours
-#define RA_DILATE_MARK 3     // listIn: filled, and the unqueued allowed neighbours into listOut
-#define RA_DILATE_UNQUEUE 4  // listIn: back to not queued (a phase cut short by maxLayers)
+#define RA_DILATE_LAYER 2    // listIn: the mean of the allowed neighbours filled before this
+                             // layer, filled, and the unqueued allowed neighbours into listOut
+#define RA_DILATE_UNQUEUE 3  // listIn: back to not queued (a phase cut short by maxLayers)
 
 struct DilatePushConstants {
   uint width, height, channels;
   uint anywhere;  // 0: only neighbours of the texel's own patch (phase 1), 1: any neighbour
   uint slot;      // this layer's index in counts and args
   uint mode;      // RA_DILATE_*
+  uint layer;     // this layer's number, counted over both phases from 1 (0: the given texels)
 };
 
 // Bits of PushConstants::flags.

@@ -2,7 +2,8 @@
 // dilateTexels, finishTexels' step 3) against the device's (render/device_dilation.h: one compute
 // dispatch per layer, lavapipe here), in the same process on the same inputs: seconds of each
 // (best of 3), the ratio device / CPU, which is faster, and whether the texels are bit-identical.
-// The device's one-time setup (instance, device, pipeline) is printed apart. Input: the covered
+// The device's one-time setup (instance, device, pipeline) is printed apart, and its per-call cost
+// without any layer (buffers, upload, read-back). Input: the covered
 // texels of the atlas hold their surface position (x, y, z, x + y + z), 4 channels, or x alone.
 // Atlases: the GMCG atlas `rectatlas bake` computes (default budget 2^20 texels, about 1024^2) of
 // qf_bunny_5k and t2q_bunny_hr_33k.
@@ -94,6 +95,11 @@ int main(int argc, char** argv) {
         dev = image;
         render::dilateOnDevice(ctx, dilator, input, dev, &stats);
       });
+      // The device's cost without any layer: buffers, upload, read-back (maxLayers 0).
+      const double fixedSeconds = bestOf3([&] {
+        bake::Image copy = image;
+        render::dilateOnDevice(ctx, dilator, input, copy, nullptr, 0);
+      });
       size_t differing = 0;
       for (size_t k = 0; k < cpu.pixels.size(); ++k)
         differing += std::memcmp(&cpu.pixels[k], &dev.pixels[k], sizeof(float)) != 0;
@@ -101,11 +107,11 @@ int main(int argc, char** argv) {
       char layerText[32];
       std::snprintf(layerText, sizeof(layerText), "%u+%u", layers.withinPatch, layers.anywhere);
       std::printf("%-24s %5ux%-5u %3u %8zu %9s %9.4f %9.4f %7.2fx %7.2fx  %s / %s, %s (%u dispatches, %u "
-                  "submissions)\n",
+                  "submissions, %.4f s of buffers and copies)\n",
                   file, atlas.width, atlas.height, channels, empty, layerText, cpuSeconds, devSeconds, ratio,
                   ratioSetup, ratio < 1 ? "device" : "cpu", ratioSetup < 1 ? "device" : "cpu",
                   differing == 0 ? "bit-identical" : (std::to_string(differing) + " values differ").c_str(),
-                  stats.dispatches, stats.submissions);
+                  stats.dispatches, stats.submissions, fixedSeconds);
     }
   }
   render::destroyTexelDilator(ctx, dilator);

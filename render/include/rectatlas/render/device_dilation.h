@@ -2,9 +2,9 @@
 // dilateTexels, finishTexels' step 3, which makes every texel defined so that bilinear lookup at
 // every MIP level reads no undefined texel; paper Fig. 13) as a compute shader (shaders/
 // dilate.comp) with the coverage mask (bake::DilationInput: filled, owner) as input. Each layer is
-// a work list that ping-pongs between two buffers: one dispatch computes the layer's means, the
-// next marks it filled and queues the next layer (a third sizes the indirect dispatches), so a
-// layer costs its own texels, not the whole image (one dispatch per layer over the whole image,
+// a work list that ping-pongs between two buffers: one dispatch computes the layer's means, marks
+// it filled and queues the next layer (another sizes the indirect dispatches), so a layer costs
+// its own texels, not the whole image (one dispatch per layer over the whole image,
 // the first version, was 900-2800x slower than the CPU at 1024^2 on lavapipe: 186 layers of 1M
 // invocations). Same texels as the CPU: each texel sums the same neighbours in the same order and
 // divides by their count, in float; on lavapipe (LLVM, IEEE division) the result is bit-identical
@@ -38,7 +38,7 @@ void destroyTexelDilator(Context& context, TexelDilator& dilator);
 struct DeviceDilationStats {
   double seconds = 0;          // the whole call: buffers, upload, dispatches, read-back
   bake::DilationLayers layers; // as dilateTexels counts them (texels: filled by both phases)
-  uint32_t dispatches = 0;     // seeds, and 3 per layer recorded (the empty ones that end a phase too)
+  uint32_t dispatches = 0;     // seeds, and 2 per layer recorded (the empty ones that end a phase too)
   uint32_t submissions = 0;    // command buffers submitted (a batch of layers each)
 };
 
