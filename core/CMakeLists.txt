@@ -37,5 +37,5 @@ add_library(rectatlas::core ALIAS rectatlas_core)
 target_include_directories(rectatlas_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(rectatlas_core
   PUBLIC nlohmann_json::nlohmann_json
-  PRIVATE TinyGLTF::TinyGLTF Eigen3::Eigen PkgConfig::CBC ra_warnings ra_sanitizers)
+  PRIVATE TinyGLTF::TinyGLTF Eigen3::Eigen PkgConfig::CBC Threads::Threads ra_warnings ra_sanitizers)
 target_link_libraries(rectatlas_core INTERFACE ra_sanitizers)

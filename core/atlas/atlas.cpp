@@ -156,49 +156,16 @@ struct Round {
   uint64_t rectTexels = 0;
   uint32_t seamPatches = 0;
   double maxPatchEnergy = 0;
+  double probeSeconds = 0;  // its seam rounds' probes
 };
 
 // The §5 energy of every patch (SeamOptions): area-weighted mean symmetric Dirichlet energy at
 // the patch's own mean density; +infinity with a flipped or degenerate triangle; 0 for patches
 // that are not rectangles.
 std::vector<double> patchEnergies(const LayoutResult& layout, const param::RectangleMaps& maps) {
-  const HalfedgeMesh& mesh = layout.layoutMesh.mesh();
   std::vector<double> energy(maps.patches.size(), 0.0);
-  for (size_t p = 0; p < maps.patches.size(); ++p) {
-    const param::PatchMap& P = maps.patches[p];
-    if (P.kind != param::PatchMapKind::Rectangle) continue;
-    struct Tri { double a3, f2, det; };
-    std::vector<Tri> tris;
-    double a3Total = 0, auvTotal = 0;
-    bool bad = false;
-    for (uint32_t t = P.firstTriangle; t < P.firstTriangle + P.triangleCount; ++t) {
-      const auto& tri = maps.triangles[t];
-      const Vec3d p0 = mesh.position(VertexId(maps.vertexOf[tri[0]]));
-      const Vec3d e1 = mesh.position(VertexId(maps.vertexOf[tri[1]])) - p0;
-      const Vec3d e2 = mesh.position(VertexId(maps.vertexOf[tri[2]])) - p0;
-      const Vec2d u1{maps.uv[tri[1]].x - maps.uv[tri[0]].x, maps.uv[tri[1]].y - maps.uv[tri[0]].y};
-      const Vec2d u2{maps.uv[tri[2]].x - maps.uv[tri[0]].x, maps.uv[tri[2]].y - maps.uv[tri[0]].y};
-      const double nn = norm(cross(e1, e2)), l1 = norm(e1);
-      if (!(nn > 0 && l1 > 0)) continue;  // zero 3D area: no distortion to measure
-      const double qx = dot(e2, e1) / l1, qy = nn / l1;
-      const double j00 = u1.x / l1, j10 = u1.y / l1;
-      const double j01 = (-u1.x * qx / l1 + u2.x) / qy, j11 = (-u1.y * qx / l1 + u2.y) / qy;
-      const double det = j00 * j11 - j01 * j10;
-      if (!(det > 0)) bad = true;
-      tris.push_back({0.5 * nn, j00 * j00 + j01 * j01 + j10 * j10 + j11 * j11, det});
-      a3Total += 0.5 * nn;
-      auvTotal += 0.5 * std::abs(u1.x * u2.y - u1.y * u2.x);
-    }
-    if (bad) {
-      energy[p] = HUGE_VAL;
-      continue;
-    }
-    if (!(a3Total > 0 && auvTotal > 0)) continue;
-    const double s2 = auvTotal / a3Total;  // mean density squared
-    double sum = 0;
-    for (const Tri& t : tris) sum += t.a3 * (t.f2 / s2 + t.f2 * s2 / (t.det * t.det));
-    energy[p] = sum / a3Total;
-  }
+  for (uint32_t p = 0; p < maps.patches.size(); ++p)
+    energy[p] = param::patchEnergy(layout.layoutMesh.mesh(), maps, p);
   return energy;
 }
 
@@ -234,7 +201,11 @@ Round solveRound(const LayoutResult& layout, const std::vector<sizing::X2Cut>& x
     R.sizes = sizing::solveIntegerSizes(R.problem, options.sizes);
     param::RectangleMapOptions po = options.param;
     po.texelsPerUnit = R.texelsPerUnit / std::ldexp(1.0, int(options.targets.mipLevel));
-    R.maps = param::mapPatches(layout, R.sizes, po);
+    // A probe (sizes and §5 energies); the chosen round gets the full map (computeAtlas).
+    po.probe = true;
+    po.probeEnergy = options.seams.threshold > 0 ? options.seams.threshold : HUGE_VAL;
+    R.maps = param::mapPatches(layout, R.sizes, po, &R.problem);
+    R.probeSeconds += R.maps.seconds;
     if (!(options.seams.threshold > 0)) break;
     const std::vector<double> energy = patchEnergies(layout, R.maps);
     R.seamPatches = 0;
@@ -386,7 +357,7 @@ AtlasResult computeAtlas(const LayoutResult& input, const AtlasOptions& options)
   }
 
   Round chosen;
-  double packSeconds = 0;
+  double packSeconds = 0, probeSeconds = 0;
   auto timedPack = [&](auto&& pack) {
     const auto tp = Clock::now();
     pack::PackResult result = pack();
@@ -395,6 +366,7 @@ AtlasResult computeAtlas(const LayoutResult& input, const AtlasOptions& options)
   };
   if (report.mode == AtlasFillMode::Scale) {
     chosen = solveRound(layout, A.x2Cuts, options, options.targets.texelsPerUnit, 0);
+    probeSeconds = chosen.probeSeconds;
     report.rounds = 1;
     A.packing = timedPack([&] { return pack::packAuto(chosen.rects, packOptions); });
   } else {
@@ -424,6 +396,7 @@ AtlasResult computeAtlas(const LayoutResult& input, const AtlasOptions& options)
     const double binTexels0 = double(report.targetWidth) * report.targetHeight;
     for (uint32_t round = 0; round < rounds; ++round) {
       Round R = solveRound(layout, A.x2Cuts, options, scale, F.fillTarget * binTexels0);
+      probeSeconds += R.probeSeconds;
       ++report.rounds;
       scale = R.texelsPerUnit;
       pack::PackResult packing = timedPack([&] { return pack::packInto(R.rects, W, H, packOptions); });
@@ -482,6 +455,24 @@ AtlasResult computeAtlas(const LayoutResult& input, const AtlasOptions& options)
     throw SolverError("packing: " + std::to_string(chosen.rects.size()) +
                       " patch rectangles do not fit in " + std::to_string(options.packing.maxSize) +
                       " x " + std::to_string(options.packing.maxSize) + " texels at MIP level 0");
+  {
+    // The rounds probed the maps (RectangleMapOptions::probe); the chosen sizes are mapped once,
+    // in full, into the same rectangles.
+    param::RectangleMapOptions po = options.param;
+    po.texelsPerUnit = chosen.texelsPerUnit / std::ldexp(1.0, int(l));
+    chosen.maps = param::mapPatches(layout, chosen.sizes, po, &chosen.problem);
+    for (size_t p = 0; p < chosen.rects.size(); ++p)
+      RA_CHECK(chosen.rects[p].w == uint32_t(chosen.maps.patches[p].m) + 1 &&
+               chosen.rects[p].h == uint32_t(chosen.maps.patches[p].n) + 1);
+    chosen.maps.probeSeconds = probeSeconds;
+    if (options.seams.threshold > 0) {
+      chosen.seamPatches = 0, chosen.maxPatchEnergy = 0;
+      for (double e : patchEnergies(layout, chosen.maps)) {
+        chosen.seamPatches += e > options.seams.threshold;
+        if (std::isfinite(e)) chosen.maxPatchEnergy = std::max(chosen.maxPatchEnergy, e);
+      }
+    }
+  }
   A.problem = std::move(chosen.problem);
   A.targetReport = chosen.targetReport;
   A.sizes = std::move(chosen.sizes);
@@ -616,6 +607,8 @@ nlohmann::json atlasReportJson(const AtlasResult& A) {
                 {"distortion_iterations", A.maps.distortionIterations},
                 {"slide_fallback_arcs", A.maps.slideFallbackArcs},
                 {"first_pass_flipped", A.maps.firstPassFlipped},
+                {"probe_seconds", A.maps.probeSeconds},
+                {"slide_reverted_patches", A.maps.slideRevertedPatches},
                 {"untraced_patches", A.targetReport.untracedPatches}};
   j["solver"] = {{"status", sizing::toString(A.sizes.status)},
                  {"relaxed_arcs", A.sizes.relaxedArcs()},

@@ -4,8 +4,12 @@
 #include <Eigen/Sparse>
 #include <Eigen/SparseLU>
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
+#include <exception>
+#include <thread>
+#include <utility>
 
 #include "rectatlas/core/check.h"
 #include "rectatlas/core/param/symmetric_dirichlet.h"
@@ -189,21 +193,49 @@ bool selfOverlapping(const std::vector<Vec2d>& ring) {
   return false;
 }
 
-// One pass over all patches. synced: per arc slot, the fraction of its half-arc's interval where
-// the vertex sits (NaN: by 3D length); slide: side vertices slide on their side in the distortion
-// minimization, and their final fractions are added to fractionSum / fractionCount.
-RectangleMaps mapPass(const LayoutResult& layout, const sizing::SizingResult& sizes,
-                      const RectangleMapOptions& options, const std::vector<double>* synced,
-                      bool slide, std::vector<double>* fractionSum,
-                      std::vector<uint32_t>* fractionCount) {
+// Counters of one patch; the maps' totals are their sums in patch order.
+struct Counts {
+  uint32_t boundingSquare = 0, nonEmbeddable = 0, collapsedTriangles = 0, flipped = 0;
+  uint32_t diagonalsSwapped = 0, foldDiagonalsSwapped = 0, liftedSideVertices = 0;
+  uint32_t diagonalsByMips = 0, freeBoundaryPatches = 0, freeBoundaryReverted = 0;
+  uint32_t distortionSkipped = 0, distortionUnconverged = 0;
+  uint64_t distortionIterations = 0;
+  uint32_t slideRevertedPatches = 0;
+};
+
+void addCounts(RectangleMaps& R, const Counts& c) {
+  R.boundingSquare += c.boundingSquare;
+  R.nonEmbeddable += c.nonEmbeddable;
+  R.collapsedTriangles += c.collapsedTriangles;
+  R.flipped += c.flipped;
+  R.diagonalsSwapped += c.diagonalsSwapped;
+  R.foldDiagonalsSwapped += c.foldDiagonalsSwapped;
+  R.liftedSideVertices += c.liftedSideVertices;
+  R.diagonalsByMips += c.diagonalsByMips;
+  R.freeBoundaryPatches += c.freeBoundaryPatches;
+  R.freeBoundaryReverted += c.freeBoundaryReverted;
+  R.distortionSkipped += c.distortionSkipped;
+  R.distortionUnconverged += c.distortionUnconverged;
+  R.distortionIterations += c.distortionIterations;
+  R.slideRevertedPatches += c.slideRevertedPatches;
+}
+
+// The local vertices and the starting triangulation (shorter 3D diagonal) of every patch: the
+// same in every pass, built once, sequentially (the vertex numbering is in patch order).
+struct Topology {
+  RectangleMaps base;             // ranges, vertexOf, triangles, faceDiagonal, faceCornerVertex
+  std::vector<uint32_t> localOf;  // per face halfedge: the local vertex of its tail
+  std::vector<uint8_t> disk;      // per patch: a disk once cut along its graph edges
+};
+
+Topology buildTopology(const LayoutResult& layout) {
   const HalfedgeMesh& mesh = layout.layoutMesh.mesh();
   const layout::PatchLayout& L = layout.patches;
-  RA_CHECK_EQ(sizes.length.size(), L.sideArcs.size());
-  RectangleMaps R;
+  Topology T;
+  RectangleMaps& R = T.base;
   R.faceDiagonal.assign(mesh.faceCount(), 0);
   R.faceCornerVertex.assign(mesh.faceCount(), {kInvalidIndex, kInvalidIndex, kInvalidIndex,
                                                kInvalidIndex});
-
   // Face corners (halfedges of faces, by their tail) joined around their vertex across edges
   // that are not in the layout graph: the classes are the local vertices.
   UnionFind corners(mesh.halfedgeCount());
@@ -215,19 +247,14 @@ RectangleMaps mapPass(const LayoutResult& layout, const sizing::SizingResult& si
     corners.unite(h, HalfedgeMesh::twin(p).idx);
   }
   std::vector<uint32_t> rootLocal(mesh.halfedgeCount(), kInvalidIndex);
-
-  const double scale = options.texelsPerUnit > 0 ? options.texelsPerUnit : 1;
-  const std::vector<uint32_t> slotBase = arcSlots(L);
-  std::vector<Vec3d> pos;
-  std::vector<uint8_t> fixed, keep;
+  T.localOf.assign(mesh.halfedgeCount(), kInvalidIndex);
+  T.disk.assign(L.patches.size(), 0);
   R.patches.resize(L.patches.size());
   for (uint32_t pi = 0; pi < L.patches.size(); ++pi) {
     const layout::Patch& patch = L.patches[pi];
     PatchMap& P = R.patches[pi];
-    P.firstVertex = static_cast<uint32_t>(R.uv.size());
+    P.firstVertex = static_cast<uint32_t>(R.vertexOf.size());
     P.firstTriangle = static_cast<uint32_t>(R.triangles.size());
-
-    // Local vertices and the triangulation (shorter 3D diagonal).
     uint32_t halfedges = 0, innerHalfedges = 0;
     for (uint32_t k = patch.firstFace; k < patch.firstFace + patch.faceCount; ++k) {
       const FaceId f(L.faces[k]);
@@ -238,11 +265,10 @@ RectangleMaps mapPass(const LayoutResult& layout, const sizing::SizingResult& si
       mesh.forEachHalfedge(f, [&](HalfedgeId h) {
         const uint32_t root = corners.find(h.idx);
         if (rootLocal[root] == kInvalidIndex) {
-          rootLocal[root] = static_cast<uint32_t>(R.uv.size());
-          R.uv.push_back({});
+          rootLocal[root] = static_cast<uint32_t>(R.vertexOf.size());
           R.vertexOf.push_back(mesh.tail(h).idx);
         }
-        local[c] = rootLocal[root];
+        local[c] = T.localOf[h.idx] = rootLocal[root];
         p[c] = mesh.position(mesh.tail(h));
         ++c;
         ++halfedges;
@@ -257,321 +283,29 @@ RectangleMaps mapPass(const LayoutResult& layout, const sizing::SizingResult& si
       R.triangleFace.push_back(f.idx);
       R.triangleFace.push_back(f.idx);
     }
-    P.vertexCount = static_cast<uint32_t>(R.uv.size()) - P.firstVertex;
+    P.vertexCount = static_cast<uint32_t>(R.vertexOf.size()) - P.firstVertex;
     P.triangleCount = static_cast<uint32_t>(R.triangles.size()) - P.firstTriangle;
-    pos.resize(P.vertexCount);
-    for (uint32_t i = 0; i < P.vertexCount; ++i)
-      pos[i] = mesh.position(VertexId(R.vertexOf[P.firstVertex + i]));
-    fixed.assign(P.vertexCount, 0);
-    keep.assign(P.vertexCount, 0);
-
     // Euler characteristic of the patch cut along its graph edges: 1 for a disk.
     const int64_t edges = innerHalfedges / 2 + (halfedges - innerHalfedges);
     const int64_t chi = int64_t(P.vertexCount) - edges + int64_t(patch.faceCount);
-    const bool disk = chi == 1 && patch.loopCount == 1;
-    auto localOfTail = [&](uint32_t h) { return rootLocal[corners.find(h)] - P.firstVertex; };
-
-    if (disk && patch.rectangular()) {
-      P.kind = PatchMapKind::Rectangle;
-      int32_t sideLength[4] = {0, 0, 0, 0};
-      for (int s = 0; s < 4; ++s) {
-        const layout::PatchSide& side = L.sides[patch.firstSide + s];
-        for (uint32_t i = side.firstArc; i < side.firstArc + side.arcCount; ++i)
-          sideLength[s] += sizes.length[i];
-      }
-      RA_CHECK_EQ(sideLength[0], sideLength[2]);  // rectangle constraints (§4.2) hold exactly
-      RA_CHECK_EQ(sideLength[1], sideLength[3]);
-      P.m = sideLength[0];
-      P.n = sideLength[1];
-      const Vec2d cornerUv[4] = {{0, 0}, {double(P.m), 0}, {double(P.m), double(P.n)},
-                                 {0, double(P.n)}};
-      const Vec2d dir[4] = {{1, 0}, {0, 1}, {-1, 0}, {0, -1}};
-      for (int s = 0; s < 4; ++s) {
-        const layout::PatchSide& side = L.sides[patch.firstSide + s];
-        uint32_t k = side.first;
-        double offset = 0;
-        for (uint32_t i = side.firstArc; i < side.firstArc + side.arcCount; ++i) {
-          const uint32_t count = L.arcs[L.sideArcs[i] / 2].count;
-          std::vector<double> len(count);
-          for (uint32_t j = 0; j < count; ++j) {
-            const HalfedgeId h(L.loopHalfedges[k + j]);
-            len[j] = norm(mesh.position(mesh.head(h)) - mesh.position(mesh.tail(h)));
-          }
-          const std::vector<double> start = startFractions(len);
-          const uint32_t arc = L.sideArcs[i] / 2;
-          const bool against = L.sideArcs[i] & 1;
-          for (uint32_t j = 0; j < count; ++j, ++k) {
-            const HalfedgeId h(L.loopHalfedges[k]);
-            double f = start[j];
-            if (synced && j > 0) {
-              const double g = (*synced)[slotBase[arc] + (against ? count - j : j)];
-              if (!std::isnan(g)) f = against ? 1 - g : g;
-            }
-            const double q = offset + sizes.length[i] * f;
-            const uint32_t v = localOfTail(h.idx);
-            R.uv[P.firstVertex + v] = {cornerUv[s].x + dir[s].x * q, cornerUv[s].y + dir[s].y * q};
-            fixed[v] = 1;
-            keep[v] = j == 0 ? 3 : (s % 2 == 0 ? 2 : 1);
-          }
-          offset += sizes.length[i];
-        }
-        RA_CHECK_EQ(k, side.first + side.count);
-      }
-    } else {
-      // Bounding square of the perimeter (3D length times the texel scale).
-      double perimeter = 0;
-      for (uint32_t l = patch.firstLoop; l < patch.firstLoop + patch.loopCount; ++l)
-        for (uint32_t k = L.loops[l].first; k < L.loops[l].first + L.loops[l].count; ++k) {
-          const HalfedgeId h(L.loopHalfedges[k]);
-          perimeter += norm(mesh.position(mesh.head(h)) - mesh.position(mesh.tail(h)));
-        }
-      const int32_t side = std::max<int32_t>(1, int32_t(std::lround(perimeter * scale / 4)));
-      P.m = P.n = side;
-      if (disk) {
-        P.kind = PatchMapKind::BoundingSquare;
-        ++R.boundingSquare;
-        const layout::PatchLoop& loop = L.loops[patch.firstLoop];
-        std::vector<double> len(loop.count);
-        for (uint32_t j = 0; j < loop.count; ++j) {
-          const HalfedgeId h(L.loopHalfedges[loop.first + j]);
-          len[j] = norm(mesh.position(mesh.head(h)) - mesh.position(mesh.tail(h)));
-        }
-        const std::vector<double> start = startFractions(len);
-        for (uint32_t j = 0; j < loop.count; ++j) {
-          const HalfedgeId h(L.loopHalfedges[loop.first + j]);
-          const uint32_t v = localOfTail(h.idx);
-          R.uv[P.firstVertex + v] = onInscribedCircle(start[j], side);
-          fixed[v] = 1;
-        }
-      } else {
-        P.kind = PatchMapKind::NonEmbeddable;
-        ++R.nonEmbeddable;
-        for (uint32_t i = 0; i < P.vertexCount; ++i) {
-          R.uv[P.firstVertex + i] = {0.5 * side, 0.5 * side};
-          fixed[i] = 1;
-        }
-      }
-    }
-
-    if (P.kind != PatchMapKind::NonEmbeddable) {
-      // A quad with two edges on one side: its shorter diagonal may make a triangle of three
-      // collinear side vertices (zero area whatever the interior does); take the other one.
-      auto collinearFixed = [&](const std::array<uint32_t, 3>& tri) {
-        for (uint32_t v : tri)
-          if (!fixed[v - P.firstVertex]) return false;
-        return std::abs(signedArea(R.uv[tri[0]], R.uv[tri[1]], R.uv[tri[2]])) <= 1e-12;
-      };
-      auto setDiagonal = [&](uint32_t k, int a) {
-        const uint32_t f = L.faces[patch.firstFace + k];
-        const auto& local = R.faceCornerVertex[f];
-        R.faceDiagonal[f] = static_cast<uint8_t>(a);
-        R.triangles[P.firstTriangle + 2 * k] = {local[a], local[a + 1], local[(a + 2) % 4]};
-        R.triangles[P.firstTriangle + 2 * k + 1] = {local[a], local[(a + 2) % 4], local[(a + 3) % 4]};
-      };
-      auto otherDiagonalCollinear = [&](uint32_t k) {
-        const auto& local = R.faceCornerVertex[L.faces[patch.firstFace + k]];
-        const int a = 1 - R.faceDiagonal[L.faces[patch.firstFace + k]];
-        return collinearFixed({local[a], local[a + 1], local[(a + 2) % 4]}) ||
-               collinearFixed({local[a], local[(a + 2) % 4], local[(a + 3) % 4]});
-      };
-      std::vector<uint32_t> allOnOneLine;  // faces (k) whose two diagonals are both collinear
-      for (uint32_t k = 0; k < patch.faceCount; ++k) {
-        const uint32_t f = L.faces[patch.firstFace + k];
-        if (!collinearFixed(R.triangles[P.firstTriangle + 2 * k]) &&
-            !collinearFixed(R.triangles[P.firstTriangle + 2 * k + 1]))
-          continue;
-        if (otherDiagonalCollinear(k)) {
-          allOnOneLine.push_back(k);
-          continue;
-        }
-        setDiagonal(k, 1 - R.faceDiagonal[f]);
-        ++R.diagonalsSwapped;
-      }
-
-      // Folds: two faces whose triangles share all three vertices (two quads glued along two
-      // edges round a vertex of valence 2, e.g. opposite duplicate triangles refined into quads,
-      // fg_a4f_tanker). The two coincident triangles cannot both be positive; the diagonals
-      // through the valence-2 vertex give it four triangle neighbours, and the pair is then
-      // embeddable (one quad a dart). Counted in foldDiagonalsSwapped.
-      {
-        std::vector<std::pair<std::array<uint32_t, 3>, uint32_t>> keyed;
-        keyed.reserve(P.triangleCount);
-        for (uint32_t t = 0; t < P.triangleCount; ++t) {
-          std::array<uint32_t, 3> key = R.triangles[P.firstTriangle + t];
-          std::sort(key.begin(), key.end());
-          keyed.push_back({key, t});
-        }
-        std::sort(keyed.begin(), keyed.end());
-        std::vector<uint32_t> swap;
-        for (size_t i = 1; i < keyed.size(); ++i)
-          if (keyed[i].first == keyed[i - 1].first && keyed[i].second / 2 != keyed[i - 1].second / 2) {
-            swap.push_back(keyed[i].second / 2);
-            swap.push_back(keyed[i - 1].second / 2);
-          }
-        std::sort(swap.begin(), swap.end());
-        swap.erase(std::unique(swap.begin(), swap.end()), swap.end());
-        for (uint32_t k : swap) {
-          if (otherDiagonalCollinear(k)) continue;
-          setDiagonal(k, 1 - R.faceDiagonal[L.faces[patch.firstFace + k]]);
-          ++R.foldDiagonalsSwapped;
-        }
-      }
-
-      // A quad with all four corners on one side (three of its edges on the side, the fourth a
-      // chord between two side vertices: the side detours round it) has zero area in any map
-      // that keeps its corners on the side: with both chord ends on the side's line the quad lies
-      // between the chord and the side. Lifting a middle vertex inwards flips it (the quad would
-      // have to bulge out of the rectangle); lifting a chord end that is neither a corner nor a
-      // T-node into the patch (a free vertex, placed by the map) gives it positive area, with
-      // the diagonal through that end. Counted in liftedSideVertices: the cut is no longer
-      // exactly in sync with its other copy at that vertex.
-      for (uint32_t k : allOnOneLine) {
-        const FaceId f(L.faces[patch.firstFace + k]);
-        std::array<uint32_t, 4> edgeOf{};
-        int c = 0;
-        mesh.forEachHalfedge(f, [&](HalfedgeId h) { edgeOf[c++] = HalfedgeMesh::edge(h).idx; });
-        const auto& local = R.faceCornerVertex[f.idx];
-        int lifted = -1;
-        for (int e = 0; e < 4 && lifted < 0; ++e) {
-          if (L.edgeInGraph[edgeOf[e]]) continue;
-          for (int end : {e, (e + 1) % 4}) {
-            const uint32_t v = local[end];
-            if (L.vertexIsNode[R.vertexOf[v]] || !fixed[v - P.firstVertex]) continue;
-            lifted = end;
-            break;
-          }
-        }
-        if (lifted < 0) continue;
-        fixed[local[lifted] - P.firstVertex] = 0;
-        setDiagonal(k, lifted % 2);
-        ++R.liftedSideVertices;
-      }
-
-      bool solved = solveInterior(R.triangles, P.firstTriangle, P.triangleCount, P.firstVertex,
-                                  P.vertexCount, pos, fixed, options.meanValueWeights, R.uv);
-      if (!solved && options.meanValueWeights)
-        solved = solveInterior(R.triangles, P.firstTriangle, P.triangleCount, P.firstVertex,
-                               P.vertexCount, pos, fixed, false, R.uv);
-      if (!solved) {  // cannot happen for a disk (the system is an M-matrix); counted if it does
-        P.kind = PatchMapKind::NonEmbeddable;
-        ++R.nonEmbeddable;
-        for (uint32_t i = 0; i < P.vertexCount; ++i)
-          if (!fixed[i]) R.uv[P.firstVertex + i] = {0.5 * P.m, 0.5 * P.n};
-      } else if (options.minimizeDistortion) {
-        // A non-rectangular disk has no side to keep: its boundary is free (one vertex kept
-        // against translation), then checked for self-overlap and its square shrunk to the map's
-        // bounding rectangle (§5: open patches packed by their bounding rectangle).
-        const bool freeBoundary = P.kind == PatchMapKind::BoundingSquare && options.freeBoundary;
-        std::vector<Vec2d> circle;
-        if (freeBoundary)
-          circle.assign(R.uv.begin() + P.firstVertex, R.uv.begin() + P.firstVertex + P.vertexCount);
-        for (uint32_t i = 0; i < P.vertexCount; ++i)
-          keep[i] = !fixed[i] ? 0 : (slide && keep[i] ? keep[i] : 3);
-        if (freeBoundary) {
-          std::fill(keep.begin(), keep.end(), uint8_t(0));
-          keep[localOfTail(L.loopHalfedges[L.loops[patch.firstLoop].first])] = 3;
-        }
-        DistortionOptions distortion = options.distortion;
-        if (freeBoundary) {  // few patches, and their size comes from the map: converge further
-          distortion.texelsPerUnit = scale;
-          distortion.relativeTolerance = std::min(distortion.relativeTolerance, 1e-7);
-          distortion.maxIterations = std::max(distortion.maxIterations, 200u);
-        }
-        const DistortionResult d =
-            minimizeSymmetricDirichlet(R.triangles, P.firstTriangle, P.triangleCount,
-                                       P.firstVertex, P.vertexCount, pos, keep, R.uv, distortion);
-        P.energyBefore = d.initialEnergy;
-        P.energyAfter = d.finalEnergy;
-        R.distortionIterations += d.iterations;
-        if (d.skipped)
-          ++R.distortionSkipped;
-        else if (!d.converged)
-          ++R.distortionUnconverged;
-        if (freeBoundary && !d.skipped) {
-          const layout::PatchLoop& loop = L.loops[patch.firstLoop];
-          std::vector<Vec2d> ring(loop.count);
-          for (uint32_t j = 0; j < loop.count; ++j)
-            ring[j] = R.uv[P.firstVertex + localOfTail(L.loopHalfedges[loop.first + j])];
-          if (selfOverlapping(ring)) {
-            std::copy(circle.begin(), circle.end(), R.uv.begin() + P.firstVertex);
-            ++R.freeBoundaryReverted;
-          } else {
-            // Turn it so that its bounding rectangle is the smallest (a side of the smallest
-            // one lies on an edge of the convex hull, so on a boundary edge's direction).
-            double bestArea = HUGE_VAL, bestC = 1, bestS = 0;
-            for (uint32_t j = 0; j < loop.count; ++j) {
-              const Vec2d &a = ring[j], &b = ring[(j + 1) % loop.count];
-              const double len = std::hypot(b.x - a.x, b.y - a.y);
-              if (!(len > 0)) continue;
-              const double c = (b.x - a.x) / len, sn = (b.y - a.y) / len;
-              double lx = HUGE_VAL, ly = HUGE_VAL, hx = -HUGE_VAL, hy = -HUGE_VAL;
-              for (const Vec2d& q : ring) {
-                const double x = c * q.x + sn * q.y, y = -sn * q.x + c * q.y;
-                lx = std::min(lx, x), ly = std::min(ly, y), hx = std::max(hx, x), hy = std::max(hy, y);
-              }
-              const double area = (hx - lx) * (hy - ly);
-              if (area < bestArea * (1 - 1e-12)) bestArea = area, bestC = c, bestS = sn;
-            }
-            for (uint32_t i = 0; i < P.vertexCount; ++i) {
-              Vec2d& q = R.uv[P.firstVertex + i];
-              q = {bestC * q.x + bestS * q.y, -bestS * q.x + bestC * q.y};
-            }
-            double x0 = HUGE_VAL, y0 = HUGE_VAL, x1 = -HUGE_VAL, y1 = -HUGE_VAL;
-            for (uint32_t i = 0; i < P.vertexCount; ++i) {
-              const Vec2d& q = R.uv[P.firstVertex + i];
-              x0 = std::min(x0, q.x), y0 = std::min(y0, q.y);
-              x1 = std::max(x1, q.x), y1 = std::max(y1, q.y);
-            }
-            // Up to 1/50 texel over an integer is the minimization's tolerance (the energy is
-            // flat in scale near an isometry): clamped into the rectangle.
-            P.m = std::max<int32_t>(1, int32_t(std::ceil(x1 - x0 - 0.02)));
-            P.n = std::max<int32_t>(1, int32_t(std::ceil(y1 - y0 - 0.02)));
-            for (uint32_t i = 0; i < P.vertexCount; ++i) {
-              Vec2d& q = R.uv[P.firstVertex + i];
-              q = {std::clamp(q.x - x0, 0.0, double(P.m)), std::clamp(q.y - y0, 0.0, double(P.n))};
-            }
-            ++R.freeBoundaryPatches;
-          }
-        }
-      }
-      if (slide && fractionSum && P.kind == PatchMapKind::Rectangle) {
-        const Vec2d cornerUv[4] = {{0, 0}, {double(P.m), 0}, {double(P.m), double(P.n)},
-                                   {0, double(P.n)}};
-        const Vec2d dir[4] = {{1, 0}, {0, 1}, {-1, 0}, {0, -1}};
-        for (int sd = 0; sd < 4; ++sd) {
-          const layout::PatchSide& side = L.sides[patch.firstSide + sd];
-          uint32_t k = side.first;
-          double offset = 0;
-          for (uint32_t i = side.firstArc; i < side.firstArc + side.arcCount; ++i) {
-            const uint32_t arc = L.sideArcs[i] / 2, count = L.arcs[arc].count;
-            const bool against = L.sideArcs[i] & 1;
-            for (uint32_t j = 0; j < count; ++j, ++k) {
-              if (j == 0) continue;
-              const uint32_t v = localOfTail(L.loopHalfedges[k]);
-              if (!fixed[v]) continue;  // a lifted chord end
-              const Vec2d q = R.uv[P.firstVertex + v];
-              const double along = (q.x - cornerUv[sd].x) * dir[sd].x + (q.y - cornerUv[sd].y) * dir[sd].y;
-              const double f = (along - offset) / sizes.length[i];
-              const uint32_t slot = slotBase[arc] + (against ? count - j : j);
-              (*fractionSum)[slot] += against ? 1 - f : f;
-              ++(*fractionCount)[slot];
-            }
-            offset += sizes.length[i];
-          }
-        }
-      }
-    }
-    for (uint32_t t = P.firstTriangle; t < P.firstTriangle + P.triangleCount; ++t) {
-      const auto& tri = R.triangles[t];
-      if (signedArea(R.uv[tri[0]], R.uv[tri[1]], R.uv[tri[2]]) <= 0) ++P.flipped;
-    }
-    if (P.kind == PatchMapKind::NonEmbeddable)
-      R.collapsedTriangles += P.flipped;
-    else
-      R.flipped += P.flipped;
+    T.disk[pi] = chi == 1 && patch.loopCount == 1;
   }
-  return R;
+  R.uv.assign(R.vertexOf.size(), Vec2d{0, 0});
+  return T;
 }
+
+// What one pass does with every patch.
+struct Pass {
+  const std::vector<double>* synced = nullptr;  // per arc slot: fraction (NaN: by 3D length)
+  const std::vector<uint8_t>* slideArc = nullptr;  // per arc: its side vertices slide
+  bool collect = false;         // record the slid fractions (pass 1)
+  bool chooseDiagonals = false;  // each quad's diagonal of lower MIPS at the end (last pass)
+  double probeEnergy = -1;      // >= 0: rectangles lowered only above this harmonic energy
+  // Non-rectangular disks are mapped the same in every pass (no side to slide or sync): copied
+  // from this one when given.
+  const RectangleMaps* reuse = nullptr;
+  const std::vector<Counts>* reuseCounts = nullptr;
+};
 
 // MIPS (s1/s2 + s2/s1) of triangle (a, b, c) from its 3D frame to its UV; +inf when either has
 // no area.
@@ -594,72 +328,570 @@ double triangleMips(const Vec3d& p0, const Vec3d& p1, const Vec3d& p2, const Vec
 // move, so no triangle flips). Small patches have most triangles on three side vertices, fixed:
 // there the diagonal is the only freedom left (vox_bunny_9k: two thirds of its triangles), and
 // the other diagonal avoids a 3D sliver.
-void chooseDiagonalsByMips(const LayoutResult& layout, RectangleMaps& R) {
+void chooseDiagonalsByMips(const LayoutResult& layout, uint32_t pi, RectangleMaps& R,
+                           Counts& counts) {
   const HalfedgeMesh& mesh = layout.layoutMesh.mesh();
   const layout::PatchLayout& L = layout.patches;
-  for (uint32_t pi = 0; pi < R.patches.size(); ++pi) {
-    const PatchMap& P = R.patches[pi];
-    if (P.kind == PatchMapKind::NonEmbeddable) continue;
-    const layout::Patch& patch = L.patches[pi];
-    for (uint32_t k = 0; k < patch.faceCount; ++k) {
-      const uint32_t f = L.faces[patch.firstFace + k];
-      const auto& local = R.faceCornerVertex[f];
-      Vec3d p[4];
-      Vec2d q[4];
-      for (int c = 0; c < 4; ++c) {
-        p[c] = mesh.position(VertexId(R.vertexOf[local[c]]));
-        q[c] = R.uv[local[c]];
+  const PatchMap& P = R.patches[pi];
+  const layout::Patch& patch = L.patches[pi];
+  for (uint32_t k = 0; k < patch.faceCount; ++k) {
+    const uint32_t f = L.faces[patch.firstFace + k];
+    const auto& local = R.faceCornerVertex[f];
+    Vec3d p[4];
+    Vec2d q[4];
+    for (int c = 0; c < 4; ++c) {
+      p[c] = mesh.position(VertexId(R.vertexOf[local[c]]));
+      q[c] = R.uv[local[c]];
+    }
+    auto cost = [&](int a) {
+      const int b = a + 1, c = (a + 2) % 4, d = (a + 3) % 4;
+      return triangleMips(p[a], p[b], p[c], q[a], q[b], q[c]) +
+             triangleMips(p[a], p[c], p[d], q[a], q[c], q[d]);
+    };
+    const int now = R.faceDiagonal[f], other = 1 - now;
+    const double area = std::max(1e-12, 1e-9 * double(P.m) * P.n);
+    const int b = other + 1, c = (other + 2) % 4, d = (other + 3) % 4;
+    if (!(signedArea(q[other], q[b], q[c]) > area && signedArea(q[other], q[c], q[d]) > area))
+      continue;
+    if (!(cost(other) < cost(now))) continue;
+    R.faceDiagonal[f] = static_cast<uint8_t>(other);
+    R.triangles[P.firstTriangle + 2 * k] = {local[other], local[b], local[c]};
+    R.triangles[P.firstTriangle + 2 * k + 1] = {local[other], local[c], local[d]};
+    ++counts.diagonalsByMips;
+  }
+}
+
+// A side vertex's place at the end of pass 1: its arc slot and its fraction of the arc.
+struct SlidFraction {
+  uint32_t slot = 0;
+  double fraction = 0;
+};
+
+// Patch p of one pass. Writes only p's entries of R (its PatchMap, its uv and triangle ranges,
+// its faces' diagonals), its counts and the fractions it slid to (slot, fraction): patches can
+// run in parallel, and the result does not depend on their order.
+void mapOnePatch(const LayoutResult& layout, const sizing::SizingResult& sizes,
+                 const RectangleMapOptions& options, const Topology& T,
+                 const std::vector<uint32_t>& slotBase, const Pass& pass, uint32_t pi,
+                 RectangleMaps& R, Counts& counts,
+                 std::vector<SlidFraction>& fractions) {
+  const HalfedgeMesh& mesh = layout.layoutMesh.mesh();
+  const layout::PatchLayout& L = layout.patches;
+  const layout::Patch& patch = L.patches[pi];
+  PatchMap& P = R.patches[pi];
+  const bool disk = T.disk[pi];
+  if (pass.reuse && !(disk && patch.rectangular())) {
+    const PatchMap& Q = pass.reuse->patches[pi];
+    P = Q;
+    std::copy(pass.reuse->uv.begin() + Q.firstVertex,
+              pass.reuse->uv.begin() + Q.firstVertex + Q.vertexCount, R.uv.begin() + P.firstVertex);
+    std::copy(pass.reuse->triangles.begin() + Q.firstTriangle,
+              pass.reuse->triangles.begin() + Q.firstTriangle + Q.triangleCount,
+              R.triangles.begin() + P.firstTriangle);
+    for (uint32_t k = patch.firstFace; k < patch.firstFace + patch.faceCount; ++k)
+      R.faceDiagonal[L.faces[k]] = pass.reuse->faceDiagonal[L.faces[k]];
+    counts = (*pass.reuseCounts)[pi];
+    counts.distortionIterations = 0;  // counted with the pass they come from
+    return;
+  }
+  const double scale = options.texelsPerUnit > 0 ? options.texelsPerUnit : 1;
+  std::vector<Vec3d> pos(P.vertexCount);
+  for (uint32_t i = 0; i < P.vertexCount; ++i)
+    pos[i] = mesh.position(VertexId(R.vertexOf[P.firstVertex + i]));
+  std::vector<uint8_t> fixed(P.vertexCount, 0), keep(P.vertexCount, 0);
+  auto localOfTail = [&](uint32_t h) { return T.localOf[h] - P.firstVertex; };
+
+  if (disk && patch.rectangular()) {
+    P.kind = PatchMapKind::Rectangle;
+    int32_t sideLength[4] = {0, 0, 0, 0};
+    for (int s = 0; s < 4; ++s) {
+      const layout::PatchSide& side = L.sides[patch.firstSide + s];
+      for (uint32_t i = side.firstArc; i < side.firstArc + side.arcCount; ++i)
+        sideLength[s] += sizes.length[i];
+    }
+    RA_CHECK_EQ(sideLength[0], sideLength[2]);  // rectangle constraints (§4.2) hold exactly
+    RA_CHECK_EQ(sideLength[1], sideLength[3]);
+    P.m = sideLength[0];
+    P.n = sideLength[1];
+    const Vec2d cornerUv[4] = {{0, 0}, {double(P.m), 0}, {double(P.m), double(P.n)},
+                               {0, double(P.n)}};
+    const Vec2d dir[4] = {{1, 0}, {0, 1}, {-1, 0}, {0, -1}};
+    for (int s = 0; s < 4; ++s) {
+      const layout::PatchSide& side = L.sides[patch.firstSide + s];
+      uint32_t k = side.first;
+      double offset = 0;
+      for (uint32_t i = side.firstArc; i < side.firstArc + side.arcCount; ++i) {
+        const uint32_t arc = L.sideArcs[i] / 2;
+        const uint32_t count = L.arcs[arc].count;
+        const bool slides = pass.slideArc && (*pass.slideArc)[arc];
+        std::vector<double> len(count);
+        for (uint32_t j = 0; j < count; ++j) {
+          const HalfedgeId h(L.loopHalfedges[k + j]);
+          len[j] = norm(mesh.position(mesh.head(h)) - mesh.position(mesh.tail(h)));
+        }
+        const std::vector<double> start = startFractions(len);
+        const bool against = L.sideArcs[i] & 1;
+        for (uint32_t j = 0; j < count; ++j, ++k) {
+          const HalfedgeId h(L.loopHalfedges[k]);
+          double f = start[j];
+          if (pass.synced && j > 0) {
+            const double g = (*pass.synced)[slotBase[arc] + (against ? count - j : j)];
+            if (!std::isnan(g)) f = against ? 1 - g : g;
+          }
+          const double q = offset + sizes.length[i] * f;
+          const uint32_t v = localOfTail(h.idx);
+          R.uv[P.firstVertex + v] = {cornerUv[s].x + dir[s].x * q, cornerUv[s].y + dir[s].y * q};
+          fixed[v] = 1;
+          keep[v] = j == 0 || !slides ? 3 : (s % 2 == 0 ? 2 : 1);
+        }
+        offset += sizes.length[i];
       }
-      auto cost = [&](int a) {
-        const int b = a + 1, c = (a + 2) % 4, d = (a + 3) % 4;
-        return triangleMips(p[a], p[b], p[c], q[a], q[b], q[c]) +
-               triangleMips(p[a], p[c], p[d], q[a], q[c], q[d]);
-      };
-      const int now = R.faceDiagonal[f], other = 1 - now;
-      const double area = std::max(1e-12, 1e-9 * double(P.m) * P.n);
-      const int b = other + 1, c = (other + 2) % 4, d = (other + 3) % 4;
-      if (!(signedArea(q[other], q[b], q[c]) > area && signedArea(q[other], q[c], q[d]) > area))
-        continue;
-      if (!(cost(other) < cost(now))) continue;
-      R.faceDiagonal[f] = static_cast<uint8_t>(other);
-      R.triangles[P.firstTriangle + 2 * k] = {local[other], local[b], local[c]};
-      R.triangles[P.firstTriangle + 2 * k + 1] = {local[other], local[c], local[d]};
-      ++R.diagonalsByMips;
+      RA_CHECK_EQ(k, side.first + side.count);
+    }
+  } else {
+    // Bounding square of the perimeter (3D length times the texel scale).
+    double perimeter = 0;
+    for (uint32_t l = patch.firstLoop; l < patch.firstLoop + patch.loopCount; ++l)
+      for (uint32_t k = L.loops[l].first; k < L.loops[l].first + L.loops[l].count; ++k) {
+        const HalfedgeId h(L.loopHalfedges[k]);
+        perimeter += norm(mesh.position(mesh.head(h)) - mesh.position(mesh.tail(h)));
+      }
+    const int32_t side = std::max<int32_t>(1, int32_t(std::lround(perimeter * scale / 4)));
+    P.m = P.n = side;
+    if (disk) {
+      P.kind = PatchMapKind::BoundingSquare;
+      ++counts.boundingSquare;
+      const layout::PatchLoop& loop = L.loops[patch.firstLoop];
+      std::vector<double> len(loop.count);
+      for (uint32_t j = 0; j < loop.count; ++j) {
+        const HalfedgeId h(L.loopHalfedges[loop.first + j]);
+        len[j] = norm(mesh.position(mesh.head(h)) - mesh.position(mesh.tail(h)));
+      }
+      const std::vector<double> start = startFractions(len);
+      for (uint32_t j = 0; j < loop.count; ++j) {
+        const HalfedgeId h(L.loopHalfedges[loop.first + j]);
+        const uint32_t v = localOfTail(h.idx);
+        R.uv[P.firstVertex + v] = onInscribedCircle(start[j], side);
+        fixed[v] = 1;
+      }
+    } else {
+      P.kind = PatchMapKind::NonEmbeddable;
+      ++counts.nonEmbeddable;
+      for (uint32_t i = 0; i < P.vertexCount; ++i) {
+        R.uv[P.firstVertex + i] = {0.5 * side, 0.5 * side};
+        fixed[i] = 1;
+      }
     }
   }
+
+  if (P.kind != PatchMapKind::NonEmbeddable) {
+    // A quad with two edges on one side: its shorter diagonal may make a triangle of three
+    // collinear side vertices (zero area whatever the interior does); take the other one.
+    auto collinearFixed = [&](const std::array<uint32_t, 3>& tri) {
+      for (uint32_t v : tri)
+        if (!fixed[v - P.firstVertex]) return false;
+      return std::abs(signedArea(R.uv[tri[0]], R.uv[tri[1]], R.uv[tri[2]])) <= 1e-12;
+    };
+    auto setDiagonal = [&](uint32_t k, int a) {
+      const uint32_t f = L.faces[patch.firstFace + k];
+      const auto& local = R.faceCornerVertex[f];
+      R.faceDiagonal[f] = static_cast<uint8_t>(a);
+      R.triangles[P.firstTriangle + 2 * k] = {local[a], local[a + 1], local[(a + 2) % 4]};
+      R.triangles[P.firstTriangle + 2 * k + 1] = {local[a], local[(a + 2) % 4], local[(a + 3) % 4]};
+    };
+    auto otherDiagonalCollinear = [&](uint32_t k) {
+      const auto& local = R.faceCornerVertex[L.faces[patch.firstFace + k]];
+      const int a = 1 - R.faceDiagonal[L.faces[patch.firstFace + k]];
+      return collinearFixed({local[a], local[a + 1], local[(a + 2) % 4]}) ||
+             collinearFixed({local[a], local[(a + 2) % 4], local[(a + 3) % 4]});
+    };
+    std::vector<uint32_t> allOnOneLine;  // faces (k) whose two diagonals are both collinear
+    for (uint32_t k = 0; k < patch.faceCount; ++k) {
+      const uint32_t f = L.faces[patch.firstFace + k];
+      if (!collinearFixed(R.triangles[P.firstTriangle + 2 * k]) &&
+          !collinearFixed(R.triangles[P.firstTriangle + 2 * k + 1]))
+        continue;
+      if (otherDiagonalCollinear(k)) {
+        allOnOneLine.push_back(k);
+        continue;
+      }
+      setDiagonal(k, 1 - R.faceDiagonal[f]);
+      ++counts.diagonalsSwapped;
+    }
+
+    // Folds: two faces whose triangles share all three vertices (two quads glued along two
+    // edges round a vertex of valence 2, e.g. opposite duplicate triangles refined into quads,
+    // fg_a4f_tanker). The two coincident triangles cannot both be positive; the diagonals
+    // through the valence-2 vertex give it four triangle neighbours, and the pair is then
+    // embeddable (one quad a dart). Counted in foldDiagonalsSwapped.
+    {
+      std::vector<std::pair<std::array<uint32_t, 3>, uint32_t>> keyed;
+      keyed.reserve(P.triangleCount);
+      for (uint32_t t = 0; t < P.triangleCount; ++t) {
+        std::array<uint32_t, 3> key = R.triangles[P.firstTriangle + t];
+        std::sort(key.begin(), key.end());
+        keyed.push_back({key, t});
+      }
+      std::sort(keyed.begin(), keyed.end());
+      std::vector<uint32_t> swap;
+      for (size_t i = 1; i < keyed.size(); ++i)
+        if (keyed[i].first == keyed[i - 1].first && keyed[i].second / 2 != keyed[i - 1].second / 2) {
+          swap.push_back(keyed[i].second / 2);
+          swap.push_back(keyed[i - 1].second / 2);
+        }
+      std::sort(swap.begin(), swap.end());
+      swap.erase(std::unique(swap.begin(), swap.end()), swap.end());
+      for (uint32_t k : swap) {
+        if (otherDiagonalCollinear(k)) continue;
+        setDiagonal(k, 1 - R.faceDiagonal[L.faces[patch.firstFace + k]]);
+        ++counts.foldDiagonalsSwapped;
+      }
+    }
+
+    // A quad with all four corners on one side (three of its edges on the side, the fourth a
+    // chord between two side vertices: the side detours round it) has zero area in any map
+    // that keeps its corners on the side: with both chord ends on the side's line the quad lies
+    // between the chord and the side. Lifting a middle vertex inwards flips it (the quad would
+    // have to bulge out of the rectangle); lifting a chord end that is neither a corner nor a
+    // T-node into the patch (a free vertex, placed by the map) gives it positive area, with
+    // the diagonal through that end. Counted in liftedSideVertices: the cut is no longer
+    // exactly in sync with its other copy at that vertex.
+    for (uint32_t k : allOnOneLine) {
+      const FaceId f(L.faces[patch.firstFace + k]);
+      std::array<uint32_t, 4> edgeOf{};
+      int c = 0;
+      mesh.forEachHalfedge(f, [&](HalfedgeId h) { edgeOf[c++] = HalfedgeMesh::edge(h).idx; });
+      const auto& local = R.faceCornerVertex[f.idx];
+      int lifted = -1;
+      for (int e = 0; e < 4 && lifted < 0; ++e) {
+        if (L.edgeInGraph[edgeOf[e]]) continue;
+        for (int end : {e, (e + 1) % 4}) {
+          const uint32_t v = local[end];
+          if (L.vertexIsNode[R.vertexOf[v]] || !fixed[v - P.firstVertex]) continue;
+          lifted = end;
+          break;
+        }
+      }
+      if (lifted < 0) continue;
+      fixed[local[lifted] - P.firstVertex] = 0;
+      setDiagonal(k, lifted % 2);
+      ++counts.liftedSideVertices;
+    }
+
+    bool solved = solveInterior(R.triangles, P.firstTriangle, P.triangleCount, P.firstVertex,
+                                P.vertexCount, pos, fixed, options.meanValueWeights, R.uv);
+    if (!solved && options.meanValueWeights)
+      solved = solveInterior(R.triangles, P.firstTriangle, P.triangleCount, P.firstVertex,
+                             P.vertexCount, pos, fixed, false, R.uv);
+    if (!solved) {  // cannot happen for a disk (the system is an M-matrix); counted if it does
+      P.kind = PatchMapKind::NonEmbeddable;
+      ++counts.nonEmbeddable;
+      for (uint32_t i = 0; i < P.vertexCount; ++i)
+        if (!fixed[i]) R.uv[P.firstVertex + i] = {0.5 * P.m, 0.5 * P.n};
+    } else if (options.minimizeDistortion &&
+               !(P.kind == PatchMapKind::Rectangle && pass.probeEnergy >= 0 &&
+                 patchEnergy(mesh, R, pi) <= pass.probeEnergy)) {
+      // A non-rectangular disk has no side to keep: its boundary is free (one vertex kept
+      // against translation), then checked for self-overlap and its square shrunk to the map's
+      // bounding rectangle (§5: open patches packed by their bounding rectangle).
+      const bool freeBoundary = P.kind == PatchMapKind::BoundingSquare && options.freeBoundary;
+      std::vector<Vec2d> circle;
+      if (freeBoundary)
+        circle.assign(R.uv.begin() + P.firstVertex, R.uv.begin() + P.firstVertex + P.vertexCount);
+      for (uint32_t i = 0; i < P.vertexCount; ++i)
+        keep[i] = !fixed[i] ? 0 : (keep[i] ? keep[i] : 3);
+      if (freeBoundary) {
+        std::fill(keep.begin(), keep.end(), uint8_t(0));
+        keep[localOfTail(L.loopHalfedges[L.loops[patch.firstLoop].first])] = 3;
+      }
+      DistortionOptions distortion = options.distortion;
+      if (freeBoundary) {  // few patches, and their size comes from the map: converge further
+        distortion.texelsPerUnit = scale;
+        distortion.relativeTolerance = std::min(distortion.relativeTolerance, 1e-7);
+        distortion.maxIterations = std::max(distortion.maxIterations, 200u);
+      }
+      const DistortionResult d =
+          minimizeSymmetricDirichlet(R.triangles, P.firstTriangle, P.triangleCount,
+                                     P.firstVertex, P.vertexCount, pos, keep, R.uv, distortion);
+      P.energyBefore = d.initialEnergy;
+      P.energyAfter = d.finalEnergy;
+      counts.distortionIterations += d.iterations;
+      if (d.skipped)
+        ++counts.distortionSkipped;
+      else if (!d.converged)
+        ++counts.distortionUnconverged;
+      if (freeBoundary && !d.skipped) {
+        const layout::PatchLoop& loop = L.loops[patch.firstLoop];
+        std::vector<Vec2d> ring(loop.count);
+        for (uint32_t j = 0; j < loop.count; ++j)
+          ring[j] = R.uv[P.firstVertex + localOfTail(L.loopHalfedges[loop.first + j])];
+        if (selfOverlapping(ring)) {
+          std::copy(circle.begin(), circle.end(), R.uv.begin() + P.firstVertex);
+          ++counts.freeBoundaryReverted;
+        } else {
+          // Turn it so that its bounding rectangle is the smallest (a side of the smallest
+          // one lies on an edge of the convex hull, so on a boundary edge's direction).
+          double bestArea = HUGE_VAL, bestC = 1, bestS = 0;
+          for (uint32_t j = 0; j < loop.count; ++j) {
+            const Vec2d &a = ring[j], &b = ring[(j + 1) % loop.count];
+            const double len = std::hypot(b.x - a.x, b.y - a.y);
+            if (!(len > 0)) continue;
+            const double c = (b.x - a.x) / len, sn = (b.y - a.y) / len;
+            double lx = HUGE_VAL, ly = HUGE_VAL, hx = -HUGE_VAL, hy = -HUGE_VAL;
+            for (const Vec2d& q : ring) {
+              const double x = c * q.x + sn * q.y, y = -sn * q.x + c * q.y;
+              lx = std::min(lx, x), ly = std::min(ly, y), hx = std::max(hx, x), hy = std::max(hy, y);
+            }
+            const double area = (hx - lx) * (hy - ly);
+            if (area < bestArea * (1 - 1e-12)) bestArea = area, bestC = c, bestS = sn;
+          }
+          for (uint32_t i = 0; i < P.vertexCount; ++i) {
+            Vec2d& q = R.uv[P.firstVertex + i];
+            q = {bestC * q.x + bestS * q.y, -bestS * q.x + bestC * q.y};
+          }
+          double x0 = HUGE_VAL, y0 = HUGE_VAL, x1 = -HUGE_VAL, y1 = -HUGE_VAL;
+          for (uint32_t i = 0; i < P.vertexCount; ++i) {
+            const Vec2d& q = R.uv[P.firstVertex + i];
+            x0 = std::min(x0, q.x), y0 = std::min(y0, q.y);
+            x1 = std::max(x1, q.x), y1 = std::max(y1, q.y);
+          }
+          // Up to 1/50 texel over an integer is the minimization's tolerance (the energy is
+          // flat in scale near an isometry): clamped into the rectangle.
+          P.m = std::max<int32_t>(1, int32_t(std::ceil(x1 - x0 - 0.02)));
+          P.n = std::max<int32_t>(1, int32_t(std::ceil(y1 - y0 - 0.02)));
+          for (uint32_t i = 0; i < P.vertexCount; ++i) {
+            Vec2d& q = R.uv[P.firstVertex + i];
+            q = {std::clamp(q.x - x0, 0.0, double(P.m)), std::clamp(q.y - y0, 0.0, double(P.n))};
+          }
+          ++counts.freeBoundaryPatches;
+        }
+      }
+    }
+    if (pass.collect && P.kind == PatchMapKind::Rectangle) {
+      const Vec2d cornerUv[4] = {{0, 0}, {double(P.m), 0}, {double(P.m), double(P.n)},
+                                 {0, double(P.n)}};
+      const Vec2d dir[4] = {{1, 0}, {0, 1}, {-1, 0}, {0, -1}};
+      for (int sd = 0; sd < 4; ++sd) {
+        const layout::PatchSide& side = L.sides[patch.firstSide + sd];
+        uint32_t k = side.first;
+        double offset = 0;
+        for (uint32_t i = side.firstArc; i < side.firstArc + side.arcCount; ++i) {
+          const uint32_t arc = L.sideArcs[i] / 2, count = L.arcs[arc].count;
+          const bool against = L.sideArcs[i] & 1;
+          for (uint32_t j = 0; j < count; ++j, ++k) {
+            if (j == 0) continue;
+            const uint32_t v = localOfTail(L.loopHalfedges[k]);
+            if (!fixed[v]) continue;  // a lifted chord end
+            const Vec2d q = R.uv[P.firstVertex + v];
+            const double along = (q.x - cornerUv[sd].x) * dir[sd].x + (q.y - cornerUv[sd].y) * dir[sd].y;
+            const double f = (along - offset) / sizes.length[i];
+            const uint32_t slot = slotBase[arc] + (against ? count - j : j);
+            fractions.push_back({slot, against ? 1 - f : f});
+          }
+          offset += sizes.length[i];
+        }
+      }
+    }
+  }
+  for (uint32_t t = P.firstTriangle; t < P.firstTriangle + P.triangleCount; ++t) {
+    const auto& tri = R.triangles[t];
+    if (signedArea(R.uv[tri[0]], R.uv[tri[1]], R.uv[tri[2]]) <= 0) ++P.flipped;
+  }
+  if (P.kind == PatchMapKind::NonEmbeddable)
+    counts.collapsedTriangles += P.flipped;
+  else
+    counts.flipped += P.flipped;
+
+  if (pass.chooseDiagonals && P.kind != PatchMapKind::NonEmbeddable)
+    chooseDiagonalsByMips(layout, pi, R, counts);
+}
+
+// Runs f(p) for every patch, the largest first, on `threads` threads (each patch writes only its
+// own outputs, so the result is the same at any thread count); rethrows the first exception.
+template <class F>
+void forEachPatch(const RectangleMaps& R, uint32_t threads, F&& f) {
+  const uint32_t count = static_cast<uint32_t>(R.patches.size());
+  std::vector<uint32_t> order(count);
+  for (uint32_t p = 0; p < count; ++p) order[p] = p;
+  std::stable_sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) {
+    return R.patches[a].triangleCount > R.patches[b].triangleCount;
+  });
+  if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
+  threads = std::min(threads, count);
+  if (threads <= 1) {
+    for (uint32_t p : order) f(p);
+    return;
+  }
+  std::atomic<uint32_t> next{0};
+  std::vector<std::exception_ptr> errors(threads);
+  std::vector<std::thread> pool;
+  pool.reserve(threads);
+  for (uint32_t t = 0; t < threads; ++t)
+    pool.emplace_back([&, t] {
+      try {
+        for (uint32_t k = next++; k < count; k = next++) f(order[k]);
+      } catch (...) {
+        errors[t] = std::current_exception();
+        next = count;
+      }
+    });
+  for (std::thread& th : pool) th.join();
+  for (const std::exception_ptr& e : errors)
+    if (e) std::rethrow_exception(e);
+}
+
+// One pass over all patches (see Pass); per-patch counts in `counts`, the slid fractions summed
+// per arc slot in patch order when pass.collect.
+RectangleMaps mapPass(const LayoutResult& layout, const sizing::SizingResult& sizes,
+                      const RectangleMapOptions& options, const Topology& T,
+                      const std::vector<uint32_t>& slotBase, const Pass& pass,
+                      std::vector<Counts>& counts, std::vector<double>* fractionSum,
+                      std::vector<uint32_t>* fractionCount) {
+  RA_CHECK_EQ(sizes.length.size(), layout.patches.sideArcs.size());
+  RectangleMaps R = T.base;
+  const size_t n = R.patches.size();
+  counts.assign(n, Counts{});
+  std::vector<std::vector<SlidFraction>> fractions(n);
+  forEachPatch(R, options.threads, [&](uint32_t p) {
+    mapOnePatch(layout, sizes, options, T, slotBase, pass, p, R, counts[p], fractions[p]);
+    if (!pass.slideArc || R.patches[p].kind != PatchMapKind::Rectangle) return;
+    // A side vertex slid out of its rectangle (its side's neighbours do not always share a
+    // triangle with it, e.g. round a lifted chord end) or a flip: the patch again, sides fixed.
+    const PatchMap& P = R.patches[p];
+    const double eps = 1e-9 * std::max(P.m, P.n);
+    bool inside = P.flipped == 0;
+    for (uint32_t i = P.firstVertex; inside && i < P.firstVertex + P.vertexCount; ++i)
+      inside = R.uv[i].x >= -eps && R.uv[i].x <= P.m + eps && R.uv[i].y >= -eps &&
+               R.uv[i].y <= P.n + eps;
+    if (inside) return;
+    Pass fixedSides = pass;
+    fixedSides.slideArc = nullptr;
+    const uint64_t iterations = counts[p].distortionIterations;
+    counts[p] = Counts{};
+    fractions[p].clear();
+    R.patches[p] = T.base.patches[p];
+    std::copy(T.base.triangles.begin() + P.firstTriangle,
+              T.base.triangles.begin() + P.firstTriangle + P.triangleCount,
+              R.triangles.begin() + P.firstTriangle);
+    const layout::Patch& patch = layout.patches.patches[p];
+    for (uint32_t k = patch.firstFace; k < patch.firstFace + patch.faceCount; ++k)
+      R.faceDiagonal[layout.patches.faces[k]] = T.base.faceDiagonal[layout.patches.faces[k]];
+    mapOnePatch(layout, sizes, options, T, slotBase, fixedSides, p, R, counts[p], fractions[p]);
+    counts[p].distortionIterations += iterations;
+    ++counts[p].slideRevertedPatches;
+  });
+  for (const Counts& c : counts) addCounts(R, c);
+  if (pass.collect && fractionSum && fractionCount)
+    for (const auto& list : fractions)
+      for (const SlidFraction& s : list) {
+        (*fractionSum)[s.slot] += s.fraction;
+        ++(*fractionCount)[s.slot];
+      }
+  return R;
 }
 
 }  // namespace
 
+double patchEnergy(const HalfedgeMesh& mesh, const RectangleMaps& maps, uint32_t p) {
+  const PatchMap& P = maps.patches[p];
+  if (P.kind != PatchMapKind::Rectangle) return 0;
+  struct Tri { double a3, f2, det; };
+  std::vector<Tri> tris;
+  tris.reserve(P.triangleCount);
+  double a3Total = 0, auvTotal = 0;
+  for (uint32_t t = P.firstTriangle; t < P.firstTriangle + P.triangleCount; ++t) {
+    const auto& tri = maps.triangles[t];
+    const Vec3d p0 = mesh.position(VertexId(maps.vertexOf[tri[0]]));
+    const Vec3d e1 = mesh.position(VertexId(maps.vertexOf[tri[1]])) - p0;
+    const Vec3d e2 = mesh.position(VertexId(maps.vertexOf[tri[2]])) - p0;
+    const Vec2d u1{maps.uv[tri[1]].x - maps.uv[tri[0]].x, maps.uv[tri[1]].y - maps.uv[tri[0]].y};
+    const Vec2d u2{maps.uv[tri[2]].x - maps.uv[tri[0]].x, maps.uv[tri[2]].y - maps.uv[tri[0]].y};
+    const double nn = norm(cross(e1, e2)), l1 = norm(e1);
+    if (!(nn > 0 && l1 > 0)) continue;  // zero 3D area: no distortion to measure
+    const double qx = dot(e2, e1) / l1, qy = nn / l1;
+    const double j00 = u1.x / l1, j10 = u1.y / l1;
+    const double j01 = (-u1.x * qx / l1 + u2.x) / qy, j11 = (-u1.y * qx / l1 + u2.y) / qy;
+    const double det = j00 * j11 - j01 * j10;
+    if (!(det > 0)) return HUGE_VAL;
+    tris.push_back({0.5 * nn, j00 * j00 + j01 * j01 + j10 * j10 + j11 * j11, det});
+    a3Total += 0.5 * nn;
+    auvTotal += 0.5 * std::abs(u1.x * u2.y - u1.y * u2.x);
+  }
+  if (!(a3Total > 0 && auvTotal > 0)) return 0;
+  const double s2 = auvTotal / a3Total;  // mean density squared
+  double sum = 0;
+  for (const Tri& t : tris) sum += t.a3 * (t.f2 / s2 + t.f2 * s2 / (t.det * t.det));
+  return sum / a3Total;
+}
+
 RectangleMaps mapPatches(const LayoutResult& layout, const sizing::SizingResult& sizes,
-                         const RectangleMapOptions& options) {
+                         const RectangleMapOptions& options, const sizing::SizingProblem* problem) {
   const auto t0 = std::chrono::steady_clock::now();
+  const layout::PatchLayout& L = layout.patches;
+  const Topology T = buildTopology(layout);
+  const std::vector<uint32_t> slotBase = arcSlots(L);
+  std::vector<Counts> counts;
   RectangleMaps R;
-  if (!options.minimizeDistortion || !options.slideSides) {
-    R = mapPass(layout, sizes, options, nullptr, false, nullptr, nullptr);
+  const bool slide = options.minimizeDistortion && options.slideSides;
+  // Per arc: its side vertices slide in the last pass, because nothing keeps its copies in sync:
+  // an arc with at most one copy on a rectangle (the mesh boundary, or a free-boundary
+  // neighbour), or, with the problem, one without a kept arc constraint (a visible cut).
+  std::vector<uint8_t> copies(L.arcs.size(), 0);
+  for (uint32_t p = 0; p < L.patches.size(); ++p) {
+    const layout::Patch& patch = L.patches[p];
+    if (!T.disk[p] || !patch.rectangular()) continue;
+    for (uint32_t s = patch.firstSide; s < patch.firstSide + patch.sideCount; ++s)
+      for (uint32_t i = L.sides[s].firstArc; i < L.sides[s].firstArc + L.sides[s].arcCount; ++i)
+        copies[L.sideArcs[i] / 2] = uint8_t(std::min(2, copies[L.sideArcs[i] / 2] + 1));
+  }
+  std::vector<uint8_t> unsynced(L.arcs.size(), 0);
+  for (size_t a = 0; a < L.arcs.size(); ++a) unsynced[a] = copies[a] < 2;
+  if (problem) {
+    RA_CHECK_EQ(problem->arcConstraints.size(), sizes.drop.size());
+    std::vector<uint8_t> kept(L.arcs.size(), 0);
+    for (size_t c = 0; c < problem->arcConstraints.size(); ++c)
+      if (sizes.drop[c] == sizing::ArcDrop::Kept && problem->arcConstraints[c].arc < kept.size())
+        kept[problem->arcConstraints[c].arc] = 1;
+    for (size_t a = 0; a < L.arcs.size(); ++a) unsynced[a] = unsynced[a] || !kept[a];
+  }
+  Pass last;
+  if (!slide) {
+    R = mapPass(layout, sizes, options, T, slotBase, last, counts, nullptr, nullptr);
+  } else if (options.probe) {
+    Pass probe;
+    std::vector<uint8_t> all(L.arcs.size(), 1);
+    probe.slideArc = &all;
+    probe.probeEnergy = std::max(0.0, options.probeEnergy);
+    R = mapPass(layout, sizes, options, T, slotBase, probe, counts, nullptr, nullptr);
   } else {
     // Pass 1: side vertices slide on their sides, each patch on its own. The copies of an arc
     // then take the mean of their fractions (the paper's "same barycentric position", §5), and
-    // pass 2 maps every patch again with its sides fixed there.
-    const layout::PatchLayout& L = layout.patches;
-    const std::vector<uint32_t> slotBase = arcSlots(L);
+    // pass 2 maps every rectangle again with those sides fixed there (the arcs in `unsynced`
+    // slide again); non-rectangular disks keep their pass-1 map.
     std::vector<double> sum(slotBase.back(), 0.0);
     std::vector<uint32_t> count(slotBase.back(), 0);
-    const RectangleMaps first = mapPass(layout, sizes, options, nullptr, true, &sum, &count);
+    std::vector<uint8_t> all(L.arcs.size(), 1);
+    Pass first;
+    first.slideArc = &all;
+    first.collect = true;
+    std::vector<Counts> firstCounts;
+    const RectangleMaps firstMaps =
+        mapPass(layout, sizes, options, T, slotBase, first, firstCounts, &sum, &count);
     std::vector<double> synced(slotBase.back(), std::nan(""));
     uint32_t fallbackArcs = 0;
     for (size_t a = 0; a < L.arcs.size(); ++a) {
+      if (unsynced[a]) continue;
       const uint32_t n = L.arcs[a].count;
       bool anyCopy = false;
       for (uint32_t j = 1; j < n; ++j) anyCopy = anyCopy || count[slotBase[a] + j] > 0;
       if (!anyCopy) continue;  // no side of a rectangle slid on it
       bool usable = true;
-      double last = 0;
+      double lastF = 0;
       for (uint32_t j = 1; j < n && usable; ++j) {
         const uint32_t slot = slotBase[a] + j;
         const double f = count[slot] ? sum[slot] / count[slot] : -1;
-        usable = count[slot] > 0 && f > last && f < 1;
-        last = f;
+        usable = count[slot] > 0 && f > lastF && f < 1;
+        lastF = f;
       }
       if (!usable) {
         ++fallbackArcs;  // keep the 3D-length spacing on this arc
@@ -668,11 +900,16 @@ RectangleMaps mapPatches(const LayoutResult& layout, const sizing::SizingResult&
       for (uint32_t j = 1; j < n; ++j)
         synced[slotBase[a] + j] = sum[slotBase[a] + j] / count[slotBase[a] + j];
     }
-    R = mapPass(layout, sizes, options, &synced, false, nullptr, nullptr);
+    last.chooseDiagonals = options.diagonalsByMips;
+    last.synced = &synced;
+    last.slideArc = &unsynced;
+    last.reuse = &firstMaps;
+    last.reuseCounts = &firstCounts;
+    R = mapPass(layout, sizes, options, T, slotBase, last, counts, nullptr, nullptr);
     R.slideFallbackArcs = fallbackArcs;
-    chooseDiagonalsByMips(layout, R);
-    R.firstPassFlipped = first.flipped;
-    R.distortionIterations += first.distortionIterations;
+    R.firstPassFlipped = firstMaps.flipped;
+    R.slideRevertedPatches += firstMaps.slideRevertedPatches;
+    R.distortionIterations += firstMaps.distortionIterations;
   }
   R.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return R;

@@ -4,6 +4,7 @@
 // quads round a valence-2 vertex, fg_a4f_tanker), and sliding sides kept in sync across cuts.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <memory>
@@ -293,6 +294,210 @@ TEST(RectangleMap, SlidingSidesKeepEveryArcsCopiesInSync) {
   }
   EXPECT_GT(pairs, 0u);
   EXPECT_GT(moved, 0u);  // the sides did slide (not just the 3D-length spacing)
+}
+
+
+// A 6 x 6 subdivided cube blown halfway to its sphere, then stretched and sheared so that no
+// symmetry puts an arc's two copies at the same fractions by itself: six patches, twelve arcs of
+// two copies each.
+struct MeshAndLayout {
+  HalfedgeMesh mesh;
+  LayoutResult layout;
+};
+std::unique_ptr<MeshAndLayout> skewedBlownCube() {
+  PolygonSoup soup = test::subdividedCube(6);
+  for (Vec3d& p : soup.positions) {
+    const Vec3d d = p - Vec3d{3, 3, 3};
+    p = Vec3d{3, 3, 3} + d * (0.5 + 0.5 * 3 * std::sqrt(3.0) / norm(d));
+    p = Vec3d{1.6 * p.x + 0.3 * p.y, p.y, 0.8 * p.z + 0.2 * p.x};
+  }
+  auto b = std::make_unique<MeshAndLayout>();
+  b->mesh = HalfedgeMesh::build(soup);
+  b->layout = computeLayout(b->mesh);
+  EXPECT_EQ(b->layout.validate(), "");
+  return b;
+}
+
+// (arc, vertex index along the arc) -> the fractions of its half-arcs' intervals where its copies'
+// vertices sit (arc direction), over the rectangular patches.
+std::map<std::pair<uint32_t, uint32_t>, std::vector<double>> copyFractions(
+    const LayoutResult& layout, const sizing::SizingResult& sizes, const param::RectangleMaps& M) {
+  const layout::PatchLayout& L = layout.patches;
+  const HalfedgeMesh& m = layout.layoutMesh.mesh();
+  std::map<std::pair<uint32_t, uint32_t>, std::vector<double>> seen;
+  for (uint32_t pi = 0; pi < L.patches.size(); ++pi) {
+    const layout::Patch& patch = L.patches[pi];
+    const param::PatchMap& P = M.patches[pi];
+    if (P.kind != param::PatchMapKind::Rectangle) continue;
+    const Vec2d corner[4] = {{0, 0}, {double(P.m), 0}, {double(P.m), double(P.n)}, {0, double(P.n)}};
+    const Vec2d dir[4] = {{1, 0}, {0, 1}, {-1, 0}, {0, -1}};
+    for (int s = 0; s < 4; ++s) {
+      const layout::PatchSide& side = L.sides[patch.firstSide + s];
+      uint32_t k = side.first;
+      double offset = 0;
+      for (uint32_t i = side.firstArc; i < side.firstArc + side.arcCount; ++i) {
+        const uint32_t arc = L.sideArcs[i] / 2, count = L.arcs[arc].count;
+        const bool against = L.sideArcs[i] & 1;
+        for (uint32_t j = 0; j < count; ++j, ++k) {
+          if (j == 0) continue;
+          const HalfedgeId h(L.loopHalfedges[k]);
+          const auto& local = M.faceCornerVertex[m.face(h).idx];
+          uint32_t c = 0;
+          HalfedgeId g = m.halfedge(m.face(h));
+          while (g != h) g = m.next(g), ++c;
+          const Vec2d uv = M.uv[local[c]];
+          const double q = (uv.x - corner[s].x) * dir[s].x + (uv.y - corner[s].y) * dir[s].y;
+          const double f = (q - offset) / sizes.length[i];
+          seen[{arc, against ? count - j : j}].push_back(against ? 1 - f : f);
+        }
+        offset += sizes.length[i];
+      }
+    }
+  }
+  return seen;
+}
+
+// Patches run in parallel (RectangleMapOptions::threads) and the maps are bit-identical at any
+// thread count; the atlas maps only its chosen round in full, and that map is mapPatches' on the
+// chosen sizes with the chosen problem.
+TEST(RectangleMap, SameMapsAtAnyThreadCountAndTheAtlasMapsItsChosenSizes) {
+  const auto b = skewedBlownCube();
+  const AtlasResult A = computeAtlas(b->layout, perUnit());
+  ASSERT_EQ(A.validate(), "");
+  param::RectangleMapOptions o;
+  o.texelsPerUnit = 1;
+  o.threads = 1;
+  const param::RectangleMaps one = param::mapPatches(b->layout, A.sizes, o, &A.problem);
+  o.threads = 3;
+  const param::RectangleMaps three = param::mapPatches(b->layout, A.sizes, o, &A.problem);
+  ASSERT_EQ(one.uv.size(), A.maps.uv.size());
+  ASSERT_EQ(three.uv.size(), one.uv.size());
+  for (size_t i = 0; i < one.uv.size(); ++i) {
+    EXPECT_EQ(one.uv[i].x, three.uv[i].x);
+    EXPECT_EQ(one.uv[i].y, three.uv[i].y);
+    EXPECT_EQ(one.uv[i].x, A.maps.uv[i].x);
+    EXPECT_EQ(one.uv[i].y, A.maps.uv[i].y);
+  }
+  EXPECT_EQ(one.triangles, three.triangles);
+  EXPECT_EQ(one.triangles, A.maps.triangles);
+  EXPECT_EQ(one.distortionIterations, three.distortionIterations);
+  EXPECT_EQ(one.diagonalsByMips, three.diagonalsByMips);
+  EXPECT_GT(one.distortionIterations, 0u);
+  EXPECT_GE(A.maps.probeSeconds, 0.0);
+}
+
+// Sliding sides are synced only where a kept arc constraint makes the cut invisible: with the
+// problem, an arc whose constraint was dropped (a visible cut) lets both copies slide on their
+// own (they disagree, and their patches' energy is lower), every kept arc stays in sync; without
+// the problem (the old behaviour, the must-fail side) the visible arc is synced too.
+TEST(RectangleMap, OnlyKeptArcsAreSyncedAVisibleCutSlidesFreely) {
+  const auto b = skewedBlownCube();
+  const AtlasResult A = computeAtlas(b->layout, perUnit());
+  ASSERT_EQ(A.validate(), "");
+  ASSERT_FALSE(A.problem.arcConstraints.empty());
+  for (sizing::ArcDrop d : A.sizes.drop) ASSERT_EQ(d, sizing::ArcDrop::Kept);
+  sizing::SizingResult sizes = A.sizes;
+  sizes.drop[0] = sizing::ArcDrop::Infeasible;  // lengths still equal: only the sync changes
+  const uint32_t visible = A.problem.arcConstraints[0].arc;
+  param::RectangleMapOptions o;
+  o.texelsPerUnit = 1;
+  const param::RectangleMaps freeCut = param::mapPatches(b->layout, sizes, o, &A.problem);
+  const param::RectangleMaps synced = param::mapPatches(b->layout, sizes, o);
+  EXPECT_EQ(freeCut.flipped, 0u);
+  EXPECT_EQ(synced.flipped, 0u);
+  double apart = 0, apartSynced = 0;
+  uint32_t keptPairs = 0;
+  for (const auto& [key, f] : copyFractions(b->layout, sizes, freeCut)) {
+    ASSERT_EQ(f.size(), 2u);
+    if (key.first == visible) {
+      apart = std::max(apart, std::abs(f[0] - f[1]));
+    } else {
+      ++keptPairs;
+      EXPECT_NEAR(f[0], f[1], 1e-9) << "arc " << key.first << " vertex " << key.second;
+    }
+  }
+  for (const auto& [key, f] : copyFractions(b->layout, sizes, synced))
+    if (key.first == visible) apartSynced = std::max(apartSynced, std::abs(f[0] - f[1]));
+  EXPECT_GT(keptPairs, 0u);
+  EXPECT_GT(apart, 1e-3);
+  EXPECT_LT(apartSynced, 1e-9);
+  // The two patches along the visible cut: lower energy when its copies slide freely.
+  const HalfedgeMesh& m = b->layout.layoutMesh.mesh();
+  double freeEnergy = 0, syncedEnergy = 0;
+  const layout::PatchLayout& L = b->layout.patches;
+  for (uint32_t p = 0; p < L.patches.size(); ++p) {
+    bool onCut = false;
+    for (uint32_t s = L.patches[p].firstSide; s < L.patches[p].firstSide + L.patches[p].sideCount; ++s)
+      for (uint32_t i = L.sides[s].firstArc; i < L.sides[s].firstArc + L.sides[s].arcCount; ++i)
+        onCut |= L.sideArcs[i] / 2 == visible;
+    if (!onCut) continue;
+    freeEnergy += param::patchEnergy(m, freeCut, p);
+    syncedEnergy += param::patchEnergy(m, synced, p);
+  }
+  EXPECT_LT(freeEnergy, syncedEnergy);
+}
+
+// The probe (the atlas' fill and seam rounds): the full map's patch sizes; a rectangle keeps its
+// harmonic start unless its patch energy exceeds probeEnergy, and is then lowered (pass 1).
+TEST(RectangleMap, ProbeHasTheFullSizesAndLowersOnlyPatchesAboveItsEnergy) {
+  const auto b = skewedBlownCube();
+  const AtlasResult A = computeAtlas(b->layout, perUnit());
+  ASSERT_EQ(A.validate(), "");
+  const HalfedgeMesh& m = b->layout.layoutMesh.mesh();
+  param::RectangleMapOptions o;
+  o.texelsPerUnit = 1;
+  o.probe = true;
+  o.probeEnergy = HUGE_VAL;
+  const param::RectangleMaps harmonic = param::mapPatches(b->layout, A.sizes, o, &A.problem);
+  EXPECT_EQ(harmonic.distortionIterations, 0u);
+  std::vector<double> start;
+  for (uint32_t p = 0; p < harmonic.patches.size(); ++p) {
+    EXPECT_EQ(harmonic.patches[p].m, A.maps.patches[p].m);
+    EXPECT_EQ(harmonic.patches[p].n, A.maps.patches[p].n);
+    start.push_back(param::patchEnergy(m, harmonic, p));
+    EXPECT_GT(start.back(), 4.0);
+  }
+  std::vector<double> sorted = start;
+  std::sort(sorted.begin(), sorted.end());
+  ASSERT_LT(sorted.front(), sorted.back());
+  o.probeEnergy = 0.5 * (sorted.front() + sorted.back());
+  const param::RectangleMaps probe = param::mapPatches(b->layout, A.sizes, o, &A.problem);
+  uint32_t lowered = 0;
+  for (uint32_t p = 0; p < probe.patches.size(); ++p) {
+    const double e = param::patchEnergy(m, probe, p);
+    if (start[p] > o.probeEnergy) {
+      ++lowered;
+      EXPECT_LT(e, start[p]);
+      EXPECT_GT(probe.patches[p].energyBefore, 0.0);
+    } else {
+      EXPECT_EQ(e, start[p]);
+      EXPECT_EQ(probe.patches[p].energyBefore, 0.0);
+    }
+  }
+  EXPECT_GT(lowered, 0u);
+  EXPECT_LT(lowered, probe.patches.size());
+}
+
+// patchEnergy (§5 threshold): exactly 4 for a map that is an isometry up to scale, +infinity once
+// a triangle flips (the must-fail side), 0 for a patch that is not a rectangle.
+TEST(RectangleMap, PatchEnergyIsFourForAnIsometryAndInfiniteWhenFlipped) {
+  const auto b = handLayout(test::grid(3, 2), {});
+  ASSERT_EQ(b->layout.patches.patches.size(), 1u);
+  AtlasOptions o = perUnit();
+  o.targets.texelsPerUnit = 2;  // the map is (2x, 2y): an isometry up to scale
+  const AtlasResult A = computeAtlas(b->layout, o);
+  ASSERT_EQ(A.validate(), "");
+  const HalfedgeMesh& m = b->layout.layoutMesh.mesh();
+  EXPECT_EQ(std::min(A.maps.patches[0].m, A.maps.patches[0].n), 4);  // 3 x 2 units, 2 per unit
+  EXPECT_EQ(std::max(A.maps.patches[0].m, A.maps.patches[0].n), 6);
+  EXPECT_NEAR(param::patchEnergy(m, A.maps, 0), 4.0, 1e-12);
+  param::RectangleMaps flipped = A.maps;
+  const auto& tri = flipped.triangles[0];
+  std::swap(flipped.uv[tri[0]], flipped.uv[tri[1]]);
+  EXPECT_EQ(param::patchEnergy(m, flipped, 0), HUGE_VAL);
+  param::RectangleMaps square = A.maps;
+  square.patches[0].kind = param::PatchMapKind::BoundingSquare;
+  EXPECT_EQ(param::patchEnergy(m, square, 0), 0.0);
 }
 
 }  // namespace

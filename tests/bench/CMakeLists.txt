@@ -59,3 +59,10 @@ target_compile_definitions(bench_texel_samples PRIVATE RA_SHARED_DIR="${PROJECT_
 add_executable(bench_dilation bench_dilation.cpp)
 target_link_libraries(bench_dilation PRIVATE rectatlas::render_bake ra_warnings ra_sanitizers)
 target_compile_definitions(bench_dilation PRIVATE RA_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
+
+# bench_param: the §5 maps on the issue-4 meshes: seconds at 1 and 2 threads (ratio, identical
+# output), the atlas' probe against the full map, and the MIPS split into sync, rectangle and
+# shape (no rectangle at all) parts, by patch size.
+add_executable(bench_param bench_param.cpp)
+target_link_libraries(bench_param PRIVATE rectatlas::core ra_warnings ra_sanitizers)
+target_compile_definitions(bench_param PRIVATE RA_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")

@@ -39,6 +39,7 @@
 #pragma once
 
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -57,13 +58,28 @@ struct RectangleMapOptions {
   double texelsPerUnit = 1;
   // Lower the symmetric Dirichlet energy from the harmonic start (symmetric_dirichlet.h).
   bool minimizeDistortion = true;
-  // Side vertices slide on their sides (two passes: slide per patch, then every copy of an arc at
-  // the mean of the copies' fractions, fixed). Needs minimizeDistortion.
+  // Side vertices slide on their sides (two passes: slide per patch, then every copy of a synced
+  // arc at the mean of the copies' fractions, fixed, while the vertices of arcs that need no sync
+  // slide again: see mapPatches). A patch whose sliding vertex leaves its rectangle is mapped
+  // again with its sides fixed (slideRevertedPatches). Needs minimizeDistortion.
   bool slideSides = true;
   // Non-rectangular disks (BoundingSquare): the minimization frees their boundary (one vertex
   // kept), reverts to the circle map if the boundary then overlaps itself, and sizes the patch
   // to the map's bounding rectangle. Needs minimizeDistortion.
   bool freeBoundary = true;
+  // With sliding sides, each quad finally takes the diagonal of lower MIPS (chooseDiagonals).
+  bool diagonalsByMips = true;
+  // Probe instead of the full map (for the atlas' fill and seam rounds, which need only the
+  // patch sizes and the §5 patch energies): each rectangle keeps its harmonic start unless its
+  // patchEnergy exceeds probeEnergy, and is then lowered with its sides sliding, on its own (pass
+  // 1, no sync: the copies of an arc may disagree); non-rectangular disks are mapped as in the
+  // full map, so every patch's m x n is the full map's. SLIM only lowers the energy, so a patch
+  // above probeEnergy in the probe is above it after its own pass 1.
+  bool probe = false;
+  double probeEnergy = HUGE_VAL;
+  // Patches are mapped on this many threads (0: std::thread::hardware_concurrency()); the result
+  // is the same at any count.
+  uint32_t threads = 0;
   DistortionOptions distortion;
 };
 
@@ -114,13 +130,28 @@ struct RectangleMaps {
   // present (a lifted chord end): kept at the 3D-length spacing; flipped triangles of pass 1
   // (must be 0: the line search keeps every triangle positive).
   uint32_t slideFallbackArcs = 0, firstPassFlipped = 0;
+  // Rectangles mapped again with their sides fixed because a sliding side vertex left the
+  // rectangle (or a triangle flipped), summed over the passes.
+  uint32_t slideRevertedPatches = 0;
   double seconds = 0;
+  double probeSeconds = 0;  // computeAtlas: its fill and seam rounds' probes (not in seconds)
 };
 
 // \pre layout.validate() is empty, sizes.length has one entry per half-arc and sizing::validate
-// holds. Cost: one sparse LU per patch over its interior vertices.
+// holds. With `problem` (the one `sizes` solves), only arcs with a kept arc constraint (invisible
+// or x2 cuts) keep their copies in sync; the side vertices of the other arcs (visible cuts) and
+// of arcs with one copy on a rectangle (the mesh boundary) slide in the last pass too. Without
+// it every arc with two copies is synced. Cost: one sparse LU per patch over its interior
+// vertices, and SLIM iterations (symmetric_dirichlet.h), patches in parallel.
 RectangleMaps mapPatches(const LayoutResult& layout, const sizing::SizingResult& sizes,
-                         const RectangleMapOptions& options = {});
+                         const RectangleMapOptions& options = {},
+                         const sizing::SizingProblem* problem = nullptr);
+
+// The §5 energy of patch p (atlas.h SeamOptions): the 3D-area-weighted mean over its triangles of
+// the symmetric Dirichlet energy s1^2 + s2^2 + s1^-2 + s2^-2 of its map scaled to the patch's own
+// mean texel density (4: an isometry up to scale; triangles of zero 3D area left out); +infinity
+// with a flipped or degenerate UV triangle; 0 for a patch that is not a Rectangle.
+double patchEnergy(const HalfedgeMesh& mesh, const RectangleMaps& maps, uint32_t p);
 
 // "" or the first broken invariant: a rectangular patch whose size differs from its side sums,
 // a UV outside its patch rectangle, a flipped triangle (non-embeddable patches are counted in

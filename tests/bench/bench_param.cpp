@@ -1,0 +1,227 @@
+// bench_param: the §5 parametrization (core/param) on corpus meshes: where the distortion comes
+// from and what the maps cost. Per mesh: the atlas (default options) gives the sizes; then, on
+// those sizes, in this process,
+//   full   : mapPatches as the atlas runs it (pass 1 sliding, sync of kept arcs, pass 2),
+//            at 1 thread (the baseline) and at 2 threads (ratio and an exact-equality check),
+//   probe  : the probe the atlas runs in each fill / seam round (RectangleMapOptions::probe),
+//   slide  : every rectangle lowered with its own sides sliding, no sync (probe, energy 0): the
+//            cost of the sync is full - slide,
+//   free   : every patch's final map lowered further with its whole boundary free (one vertex
+//            kept, at the patch's texel density): no rectangle at all, the distortion the 3D
+//            shape alone forces on a flat map of the patch; slide - free is what the rectangle
+//            of integer size (its aspect and its straight sides) costs.
+// MIPS as the atlas' statistics (per triangle, mean over triangles of non-zero 3D and UV area).
+// Excess MIPS - 2 of the full map is split by patch size and by triangles with three side
+// vertices. Usage: bench_param [MESH ...] (default: the six issue-4 meshes).
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+#include "rectatlas/core/atlas.h"
+#include "rectatlas/core/halfedge_mesh.h"
+#include "rectatlas/core/io.h"
+#include "rectatlas/core/layout.h"
+#include "rectatlas/core/param/rectangle_map.h"
+#include "rectatlas/core/param/symmetric_dirichlet.h"
+
+using namespace rectatlas::core;
+using Clock = std::chrono::steady_clock;
+
+static double since(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
+
+// MIPS per triangle (NaN where the atlas' statistics leave it out).
+static std::vector<double> triangleMips(const HalfedgeMesh& mesh, const param::RectangleMaps& M) {
+  const size_t n = M.triangles.size();
+  std::vector<double> a3(n), auv(n), mips(n, std::nan(""));
+  double total3 = 0, totalUv = 0;
+  for (size_t t = 0; t < n; ++t) {
+    const auto& tri = M.triangles[t];
+    const Vec3d p0 = mesh.position(VertexId(M.vertexOf[tri[0]]));
+    const Vec3d e1 = mesh.position(VertexId(M.vertexOf[tri[1]])) - p0;
+    const Vec3d e2 = mesh.position(VertexId(M.vertexOf[tri[2]])) - p0;
+    const Vec2d u1{M.uv[tri[1]].x - M.uv[tri[0]].x, M.uv[tri[1]].y - M.uv[tri[0]].y};
+    const Vec2d u2{M.uv[tri[2]].x - M.uv[tri[0]].x, M.uv[tri[2]].y - M.uv[tri[0]].y};
+    const double nn = norm(cross(e1, e2)), l1 = norm(e1);
+    a3[t] = 0.5 * nn;
+    auv[t] = 0.5 * std::abs(u1.x * u2.y - u1.y * u2.x);
+    total3 += a3[t], totalUv += auv[t];
+    if (l1 > 0 && nn > 0 && auv[t] > 0) {
+      const double qx = dot(e2, e1) / l1, qy = nn / l1;
+      const double j00 = u1.x / l1, j10 = u1.y / l1;
+      const double j01 = (-u1.x * qx / l1 + u2.x) / qy, j11 = (-u1.y * qx / l1 + u2.y) / qy;
+      const double det = j00 * j11 - j01 * j10;
+      mips[t] = (j00 * j00 + j01 * j01 + j10 * j10 + j11 * j11) / std::abs(det);
+    }
+  }
+  for (size_t t = 0; t < n; ++t)
+    if (!(a3[t] > 1e-14 * total3) || !(auv[t] > 1e-14 * totalUv)) mips[t] = std::nan("");
+  return mips;
+}
+
+static double meanOf(const std::vector<double>& v) {
+  double s = 0;
+  size_t c = 0;
+  for (double x : v)
+    if (std::isfinite(x)) s += x, ++c;
+  return c ? s / double(c) : 0;
+}
+
+int main(int argc, char** argv) {
+  std::vector<std::string> meshes;
+  for (int i = 1; i < argc; ++i) meshes.push_back(argv[i]);
+  if (meshes.empty())
+    for (const char* m : {"qf_bunny_5k.obj", "qf_armadillo_10k.obj", "qf_demosthenes_6k.obj",
+                          "vox_bunny_9k.obj", "t2q_bunny_hr_33k.obj", "t2q_stanford_bunny_37k.obj"})
+      meshes.push_back(std::string(RA_SHARED_DIR) + "/corpus/" + m);
+  for (const std::string& file : meshes) {
+    const PolygonSoup soup = readMesh(file);
+    const HalfedgeMesh input = HalfedgeMesh::build(soup);
+    const LayoutResult layout = computeLayout(input);
+    const AtlasResult A = computeAtlas(layout, AtlasOptions{});
+    const HalfedgeMesh& mesh = layout.layoutMesh.mesh();
+    param::RectangleMapOptions po;
+    po.texelsPerUnit = A.targetReport.texelsPerUnit / std::ldexp(1.0, int(A.mipLevel));
+    if (const char* e = std::getenv("BENCH_TOL")) po.distortion.relativeTolerance = std::atof(e);
+    if (const char* e = std::getenv("BENCH_ITERS")) po.distortion.maxIterations = uint32_t(std::atoi(e));
+    std::printf("%s: %zu patches, %zu triangles, atlas MIPS %.4f\n", file.c_str(),
+                A.maps.patches.size(), A.maps.triangles.size(), A.stats.mipsMean);
+
+    auto timed = [&](param::RectangleMapOptions o, double& seconds) {
+      const auto t0 = Clock::now();
+      param::RectangleMaps M = param::mapPatches(layout, A.sizes, o, &A.problem);
+      seconds = since(t0);
+      return M;
+    };
+    double t1 = 0, t2 = 0, tp = 0, ts = 0;
+    param::RectangleMapOptions o1 = po;
+    o1.threads = 1;
+    const param::RectangleMaps full = timed(o1, t1);
+    param::RectangleMapOptions o2 = po;
+    o2.threads = 2;
+    const param::RectangleMaps full2 = timed(o2, t2);
+    bool same = full.uv.size() == full2.uv.size() && full.triangles == full2.triangles;
+    for (size_t i = 0; same && i < full.uv.size(); ++i)
+      same = full.uv[i].x == full2.uv[i].x && full.uv[i].y == full2.uv[i].y;
+    param::RectangleMapOptions op = o1;
+    op.probe = true;
+    op.probeEnergy = 50;
+    const param::RectangleMaps probe = timed(op, tp);
+    param::RectangleMapOptions os = o1;
+    os.probe = true;
+    os.probeEnergy = 0;
+    const param::RectangleMaps slide = timed(os, ts);
+    param::RectangleMapOptions on = o1;
+    on.diagonalsByMips = false;  // the slide map keeps its diagonals: compare like with like
+    double tn = 0;
+    const param::RectangleMaps fullSameDiagonals = timed(on, tn);
+    std::printf("  time full 1 thread %.3f s, 2 threads %.3f s (ratio %.2f, identical %s), "
+                "probe %.3f s (%.2f of full), SLIM iterations full %llu\n",
+                t1, t2, t1 / t2, same ? "yes" : "NO", tp, tp / t1,
+                (unsigned long long)full.distortionIterations);
+
+    // Free boundary from the full map.
+    param::RectangleMaps freeMap = fullSameDiagonals;
+    std::vector<Vec3d> pos;
+    std::vector<uint8_t> keep;
+    for (const param::PatchMap& P : freeMap.patches) {
+      if (P.kind == param::PatchMapKind::NonEmbeddable) continue;
+      pos.resize(P.vertexCount);
+      for (uint32_t i = 0; i < P.vertexCount; ++i)
+        pos[i] = mesh.position(VertexId(freeMap.vertexOf[P.firstVertex + i]));
+      keep.assign(P.vertexCount, 0);
+      keep[0] = 3;
+      param::DistortionOptions d;
+      d.maxIterations = 200;
+      param::minimizeSymmetricDirichlet(freeMap.triangles, P.firstTriangle, P.triangleCount,
+                                        P.firstVertex, P.vertexCount, pos, keep, freeMap.uv, d);
+    }
+    const std::vector<double> mFull = triangleMips(mesh, full), mSlide = triangleMips(mesh, slide);
+    const std::vector<double> mFree = triangleMips(mesh, freeMap);
+    const std::vector<double> mSame = triangleMips(mesh, fullSameDiagonals);
+    std::printf("  MIPS mean: full %.4f (diagonals by MIPS %.4f of it), slide (no sync) %.4f, "
+                "free boundary %.4f  ->  sync %.4f, rectangle %.4f, shape %.4f\n",
+                meanOf(mFull), meanOf(mFull) - meanOf(mSame), meanOf(mSlide), meanOf(mFree),
+                meanOf(mSame) - meanOf(mSlide), meanOf(mSlide) - meanOf(mFree), meanOf(mFree) - 2);
+
+    // The aspect part of the rectangle's cost: each patch's slide map stretched by (a, 1 / a),
+    // a chosen for the least mean MIPS of its triangles (golden section on ln a in [-1.5, 1.5]):
+    // what a real-valued aspect would gain without re-mapping (a lower bound on its gain).
+    std::vector<double> mAspect = mSlide;
+    for (const param::PatchMap& P : slide.patches) {
+      if (P.kind != param::PatchMapKind::Rectangle) continue;
+      auto mipsAt = [&](double la, bool write) {
+        const double a = std::exp(la);
+        double sum = 0, c = 0;
+        for (uint32_t t = P.firstTriangle; t < P.firstTriangle + P.triangleCount; ++t) {
+          if (!std::isfinite(mSlide[t])) continue;
+          const auto& tri = slide.triangles[t];
+          const Vec3d p0 = mesh.position(VertexId(slide.vertexOf[tri[0]]));
+          const Vec3d e1 = mesh.position(VertexId(slide.vertexOf[tri[1]])) - p0;
+          const Vec3d e2 = mesh.position(VertexId(slide.vertexOf[tri[2]])) - p0;
+          const Vec2d u1{a * (slide.uv[tri[1]].x - slide.uv[tri[0]].x),
+                         (slide.uv[tri[1]].y - slide.uv[tri[0]].y) / a};
+          const Vec2d u2{a * (slide.uv[tri[2]].x - slide.uv[tri[0]].x),
+                         (slide.uv[tri[2]].y - slide.uv[tri[0]].y) / a};
+          const double nn = norm(cross(e1, e2)), l1 = norm(e1);
+          const double qx = dot(e2, e1) / l1, qy = nn / l1;
+          const double j00 = u1.x / l1, j10 = u1.y / l1;
+          const double j01 = (-u1.x * qx / l1 + u2.x) / qy, j11 = (-u1.y * qx / l1 + u2.y) / qy;
+          const double m = (j00 * j00 + j01 * j01 + j10 * j10 + j11 * j11) / std::abs(j00 * j11 - j01 * j10);
+          if (write) mAspect[t] = m;
+          sum += m, c += 1;
+        }
+        return c ? sum / c : 0;
+      };
+      double lo = -1.5, hi = 1.5;
+      const double g = 0.5 * (std::sqrt(5.0) - 1);
+      for (int it = 0; it < 40; ++it) {
+        const double x1 = hi - g * (hi - lo), x2 = lo + g * (hi - lo);
+        if (mipsAt(x1, false) < mipsAt(x2, false)) hi = x2; else lo = x1;
+      }
+      mipsAt(0.5 * (lo + hi), true);
+    }
+    std::printf("  rectangle part from the aspect (slide map with its best real aspect): %.4f "
+                "(MIPS %.4f), the rest (corners, straight sides) %.4f\n",
+                meanOf(mSlide) - meanOf(mAspect), meanOf(mAspect), meanOf(mAspect) - meanOf(mFree));
+
+    // Excess of the full map by patch size and by triangles on three side vertices.
+    std::vector<uint8_t> onSide(full.uv.size(), 0);
+    const layout::PatchLayout& L = layout.patches;
+    for (uint32_t p = 0; p < L.patches.size(); ++p) {
+      const param::PatchMap& P = full.patches[p];
+      for (uint32_t l = L.patches[p].firstLoop; l < L.patches[p].firstLoop + L.patches[p].loopCount; ++l)
+        for (uint32_t k = L.loops[l].first; k < L.loops[l].first + L.loops[l].count; ++k) {
+          const HalfedgeId h(L.loopHalfedges[k]);
+          const uint32_t v = mesh.tail(h).idx;
+          for (uint32_t i = P.firstVertex; i < P.firstVertex + P.vertexCount; ++i)
+            if (full.vertexOf[i] == v) onSide[i] = 1;
+        }
+    }
+    const uint32_t bounds[] = {32, 128, 512, 2048, 1u << 30};
+    double excess[5] = {}, count[5] = {}, total = 0, n = 0, sideExcess = 0, sideCount = 0;
+    for (const param::PatchMap& P : full.patches) {
+      int b = 0;
+      while (P.triangleCount > bounds[b]) ++b;
+      for (uint32_t t = P.firstTriangle; t < P.firstTriangle + P.triangleCount; ++t) {
+        if (!std::isfinite(mFull[t])) continue;
+        const auto& tri = full.triangles[t];
+        excess[b] += mFull[t] - 2, count[b] += 1, total += mFull[t] - 2, n += 1;
+        if (onSide[tri[0]] && onSide[tri[1]] && onSide[tri[2]])
+          sideExcess += mFull[t] - 2, sideCount += 1;
+      }
+    }
+    std::printf("  excess MIPS - 2 by patch triangles (share of triangles, share of excess):");
+    const char* names[] = {"<=32", "<=128", "<=512", "<=2048", ">2048"};
+    for (int b = 0; b < 5; ++b)
+      std::printf(" %s %.2f/%.2f", names[b], count[b] / n, total > 0 ? excess[b] / total : 0);
+    std::printf("\n  triangles of three side vertices: %.2f of triangles, %.2f of excess\n",
+                sideCount / n, total > 0 ? sideExcess / total : 0);
+  }
+  return 0;
+}
