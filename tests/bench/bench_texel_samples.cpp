@@ -3,8 +3,8 @@
 // (render/device_texel_samples.h: the texel G-buffer rasterized by Vulkan, lavapipe here), in the
 // same process on the same atlases, with the ratio device / CPU and which is faster, both per call
 // (device context and pipelines already made) and with the device's one-time setup (instance,
-// device, pipelines: what one `rectatlas bake` pays). Also the CPU dilation (bake::finishTexels),
-// which has no device path (see the issue note). Best of 3 runs per figure.
+// device, pipelines: what one `rectatlas bake` pays). Also the CPU finishTexels (copies, midpoints,
+// dilation); the dilation on the device against the CPU is tests/bench/bench_dilation. Best of 3.
 // Atlases: the GMCG atlas `rectatlas bake` computes (default budget 2^20 texels) of qf_bunny_5k and
 // t2q_bunny_hr_33k, and the face atlas (`--face-atlas 4`) of vox_armadillo_225k (3.6M texels).
 // Usage: bench_texel_samples [CORPUS_DIR]
