@@ -190,6 +190,50 @@ int main(int argc, char** argv) {
                 "(MIPS %.4f), the rest (corners, straight sides) %.4f\n",
                 meanOf(mSlide) - meanOf(mAspect), meanOf(mAspect), meanOf(mAspect) - meanOf(mFree));
 
+    // Area distortion (R10, R90 as the atlas: exp(pct(rho) - median(rho)), rho = ln(A_uv / A_3d)),
+    // of the full map, of the patch densities alone (each triangle at its patch's m n / A_3d: the
+    // sizes' share, fixed before param runs) and of the maps within their patches alone (rho
+    // minus its patch's).
+    {
+      std::vector<double> rho, patchRho, within;
+      double total3 = 0;
+      std::vector<double> a3(full.triangles.size()), auv(full.triangles.size());
+      for (size_t t = 0; t < full.triangles.size(); ++t) {
+        const auto& tri = full.triangles[t];
+        const Vec3d p0 = mesh.position(VertexId(full.vertexOf[tri[0]]));
+        a3[t] = 0.5 * norm(cross(mesh.position(VertexId(full.vertexOf[tri[1]])) - p0,
+                                 mesh.position(VertexId(full.vertexOf[tri[2]])) - p0));
+        const Vec2d &q0 = full.uv[tri[0]], &q1 = full.uv[tri[1]], &q2 = full.uv[tri[2]];
+        auv[t] = 0.5 * std::abs((q1.x - q0.x) * (q2.y - q0.y) - (q1.y - q0.y) * (q2.x - q0.x));
+        total3 += a3[t];
+      }
+      for (const param::PatchMap& P : full.patches) {
+        double p3 = 0;
+        for (uint32_t t = P.firstTriangle; t < P.firstTriangle + P.triangleCount; ++t) p3 += a3[t];
+        double puv = 0;
+        for (uint32_t t = P.firstTriangle; t < P.firstTriangle + P.triangleCount; ++t) puv += auv[t];
+        for (uint32_t t = P.firstTriangle; t < P.firstTriangle + P.triangleCount; ++t) {
+          if (!(a3[t] > 1e-14 * total3) || !(auv[t] > 0) || !(p3 > 0) || !(puv > 0)) continue;
+          rho.push_back(std::log(auv[t] / a3[t]));
+          patchRho.push_back(std::log(puv / p3));
+          within.push_back(rho.back() - patchRho.back());
+        }
+      }
+      auto R = [](std::vector<double> v, double q) {
+        std::sort(v.begin(), v.end());
+        auto pct = [&](double x) {
+          const double at = x / 100 * double(v.size() - 1);
+          const size_t lo = size_t(at), hi = std::min(lo + 1, v.size() - 1);
+          return v[lo] + (at - double(lo)) * (v[hi] - v[lo]);
+        };
+        return std::exp(pct(q) - pct(50));
+      };
+      std::printf("  R10 / R90: full %.3f / %.3f, patch densities alone (sizing) %.3f / %.3f, "
+                  "within patches alone (param) %.3f / %.3f\n",
+                  R(rho, 10), R(rho, 90), R(patchRho, 10), R(patchRho, 90), R(within, 10),
+                  R(within, 90));
+    }
+
     // Excess of the full map by patch size and by triangles on three side vertices.
     std::vector<uint8_t> onSide(full.uv.size(), 0);
     const layout::PatchLayout& L = layout.patches;
