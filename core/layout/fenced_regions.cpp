@@ -199,21 +199,21 @@ const RegionShape& RegionAnalyzer::analyze(const uint32_t* faces, uint32_t count
   return s;
 }
 
-FencedRegions identifyFencedRegions(const LayoutMesh& lm, const FencedRegionOptions& options) {
-  const HalfedgeMesh& m = lm.mesh();
-  const HalfedgeMesh& in = *lm.input;
-  const uint32_t nV = m.vertexCount(), nF = m.faceCount();
-  FencedRegions out;
-  out.vertexSingular = singularVertices(m);
-  const std::vector<uint8_t>& singular = out.vertexSingular;
-  for (uint8_t s : singular) out.report.singularities += s;
-  double inputArea = 0;
-  for (uint32_t f = 0; f < in.faceCount(); ++f) inputArea += faceArea(in, FaceId(f));
-  out.tmaxArea = in.faceCount() ? options.tmax * inputArea / in.faceCount() : 0;
-  const double tmax = out.tmaxArea;
+namespace {
 
-  std::vector<double> area(nF);
-  for (uint32_t f = 0; f < nF; ++f) area[f] = faceArea(m, FaceId(f));
+// Identification (§3.6) into `out`, whose per-element tables are set up: regions are appended.
+// seedList null: every singular vertex seeds, and every singular vertex left inside no region gets
+// its degenerate region. seedList given (re-identification, sorted): only they seed; faces of live
+// regions and the one-rings of the other degenerate vertices are off limits; a seed that ends
+// up inside a new region has its old degenerate region marked Dissolved.
+void identifyInto(const LayoutMesh& lm, const FencedRegionOptions& options, double tmax,
+                  const std::vector<uint32_t>* seedList, uint8_t generation, bool regularOnly,
+                  FencedRegions& out) {
+  const HalfedgeMesh& m = lm.mesh();
+  const uint32_t nV = m.vertexCount(), nF = m.faceCount();
+  const std::vector<uint8_t>& singular = out.vertexSingular;
+  const std::vector<double>& area = out.faceAreas;
+  const uint32_t firstNew = static_cast<uint32_t>(out.regions.size());
   std::vector<uint32_t> faceWork(nF, kInvalidIndex);
   std::vector<uint8_t> forbidden(nF, 0);  // around a degenerate region
   std::vector<uint8_t> degenerate(nV, 0);
@@ -233,10 +233,26 @@ FencedRegions identifyFencedRegions(const LayoutMesh& lm, const FencedRegionOpti
     for (uint32_t f : ring) forbidden[f] = 1;
   };
 
+  std::vector<uint32_t> seedOrder;
+  if (seedList) {
+    seedOrder = *seedList;
+    std::vector<uint8_t> isSeed(nV, 0);
+    for (uint32_t s : seedOrder) isSeed[s] = 1;
+    for (uint32_t f = 0; f < nF; ++f) forbidden[f] = out.faceRegion[f] != kInvalidIndex;
+    for (uint32_t v = 0; v < nV; ++v) {
+      const uint32_t r = out.vertexRegion[v];
+      if (singular[v] && !isSeed[v] && r != kInvalidIndex && out.regions[r].kind == RegionKind::Degenerate)
+        makeDegenerate(v);
+    }
+  } else {
+    seedOrder.resize(nV);
+    for (uint32_t v = 0; v < nV; ++v) seedOrder[v] = v;
+  }
+
   // 1. Initialization.
   std::vector<uint32_t> cur, members, added, stack;
   std::vector<uint8_t> inCur(nF, 0);
-  for (uint32_t s = 0; s < nV; ++s) {
+  for (uint32_t s : seedOrder) {
     if (!singular[s] || degenerate[s]) continue;
     bool covered = true;  // already inside a region: every face of s in one region
     uint32_t coveringWork = kInvalidIndex;
@@ -481,7 +497,7 @@ FencedRegions identifyFencedRegions(const LayoutMesh& lm, const FencedRegionOpti
   for (uint32_t r = 0; r < work.size(); ++r) {
     Work& w = work[r];
     if (!w.alive) continue;
-    for (uint32_t pass = 0; pass < 4; ++pass) {
+    for (uint32_t pass = 0; pass < options.convexifyPasses; ++pass) {
       const RegionShape sh0 = analyzer.analyze(w.faces);
       if (!sh0.valid()) break;
       bool changed = false;
@@ -491,7 +507,7 @@ FencedRegions identifyFencedRegions(const LayoutMesh& lm, const FencedRegionOpti
         if (m.isBoundary(m.head(h))) continue;
         const FaceId f = m.face(HalfedgeMesh::twin(h));
         if (!f.valid() || faceWork[f.idx] != kInvalidIndex || forbidden[f.idx]) continue;
-        if (w.area + area[f.idx] > tmax) continue;
+        if (w.area + area[f.idx] > tmax * options.convexifyTmax) continue;
         w.faces.push_back(f.idx);
         const RegionShape& sh = analyzer.analyze(w.faces);
         if (!sh.valid() || sh.valence != sh0.valence || sh.singularInside != sh0.singularInside) {
@@ -509,9 +525,6 @@ FencedRegions identifyFencedRegions(const LayoutMesh& lm, const FencedRegionOpti
   }
 
   // Final regions: valid ones kept, invalid ones (a merge left unrepairable) given up.
-  out.faceRegion.assign(nF, kInvalidIndex);
-  out.vertexRegion.assign(nV, kInvalidIndex);
-  out.halfedgeLoop.assign(m.halfedgeCount(), kInvalidIndex);
   for (uint32_t r = 0; r < work.size(); ++r) {
     Work& w = work[r];
     if (!w.alive) continue;
@@ -522,7 +535,11 @@ FencedRegions identifyFencedRegions(const LayoutMesh& lm, const FencedRegionOpti
       for (uint32_t f : w.faces) faceWork[f] = kInvalidIndex;
       continue;
     }
-    if (sh.valence != 4 && sh.singularInside == 1) {
+    if (sh.valence != 4 && (sh.singularInside == 1 || regularOnly)) {
+      if (regularOnly && sh.singularInside != 1) {  // kept degenerate: only regular ones wanted
+        for (uint32_t f : w.faces) faceWork[f] = kInvalidIndex;
+        continue;
+      }
       ++out.report.loneIrregular;  // the degenerate region of its one singular vertex
       for (uint32_t f : w.faces) faceWork[f] = kInvalidIndex;
       continue;
@@ -530,6 +547,7 @@ FencedRegions identifyFencedRegions(const LayoutMesh& lm, const FencedRegionOpti
     FencedRegion R;
     R.kind = sh.valence == 4 ? RegionKind::Regular : RegionKind::Irregular;
     R.valence = sh.valence;
+    R.generation = generation;
     R.area = w.area;
     R.singularities = sh.singularInside;
     R.firstFace = static_cast<uint32_t>(out.faces.size());
@@ -550,8 +568,13 @@ FencedRegions identifyFencedRegions(const LayoutMesh& lm, const FencedRegionOpti
     out.regions.push_back(R);
   }
   // Inside vertices: every vertex whose faces all lie in one region and that is not on its fence.
+  const uint32_t newRegions = static_cast<uint32_t>(out.regions.size()) - firstNew;
+  if (seedList) out.report.reidentified += newRegions;
+  const uint32_t firstNewLoop = newRegions ? out.regions[firstNew].firstLoop
+                                           : static_cast<uint32_t>(out.loopHalfedges.size());
   std::vector<uint8_t> onFence(nV, 0);
-  for (uint32_t h : out.loopHalfedges) {
+  for (uint32_t i = firstNewLoop; i < out.loopHalfedges.size(); ++i) {
+    const uint32_t h = out.loopHalfedges[i];
     const HalfedgeId g(h);
     const uint32_t p = out.halfedgeLoop[h];
     // Padded-inside vertices (between two mesh-boundary halfedges) are inside.
@@ -562,8 +585,20 @@ FencedRegions identifyFencedRegions(const LayoutMesh& lm, const FencedRegionOpti
                         m.isBoundary(HalfedgeMesh::twin(HalfedgeId(out.loopHalfedges[nextP])));
     if (!inside) onFence[m.head(g).idx] = 1;
   }
-  for (uint32_t v = 0; v < nV; ++v) {
-    if (m.isIsolated(VertexId(v)) || onFence[v]) continue;
+  // The vertices of the new regions' faces (all vertices at the first identification).
+  std::vector<uint32_t> candidates;
+  if (seedList) {
+    for (uint32_t r = firstNew; r < out.regions.size(); ++r)
+      for (uint32_t i = out.regions[r].firstFace; i < out.regions[r].firstFace + out.regions[r].faceCount; ++i)
+        m.forEachHalfedge(FaceId(out.faces[i]), [&](HalfedgeId h) {
+          const uint32_t v = m.tail(h).idx;
+          if (!onFence[v]) onFence[v] = 2, candidates.push_back(v);
+        });
+  } else {
+    candidates = std::move(seedOrder);
+  }
+  for (uint32_t v : candidates) {
+    if (m.isIsolated(VertexId(v)) || onFence[v] == 1) continue;
     uint32_t r = kInvalidIndex;
     bool all = true;
     m.forEachOutgoing(VertexId(v), [&](HalfedgeId h) {
@@ -572,8 +607,15 @@ FencedRegions identifyFencedRegions(const LayoutMesh& lm, const FencedRegionOpti
       if (fr == kInvalidIndex || (r != kInvalidIndex && fr != r)) all = false;
       r = fr;
     });
-    if (all && r != kInvalidIndex) out.vertexRegion[v] = r;
+    if (!all || r == kInvalidIndex || r < firstNew) continue;
+    const uint32_t old = out.vertexRegion[v];
+    if (old != kInvalidIndex) {  // a seed: its degenerate region is replaced
+      RA_CHECK(seedList && out.regions[old].kind == RegionKind::Degenerate);
+      out.regions[old].kind = RegionKind::Dissolved;
+    }
+    out.vertexRegion[v] = r;
   }
+  if (seedList) return;
   // Degenerate regions: every singular vertex inside no region.
   for (uint32_t v = 0; v < nV; ++v) {
     if (!singular[v] || out.vertexRegion[v] != kInvalidIndex) continue;
@@ -586,8 +628,39 @@ FencedRegions identifyFencedRegions(const LayoutMesh& lm, const FencedRegionOpti
     out.vertexRegion[v] = static_cast<uint32_t>(out.regions.size());
     out.regions.push_back(R);
   }
+}
+
+}  // namespace
+
+FencedRegions identifyFencedRegions(const LayoutMesh& lm, const FencedRegionOptions& options) {
+  const HalfedgeMesh& m = lm.mesh();
+  const HalfedgeMesh& in = *lm.input;
+  const uint32_t nV = m.vertexCount(), nF = m.faceCount();
+  FencedRegions out;
+  out.vertexSingular = singularVertices(m);
+  for (uint8_t s : out.vertexSingular) out.report.singularities += s;
+  double inputArea = 0;
+  for (uint32_t f = 0; f < in.faceCount(); ++f) inputArea += faceArea(in, FaceId(f));
+  out.tmaxArea = in.faceCount() ? options.tmax * inputArea / in.faceCount() : 0;
+  out.faceAreas.resize(nF);
+  for (uint32_t f = 0; f < nF; ++f) out.faceAreas[f] = faceArea(m, FaceId(f));
+  out.faceRegion.assign(nF, kInvalidIndex);
+  out.vertexRegion.assign(nV, kInvalidIndex);
+  out.halfedgeLoop.assign(m.halfedgeCount(), kInvalidIndex);
+  identifyInto(lm, options, out.tmaxArea, nullptr, 0, false, out);
   out.recount();
   return out;
+}
+
+uint32_t reidentifyRegions(FencedRegions& F, const LayoutMesh& lm, std::vector<uint32_t> seeds,
+                           double tmaxScale, uint8_t generation, bool regularOnly,
+                           const FencedRegionOptions& options) {
+  std::sort(seeds.begin(), seeds.end());
+  seeds.erase(std::unique(seeds.begin(), seeds.end()), seeds.end());
+  const uint32_t before = static_cast<uint32_t>(F.regions.size());
+  identifyInto(lm, options, F.tmaxArea * tmaxScale, &seeds, generation, regularOnly, F);
+  F.recount();
+  return static_cast<uint32_t>(F.regions.size()) - before;
 }
 
 void dissolveRegion(FencedRegions& F, const HalfedgeMesh& m, uint32_t r) {
@@ -618,6 +691,7 @@ void dissolveRegion(FencedRegions& F, const HalfedgeMesh& m, uint32_t r) {
     D.valence = static_cast<int32_t>(m.isBoundary(VertexId(v)) ? m.valence(VertexId(v)) + 1
                                                                : m.valence(VertexId(v)));
     D.singularities = 1;
+    D.generation = R.generation;
     F.vertexRegion[v] = static_cast<uint32_t>(F.regions.size());
     F.regions.push_back(D);
   }

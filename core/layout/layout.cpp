@@ -201,13 +201,51 @@ bool computeGmcg(LayoutResult& R, const LayoutOptions& options) {
                               options.fastRounds);
   std::vector<uint8_t> badPatch;
   std::vector<uint32_t> toDissolve;
+  // The dissolve fallback on `list`, counted in `counter`; then (fencedRegions.resplit*) the
+  // singular vertices of each dissolved region seed smaller regions, in the first half of the
+  // rounds only (later rounds must settle the cascade).
+  const layout::FencedRegionOptions& fro = options.fencedRegions;
+  std::vector<std::vector<uint32_t>> seeds(fro.resplitGenerations);
+  auto dissolve = [&](const std::vector<uint32_t>& list, uint32_t& counter, uint32_t round) {
+    const bool resplit = 2 * (round + 1) < options.maxGmcgRounds;
+    for (std::vector<uint32_t>& s : seeds) s.clear();
+    for (uint32_t r : list) {
+      const layout::FencedRegion& Q = R.regions.regions[r];
+      if (resplit && Q.generation < fro.resplitGenerations)
+        for (uint32_t i = Q.firstFace; i < Q.firstFace + Q.faceCount; ++i)
+          m.forEachHalfedge(FaceId(R.regions.faces[i]), [&](HalfedgeId h) {
+            const uint32_t v = m.tail(h).idx;
+            if (R.regions.vertexSingular[v] && R.regions.vertexRegion[v] == r)
+              seeds[Q.generation].push_back(v);
+          });
+      layout::dissolveRegion(R.regions, m, r);
+    }
+    counter += static_cast<uint32_t>(list.size());
+    double scale = 1;
+    for (uint32_t g = 0; g < seeds.size(); ++g) {
+      scale *= fro.resplitScale;
+      if (!seeds[g].empty())
+        layout::reidentifyRegions(R.regions, R.layoutMesh, seeds[g], scale, uint8_t(g + 1), false, fro);
+    }
+  };
+  // Regularization (ours): once the cascade settles, every degenerate vertex seeds again, and
+  // only the regular regions found are kept (groups of total defect 0 among the degenerate
+  // vertices, many left by dissolves); traced again if any.
+  uint32_t regularizePasses = 0;
+  auto regularize = [&](uint32_t round) {
+    if (regularizePasses >= fro.regularizePasses || 2 * (round + 1) >= options.maxGmcgRounds) return false;
+    ++regularizePasses;
+    std::vector<uint32_t> deg;
+    for (const layout::FencedRegion& Q : R.regions.regions)
+      if (Q.kind == layout::RegionKind::Degenerate) deg.push_back(Q.vertex);
+    return layout::reidentifyRegions(R.regions, R.layoutMesh, deg, 1.0, fro.resplitGenerations, true, fro) > 0;
+  };
   for (uint32_t round = 0; round < options.maxGmcgRounds; ++round) {
     ++R.fallbacks.gmcgRounds;
     t0 = Clock::now();
     const layout::SpawnPlan plan = layout::planSpawning(R.layoutMesh, R.regions, spawnOptions, &fullSpawn, &starts, &router);
     if (!plan.unspawnable.empty()) {
-      for (uint32_t r : plan.unspawnable) layout::dissolveRegion(R.regions, m, r);
-      R.fallbacks.dissolveSpawn += static_cast<uint32_t>(plan.unspawnable.size());
+      dissolve(plan.unspawnable, R.fallbacks.dissolveSpawn, round);
       R.seconds.motorcycles += secondsSince(t0);
       continue;
     }
@@ -217,8 +255,7 @@ bool computeGmcg(LayoutResult& R, const LayoutOptions& options) {
     layout::GeneralizedGraph g = layout::traceGeneralizedGraph(R.layoutMesh, R.regions, plan, traceOptions, &router);
     R.seconds.motorcycles += secondsSince(t0);
     if (!g.dissolve.empty()) {
-      for (uint32_t r : g.dissolve) layout::dissolveRegion(R.regions, m, r);
-      R.fallbacks.dissolveTrace += static_cast<uint32_t>(g.dissolve.size());
+      dissolve(g.dissolve, R.fallbacks.dissolveTrace, round);
       continue;
     }
     const layout::VirtualTurns virtualTurns = std::move(g.virtualTurns);
@@ -238,7 +275,10 @@ bool computeGmcg(LayoutResult& R, const LayoutOptions& options) {
         tryFullSpawning(R, options, spawnOptions, starts, router);
       return true;
     };
-    if (P.nonRectangularPatches() == 0) return accept();
+    if (P.nonRectangularPatches() == 0) {
+      if (regularize(round)) continue;
+      return accept();
+    }
     // Respawn first: omitted motorcycles on the loops of non-rectangular patches.
     bool changed = false, closedBad = false;
     for (const layout::Patch& p : P.patches) {
@@ -254,7 +294,10 @@ bool computeGmcg(LayoutResult& R, const LayoutOptions& options) {
       ++R.fallbacks.respawnRounds;
       continue;
     }
-    if (!closedBad) return accept();  // open patches may be non-rectangular (patches.h)
+    if (!closedBad) {  // open patches may be non-rectangular (patches.h)
+      if (regularize(round)) continue;
+      return accept();
+    }
     // Dissolve the regions under closed patches that are not rectangles.
     badPatch.assign(P.patches.size(), 0);
     for (uint32_t i = 0; i < P.patches.size(); ++i)
@@ -267,8 +310,7 @@ bool computeGmcg(LayoutResult& R, const LayoutOptions& options) {
     std::sort(toDissolve.begin(), toDissolve.end());
     toDissolve.erase(std::unique(toDissolve.begin(), toDissolve.end()), toDissolve.end());
     if (toDissolve.empty()) return false;
-    for (uint32_t r : toDissolve) layout::dissolveRegion(R.regions, m, r);
-    R.fallbacks.dissolveInvalid += static_cast<uint32_t>(toDissolve.size());
+    dissolve(toDissolve, R.fallbacks.dissolveInvalid, round);
   }
   return false;
 }
@@ -417,6 +459,7 @@ nlohmann::json layoutReportJson(const LayoutResult& R) {
                  {"shrunk_faces", fr.shrunkFaces},
                  {"lone_irregular", fr.loneIrregular},
                  {"dissolved", fr.dissolved},
+                 {"reidentified", fr.reidentified},
                  {"starts", R.spawning.starts},
                  {"region_traversals", R.trace.regionTraversals},
                  {"region_collisions", R.trace.regionCollisions},

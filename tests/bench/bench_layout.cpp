@@ -7,8 +7,11 @@
 // counts of the traced graphs before track removal (layout/track_removal.h).
 // Then the Gmcg rounds' speed against the previous path (fastRounds) on the largest meshes.
 // Usage: bench_layout [CORPUS_DIR] [--tmax X] [--order 0|1|2] [--no-removal] [--speed-only]
-//        [--full-spawning] [--only SUBSTRING] [--runs N]
-//        (default ../shared/corpus, T_max 20, track order 0 = arc index, best of 3 runs)
+//        [--full-spawning] [--only SUBSTRING] [--runs N] [--resplit GENERATIONS SCALE]
+//        [--regularize PASSES] [--convexify FACES] [--convexify-tmax X] [--stop-depth N]
+//        [--turn-penalty X] [--rounds N]
+//        (default ../shared/corpus, T_max 20, track order 0 = arc index, best of 3 runs; the
+//        others default to LayoutOptions' values: fenced_regions.h, generalized_tracing.h)
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -59,8 +62,23 @@ int main(int argc, char** argv) {
       options.fencedRegions.tmax = std::atof(argv[++i]);
     else if (!std::strcmp(argv[i], "--order") && i + 1 < argc)
       options.trackOrder = static_cast<layout::TrackOrder>(std::atoi(argv[++i]));
-    else if (!std::strcmp(argv[i], "--no-removal"))
+    else if (!std::strcmp(argv[i], "--resplit") && i + 2 < argc) {
+      options.fencedRegions.resplitGenerations = static_cast<uint8_t>(std::atoi(argv[++i]));
+      options.fencedRegions.resplitScale = std::atof(argv[++i]);
+    } else if (!std::strcmp(argv[i], "--no-removal"))
       options.removeTracks = false;
+    else if (!std::strcmp(argv[i], "--stop-depth") && i + 1 < argc)
+      options.tracing.maxStoppingDepth = static_cast<uint8_t>(std::atoi(argv[++i]));
+    else if (!std::strcmp(argv[i], "--turn-penalty") && i + 1 < argc)
+      options.turnPenalty = std::atof(argv[++i]);
+    else if (!std::strcmp(argv[i], "--regularize") && i + 1 < argc)
+      options.fencedRegions.regularizePasses = static_cast<uint8_t>(std::atoi(argv[++i]));
+    else if (!std::strcmp(argv[i], "--rounds") && i + 1 < argc)
+      options.maxGmcgRounds = static_cast<uint32_t>(std::atoi(argv[++i]));
+    else if (!std::strcmp(argv[i], "--convexify") && i + 1 < argc)
+      options.fencedRegions.convexifyPasses = static_cast<uint32_t>(std::atoi(argv[++i]));
+    else if (!std::strcmp(argv[i], "--convexify-tmax") && i + 1 < argc)
+      options.fencedRegions.convexifyTmax = std::atof(argv[++i]);
     else if (!std::strcmp(argv[i], "--speed-only"))
       speedOnly = true;
     else if (!std::strcmp(argv[i], "--full-spawning"))

@@ -174,6 +174,42 @@ TEST(LayoutGmcg, Group3355ExactMcgCount) {
   EXPECT_DOUBLE_EQ(regionCounts(g->result).singularityReduction, 0.5);
 }
 
+// Re-identification after the dissolve fallback (fenced_regions.h): dissolving the 3-3-5-5
+// group's regular region leaves its four singular vertices degenerate; re-identifying them at
+// the full T_max (20 unit quads) encloses them in one regular region again, of generation 1,
+// their degenerate regions marked Dissolved. At a tenth of T_max (2 quads) nothing fits: the
+// union of their one-rings alone has more faces, so they stay degenerate.
+TEST(LayoutGmcg, ReidentificationRegroupsDissolvedSingularities) {
+  const HalfedgeMesh mesh = HalfedgeMesh::build(group3355());
+  const layout::LayoutMesh lm = layout::refineForLayout(mesh, {});
+  layout::FencedRegions F = layout::identifyFencedRegions(lm, {});
+  ASSERT_EQ(F.report.regular, 1u);
+  ASSERT_EQ(F.report.degenerate, 4u);  // the grid corners
+  uint32_t r = 0;
+  while (F.regions[r].kind != layout::RegionKind::Regular) ++r;
+  EXPECT_EQ(F.regions[r].generation, 0u);
+  std::vector<uint32_t> seeds;
+  for (uint32_t v = 0; v < lm.mesh().vertexCount(); ++v)
+    if (F.vertexSingular[v] && F.vertexRegion[v] == r) seeds.push_back(v);
+  ASSERT_EQ(seeds.size(), 4u);
+  layout::dissolveRegion(F, lm.mesh(), r);
+  EXPECT_EQ(F.report.regular, 0u);
+  EXPECT_EQ(F.report.degenerate, 8u);
+  layout::FencedRegions tiny = F;
+  EXPECT_EQ(layout::reidentifyRegions(tiny, lm, seeds, 0.1, 1, false, {}), 0u);
+  EXPECT_EQ(tiny.report.degenerate, 8u);
+  EXPECT_EQ(tiny.report.regular, 0u);
+  EXPECT_EQ(layout::reidentifyRegions(F, lm, seeds, 1.0, 1, true, {}), 1u);
+  EXPECT_EQ(F.report.regular, 1u);
+  EXPECT_EQ(F.report.degenerate, 4u);
+  EXPECT_EQ(F.report.reidentified, 1u);
+  const uint32_t q = static_cast<uint32_t>(F.regions.size()) - 1;
+  EXPECT_EQ(F.regions[q].kind, layout::RegionKind::Regular);
+  EXPECT_EQ(F.regions[q].generation, 1u);
+  EXPECT_EQ(F.regions[q].singularities, 4u);
+  for (uint32_t v : seeds) EXPECT_EQ(F.vertexRegion[v], q) << v;
+}
+
 TEST(LayoutGmcg, SubdividedCubeIsSixPatchesInBothModes) {
   // The eight valence-3 corners are isolated: each corner's one-ring is a valid irregular region
   // of valence 3 (n >= 2) that cannot merge (all defects +1, merges need opposite signs) and

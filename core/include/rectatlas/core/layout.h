@@ -27,6 +27,11 @@
 //   - respawn: as in Mcg, omitted motorcycles restored on the loops of non-rectangular patches;
 //   - dissolve_invalid: regions with faces in a closed patch that is still not a rectangle are
 //     dissolved (the combinatorial check of patches.h is the final judge);
+//   - after each dissolve, in the first half of the rounds, the dissolved regions' singular
+//     vertices are re-identified (fenced_regions.h reidentifyRegions: T_max x resplitScale^g
+//     for generation g <= resplitGenerations), and once the cascade settles every degenerate
+//     vertex seeds once more, keeping only regular regions (regularizePasses), then the graph
+//     is traced again; counted in report gmcg.reidentified (new regions);
 //   - mcg_layout: after maxGmcgRounds rounds, or if validate() still fails, the Mcg layout is used
 //     and every region is dissolved (never seen on the corpus; counted so it cannot hide).
 //  The paper's first tracing fallback (cancel a motorcycle and re-choose its vertex's spawn subset)

@@ -34,8 +34,17 @@
 //  3. Shrinking back: faces are removed from the boundary, farthest from the start point first,
 //     while the region stays valid with the same valence and the same singular vertices inside.
 //  4. Convexifying (ours): a concave fence vertex takes the one outside face it has, when the
-//     region stays valid with the same valence, singularities and area <= T_max: fewer
-//     motorcycles running along a fence into a concave corner (generalized_tracing.h).
+//     region stays valid with the same valence, singularities and area <= convexifyTmax x
+//     T_max, one face at a time up to convexifyPasses faces per region: fewer motorcycles
+//     running along a fence into a concave corner (generalized_tracing.h), where a route that
+//     fails dissolves the region. On t2q_bunny_hr_33k, 4 faces per region within T_max left
+//     986 of its 1,248 degenerate singularities to dissolved regions (396 of 486 route failures
+//     at concave entries); all corners within 1.5 T_max: 2,127 -> 1,032 patches.
+//  5. Re-identification (ours, reidentifyRegions, called by layout.h after a dissolve): the
+//     singular vertices of a dissolved region seed steps 1-4 again at a smaller T_max instead
+//     of all staying degenerate; once the fallback cascade settles, every degenerate vertex
+//     seeds once more at the full T_max and only the regular regions found are kept (groups of
+//     total defect 0, METHOD-NOTES' group merge restricted to what the expansion reaches).
 //  An irregular region left with a single singular vertex inside is exactly that vertex's
 //  degenerate region (its valence is the vertex's padded valence, its straight lines the same):
 //  it is stored as degenerate, which is not a fallback.
@@ -60,6 +69,14 @@ struct FencedRegionOptions {
   bool merge = true;      // merging by expansion (§3.6); false: initialization and shrinking only
   bool shrink = true;     // shrinking back (§3.6)
   uint32_t maxInitSteps = 256;  // growth steps of one initialization before it is given up
+  // Re-identification after the dissolve fallback (layout.h): the singular vertices of a
+  // dissolved region of generation g < resplitGenerations seed new regions (generation g + 1)
+  // with T_max scaled by resplitScale^(g + 1). 0: dissolved regions stay degenerate.
+  uint8_t resplitGenerations = 2;
+  double resplitScale = 0.5;
+  uint8_t regularizePasses = 1;
+  uint32_t convexifyPasses = 1024;  // concave fence corners filled per region, at most
+  double convexifyTmax = 1.5;       // area cap of convexifying, in multiples of T_max
 };
 
 struct FencedRegion {
@@ -70,6 +87,7 @@ struct FencedRegion {
   uint32_t firstLoop = 0, loopCount = 0;    // fence loop, into loopHalfedges / loopOrientation
   uint32_t singularities = 0;               // singular vertices inside (1 for degenerate)
   double area = 0;
+  uint8_t generation = 0;  // 0: identification; g + 1: re-identified from a dissolved one of g
 };
 
 struct FencedRegionsReport {
@@ -82,6 +100,7 @@ struct FencedRegionsReport {
   uint32_t convexified = 0;          // faces added at concave fence corners
   uint32_t loneIrregular = 0;        // irregular regions stored as degenerate (one singularity)
   uint32_t dissolved = 0;            // regions dissolved by fallbacks (layout.h)
+  uint32_t reidentified = 0;         // regions re-identified from dissolved ones' singularities
 };
 
 struct FencedRegions {
@@ -94,6 +113,7 @@ struct FencedRegions {
   std::vector<uint32_t> vertexRegion;     // per vertex: the region it is inside (or degenerate)
   std::vector<uint32_t> halfedgeLoop;     // per halfedge: its index in loopHalfedges, or invalid
   std::vector<uint8_t> vertexSingular;    // per vertex
+  std::vector<double> faceAreas;          // per layout face
   double tmaxArea = 0;                    // T_max in area units
   FencedRegionsReport report;
 
@@ -152,7 +172,19 @@ std::vector<uint8_t> singularVertices(const HalfedgeMesh& mesh);
 FencedRegions identifyFencedRegions(const LayoutMesh& layoutMesh, const FencedRegionOptions& options = {});
 
 // The dissolve fallback (§3.7, §3.8): region r becomes Dissolved, its faces free, and every
-// singular vertex inside it a new degenerate region.
+// singular vertex inside it a new degenerate region (of r's generation).
 void dissolveRegion(FencedRegions& regions, const HalfedgeMesh& mesh, uint32_t r);
+
+// Re-identification (ours, after the dissolve fallback): instead of leaving every singular
+// vertex of a dissolved region degenerate, the vertices `seeds` (degenerate, as dissolveRegion
+// left them) seed new regions by the same initialization, merging, shrinking and convexifying,
+// with T_max scaled by tmaxScale, on faces no live region holds and off the one-rings of the
+// other degenerate vertices. New regions are appended (ids of the others stay valid) with
+// `generation`; a seed that ends inside one has its degenerate region marked Dissolved (not
+// counted in report.dissolved). Returns the number of new regions (also added to
+// report.reidentified). Cost O(V + F) plus the identification of the seeds' neighbourhoods.
+uint32_t reidentifyRegions(FencedRegions& regions, const LayoutMesh& layoutMesh,
+                           std::vector<uint32_t> seeds, double tmaxScale, uint8_t generation,
+                           bool regularOnly, const FencedRegionOptions& options);
 
 }  // namespace rectatlas::core::layout
