@@ -275,6 +275,26 @@ std::vector<SeamPoint> placeCameras(const bake::BakeAtlas& atlas, const std::vec
       it->second.insert(charts[t]);
       trianglesAt[weld[v]].push_back(t);
     }
+  // A non-manifold edge (three or more triangles on one welded edge) of two or more charts: the
+  // seam check pairs only two of its triangles (bake::findSeamEdges), so the seams to the others
+  // have no kind; like every seam without relations they count as visible, and a node on one is
+  // not known to be of invisible cuts only (osd_catmark_nonman_edges' vertex 205, where a fin's
+  // chart meets an x1 cut, was gated as one).
+  {
+    std::map<std::pair<uint32_t, uint32_t>, std::set<uint32_t>> chartsOnEdge;
+    std::map<std::pair<uint32_t, uint32_t>, uint32_t> trianglesOnEdge;
+    for (uint32_t t = 0; t < atlas.triangleCount(); ++t)
+      for (int k = 0; k < 3; ++k) {
+        const std::pair<uint32_t, uint32_t> e =
+            std::minmax(weld[atlas.triangles[t][k]], weld[atlas.triangles[t][(k + 1) % 3]]);
+        ++trianglesOnEdge[e];
+        chartsOnEdge[e].insert(charts[t]);
+      }
+    for (const auto& [e, count] : trianglesOnEdge)
+      if (count >= 3 && chartsOnEdge[e].size() >= 2)
+        for (uint32_t v : {e.first, e.second})
+          if (const auto it = allInvisible.find(v); it != allInvisible.end()) it->second = false;
+  }
   std::vector<std::pair<size_t, uint32_t>> nodes;  // (charts, vertex)
   for (const auto& [v, cs] : chartsAt)
     if (cs.size() >= 3) nodes.push_back({cs.size(), v});

@@ -508,6 +508,60 @@ TEST_F(VerifyCli, BunnyAtMipLevelTwoVerifiesAndFailsWithoutPads) {
   EXPECT_GT(badReport["kinds"]["x1"]["failed_frames"].get<int>(), 0);
 }
 
+// A class-D mesh with edges of three and four faces (osd_catmark_nonman_edges): the seam check
+// pairs two triangles per edge, so the seams to the others have no kind; a T-node on such an edge
+// is not gated as a node of invisible cuts only (vertex 205 of this atlas, where a fin's chart
+// meets an x1 cut, failed as one: band p99 0.0104 against interior 0.0056 + 1/255), while the x1
+// cameras still judge the cuts themselves; verify passes.
+TEST_F(VerifyCli, NodeOnNonManifoldEdgeIsNotGatedAsInvisible) {
+  const std::filesystem::path mesh = std::filesystem::path(RA_SHARED_DIR) / "corpus" / "osd_catmark_nonman_edges.obj";
+  if (!std::filesystem::exists(mesh)) GTEST_SKIP() << "no corpus mesh " << mesh;
+  const std::string dir = (std::filesystem::temp_directory_path() / "rectatlas_verify_nonman").string();
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const CliResult baked = run("bake '" + mesh.string() + "' --maps ao --samples 8 --texels 65536 -o '" + dir + "/D'");
+  ASSERT_EQ(baked.exitCode, 0) << baked.output;
+  const CliResult r = run("verify '" + dir + "/D/mesh.obj' --atlas '" + dir + "/D/atlas.json' -o '" + dir + "/V' --no-images");
+  std::printf("nonman: exit %d: %s", r.exitCode, r.output.c_str());
+  EXPECT_EQ(r.exitCode, 0) << r.output;
+  std::ifstream in(dir + "/V/report.json");
+  const nlohmann::json report = nlohmann::json::parse(in);
+  printKinds(report);
+  // Welded edges of mesh.obj with three or more triangles, and their vertices (first of each position).
+  std::vector<glm::dvec3> positions;
+  std::map<std::array<double, 3>, uint32_t> weldOf;
+  std::vector<uint32_t> weld;
+  std::map<std::pair<uint32_t, uint32_t>, int> faces;
+  std::ifstream obj(dir + "/D/mesh.obj");
+  for (std::string line; std::getline(obj, line);) {
+    std::istringstream l(line);
+    std::string tag;
+    l >> tag;
+    if (tag == "v") {
+      std::array<double, 3> p{};
+      l >> p[0] >> p[1] >> p[2];
+      weld.push_back(weldOf.emplace(p, uint32_t(weld.size())).first->second);
+    } else if (tag == "f") {
+      std::vector<uint32_t> c;
+      for (std::string corner; l >> corner;) c.push_back(weld[std::stoul(corner) - 1]);
+      for (size_t k = 0; k < c.size(); ++k) ++faces[std::minmax(c[k], c[(k + 1) % c.size()])];
+    }
+  }
+  std::set<uint32_t> onNonManifold;
+  for (const auto& [e, n] : faces)
+    if (n >= 3) onNonManifold.insert(e.first), onNonManifold.insert(e.second);
+  ASSERT_FALSE(onNonManifold.empty());
+  int nodesOnNonManifold = 0;
+  for (const nlohmann::json& camera : report["cameras"]) {
+    if (camera["kind"] != "t_node" || !onNonManifold.count(camera["where"]["vertex"].get<uint32_t>())) continue;
+    ++nodesOnNonManifold;
+    EXPECT_FALSE(camera["gated"].get<bool>()) << camera["name"];
+  }
+  EXPECT_GT(nodesOnNonManifold, 0);
+  EXPECT_GT(report["kinds"]["x1"]["frames_with_band"].get<int>(), 0);
+  EXPECT_EQ(report["kinds"]["x1"]["failed_frames"], 0);
+}
+
 // `rectatlas render --pass layout`: two unit quads with their own UV rectangles (two charts) seen
 // straight down: each chart one colour, the cut between them (the middle column) dark; a quad
 // split into two faces with shared UVs stays one chart.
