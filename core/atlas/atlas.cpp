@@ -619,6 +619,11 @@ nlohmann::json atlasReportJson(const AtlasResult& A) {
                  {"x2_fallback", A.sizes.x2Fallback},
                  {"windowed_components", A.sizes.windowedComponents},
                  {"fallback_components", A.sizes.fallbackComponents},
+                 {"relaxed_parity", A.sizes.relaxedParity},
+                 {"time_limited_components", A.sizes.timeLimitedComponents},
+                 {"repaired_components", A.sizes.repairedComponents},
+                 {"repair_gap", A.sizes.repairGap},
+                 {"cached_components", A.sizes.cachedComponents},
                  {"seconds", A.sizes.seconds}};
   j["atlas_seconds"] = {{"sizing", A.sizes.seconds},
                         {"param", A.maps.seconds},

@@ -1,6 +1,8 @@
 // Paper §4.2-4.4: integer sizes. Union-find merging, closed-form components, an Eigen KKT
-// relaxation and one exact CBC MILP (piecewise-linear on integer breakpoints), and the
-// feasibility / ratio relaxations. See integer_sizes.h for the method and why it is exact.
+// relaxation and one exact CBC MILP (piecewise-linear on integer breakpoints; its LP first), the
+// windowed LP with the repair of its half-integral vertex for large components, and the
+// feasibility / ratio / parity relaxations. See integer_sizes.h for the method and why it is
+// exact.
 #include "rectatlas/core/sizing/integer_sizes.h"
 
 #include <coin/CbcModel.hpp>
@@ -14,6 +16,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <map>
 #include <numeric>
 #include <string>
 #include <utility>
@@ -253,7 +256,31 @@ struct Milp {
 
   enum class Outcome { Optimal, TimeLimited, Infeasible, Failed };
   // Solves; x receives the column values (rounded for integer columns).
-  Outcome solve(double seconds, std::vector<double>& x, bool direct = false) const {
+  // The LP relaxation (Clp's dual simplex): Optimal, Infeasible or Failed; x the column values.
+  Outcome solveLp(std::vector<double>& x) const {
+    std::vector<int> start = {0}, index;
+    std::vector<double> value;
+    for (const auto& col : cols) {
+      for (const auto& [r, a] : col) index.push_back(r), value.push_back(a);
+      start.push_back(int(index.size()));
+    }
+    const int ncols = int(obj.size()), nrows = int(rowLo.size());
+    OsiClpSolverInterface solver;
+    solver.messageHandler()->setLogLevel(0);
+    solver.loadProblem(ncols, nrows, start.data(), index.data(), value.data(), colLo.data(),
+                       colHi.data(), obj.data(), rowLo.data(), rowHi.data());
+    solver.setHintParam(OsiDoDualInInitial, true, OsiHintDo);
+    solver.initialSolve();
+    if (solver.isProvenOptimal()) {
+      x.assign(solver.getColSolution(), solver.getColSolution() + ncols);
+      return Outcome::Optimal;
+    }
+    return solver.isProvenPrimalInfeasible() ? Outcome::Infeasible : Outcome::Failed;
+  }
+
+  // start: a feasible integer point given to CBC as its first incumbent (direct path only).
+  Outcome solve(double seconds, std::vector<double>& x, bool direct = false,
+                const std::vector<double>* startPoint = nullptr, int maxNodes = -1) const {
     std::vector<int> start = {0}, index;
     std::vector<double> value;
     for (const auto& col : cols) {
@@ -265,7 +292,7 @@ struct Milp {
     // larger ones to the full driver with its cuts and heuristics.
     const int ncols = int(obj.size()), nrows = int(rowLo.size());
     Outcome outcome = Outcome::Failed;
-    if (direct || ncols <= kDirectColumns) {
+    if (direct || startPoint || maxNodes >= 0 || ncols <= kDirectColumns) {
       OsiClpSolverInterface solver;
       solver.messageHandler()->setLogLevel(0);
       solver.loadProblem(ncols, nrows, start.data(), index.data(), value.data(), colLo.data(),
@@ -278,6 +305,12 @@ struct Milp {
       model.setAllowableGap(1e-7);
       model.setAllowableFractionGap(0);
       model.setMaximumSeconds(seconds);
+      if (maxNodes >= 0) model.setMaximumNodes(maxNodes);
+      if (startPoint) {
+        double startValue = 0;
+        for (int c = 0; c < ncols; ++c) startValue += obj[c] * (*startPoint)[c];
+        model.setBestSolution(startPoint->data(), ncols, startValue, true);
+      }
       model.branchAndBound();
       const double* sol = model.bestSolution();
       if (model.isProvenOptimal() && sol) outcome = Outcome::Optimal;
@@ -375,60 +408,330 @@ Milp::Outcome solveComponents(const Merged& M, const Components& C,
   if (milpVars) *milpVars += 2 * n;
   if (milpRows) *milpRows += uint32_t(milp.rowLo.size());
   std::vector<double> x;
+  // The LP first: an integral vertex is the MILP's optimum (the same model without the
+  // integrality), as it is for most components (rows of +-1 between two patches), and costs no
+  // branch and bound (CBC's set-up per model dominated fg_cg57_hd_86k's 5,000 components).
+  if (milp.solveLp(x) == Milp::Outcome::Optimal) {
+    bool integral = true;
+    for (int i = 0; i < n && integral; ++i) integral = std::abs(x[i] - std::round(x[i])) <= 1e-9;
+    if (integral) {
+      for (int i = 0; i < n; ++i) X[vars[i]] = static_cast<int32_t>(std::lround(x[i]));
+      return Milp::Outcome::Optimal;
+    }
+  }
   const Milp::Outcome out = milp.solve(o.secondsLimit, x);
   if (out == Milp::Outcome::Optimal || out == Milp::Outcome::TimeLimited)
     for (int i = 0; i < n; ++i) X[vars[i]] = static_cast<int32_t>(x[i]);
   return out;
 }
 
-// A component too large for the breakpoint MILP (SizeOptions::maxMilpVariables): the same
-// objective, exact, over the box of integers within `window` of its least-squares relaxation,
-// in the incremental form x_i = L_i + sum_j z_ij (binary z_ij of cost f_i(L_i + j) -
-// f_i(L_i + j - 1), increasing since f_i is convex, so the cheapest z of a given count is a
-// prefix and the LP needs no ordering rows). The rows are only the component's equalities: a
-// model a few times smaller than the breakpoint form, which CBC solves within its time limit
-// where the breakpoint form of ~400 variables took it 1-4 s per solve. Infeasible means only
-// that no solution lies in the box.
+// The windowed model (integer_sizes.h, method (4)) of the merged variables `vars`: x_i = L_i +
+// sum_j z_ij (binary z_ij of cost f_i(L_i + j) - f_i(L_i + j - 1), increasing since f_i is
+// convex, so the cheapest z of a given count is a prefix and the LP needs no ordering rows),
+// L_i and the top within `window` of center[i]. Rows are `rows`; a variable of a row that is not
+// in `vars` is fixed at fixed[v] (its term moves to the right-hand side).
+struct Window {
+  Milp milp;
+  std::vector<int32_t> base;
+  std::vector<int> firstCol;  // per variable of `vars`, and one past the last
+
+  // x_i from column values.
+  int32_t value(size_t i, const std::vector<double>& x) const {
+    int32_t v = base[i];
+    for (int col = firstCol[i]; col < firstCol[i + 1]; ++col) v += int32_t(std::lround(x[col]));
+    return v;
+  }
+  double lpValue(size_t i, const double* x) const {
+    double v = base[i];
+    for (int col = firstCol[i]; col < firstCol[i + 1]; ++col) v += x[col];
+    return v;
+  }
+};
+
+// The box of x: [floor(c) - window + 1, floor(c) + window] within [1, maxLength].
+std::pair<int32_t, int32_t> windowBox(double center, int32_t window, int32_t maxLength) {
+  const int32_t c = int32_t(std::floor(std::clamp(center, 1.0, double(maxLength))));
+  return {std::max(1, c - window + 1), std::min(maxLength, c + window)};
+}
+
+Window buildWindow(const Merged& M, const std::vector<uint32_t>& vars,
+                   const std::vector<uint32_t>& rows,
+                   const std::vector<std::pair<int32_t, int32_t>>& box,
+                   const std::vector<uint32_t>& local, const std::vector<int32_t>& fixed) {
+  Window w;
+  const size_t n = vars.size();
+  w.base.resize(n);
+  w.firstCol.resize(n + 1);
+  for (size_t i = 0; i < n; ++i) {
+    const double W = M.W[vars[i]], B = M.B[vars[i]];
+    auto f = [&](double x) { return W * x * x - 2 * B * x; };
+    w.base[i] = box[i].first;
+    const int32_t top = box[i].second;
+    w.firstCol[i] = int(w.milp.obj.size());
+    for (int32_t v = w.base[i] + 1; v <= top; ++v) w.milp.addCol(0, 1, f(v) - f(v - 1), true);
+  }
+  w.firstCol[n] = int(w.milp.obj.size());
+  for (uint32_t k : rows) {
+    double rhs = 0;
+    for (const auto& [v, a] : M.rows[k].terms)
+      rhs -= a * (local[v] != kInvalidIndex ? w.base[local[v]] : fixed[v]);
+    const int r = w.milp.addRow(rhs, rhs, {});
+    for (const auto& [v, a] : M.rows[k].terms)
+      if (local[v] != kInvalidIndex)
+        for (int col = w.firstCol[local[v]]; col < w.firstCol[local[v] + 1]; ++col)
+          w.milp.addTerm(r, col, a);
+  }
+  return w;
+}
+
+// The LP relaxation of the breakpoint form (solveComponents) over one component: lengths in
+// [1, maxLength] with the piecewise-linear objective; empty when it has no solution.
+std::vector<double> boundedCentre(const Merged& M, const std::vector<uint32_t>& vars,
+                                  const std::vector<uint32_t>& rows,
+                                  const std::vector<uint32_t>& local,
+                                  const std::vector<double>& relaxed, const SizeOptions& o) {
+  Milp milp;
+  const int n = int(vars.size());
+  for (int i = 0; i < n; ++i) milp.addCol(1, o.maxLength, 0, false);
+  for (int i = 0; i < n; ++i) milp.addCol(-kInf, kInf, 1, false);
+  for (uint32_t k : rows) {
+    const int r = milp.addRow(0, 0, {});
+    for (const auto& [v, a] : M.rows[k].terms) milp.addTerm(r, int(local[v]), a);
+  }
+  for (int i = 0; i < n; ++i) {
+    const double W = M.W[vars[i]], B = M.B[vars[i]];
+    auto f = [&](double x) { return W * x * x - 2 * B * x; };
+    const std::vector<int32_t> bp = breakpoints(relaxed[i], B / W, o.maxLength);
+    for (size_t j = 0; j + 1 < bp.size(); ++j) {
+      const double k0 = bp[j], k1 = bp[j + 1], s = (f(k1) - f(k0)) / (k1 - k0);
+      milp.addRow(f(k0) - s * k0, kInf, {{n + i, 1.0}, {i, -s}});
+    }
+  }
+  std::vector<double> x;
+  if (milp.solveLp(x) != Milp::Outcome::Optimal) return {};
+  x.resize(size_t(n));
+  return x;
+}
+
+// A component too large for the breakpoint MILP (SizeOptions::maxMilpVariables), or whose rows
+// carry coefficients other than +-1: the same objective over the box of integers within
+// `windowRadius` of its least-squares relaxation, in the windowed form above (the model is a
+// few times smaller than the breakpoint form, which took CBC 1-4 s per solve at ~400
+// variables). Infeasible means only that no solution lies in the box.
+//
+// First the LP relaxation of the windowed model (Clp, deterministic). Every variable appears in
+// at most two rows with coefficient +-1, or once with +-2, in the layouts of the corpus (each arc
+// lies between two patches): the rows are the incidence matrix of a bidirected graph, whose
+// basic solutions are half-integral, and the LP's vertex is integral but for a few dozen
+// variables on odd cycles (vox_bunny_9k: 50 of 4,723). An integral vertex is the optimum over
+// the box. Otherwise those variables are repaired (WindowStats::repaired): a small MILP over
+// the fractional variables and every variable sharing a row with them, grown ring by ring (1,
+// 2, 4, ... rows away) until it has an integer point, with all other variables fixed at their
+// integral LP values. Every rectangle and arc constraint of the component holds exactly; the
+// objective is within `gap` of the LP bound. A repaired component of at most kImproveColumns
+// columns is then solved whole with the repair as CBC's start (at least as good, counted
+// time-limited when not proven). The whole-component MILP of before (CBC within its time limit,
+// no start: vox_bunny_9k's 4,723 variables found no integer point in 1 s, and its fallback made
+// 99.9% of the cut length visible) remains for a repair that outgrows kRepairVariables.
+struct WindowStats {
+  bool repaired = false, improved = false, timeLimited = false, recentred = false;
+  double gap = 0;  // objective minus the LP bound
+  // Clusters of fractional variables (merged ids) whose ring has no integer point: the caller
+  // drops one arc constraint of each (ArcDrop::Parity) and solves again.
+  std::vector<std::vector<uint32_t>> unresolved;
+};
+constexpr int kImproveColumns = 2000;
+constexpr int32_t kRepairStep = 1;
+constexpr size_t kCentreVariables = 2000;
+constexpr int kRepairNodes = 2000;  // branch-and-bound nodes of a ring's MILP (deterministic)
+// Rounds (beyond maxRounds) in which odd cycles may lose an arc constraint; later ones take the
+// fallback.
+constexpr uint32_t kParityRounds = 6;
+
 Milp::Outcome solveWindowed(const Merged& M, const Components& C, uint32_t comp,
                             const SizeOptions& o, std::vector<int32_t>& X, uint32_t* milpVars,
-                            uint32_t* milpRows, bool direct) {
+                            uint32_t* milpRows, bool direct, WindowStats* stats) {
   const std::vector<uint32_t>& vars = C.vars[comp];
   const std::vector<uint32_t>& rows = C.rows[comp];
   std::vector<uint32_t> local(M.W.size(), kInvalidIndex);
   for (uint32_t i = 0; i < vars.size(); ++i) local[vars[i]] = i;
   const std::vector<double> relaxed = relaxedOptimum(M, vars, rows, local);
   const int32_t window = int32_t(std::max<uint32_t>(1, o.windowRadius));
-  Milp milp;
   const size_t n = vars.size();
-  std::vector<int32_t> base(n);
-  std::vector<int> firstCol(n + 1);
-  for (size_t i = 0; i < n; ++i) {
-    const double W = M.W[vars[i]], B = M.B[vars[i]];
-    auto f = [&](double x) { return W * x * x - 2 * B * x; };
-    const int32_t c = int32_t(std::floor(std::clamp(relaxed[i], 1.0, double(o.maxLength))));
-    base[i] = std::max(1, c - window + 1);
-    const int32_t top = std::min(o.maxLength, c + window);
-    firstCol[i] = int(milp.obj.size());
-    for (int32_t v = base[i] + 1; v <= top; ++v) milp.addCol(0, 1, f(v) - f(v - 1), true);
-  }
-  firstCol[n] = int(milp.obj.size());
-  for (uint32_t k : rows) {
-    double rhs = 0;
-    for (const auto& [v, a] : M.rows[k].terms) rhs -= a * base[local[v]];
-    const int r = milp.addRow(rhs, rhs, {});
-    for (const auto& [v, a] : M.rows[k].terms)
-      for (int col = firstCol[local[v]]; col < firstCol[local[v] + 1]; ++col) milp.addTerm(r, col, a);
-  }
-  if (milpVars) *milpVars += uint32_t(milp.obj.size());
-  if (milpRows) *milpRows += uint32_t(milp.rowLo.size());
-  std::vector<double> x;
-  const Milp::Outcome out = milp.solve(o.secondsLimit, x, direct);
-  if (out == Milp::Outcome::Optimal || out == Milp::Outcome::TimeLimited)
-    for (size_t i = 0; i < n; ++i) {
-      int32_t v = base[i];
-      for (int col = firstCol[i]; col < firstCol[i + 1]; ++col) v += int32_t(x[col]);
-      X[vars[i]] = v;
+  std::vector<std::pair<int32_t, int32_t>> fullBox(n);
+  for (size_t i = 0; i < n; ++i) fullBox[i] = windowBox(relaxed[i], window, o.maxLength);
+  Window full = buildWindow(M, vars, rows, fullBox, local, {});
+  if (milpVars) *milpVars += uint32_t(full.milp.obj.size());
+  if (milpRows) *milpRows += uint32_t(full.milp.rowLo.size());
+  auto f = [&](uint32_t v, double x) { return M.W[v] * x * x - 2 * M.B[v] * x; };
+
+  std::vector<double> lp;
+  Milp::Outcome lpOut = full.milp.solveLp(lp);
+  if (lpOut == Milp::Outcome::Infeasible) {
+    // The least-squares relaxation has no sign bounds: where it puts lengths below 1 the box
+    // around it may hold no point at all. Re-centre on the LP of the breakpoint form (lengths in
+    // [1, maxLength], the objective's piecewise-linear interpolant) and try once more.
+    // That LP has ~13 rows per variable: beyond kCentreVariables the box widens instead (4 and
+    // 16 times the radius around the same centre; t2q_bunny_hr_33k: Clp took minutes on it).
+    if (n <= kCentreVariables) {
+      const std::vector<double> centre = boundedCentre(M, vars, rows, local, relaxed, o);
+      if (centre.empty()) return Milp::Outcome::Infeasible;  // no real point either
+      for (size_t i = 0; i < n; ++i) fullBox[i] = windowBox(centre[i], window, o.maxLength);
+      full = buildWindow(M, vars, rows, fullBox, local, {});
+      lpOut = full.milp.solveLp(lp);
+    } else {
+      for (int32_t wide : {4 * window, 16 * window}) {
+        for (size_t i = 0; i < n; ++i) fullBox[i] = windowBox(relaxed[i], wide, o.maxLength);
+        full = buildWindow(M, vars, rows, fullBox, local, {});
+        lpOut = full.milp.solveLp(lp);
+        if (lpOut != Milp::Outcome::Infeasible) break;
+      }
     }
+    if (lpOut == Milp::Outcome::Infeasible) return lpOut;
+    if (stats) stats->recentred = true;
+  }
+  if (lpOut == Milp::Outcome::Infeasible) return lpOut;  // not even a real point in the box
+  if (lpOut == Milp::Outcome::Optimal) {
+    std::vector<double> value(n);
+    std::vector<int32_t> rounded(M.W.size(), 0);
+    std::vector<uint32_t> frac;
+    double bound = 0;
+    for (size_t i = 0; i < n; ++i) {
+      value[i] = full.lpValue(i, lp.data());
+      rounded[vars[i]] = int32_t(std::lround(value[i]));
+      bound += f(vars[i], full.base[i]);  // the LP's objective: a bound over the box's integers
+      for (int col = full.firstCol[i]; col < full.firstCol[i + 1]; ++col) bound += full.milp.obj[col] * lp[col];
+      if (std::abs(value[i] - std::round(value[i])) > 1e-6) frac.push_back(uint32_t(i));
+    }
+    if (frac.empty()) {
+      for (size_t i = 0; i < n; ++i) X[vars[i]] = rounded[vars[i]];
+      return Milp::Outcome::Optimal;
+    }
+    // Rows of each variable (local ids).
+    std::vector<std::vector<uint32_t>> rowsOf(n);
+    for (uint32_t k : rows)
+      for (const auto& [v, a] : M.rows[k].terms) rowsOf[local[v]].push_back(k);
+    // Clusters: a fractional variable's ring is every variable sharing a row with it; the ring's
+    // MILP has the rows of the ring. Fractional variables whose MILPs share a row are one cluster.
+    std::vector<uint32_t> rowLocal(M.rows.size(), kInvalidIndex);
+    for (uint32_t j = 0; j < rows.size(); ++j) rowLocal[rows[j]] = j;
+    UnionFind rowUf(uint32_t(rows.size()));
+    for (uint32_t i : frac)
+      for (uint32_t k : rowsOf[i])
+        for (const auto& [v, a] : M.rows[k].terms)
+          for (uint32_t k2 : rowsOf[local[v]]) rowUf.unite(rowLocal[rowsOf[i][0]], rowLocal[k2]);
+    std::vector<uint32_t> clusterOf(rows.size(), kInvalidIndex);
+    std::vector<std::vector<uint32_t>> clusters;  // fractional variables (local ids)
+    for (uint32_t i : frac) {
+      const uint32_t r = rowUf.find(rowLocal[rowsOf[i][0]]);
+      if (clusterOf[r] == kInvalidIndex) clusterOf[r] = uint32_t(clusters.size()), clusters.emplace_back();
+      clusters[clusterOf[r]].push_back(i);
+    }
+    std::vector<int32_t> sol(n);
+    for (size_t i = 0; i < n; ++i) sol[i] = rounded[vars[i]];
+    std::vector<uint8_t> inSet(n, 0), rowIn(M.rows.size(), 0);
+    std::vector<uint32_t> subLocal(M.W.size(), kInvalidIndex);
+    bool timeLimited = false;
+    for (const std::vector<uint32_t>& cluster : clusters) {
+      std::vector<uint32_t> set, sub, subRows;
+      for (uint32_t i : cluster)
+        for (uint32_t k : rowsOf[i])
+          for (const auto& [v, a] : M.rows[k].terms)
+            if (!inSet[local[v]]) inSet[local[v]] = 1, set.push_back(local[v]);
+      std::sort(set.begin(), set.end());
+      std::vector<std::pair<int32_t, int32_t>> box;
+      for (uint32_t i : set) {
+        subLocal[vars[i]] = uint32_t(sub.size());
+        sub.push_back(vars[i]);
+        // A fractional value may go to either neighbour, an integral one one step either way
+        // (within the component's box).
+        const int32_t lo = int32_t(std::floor(value[i] + 1e-9));
+        const int32_t hi = int32_t(std::ceil(value[i] - 1e-9));
+        box.push_back({std::max(fullBox[i].first, lo == hi ? lo - kRepairStep : lo),
+                       std::min(fullBox[i].second, lo == hi ? hi + kRepairStep : hi)});
+        for (uint32_t k : rowsOf[i])
+          if (!rowIn[k]) rowIn[k] = 1, subRows.push_back(k);
+      }
+      std::sort(subRows.begin(), subRows.end());
+      // Parity (why branch and bound is slow here: it cannot prove these infeasible, seconds on
+      // 50 variables): every free variable has both its rows in the ring's rows (or one row with
+      // coefficient +-2), so over rows joined by free variables the free terms sum to an even
+      // number; an odd sum of the fixed terms there means no integer point.
+      UnionFind rowJoin(uint32_t(subRows.size()));
+      for (uint32_t j = 0; j < subRows.size(); ++j) rowLocal[subRows[j]] = j;
+      for (uint32_t i : set)
+        for (uint32_t k : rowsOf[i]) rowJoin.unite(rowLocal[rowsOf[i][0]], rowLocal[k]);
+      std::vector<int64_t> fixedSum(subRows.size(), 0);
+      for (uint32_t j = 0; j < subRows.size(); ++j)
+        for (const auto& [v, a] : M.rows[subRows[j]].terms)
+          if (subLocal[v] == kInvalidIndex) fixedSum[rowJoin.find(j)] += int64_t(a) * rounded[v];
+      bool odd = false;
+      for (int64_t sum : fixedSum) odd = odd || (sum % 2 != 0);
+      for (uint32_t j = 0; j < rows.size(); ++j) rowLocal[rows[j]] = j;
+      Milp::Outcome out = Milp::Outcome::Infeasible;
+      std::vector<double> x;
+      Window w;
+      if (!odd) {
+        w = buildWindow(M, sub, subRows, box, subLocal, rounded);
+        out = w.milp.solve(o.secondsLimit, x, false, nullptr, kRepairNodes);
+      }
+      if (out == Milp::Outcome::Optimal || out == Milp::Outcome::TimeLimited) {
+        for (size_t j = 0; j < sub.size(); ++j) sol[local[sub[j]]] = w.value(j, x);
+        timeLimited = timeLimited || out == Milp::Outcome::TimeLimited;
+      } else if (stats) {
+        stats->unresolved.emplace_back();
+        for (uint32_t i : cluster) stats->unresolved.back().push_back(vars[i]);
+      }
+      for (uint32_t v : sub) subLocal[v] = kInvalidIndex;
+    }
+    if (stats && !stats->unresolved.empty()) {
+      // Odd cycles that their rings cannot close: a component of at most kImproveColumns
+      // columns is solved whole first (branch and bound with a node limit: it finds a point
+      // that pairs distant cycles, but cannot prove parity infeasible quickly).
+      if (int(full.milp.obj.size()) > kImproveColumns) return Milp::Outcome::Infeasible;
+      std::vector<double> y;
+      const Milp::Outcome whole = full.milp.solve(o.secondsLimit, y, true, nullptr, kRepairNodes);
+      if (whole != Milp::Outcome::Optimal && whole != Milp::Outcome::TimeLimited)
+        return Milp::Outcome::Infeasible;
+      stats->unresolved.clear();
+      for (size_t i = 0; i < n; ++i) X[vars[i]] = full.value(i, y);
+      stats->timeLimited = whole == Milp::Outcome::TimeLimited;
+      return whole;
+    }
+    double objective = 0;
+    for (size_t i = 0; i < n; ++i) objective += f(vars[i], sol[i]);
+    if (stats) stats->repaired = true, stats->gap = std::max(0.0, objective - bound);
+    Milp::Outcome result = Milp::Outcome::TimeLimited;  // feasible, not proven optimal
+    if (int(full.milp.obj.size()) <= kImproveColumns && objective - bound > 1e-9) {
+      // The whole component, the repair as CBC's start: at least as good.
+      std::vector<double> start(full.milp.obj.size(), 0.0);
+      for (size_t i = 0; i < n; ++i)
+        for (int32_t d = 0; d < sol[i] - full.base[i]; ++d) start[full.firstCol[i] + d] = 1;
+      std::vector<double> y;
+      const Milp::Outcome whole = full.milp.solve(o.secondsLimit, y, true, &start);
+      if (whole == Milp::Outcome::Optimal || whole == Milp::Outcome::TimeLimited) {
+        double better = 0;
+        for (size_t i = 0; i < n; ++i) better += f(vars[i], full.value(i, y));
+        if (better <= objective) {
+          for (size_t i = 0; i < n; ++i) sol[i] = full.value(i, y);
+          if (stats) stats->improved = true, stats->gap = std::max(0.0, better - bound);
+        }
+        if (whole == Milp::Outcome::Optimal) result = Milp::Outcome::Optimal;
+      }
+    } else if (objective - bound <= 1e-9 && !timeLimited) {
+      result = Milp::Outcome::Optimal;  // reaches the LP bound
+    }
+    for (size_t i = 0; i < n; ++i) X[vars[i]] = sol[i];
+    if (stats) stats->timeLimited = result == Milp::Outcome::TimeLimited;
+    return result;
+  }
+  // The LP failed (Clp's iteration limit): CBC on the whole model, as before, when it is small.
+  if (int(full.milp.obj.size()) > kImproveColumns) return Milp::Outcome::Failed;
+  std::vector<double> x;
+  const Milp::Outcome out = full.milp.solve(o.secondsLimit, x, direct);
+  if (out == Milp::Outcome::Optimal || out == Milp::Outcome::TimeLimited)
+    for (size_t i = 0; i < n; ++i) X[vars[i]] = full.value(i, x);
+  if (stats) stats->timeLimited = out == Milp::Outcome::TimeLimited;
   return out;
 }
 
@@ -488,6 +791,31 @@ std::vector<uint32_t> feasibilityRelaxation(const SizingProblem& P, const Merged
   return dropped;
 }
 
+// The content of a component, as bytes: per variable (in order) its quadratic, then its rows in
+// local variable indices. Equal keys: equal problems, so equal solutions.
+std::string componentKey(const Merged& M, const Components& C, uint32_t comp) {
+  std::string key;
+  auto put = [&key](const auto& value) {
+    key.append(reinterpret_cast<const char*>(&value), sizeof(value));
+  };
+  const std::vector<uint32_t>& vars = C.vars[comp];
+  put(uint64_t(vars.size()));
+  for (uint32_t v : vars) put(M.W[v]), put(M.B[v]);
+  for (uint32_t k : C.rows[comp]) {
+    put(uint32_t(M.rows[k].terms.size()));
+    for (const auto& [v, a] : M.rows[k].terms) {
+      const uint32_t i = uint32_t(std::lower_bound(vars.begin(), vars.end(), v) - vars.begin());
+      put(i), put(a);
+    }
+  }
+  return key;
+}
+
+struct CachedSolution {
+  std::vector<int32_t> x;
+  bool timeLimited = false;
+};
+
 }  // namespace
 
 SizingResult solveIntegerSizes(const SizingProblem& P, const SizeOptions& o) {
@@ -517,6 +845,7 @@ SizingResult solveIntegerSizes(const SizingProblem& P, const SizeOptions& o) {
     halfArcConstraints[P.arcConstraints[c].b].push_back(c);
   }
 
+  std::map<std::string, CachedSolution> cache;  // component content -> solution
   for (uint32_t round = 0;; ++round) {
     R.rounds = round + 1;
     const Merged M = mergeSystem(P, active);
@@ -530,6 +859,7 @@ SizingResult solveIntegerSizes(const SizingProblem& P, const SizeOptions& o) {
       if (C.ofVar[v] == kInvalidIndex) X[v] = bestInteger(M.W[v], M.B[v], o.maxLength), ++R.closedForm;
 
     std::vector<uint32_t> infeasible, failed, windowInfeasible;
+    std::vector<std::pair<uint32_t, std::vector<uint32_t>>> parity;  // (component, cluster)
     // Components whose rows carry x2 coefficients (§4.3): CBC's breakpoint form often finds no
     // integer point there within its limit (the rows are no longer unimodular); they take the
     // windowed MILP directly, through the CbcMain driver (its preprocessing and cuts: optimal in
@@ -539,15 +869,39 @@ SizingResult solveIntegerSizes(const SizingProblem& P, const SizeOptions& o) {
       for (const auto& [v, a] : row.terms)
         if (std::abs(a) != 1.0 && C.ofVar[v] != kInvalidIndex) scaled[C.ofVar[v]] = 1;
     for (uint32_t c = 0; c < C.vars.size(); ++c) {
+      // A component solved in an earlier round with the same content (the relaxations of a round
+      // touch few components): the same solution (solveIntegerSizes is deterministic given it).
+      std::string key = componentKey(M, C, c);
+      if (const auto it = cache.find(key); it != cache.end()) {
+        for (size_t i = 0; i < C.vars[c].size(); ++i) X[C.vars[c][i]] = it->second.x[i];
+        if (it->second.timeLimited) R.status = std::max(R.status, SolverStatus::TimeLimited);
+        ++R.cachedComponents;
+        continue;
+      }
+      auto remember = [&](bool timeLimited) {
+        CachedSolution& e = cache[key];
+        e.timeLimited = timeLimited;
+        for (uint32_t v : C.vars[c]) e.x.push_back(X[v]);
+      };
       if (C.vars[c].size() > o.maxMilpVariables || (scaled[c] && o.windowRadius > 0)) {
+        WindowStats ws;
         const Milp::Outcome ow =
             o.windowRadius > 0
-                ? solveWindowed(M, C, c, o, X, &R.milpVariables, &R.milpRows, !scaled[c])
+                ? solveWindowed(M, C, c, o, X, &R.milpVariables, &R.milpRows, !scaled[c], &ws)
                 : Milp::Outcome::Failed;
         if (ow == Milp::Outcome::Optimal || ow == Milp::Outcome::TimeLimited) {
+          remember(ow == Milp::Outcome::TimeLimited);
           ++R.windowedComponents;
-          if (ow == Milp::Outcome::TimeLimited) R.status = SolverStatus::TimeLimited;
-        } else if (ow == Milp::Outcome::Infeasible) {
+          R.repairedComponents += ws.repaired;
+          R.repairGap += ws.gap;
+          if (ow == Milp::Outcome::TimeLimited) {
+            R.status = SolverStatus::TimeLimited;
+            ++R.timeLimitedComponents;
+          }
+        } else if (ow == Milp::Outcome::Infeasible && !ws.unresolved.empty() &&
+                   round + 1 < o.maxRounds + kParityRounds) {
+          for (std::vector<uint32_t>& cluster : ws.unresolved) parity.push_back({c, std::move(cluster)});
+        } else if (ow == Milp::Outcome::Infeasible && ws.unresolved.empty()) {
           windowInfeasible.push_back(c);  // none in the box: infeasible, or the box too small
         } else {
           failed.push_back(c);  // none found in time: the fallback
@@ -555,9 +909,43 @@ SizingResult solveIntegerSizes(const SizingProblem& P, const SizeOptions& o) {
         continue;
       }
       const Milp::Outcome oc = solveComponents(M, C, {c}, o, X, &R.milpVariables, &R.milpRows);
+      if (oc == Milp::Outcome::Optimal || oc == Milp::Outcome::TimeLimited)
+        remember(oc == Milp::Outcome::TimeLimited);
       if (oc == Milp::Outcome::Infeasible) infeasible.push_back(c);
       else if (oc == Milp::Outcome::Failed) failed.push_back(c);
-      else if (oc == Milp::Outcome::TimeLimited) R.status = SolverStatus::TimeLimited;
+      else if (oc == Milp::Outcome::TimeLimited) {
+        R.status = SolverStatus::TimeLimited;
+        ++R.timeLimitedComponents;
+      }
+    }
+    // Odd cycles of a half-integral LP vertex that no integer point near them closes (method
+    // (4)): each loses its shortest arc constraint on a side with T-nodes (its half-arc becomes a
+    // free variable of one row, which breaks the cycle), counted as ArcDrop::Parity; the round
+    // is solved again. A cluster with no such constraint takes the fallback.
+    bool parityDropped = false;
+    if (!parity.empty()) {
+      std::vector<uint32_t> clusterOfVar(M.W.size(), kInvalidIndex);
+      for (uint32_t k = 0; k < parity.size(); ++k)
+        for (uint32_t v : parity[k].second) clusterOfVar[v] = k;
+      std::vector<uint32_t> best(parity.size(), kInvalidIndex);
+      for (uint32_t c = 0; c < P.arcConstraints.size(); ++c) {
+        const ArcConstraint& a = P.arcConstraints[c];
+        const uint32_t k = active[c] ? clusterOfVar[M.varOf[a.a]] : kInvalidIndex;
+        if (k == kInvalidIndex || !(onMultiSide[a.a] || onMultiSide[a.b])) continue;
+        if (best[k] == kInvalidIndex || a.length < P.arcConstraints[best[k]].length) best[k] = c;
+      }
+      std::vector<uint8_t> compFailed(C.vars.size(), 0);
+      for (uint32_t k = 0; k < parity.size(); ++k) {
+        if (best[k] == kInvalidIndex) {
+          if (!compFailed[parity[k].first]) compFailed[parity[k].first] = 1, failed.push_back(parity[k].first);
+          continue;
+        }
+        if (!active[best[k]]) continue;
+        active[best[k]] = 0;
+        R.drop[best[k]] = ArcDrop::Parity;
+        ++R.relaxedParity;
+        parityDropped = true;
+      }
     }
     // A large component with no solution in its window: the feasibility relaxation decides; when
     // it drops nothing (the component was feasible outside the window) or finds no solution in
@@ -621,6 +1009,7 @@ SizingResult solveIntegerSizes(const SizingProblem& P, const SizeOptions& o) {
         throw SolverError("the sizing system stayed infeasible after relaxation");
       continue;
     }
+    if (parityDropped) continue;
     R.length.assign(n, 1);
     for (uint32_t h = 0; h < n; ++h) R.length[h] = int32_t(M.coef[h]) * X[M.varOf[h]];
 

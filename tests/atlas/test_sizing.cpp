@@ -210,6 +210,65 @@ TEST(Sizing, RatioRuleRelaxesASideFarFromItsTarget) {
   EXPECT_EQ(R.length[7], 40);
 }
 
+// One patch whose side 0 is two half-arcs a, b tied by an arc constraint (one merged variable X,
+// coefficient 2 in the rectangle row 2X = c) and side 2 one half-arc c. Targets a = b = 5.4,
+// c = 11 (weights 4/5.4^2, 4/11^2): the windowed LP's vertex is X = 5.5, c = 11 (interpolant
+// 0.0713 against 0.0769 at X = 5, c = 10); the repair of its ring gives the integer optimum
+// X = 5, c = 10 (X = 6, c = 12 costs 0.132), proven by the whole MILP started from it.
+TEST(Sizing, HalfIntegralLpVertexIsRepairedToTheIntegerOptimum) {
+  SizingProblem P;
+  P.target = {5.4, 5.4, 3, 11, 3};  // a b | d | c | e
+  P.sideHalfArcs = {0, 1, 2, 3, 4};
+  SizingPatch p;
+  p.sideFirst[0] = 0, p.sideCount[0] = 2;
+  p.sideFirst[1] = 2, p.sideCount[1] = 1;
+  p.sideFirst[2] = 3, p.sideCount[2] = 1;
+  p.sideFirst[3] = 4, p.sideCount[3] = 1;
+  P.patches = {p};
+  P.arcConstraints = {{0, 1, 1, 0, 1.0}};
+  ASSERT_EQ(P.validate(), "");
+  const SizingResult R = solveIntegerSizes(P);
+  EXPECT_EQ(validate(P, R), "");
+  EXPECT_EQ(R.length[0], 5);
+  EXPECT_EQ(R.length[1], 5);
+  EXPECT_EQ(R.length[3], 10);
+  EXPECT_EQ(R.length[2], 3);
+  EXPECT_EQ(R.drop[0], ArcDrop::Kept);
+  EXPECT_EQ(R.windowedComponents, 1u);
+  EXPECT_EQ(R.repairedComponents, 1u);
+  EXPECT_GT(R.repairGap, 0.005);  // 0.0769 - 0.0713 above the LP bound
+  EXPECT_LT(R.repairGap, 0.006);
+  EXPECT_EQ(R.status, SolverStatus::Optimal);
+  EXPECT_EQ(R.fallbackComponents, 0u);
+}
+
+// vox_bunny_9k: one component of ~4,700 merged variables in rows with coefficients 2, where CBC
+// found no integer point within its 1 s limit and the fallback dropped every arc constraint on a
+// side with T-nodes (99.9% of the constraint length). The LP repair keeps all but a few dozen:
+// no fallback, at most 5% of the length dropped (ratio rule and parity drops included), every
+// rectangle and kept arc constraint exact.
+TEST(Sizing, LargeCoefficientTwoComponentKeepsItsArcConstraints) {
+  const std::filesystem::path path =
+      std::filesystem::path(RA_SHARED_DIR) / "corpus" / "vox_bunny_9k.obj";
+  if (!std::filesystem::exists(path)) GTEST_SKIP() << "no corpus mesh " << path;
+  const auto b = layoutOf(readMesh(path.string()));
+  TargetOptions t;
+  t.texels = 1 << 20;
+  const SizingProblem P = buildSizingProblem(b->layout, t);
+  const SizingResult R = solveIntegerSizes(P);
+  EXPECT_EQ(validate(P, R), "");
+  EXPECT_EQ(R.fallbackComponents, 0u);
+  EXPECT_EQ(R.relaxedFallback, 0u);
+  EXPECT_GT(R.repairedComponents, 0u);
+  double all = 0, dropped = 0;
+  for (size_t c = 0; c < P.arcConstraints.size(); ++c) {
+    all += P.arcConstraints[c].length;
+    if (R.drop[c] != ArcDrop::Kept) dropped += P.arcConstraints[c].length;
+  }
+  EXPECT_LT(dropped, 0.05 * all);
+  EXPECT_LT(R.relaxedParity, 100u);
+}
+
 TEST(Sizing, ValidateNamesABrokenRectangleConstraint) {
   const SizingProblem P = conflicting();
   SizingResult R = solveIntegerSizes(P);

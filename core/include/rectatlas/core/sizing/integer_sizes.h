@@ -23,20 +23,34 @@
 // entries lie on breakpoints, which contains every solution within 2 of the relaxation, and
 // rectangle constraints are equalities of the MILP: no rounding step exists that could break
 // one. Why not an MIQP: CBC has no quadratic objective; the linearisation is exact where it
-// matters and keeps CBC's LP-based branch and bound.
+// matters and keeps CBC's LP-based branch and bound. Its LP (Clp) is solved first: an integral
+// vertex is the MILP's optimum and needs no branch and bound (most components: +-1 rows).
 //
 // (4) A component of more than maxMilpVariables merged variables, or whose rows carry a
-// coefficient other than 1 (x2 cuts: the breakpoint form often found no integer point there
-// within its limit), (CBC's root processing on the
-// breakpoint form ignores its time limit there: 1-4 s per solve at ~400 variables, 3-40 s at
-// ~1,000) gets the windowed MILP instead: the exact optimum over the integers within windowRadius
-// of the relaxation, in the incremental form x = L + sum of binaries with increasing convex
-// costs and only the component's equalities as rows (qf_armadillo_10k: 0.2 s, the same visible
-// cuts as the full MILP, where the fallback made 91-99% of the cut length visible). No
-// solution in the window: the feasibility relaxation below decides; when it drops nothing, the
-// fallback (counted in windowedComponents / fallbackComponents): a component with x2 constraints
-// loses those first (x2Fallback; its rows are then unimodular and solve at once), any other its
-// arc constraints on sides with T-nodes, then all of them.
+// coefficient other than 1 (a merged variable twice on one side; x2 cuts), gets the windowed
+// form instead: the integers within windowRadius of the relaxation (re-centred on the LP of the
+// breakpoint form when the least-squares relaxation, which has no sign bounds, leaves no point in
+// the box), as x = L + sum of binaries with increasing convex costs, only the component's
+// equalities as rows. Its LP (Clp's dual simplex) comes first: on the corpus every merged
+// variable lies in at most two rows with coefficient +-1 or in one with +-2 (an arc between two
+// patches), so the rows are a bidirected graph's incidence matrix and the LP vertex is half-
+// integral (vox_bunny_9k: 50 fractional of 4,723). An integral vertex is the optimum over the
+// box. Otherwise each cluster of fractional variables is repaired by a small MILP over them and
+// every variable sharing a row (their ring), the rest fixed at their integral LP values; a parity
+// test rejects a ring at once when its fixed terms sum to an odd number over rows its free
+// variables join (branch and bound takes seconds to prove that on 50 variables). A component of
+// at most 2,000 columns is then solved whole with the repair as CBC's start (at least as good).
+// A cluster whose ring has no integer point (an odd cycle with no partner nearby) in a larger
+// component loses its shortest arc constraint on a side with T-nodes (ArcDrop::Parity: that
+// half-arc becomes a free variable of one row, which opens the cycle) and the round is solved
+// again. Rectangle constraints and every kept arc constraint hold exactly throughout; the
+// objective is within repairGap of the LP bound. Before (CBC on the whole component, no start),
+// vox_bunny_9k's component got no integer point within 1 s and the fallback made 99.9% of its
+// cut length visible; now 2%. No solution in the window: the feasibility relaxation below
+// decides; when it drops nothing, or CBC finds nothing in time, the fallback (counted in
+// fallbackComponents): a component with x2 constraints loses those first (x2Fallback), any other
+// its arc constraints on sides with T-nodes, then all of them. A component whose content (its
+// quadratics and rows) was solved in an earlier round reuses that solution (cachedComponents).
 //
 // Relaxation (§4.4). (a) A component the MILP proves infeasible gets a feasibility relaxation:
 // a second MILP over its raw half-arcs with one binary per arc constraint (big-M), minimising the
@@ -74,7 +88,8 @@ struct SizeOptions {
 
 enum class SolverStatus : uint8_t {
   Optimal = 0,      // every component proven optimal
-  TimeLimited = 1,  // some MILP stopped at its time limit with a feasible solution (counted)
+  TimeLimited = 1,  // some component's solution is feasible but not proven optimal: a MILP at its
+                    // time limit, or an LP repair above the LP bound (timeLimitedComponents)
   Fallback = 2,     // some component was too large or unsolved in time: arcs dropped (counted)
 };
 const char* toString(SolverStatus status);
@@ -85,6 +100,9 @@ enum class ArcDrop : uint8_t {
   Ratio = 2,       // removed because a length on its side left [t/2, 2t]
   Fallback = 3,    // removed by the fallback for a component too large or unsolved in time
   Seam = 4,        // made visible before solving (ArcConstraint::forcedVisible: §5 threshold)
+  Parity = 5,      // removed to close an odd cycle of the windowed LP's half-integral vertex
+                   // that no integer point near it closes (method (4)): one per cycle, the
+                   // shortest on a side with T-nodes
 };
 
 struct SizingResult {
@@ -98,15 +116,24 @@ struct SizingResult {
   uint32_t rounds = 0;           // solves (1 + relaxation rounds)
   uint32_t relaxedInfeasible = 0, relaxedRatio = 0, relaxedFallback = 0;
   uint32_t relaxedSeam = 0;      // forced visible (§5 parametrization energy threshold)
+  uint32_t relaxedParity = 0;    // ArcDrop::Parity
   uint32_t x2Fallback = 0;       // x2 constraints dropped by the fallback (in relaxedFallback): a
                                  // failed component with x2 rows loses only those first
   uint32_t fallbackComponents = 0;  // components whose arc constraints were all dropped
   uint32_t windowedComponents = 0;  // large components solved by the windowed MILP
+  // Over all rounds: solves that returned a feasible integer point not proven optimal (a MILP
+  // at its time limit, or an LP repair above the LP bound), and windowed components whose LP
+  // vertex was fractional and got repaired (method (4)); repairGap sums their objective above
+  // the LP bound (0: proven optimal over the window).
+  uint32_t timeLimitedComponents = 0;
+  uint32_t repairedComponents = 0;
+  uint32_t cachedComponents = 0;  // solves skipped: the same component solved in an earlier round
+  double repairGap = 0;
   double objective = 0;          // sum w (x - t)^2 at the solution
   double seconds = 0;
 
   uint32_t relaxedArcs() const {
-    return relaxedInfeasible + relaxedRatio + relaxedFallback + relaxedSeam;
+    return relaxedInfeasible + relaxedRatio + relaxedFallback + relaxedSeam + relaxedParity;
   }
 };
 
