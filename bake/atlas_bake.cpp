@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "rectatlas/core/check.h"
+#include "rectatlas/core/union_find.h"
 
 namespace rectatlas::bake {
 
@@ -357,6 +358,187 @@ BakeAtlas bakeAtlasOf(const core::LayoutResult& input, const core::AtlasResult& 
         add(c01, cs[0].patch, cornerTexel(cs[0], k, d, false), cornerTexel(cs[1], k, d, false));
       }
     ++R.valence3Nodes;
+  }
+  // Flat nodes whose arcs are all x1 cuts: one NodeRelation each (atlas_bake.h "Padding at nodes").
+  if (mipLevel > 0) {
+    // Half-arcs starting and ending at each vertex (in side direction).
+    std::vector<std::vector<uint32_t>> starts(mesh.vertexCount()), endsAt(mesh.vertexCount());
+    for (uint32_t i = 0; i < halfArcs.size(); ++i) {
+      const HalfArc& h = halfArcs[i];
+      if (h.edges == 0) continue;
+      starts[mesh.tail(core::HalfedgeId(L.loopHalfedges[h.firstHalfedge])).idx].push_back(i);
+      endsAt[mesh.head(core::HalfedgeId(L.loopHalfedges[h.firstHalfedge + h.edges - 1])).idx].push_back(i);
+    }
+    core::UnionFind groups(atlas.texelCount());
+    for (const Cut& cut : atlas.cuts)
+      for (const TexelCopy& copy : cut.copies) groups.unite(copy.a, copy.b);
+    const uint32_t P = S / 2, unit = P * P;
+    for (uint32_t v = 0; v < mesh.vertexCount(); ++v) {
+      if (!nodes.flat(v) || starts[v].empty()) continue;  // no node (inside an arc) or not flat
+      // The patches around v counter-clockwise: each enters through the half-arc starting at v (its
+      // clockwise boundary ray) and leaves through the one ending at v, whose partner half-arc is
+      // the next patch's start. A corner covers one quarter turn, a straight side two.
+      struct Around {
+        uint32_t start = 0, turns = 0, theta = 0;
+      };
+      std::vector<Around> around;
+      bool ok = !starts[v].empty();
+      std::vector<uint32_t> visited;
+      uint32_t h = ok ? starts[v][0] : 0, theta = 0;
+      while (ok) {
+        const HalfArc& hs = halfArcs[h];
+        if (std::find(visited.begin(), visited.end(), hs.patch) != visited.end()) {
+          ok = h == starts[v][0] && theta == 4;
+          break;
+        }
+        visited.push_back(hs.patch);
+        const uint32_t turns = hs.offset == 0 ? 1 : 2;
+        if (arcCut[L.sideArcs[h] / 2] < 0) ok = false;
+        // The half-arc of the same patch ending at v.
+        int32_t e = -1;
+        for (const uint32_t k : endsAt[v])
+          if (halfArcs[k].patch == hs.patch) e = e < 0 ? int32_t(k) : -2;
+        if (!ok || e < 0 || arcCut[L.sideArcs[uint32_t(e)] / 2] < 0) {
+          ok = false;
+          break;
+        }
+        around.push_back({h, turns, theta});
+        theta += turns;
+        const std::vector<uint32_t>& pair = arcHalfArcs[L.sideArcs[uint32_t(e)] / 2];
+        h = pair[0] == uint32_t(e) ? pair[1] : pair[0];
+      }
+      if (!ok || theta != 4) {
+        ++R.nodeRelationsSkipped;
+        continue;
+      }
+      const uint32_t m = uint32_t(around.size());
+      // Owner of each quadrant q (cells whose centre angle is in [q, q + 1) quarter turns).
+      uint32_t owner[4];
+      for (uint32_t q = 0; q < 4; ++q)
+        for (uint32_t x = 0; x < m; ++x)
+          if (q >= around[x].theta && q < around[x].theta + around[x].turns) owner[q] = x;
+      // The texel of patch x at the common cell (cx, cy) (centre, level-0 units from v).
+      const auto texelAt = [&](uint32_t x, double cx, double cy) {
+        const uint32_t r = around[x].theta % 4;
+        const double i = r == 0 ? cx : r == 1 ? cy : r == 2 ? -cx : -cy;
+        const double j = r == 0 ? cy : r == 1 ? -cx : r == 2 ? -cy : cx;
+        const HalfArc& hs = halfArcs[around[x].start];
+        double s = 0, t = 0;
+        patchPoint(hs, hs.offset + i / S, j / S, s, t);
+        return texels.texel(hs.patch, s, t);
+      };
+      const auto cellOf = [&](uint32_t q, uint32_t ax, uint32_t ay, double& cx, double& cy) {
+        cx = (q == 0 || q == 3) ? ax + 0.5 : -(ax + 0.5);
+        cy = (q == 0 || q == 1) ? ay + 0.5 : -(ay + 0.5);
+      };
+      // Slots: patch x's texels in quadrant q it does not own; corner squares first (they become
+      // the derived unknowns of the elimination below).
+      struct Slot {
+        uint32_t x = 0, q = 0;
+      };
+      std::vector<Slot> slots;
+      for (int diagonal = 1; diagonal >= 0; --diagonal)
+        for (uint32_t x = 0; x < m; ++x)
+          for (uint32_t q = 0; q < 4; ++q) {
+            if (owner[q] == x) continue;
+            const bool adjacent = owner[(q + 1) % 4] == x || owner[(q + 3) % 4] == x;
+            if (adjacent != bool(diagonal)) slots.push_back({x, q});
+          }
+      const auto slotOf = [&](uint32_t x, uint32_t q) -> int {
+        for (size_t k = 0; k < slots.size(); ++k)
+          if (slots[k].x == x && slots[k].q == q) return int(k);
+        return -1;  // owned: offset 0
+      };
+      // Continuity relations, per orbit (atlas_bake.h): rows over the slots.
+      std::vector<std::vector<double>> rows;
+      const auto addTerm = [&](std::vector<double>& row, uint32_t x, uint32_t q, double c) {
+        const int k = slotOf(x, q);
+        if (k >= 0) row[size_t(k)] += c;
+      };
+      for (uint32_t y = 0; y < m; ++y) {
+        const uint32_t rho = around[y].theta, x = owner[(rho + 3) % 4];  // the cut ray between x and y
+        std::vector<double> pad(slots.size(), 0.0), beyond(slots.size(), 0.0);
+        addTerm(pad, x, rho, 1), addTerm(pad, y, (rho + 3) % 4, -1);
+        for (const uint32_t q : {(rho + 1) % 4, (rho + 2) % 4}) addTerm(beyond, x, q, 1), addTerm(beyond, y, q, -1);
+        rows.push_back(pad), rows.push_back(beyond);
+      }
+      for (uint32_t x = 1; x < m; ++x) {
+        std::vector<double> sum(slots.size(), 0.0);
+        for (uint32_t q = 0; q < 4; ++q) addTerm(sum, x, q, 1), addTerm(sum, 0, q, -1);
+        rows.push_back(sum);
+      }
+      // Reduced row echelon form; the free columns' basis vectors are the fields.
+      std::vector<int> pivotOf(slots.size(), -1);
+      size_t rank = 0;
+      for (size_t c = 0; c < slots.size() && rank < rows.size(); ++c) {
+        size_t best = rank;
+        for (size_t r = rank; r < rows.size(); ++r)
+          if (std::abs(rows[r][c]) > std::abs(rows[best][c])) best = r;
+        if (std::abs(rows[best][c]) < 1e-9) continue;
+        std::swap(rows[rank], rows[best]);
+        const double d = rows[rank][c];
+        for (double& a : rows[rank]) a /= d;
+        for (size_t r = 0; r < rows.size(); ++r) {
+          if (r == rank || rows[r][c] == 0) continue;
+          const double f = rows[r][c];
+          for (size_t k = 0; k < slots.size(); ++k) rows[r][k] -= f * rows[rank][k];
+        }
+        pivotOf[c] = int(rank++);
+      }
+      NodeRelation node;
+      node.slots = uint32_t(slots.size());
+      std::vector<size_t> freeColumns;
+      for (size_t c = 0; c < slots.size(); ++c)
+        if (pivotOf[c] < 0) freeColumns.push_back(c);
+      node.fields = uint32_t(freeColumns.size());
+      node.coefficients.assign(size_t(node.slots) * node.fields, 0);
+      bool integral = node.fields > 0;
+      for (size_t f = 0; f < freeColumns.size(); ++f)
+        for (size_t c = 0; c < slots.size(); ++c) {
+          const double value = c == freeColumns[f] ? 1.0 : pivotOf[c] >= 0 ? -rows[size_t(pivotOf[c])][freeColumns[f]] : 0.0;
+          const double rounded = std::round(value);
+          if (std::abs(value - rounded) > 1e-9 || std::abs(rounded) > 4) integral = false;
+          node.coefficients[c * node.fields + f] = int8_t(rounded);
+        }
+      // The pads of the end units must be plain fields (one coefficient 1): pointwise pairs.
+      for (size_t k = 0; k < slots.size(); ++k) {
+        const bool corner = owner[(slots[k].q + 1) % 4] != slots[k].x && owner[(slots[k].q + 3) % 4] != slots[k].x;
+        node.summed.push_back(corner ? 1 : 0);
+        if (corner) continue;
+        int ones = 0, others = 0;
+        for (size_t f = 0; f < node.fields; ++f) {
+          const int8_t c = node.coefficients[k * node.fields + f];
+          ones += c == 1, others += c != 0 && c != 1;
+        }
+        if (ones != 1 || others != 0) integral = false;
+      }
+      if (!integral) {
+        ++R.nodeRelationsSkipped;
+        continue;
+      }
+      for (const Slot& slot : slots) {
+        // A covered texel of the slot's own patch to continue its map from: in the owned quadrant
+        // next to q (mirror image across the cut), or the corner's own quadrant for a corner square.
+        uint32_t fromQ = around[slot.x].theta;
+        for (const uint32_t q : {(slot.q + 1) % 4, (slot.q + 3) % 4})
+          if (owner[q] == slot.x) fromQ = q;
+        for (uint32_t leaf = 0; leaf < unit; ++leaf) {
+          uint32_t ax = 0, ay = 0;
+          for (uint32_t b = 0; (1u << (2 * b)) < unit; ++b) {
+            ax |= ((leaf >> (2 * b)) & 1u) << b;
+            ay |= ((leaf >> (2 * b + 1)) & 1u) << b;
+          }
+          double cx = 0, cy = 0, fx = 0, fy = 0;
+          cellOf(slot.q, ax, ay, cx, cy);
+          cellOf(fromQ, ax, ay, fx, fy);
+          const NodeTexel t{texelAt(slot.x, cx, cy), texelAt(owner[slot.q], cx, cy), texelAt(slot.x, fx, fy)};
+          RA_CHECK_EQ(groups.find(t.texel), groups.find(t.base));  // the copies agree (atlas_bake.h)
+          node.texels.push_back(t);
+        }
+      }
+      atlas.nodes.push_back(std::move(node));
+      ++R.nodeRelations;
+    }
   }
   for (const Cut& cut : atlas.cuts) R.copies += uint32_t(cut.copies.size()), R.pads += uint32_t(cut.pads.size());
 

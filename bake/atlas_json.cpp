@@ -57,6 +57,7 @@ AtlasDescription describeAtlas(const BakeAtlas& atlas) {
   d.mipLevel = atlas.mipLevel;
   d.patches = atlas.patches;
   d.cuts = atlas.cuts;
+  d.nodes = atlas.nodes;
   return d;
 }
 
@@ -90,7 +91,25 @@ std::string atlasJsonText(const AtlasDescription& d, const std::string& mesh) {
     }
     s << (c ? ",\n  " : "\n  ") << j.dump();
   }
-  s << (d.cuts.empty() ? "]\n}\n" : "\n ]\n}\n");
+  s << (d.cuts.empty() ? "]" : "\n ]");
+  if (!d.nodes.empty()) {
+    s << ",\n \"nodes\": [";
+    for (size_t k = 0; k < d.nodes.size(); ++k) {
+      const NodeRelation& node = d.nodes[k];
+      nlohmann::json j;
+      j["slots"] = node.slots;
+      j["fields"] = node.fields;
+      nlohmann::json coefficients = nlohmann::json::array(), texels = nlohmann::json::array();
+      for (const int8_t c : node.coefficients) coefficients.push_back(int(c));
+      for (const NodeTexel& t : node.texels) texels.push_back({t.texel, t.base, t.from});
+      j["coefficients"] = std::move(coefficients);
+      j["summed"] = node.summed;
+      j["texels"] = std::move(texels);
+      s << (k ? ",\n  " : "\n  ") << j.dump();
+    }
+    s << "\n ]";
+  }
+  s << "\n}\n";
   return s.str();
 }
 
@@ -204,6 +223,46 @@ AtlasFile parseAtlasJson(const nlohmann::json& j, const std::string& source) {
       cut.pads.push_back(pad);
     }
     d.cuts.push_back(std::move(cut));
+  }
+  if (j.contains("nodes")) {
+    const nlohmann::json& nodes = j["nodes"];
+    if (!nodes.is_array()) bad(source, "\"nodes\" is not an array");
+    const size_t unit = d.mipLevel == 0 ? 0 : size_t(1) << (2 * (d.mipLevel - 1));
+    if (!nodes.empty() && unit == 0) bad(source, "\"nodes\" at mip_level 0");
+    for (size_t k = 0; k < nodes.size(); ++k) {
+      const std::string where = "node " + std::to_string(k);
+      const nlohmann::json& jn = nodes[k];
+      NodeRelation node;
+      node.slots = unsignedAt(jn, "slots", 1, 64, source, where);
+      node.fields = unsignedAt(jn, "fields", 1, 64, source, where);
+      if (!jn.contains("coefficients") || !jn["coefficients"].is_array() ||
+          jn["coefficients"].size() != size_t(node.slots) * node.fields)
+        bad(source, where + " \"coefficients\" is not an array of slots x fields integers");
+      for (const nlohmann::json& c : jn["coefficients"]) {
+        if (!c.is_number_integer() || c.get<int64_t>() < -4 || c.get<int64_t>() > 4)
+          bad(source, where + " coefficient " + c.dump() + " is not an integer in -4..4");
+        node.coefficients.push_back(int8_t(c.get<int64_t>()));
+      }
+      if (!jn.contains("summed") || !jn["summed"].is_array() || jn["summed"].size() != node.slots)
+        bad(source, where + " \"summed\" is not an array of one 0 or 1 per slot");
+      for (const nlohmann::json& x : jn["summed"]) {
+        if (!x.is_number_integer() || (x.get<int64_t>() != 0 && x.get<int64_t>() != 1))
+          bad(source, where + " \"summed\" entry " + x.dump() + " is not 0 or 1");
+        node.summed.push_back(uint8_t(x.get<int64_t>()));
+      }
+      if (!jn.contains("texels") || !jn["texels"].is_array() || jn["texels"].size() != node.slots * unit)
+        bad(source, where + " \"texels\" is not an array of slots x 4^(l-1) entries");
+      for (size_t t = 0; t < jn["texels"].size(); ++t) {
+        const nlohmann::json& e = jn["texels"][t];
+        const std::string w = where + " texel " + std::to_string(t);
+        if (!e.is_array() || e.size() != 3) bad(source, w + " is not [texel, base, from]");
+        const NodeTexel x{texelAt(e[0], texels, source, w), texelAt(e[1], texels, source, w),
+                          texelAt(e[2], texels, source, w)};
+        if (x.texel == x.base) bad(source, w + " is its own base");
+        node.texels.push_back(x);
+      }
+      d.nodes.push_back(std::move(node));
+    }
   }
   return file;
 }

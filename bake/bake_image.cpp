@@ -82,7 +82,14 @@ thread_local const Dilator* activeDilator = nullptr;
 
 }  // namespace
 
-void finishTexels(const BakeAtlas& atlas, const TexelSamples& s, Image& image, const std::vector<float>* padValues) {
+namespace {
+// Node offsets (texel_grid.h NodeRelation), defined below with the code rounding helpers.
+void nodeOffsets(const NodeRelation& node, size_t unit, const std::vector<double>& y, bool integer, int64_t bound,
+                 std::vector<double>& out, const std::vector<int64_t>* baseCodes = nullptr);
+}  // namespace
+
+void finishTexels(const BakeAtlas& atlas, const TexelSamples& s, Image& image, const std::vector<float>* padValues,
+                  const std::vector<float>* nodeValues) {
   RA_CHECK_EQ(image.width, s.width);
   RA_CHECK_EQ(image.height, s.height);
   const uint32_t n = s.width * s.height, ch = image.channels;
@@ -103,6 +110,26 @@ void finishTexels(const BakeAtlas& atlas, const TexelSamples& s, Image& image, c
         image.texel(pad.padA)[c] = inB + delta;
         image.texel(pad.padB)[c] = inA + delta;
       }
+    }
+  }
+  if (nodeValues && !s.nodes.empty()) {
+    RA_CHECK_EQ(nodeValues->size(), s.nodeTriangle.size() * ch);
+    const size_t unit = s.padUnit;
+    size_t first = 0;
+    std::vector<double> y, out;
+    for (const NodeRelation& node : s.nodes) {
+      const size_t count = node.texels.size();
+      bool all = true;
+      for (size_t k = first; k < first + count; ++k) all = all && s.nodeTriangle[k] != kNoTriangle;
+      for (uint32_t c = 0; all && c < ch; ++c) {
+        y.assign(count, 0.0);
+        for (size_t i = 0; i < count; ++i)
+          y[i] = double((*nodeValues)[(first + i) * ch + c]) - image.texel(node.texels[i].base)[c];
+        nodeOffsets(node, unit, y, false, 0, out);
+        for (size_t i = 0; i < count; ++i)
+          image.texel(node.texels[i].texel)[c] = float(double(image.texel(node.texels[i].base)[c]) + out[i]);
+      }
+      first += count;
     }
   }
 
@@ -160,7 +187,10 @@ Image bakeSurfaceFunction(const BakeAtlas& atlas, const TexelSamples& s, uint32_
   std::vector<float> padValues(s.padTriangle.size() * channels, 0.0f);
   for (size_t k = 0; k < s.padTriangle.size(); ++k)
     if (s.padTriangle[k] != kNoTriangle) fn(s.padPosition[k], s.padNormal[k], padValues.data() + k * channels);
-  finishTexels(atlas, s, image, &padValues);
+  std::vector<float> nodeValues(s.nodeTriangle.size() * channels, 0.0f);
+  for (size_t k = 0; k < s.nodeTriangle.size(); ++k)
+    if (s.nodeTriangle[k] != kNoTriangle) fn(s.nodePosition[k], s.nodeNormal[k], nodeValues.data() + k * channels);
+  finishTexels(atlas, s, image, &padValues, &nodeValues);
   return image;
 }
 
@@ -277,6 +307,216 @@ void enforcePadCodes(const TexelSamples& s, const Image& image, uint32_t maxCode
         codes[size_t(p.padB) * ch + c] = uint16_t(inA + out[i]);
       }
     }
+}
+
+namespace {
+
+// distribute() with the first child of every block on the leaf-0 chain forced: prefix[d] is the
+// mean of the block of the first 4^d leaves (whole numbers, prefix[depth] = value).
+void distributeForced(const std::vector<double>& target, const std::vector<int64_t>& lo, const std::vector<int64_t>& hi,
+                      uint32_t depth, const std::vector<int64_t>& prefix, std::vector<int64_t>& out) {
+  if (depth == 0) {
+    out[0] = prefix[0];
+    return;
+  }
+  const size_t size = size_t(1) << (2 * (depth - 1));
+  std::array<int64_t, 4> c{};
+  std::array<double, 4> t{};
+  c[0] = prefix[depth - 1];
+  for (size_t k = 1; k < 4; ++k) {
+    double sum = 0;
+    for (size_t q = k * size; q < (k + 1) * size; ++q) sum += target[q];
+    t[k] = sum / double(size);
+    c[k] = roundHalfToZero(t[k]);
+  }
+  const int64_t want = 4 * prefix[depth];
+  int64_t sum = c[0] + c[1] + c[2] + c[3];
+  while (sum != want) {  // loose bounds: always feasible
+    size_t best = 1;
+    for (size_t k = 2; k < 4; ++k) {
+      const double gk = sum < want ? t[k] - double(c[k]) : double(c[k]) - t[k];
+      const double gb = sum < want ? t[best] - double(c[best]) : double(c[best]) - t[best];
+      if (gk > gb) best = k;
+    }
+    c[best] += sum < want ? 1 : -1;
+    sum += sum < want ? 1 : -1;
+  }
+  std::vector<int64_t> first(out.begin(), out.begin() + long(size));
+  distributeForced(std::vector<double>(target.begin(), target.begin() + long(size)), lo, hi, depth - 1, prefix, first);
+  std::copy(first.begin(), first.end(), out.begin());
+  for (size_t k = 1; k < 4; ++k) distribute(target, lo, hi, k * size, depth - 1, c[k], out);
+}
+
+// Node offsets (atlas_bake.h "Padding at nodes"): y and out are slots x unit (slot-major), the
+// targets and the result. Pointwise slots (their coefficient row one field with 1: the pad pairs
+// of the node's end units) take their field, the mean of its pointwise slots' targets; corner
+// squares (summed slots) keep their targets adjusted on the nested leaf blocks 4^j (j = 0 .. l-1)
+// so that those blocks' sums are the relation's combination of the fields' (the only sums a
+// lookup on a cut reads there); fields no pointwise slot takes are fitted to the corners' block
+// sums by least squares. integer: fields hierarchically whole (distribute) and corner squares
+// likewise with the forced block sums (distributeForced), within +-bound.
+void nodeOffsets(const NodeRelation& node, size_t unit, const std::vector<double>& y, bool integer, int64_t bound,
+                 std::vector<double>& out, const std::vector<int64_t>* baseCodes) {
+  const size_t F = node.fields, n = node.slots;
+  uint32_t depth = 0;
+  while ((size_t(1) << (2 * depth)) < unit) ++depth;
+  const auto coef = [&](size_t k, size_t f) { return double(node.coefficients[k * F + f]); };
+  const auto isPointwise = [&](size_t k) { return node.summed.empty() || !node.summed[k]; };
+  std::vector<std::vector<double>> field(F, std::vector<double>(unit, 0.0));
+  std::vector<uint8_t> padField(F, 0);
+  const std::vector<int64_t> lo(unit, -bound), hi(unit, bound);
+  std::vector<int64_t> whole(unit), fieldLo(unit), fieldHi(unit);
+  // Integer fields within [fieldLo, fieldHi] per leaf (distribute: block sums multiples of 4^j).
+  const auto roundField = [&](std::vector<double>& f) {
+    if (!integer) return;
+    std::vector<int64_t> l(fieldLo), h(fieldHi);
+    while (l.size() > 1) {
+      std::vector<int64_t> l2, h2;
+      for (size_t q = 0; q < l.size(); q += 4) {
+        const int64_t sl = l[q] + l[q + 1] + l[q + 2] + l[q + 3], sh = h[q] + h[q + 1] + h[q + 2] + h[q + 3];
+        l2.push_back(sl >= 0 ? (sl + 3) / 4 : -((-sl) / 4));
+        h2.push_back(sh >= 0 ? sh / 4 : -((-sh + 3) / 4));
+      }
+      l.swap(l2), h.swap(h2);
+    }
+    double mean = 0;
+    for (double v : f) mean += v;
+    mean /= double(unit);
+    distribute(f, fieldLo, fieldHi, 0, depth, std::clamp(roundHalfToZero(mean), l[0], h[0]), whole);
+    for (size_t q = 0; q < unit; ++q) f[q] = double(whole[q]);
+  };
+  for (size_t f = 0; f < F; ++f) {
+    uint32_t count = 0;
+    for (size_t k = 0; k < n; ++k) {
+      if (!isPointwise(k) || coef(k, f) != 1) continue;
+      ++count;
+      for (size_t q = 0; q < unit; ++q) field[f][q] += y[k * unit + q];
+    }
+    if (count == 0) continue;
+    padField[f] = 1;
+    for (double& v : field[f]) v /= count;
+    // Pads keep their codes in range (as enforcePadCodes): the field within every pad's bounds.
+    std::fill(fieldLo.begin(), fieldLo.end(), -bound), std::fill(fieldHi.begin(), fieldHi.end(), bound);
+    for (size_t k = 0; baseCodes && k < n; ++k)
+      if (isPointwise(k) && coef(k, f) == 1)
+        for (size_t q = 0; q < unit; ++q) {
+          fieldLo[q] = std::max(fieldLo[q], -(*baseCodes)[k * unit + q]);
+          fieldHi[q] = std::min(fieldHi[q], bound - (*baseCodes)[k * unit + q]);
+        }
+    roundField(field[f]);
+  }
+  // Ring r of the nested blocks: leaves [4^(r-1), 4^r) (ring 0: leaf 0).
+  const auto ringOf = [](size_t q) {
+    size_t r = 0;
+    while ((size_t(1) << (2 * r)) <= q) ++r;
+    return r;
+  };
+  const size_t rings = depth + 1;
+  std::vector<size_t> ringSize(rings, 0);
+  for (size_t q = 0; q < unit; ++q) ++ringSize[ringOf(q)];
+  for (size_t f = 0; f < F; ++f) {
+    if (padField[f]) continue;
+    // Least squares on ring sums over the summed slots, spread evenly in each ring.
+    std::vector<double> num(rings, 0.0);
+    double den = 0;
+    for (size_t k = 0; k < n; ++k) {
+      if (isPointwise(k) || coef(k, f) == 0) continue;
+      den += coef(k, f) * coef(k, f);
+      for (size_t q = 0; q < unit; ++q) {
+        double rest = y[k * unit + q];
+        for (size_t g = 0; g < F; ++g)
+          if (g != f && padField[g]) rest -= coef(k, g) * field[g][q];
+        num[ringOf(q)] += coef(k, f) * rest;
+      }
+    }
+    for (size_t q = 0; q < unit; ++q) field[f][q] = den > 0 ? num[ringOf(q)] / den / double(ringSize[ringOf(q)]) : 0.0;
+    std::fill(fieldLo.begin(), fieldLo.end(), -bound), std::fill(fieldHi.begin(), fieldHi.end(), bound);
+    roundField(field[f]);
+  }
+  out.assign(n * unit, 0.0);
+  std::vector<double> relation(unit), target(unit);
+  std::vector<int64_t> prefix(rings);
+  for (size_t k = 0; k < n; ++k) {
+    for (size_t q = 0; q < unit; ++q) {
+      relation[q] = 0;
+      for (size_t f = 0; f < F; ++f) relation[q] += coef(k, f) * field[f][q];
+    }
+    if (isPointwise(k)) {
+      std::copy(relation.begin(), relation.end(), out.begin() + long(k * unit));
+      continue;
+    }
+    std::vector<double> ringWant(rings, 0.0), ringHave(rings, 0.0);
+    for (size_t q = 0; q < unit; ++q) ringWant[ringOf(q)] += relation[q], ringHave[ringOf(q)] += y[k * unit + q];
+    for (size_t q = 0; q < unit; ++q) {
+      const size_t r = ringOf(q);
+      target[q] = y[k * unit + q] + (ringWant[r] - ringHave[r]) / double(ringSize[r]);
+    }
+    if (integer) {
+      double acc = 0;
+      for (size_t r = 0; r < rings; ++r) {
+        acc += ringWant[r];
+        prefix[r] = int64_t(std::llround(acc / double(size_t(1) << (2 * r))));
+      }
+      distributeForced(target, lo, hi, depth, prefix, whole);
+      for (size_t q = 0; q < unit; ++q) out[k * unit + q] = double(whole[q]);
+    } else {
+      std::copy(target.begin(), target.end(), out.begin() + long(k * unit));
+    }
+  }
+}
+
+}  // namespace
+
+uint32_t enforceNodeCodes(const TexelSamples& s, const Image& image, uint32_t maxCode, std::vector<uint16_t>& codes) {
+  if (s.nodes.empty() || s.padUnit == 0) return 0;
+  const uint32_t ch = image.channels;
+  const size_t unit = s.padUnit;
+  const auto value = [&](uint32_t texel, uint32_t c) {
+    const float v = image.texel(texel)[c];
+    return std::isfinite(v) ? double(v) : 0.0;
+  };
+  uint32_t fallbacks = 0;
+  std::vector<double> y, out;
+  for (const NodeRelation& node : s.nodes) {
+    const size_t count = node.texels.size();
+    for (uint32_t c = 0; c < ch; ++c) {
+      // Does the float image satisfy the relation (finishTexels wrote it, or plain copies)?
+      y.assign(count, 0.0);
+      for (size_t i = 0; i < count; ++i) y[i] = value(node.texels[i].texel, c) - value(node.texels[i].base, c);
+      nodeOffsets(node, unit, y, false, 0, out);
+      bool holds = true;
+      for (size_t i = 0; i < count && holds; ++i) holds = std::abs(out[i] - y[i]) <= 1e-5;
+      if (!holds) continue;
+      std::vector<int64_t> baseCodes(count);
+      for (size_t i = 0; i < count; ++i) {
+        baseCodes[i] = codes[size_t(node.texels[i].base) * ch + c];
+        y[i] = value(node.texels[i].texel, c) * maxCode - double(baseCodes[i]);
+      }
+      // Codes out of 0 .. maxCode: the targets scaled towards plain copies (by 7/8, up to 15
+      // times), then plain copies (every field 0); each try counted.
+      bool inRange = false;
+      const std::vector<double> y0 = y;
+      for (int attempt = 0; attempt < 17 && !inRange; ++attempt) {
+        if (attempt > 0) {
+          ++fallbacks;
+          const double scale = attempt < 16 ? std::pow(0.875, attempt) : 0.0;
+          for (size_t i = 0; i < count; ++i) y[i] = y0[i] * scale;
+        }
+        nodeOffsets(node, unit, y, true, int64_t(maxCode), out, &baseCodes);
+        inRange = true;
+        for (size_t i = 0; i < count; ++i) {
+          const double code = double(codes[size_t(node.texels[i].base) * ch + c]) + out[i];
+          inRange = inRange && code >= 0 && code <= double(maxCode);
+        }
+      }
+      RA_CHECK(inRange);
+      for (size_t i = 0; i < count; ++i) {
+        const NodeTexel& t = node.texels[i];
+        codes[size_t(t.texel) * ch + c] = uint16_t(codes[size_t(t.base) * ch + c] + int64_t(out[i]));
+      }
+    }
+  }
+  return fallbacks;
 }
 
 }  // namespace rectatlas::bake

@@ -19,6 +19,7 @@ std::vector<uint16_t> quantize(const Image& image, uint32_t maxCode, const Texel
   if (relations) {
     enforceMidpointCodes(*relations, image.channels, codes);
     enforcePadCodes(*relations, image, maxCode, codes);
+    enforceNodeCodes(*relations, image, maxCode, codes);
   }
   return codes;
 }

@@ -110,6 +110,22 @@ std::string BakeAtlas::validate() const {
     if (cut.kind != CutKind::kInvisibleX2 && !cut.midpoints.empty())
       return (s << "cut " << c << " has midpoints but is not a x2 cut", s.str());
   }
+  const size_t unit = mipLevel == 0 ? 0 : size_t(1) << (2 * (mipLevel - 1));
+  for (uint32_t k = 0; k < nodes.size(); ++k) {
+    const NodeRelation& node = nodes[k];
+    if (unit == 0) return (s << "node relation " << k << " at MIP level 0", s.str());
+    if (node.coefficients.size() != size_t(node.slots) * node.fields || node.texels.size() != node.slots * unit ||
+        node.summed.size() != node.slots)
+      return (s << "node relation " << k << " does not have slots x fields coefficients and slots x 4^(l-1) texels",
+              s.str());
+    for (const int8_t c : node.coefficients)
+      if (c < -4 || c > 4) return (s << "node relation " << k << " has a coefficient outside -4..4", s.str());
+    for (const NodeTexel& t : node.texels)
+      if (t.texel >= texelCount() || t.base >= texelCount() || t.from >= texelCount() || t.texel == t.base)
+        return (s << "node relation " << k << " texel (" << t.texel << ", " << t.base << ", " << t.from
+                  << ") is outside the image or its own base",
+                s.str());
+  }
   return "";
 }
 
@@ -216,6 +232,7 @@ BakeAtlas atlasFromSoup(const core::PolygonSoup& soup, const AtlasDescription& d
   }
   atlas.cuts = description.cuts;
   atlas.mipLevel = description.mipLevel;
+  atlas.nodes = description.nodes;
   return atlas;
 }
 

@@ -143,7 +143,9 @@ void markTexelRelations(const BakeAtlas& atlas, TexelSamples& s) {
   s.pads.clear();
   s.padTriangle.clear(), s.padPosition.clear(), s.padNormal.clear();
   for (const Cut& cut : atlas.cuts) s.pads.insert(s.pads.end(), cut.pads.begin(), cut.pads.end());
-  if (s.pads.empty()) return;
+  s.nodes = atlas.nodes;
+  s.nodeTriangle.clear(), s.nodePosition.clear(), s.nodeNormal.clear();
+  if (s.pads.empty() && s.nodes.empty()) return;
   const auto centre = [&](uint32_t texel) { return glm::dvec2(texel % atlas.width, texel / atlas.width); };
   s.padTriangle.assign(2 * s.pads.size(), kNoTriangle);
   s.padPosition.assign(2 * s.pads.size(), glm::vec3(0));
@@ -165,6 +167,25 @@ void markTexelRelations(const BakeAtlas& atlas, TexelSamples& s) {
       continued(pad.padA, pad.inA, 2 * p);
       continued(pad.padB, pad.inB, 2 * p + 1);
       ++p;
+    }
+  // Node texels: the same continuation, from the node texel's `from` texel (atlas_bake.h).
+  size_t count = 0;
+  for (const NodeRelation& node : s.nodes) count += node.texels.size();
+  s.nodeTriangle.assign(count, kNoTriangle);
+  s.nodePosition.assign(count, glm::vec3(0));
+  s.nodeNormal.assign(count, glm::vec3(0));
+  size_t k = 0;
+  for (const NodeRelation& node : s.nodes)
+    for (const NodeTexel& t : node.texels) {
+      const uint32_t tri = s.triangle[t.from];
+      glm::dvec3 du, dv;
+      if (tri != kNoTriangle && jacobianOf(atlas, tri, du, dv)) {
+        const glm::dvec2 off = centre(t.texel) - centre(t.from);
+        s.nodeTriangle[k] = tri;
+        s.nodePosition[k] = glm::vec3(glm::dvec3(s.position[t.from]) + du * off.x + dv * off.y);
+        s.nodeNormal[k] = s.normal[t.from];
+      }
+      ++k;
     }
 }
 

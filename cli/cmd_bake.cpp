@@ -330,6 +330,8 @@ int runBake(const BakeOptions& o) {
     report["cuts"]["length_mismatches"] = computedAtlas.cuts.lengthMismatches;
     report["cuts"]["extended_ends"] = computedAtlas.cuts.extendedEnds;
     report["cuts"]["valence3_nodes"] = computedAtlas.cuts.valence3Nodes;
+    report["cuts"]["node_relations"] = computedAtlas.cuts.nodeRelations;
+    report["cuts"]["node_relations_skipped"] = computedAtlas.cuts.nodeRelationsSkipped;
   }
   report["texel_samples"] = {{"path", samplesPath},
                              {"requested", o.texelSamples},

@@ -54,10 +54,11 @@ struct BakeAllOptions {
   uint32_t jobs = 1;
   std::string shard;         // "i/n"
   double texels = 0;         // 0: from the mesh size (defaultTexels)
-  // MIP level 0 by default, not the issue's 2: at l >= 1 the padding within half a level-l texel
-  // of a node of three corners or four quarter turns is still a plain copy (bake/atlas_bake.h
-  // "Padding at the continued point"), biased where the sides' texels differ in shape; spot's
-  // control mesh fails `verify` there at l = 2 (qf_bunny_5k passes). Issue 6/7 notes.
+  // MIP level 0 by default, not the issue's 2: spot's control mesh (the default scene) still
+  // fails `verify` at l = 2 (x1_0 at 32 pixels per texel, level 0, band 0.0361 vs interior 0.0298
+  // + 1/255 with the node relations of bake/atlas_bake.h "Padding at nodes", 0.0425 without; x1_1
+  // level 2 by 0.0008): at its T-nodes the straight side's map changes scale across the node, so
+  // continuity forces the corner squares away from their continued points. qf_bunny_5k passes.
   uint32_t mipLevel = 0;
   uint32_t samples = 64;
   std::string layout = "gmcg";
@@ -402,7 +403,7 @@ Command addBakeAllCommand(CLI::App& app) {
   cmd->add_option("--shard", options->shard, "i/n: only the models k of the sorted batch with k mod n = i");
   cmd->add_option("--texels", options->texels, "texel budget N_T (default: 256 per face, 2^16..2^20)");
   cmd->add_option("--mip-level", options->mipLevel,
-                  "cuts stay invisible down to MIP level l (default 0; 2 verifies on qf_bunny_5k, not yet on every mesh)");
+                  "cuts stay invisible down to MIP level l (default 0; 2 verifies on qf_bunny_5k, not yet on spot)");
   cmd->add_option("--samples", options->samples, "AO rays per texel (default 64)");
   cmd->add_option("--layout", options->layout, "layout mode: gmcg (default) or mcg");
   cmd->add_flag("-v,--verbose", options->verbose, "print each stage to stderr even when it is not a terminal");

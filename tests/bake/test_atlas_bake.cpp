@@ -13,7 +13,9 @@
 #include <cmath>
 #include <filesystem>
 #include <map>
+#include <cstdio>
 #include <memory>
+#include <nlohmann/json.hpp>
 
 #include "../mesh_builders.h"
 #include "rectatlas/bake/atlas_bake.h"
@@ -22,6 +24,7 @@
 #include "rectatlas/bake/image_io.h"
 #include "rectatlas/bake/seam_check.h"
 #include "rectatlas/bake/texel_samples.h"
+#include "rectatlas/core/errors.h"
 #include "rectatlas/core/halfedge_mesh.h"
 #include "rectatlas/core/io.h"
 #include "rectatlas/core/layout.h"
@@ -133,7 +136,9 @@ std::vector<Image> mipChain(const Image& level0, uint32_t levels) {
 // Pads (texel_grid.h TexelPad, l >= 1): their padding texels are the partner plus an offset, so a
 // pair of level-j blocks j < l holding pad texels is checked with the pad relation (padA - inB ==
 // padB - inA, on the other pair of the same pads) instead, and at level l (equal sums of different
-// values) to float rounding, 1e-6.
+// values) to float rounding, 1e-6. Node relations (texel_grid.h NodeRelation, l >= 1): a pair of
+// blocks holding a node texel is counted but not compared (its texels are their base plus an
+// offset field; SpotNodeRelationsAreExactAndNearerTheContinuedPoints checks the lookups there).
 struct LevelCheck {
   std::vector<uint64_t> pairs, mismatches;
   uint64_t padPairs = 0;  // pairs of any level checked through the pad relation
@@ -144,6 +149,9 @@ LevelCheck checkCopies(const BakeAtlas& atlas, const std::vector<Image>& chain) 
   std::vector<uint8_t> isPad(atlas.texelCount(), 0);
   for (const Cut& cut : atlas.cuts)
     for (const TexelPad& p : cut.pads) isPad[p.padA] = isPad[p.padB] = 1;
+  std::vector<uint8_t> isNode(atlas.texelCount(), 0);
+  for (const NodeRelation& node : atlas.nodes)
+    for (const NodeTexel& t : node.texels) isNode[t.texel] = 1;
   for (uint32_t j = 0; j < chain.size(); ++j) {
     const uint32_t w = atlas.width, bw = w >> j;
     const auto block = [&](uint32_t t) { return uint64_t((t / w) >> j) * bw + ((t % w) >> j); };
@@ -151,15 +159,20 @@ LevelCheck checkCopies(const BakeAtlas& atlas, const std::vector<Image>& chain) 
     for (const Cut& cut : atlas.cuts) {
       if (cut.kind != CutKind::kInvisibleX1) continue;
       std::map<std::pair<uint64_t, uint64_t>, uint32_t> count;
-      std::map<std::pair<uint64_t, uint64_t>, bool> padded;
+      std::map<std::pair<uint64_t, uint64_t>, bool> padded, atNode;
       for (const TexelCopy& c : cut.copies) {
         ++count[{block(c.a), block(c.b)}];
         padded[{block(c.a), block(c.b)}] |= isPad[c.a] || isPad[c.b];
+        atNode[{block(c.a), block(c.b)}] |= isNode[c.a] || isNode[c.b];
       }
       std::map<uint64_t, std::array<uint64_t, 3>> padOf;  // padA block -> inB, padB, inA blocks
       for (const TexelPad& p : cut.pads) padOf[block(p.padA)] = {block(p.inB), block(p.padB), block(p.inA)};
       for (const auto& [key, n] : count) {
         if (n != (1u << (2 * j))) continue;
+        if (atNode[key]) {
+          ++pairs;
+          continue;
+        }
         const float* a = chain[j].texel(uint32_t(key.first));
         const float* b = chain[j].texel(uint32_t(key.second));
         if (padded[key]) {
@@ -500,6 +513,138 @@ TEST(AtlasBake, RealAtlasBakesPassTheSeamCheck) {
       EXPECT_FALSE(checkSeams(b->bake, unenforced, options).kind(CutKind::kInvisibleX1).passed)
           << "must-fail: pads without enforcePadCodes, l = " << l;
     }
+  }
+}
+
+}  // namespace
+}  // namespace rectatlas::bake
+
+namespace rectatlas::bake {
+namespace {
+
+// Node relations (atlas_bake.h "Padding at nodes") on spot at l = 1, 2: every flat node whose arcs
+// are all x1 cuts gets one; on the stored codes the x1 lookups near nodes agree across the cut as
+// often as with plain copies (the relation is exact at every level 0..l), while the node's padding
+// texels are nearer to the signal at their own patch's continued points than the copies are.
+// Must-fail: the node values without enforceNodeCodes (quantized texel by texel) differ across
+// the cuts near the nodes.
+TEST(AtlasBake, SpotNodeRelationsAreExactAndNearerTheContinuedPoints) {
+  for (uint32_t l : {1u, 2u}) {
+    const auto b = build(spot(), texels(1 << 16, l));
+    EXPECT_EQ(b->bake.nodes.size(), b->report.nodeRelations);
+    ASSERT_GE(b->report.nodeRelations, 4u) << "l = " << l;
+    const size_t unit = size_t(1) << (2 * (l - 1));
+    for (const NodeRelation& node : b->bake.nodes) {
+      EXPECT_EQ(node.texels.size(), node.slots * unit);
+      EXPECT_EQ(node.fields, 3u) << "spot's related nodes are T-nodes: one pad field per cut";
+    }
+    const TexelSamples s = computeTexelSamples(b->bake);
+    const Image image = bakeSurfaceFunction(b->bake, s, 2, signal);
+    const auto store = [&](const std::vector<uint16_t>& codes) {
+      StoredTexels stored{b->bake.width, b->bake.height, 2, {}};
+      for (uint16_t c : codes) stored.codes.push_back(uint8_t(c));
+      return stored;
+    };
+    const StoredTexels with = store(quantize(image, 255, &s));
+    TexelSamples withoutNodes = s;
+    withoutNodes.nodes.clear();
+    const StoredTexels unenforced = store(quantize(image, 255, &withoutNodes));
+    BakeAtlas plain = b->bake;
+    plain.nodes.clear();
+    const TexelSamples ps = computeTexelSamples(plain);
+    const StoredTexels copies = store(quantize(bakeSurfaceFunction(plain, ps, 2, signal), 255, &ps));
+
+    // Accuracy: node texels against the signal at their continued points (8-bit units), the end
+    // units' pads (what lookups on the cut read) and the corner squares (forced block sums) apart.
+    double errorWith[2] = {0, 0}, errorCopies[2] = {0, 0};
+    size_t k = 0, count[2] = {0, 0};
+    for (const NodeRelation& node : b->bake.nodes)
+      for (size_t i = 0; i < node.texels.size(); ++i, ++k) {
+        const NodeTexel& t = node.texels[i];
+        const int corner = node.summed[i / unit];
+        float f[2];
+        signal(s.nodePosition[k], s.nodeNormal[k], f);
+        for (uint32_t c = 0; c < 2; ++c) {
+          const double target = std::clamp(double(f[c]), 0.0, 1.0) * 255;
+          errorWith[corner] += std::abs(with.codes[size_t(t.texel) * 2 + c] - target);
+          errorCopies[corner] += std::abs(copies.codes[size_t(t.texel) * 2 + c] - target);
+          ++count[corner];
+        }
+      }
+    for (int c = 0; c < 2; ++c) errorWith[c] /= double(count[c]), errorCopies[c] /= double(count[c]);
+    std::printf("spot l = %u: %u node relations; mean error at the continued points: end-unit pads %.2f codes "
+                "(copies %.2f), corner squares %.2f (copies %.2f)\n",
+                l, b->report.nodeRelations, errorWith[0], errorCopies[0], errorWith[1], errorCopies[1]);
+    EXPECT_LT(errorWith[0], 0.95 * errorCopies[0]) << "l = " << l;  // measured 0.87 (l = 1), 0.92 (l = 2)
+
+    // Continuity near nodes, sampled as the seam check does (within 2^j + 1 texels of a node).
+    SeamCheckOptions options;
+    options.mipLevel = l;
+    const SeamCheckReport r = checkSeams(b->bake, with, options);
+    std::vector<glm::vec2> nodeUvs;
+    for (uint32_t c = 0; c < b->bake.cornerUvs.size(); ++c)
+      if (b->layout.patches.vertexIsNode[b->bake.triangles[c / 3][c % 3]]) nodeUvs.push_back(b->bake.cornerUvs[c]);
+    const auto nearNode = [&](glm::dvec2 uv, double reach) {
+      for (const glm::vec2& n : nodeUvs)
+        if (std::abs(uv.x - n.x) <= reach && std::abs(uv.y - n.y) <= reach) return true;
+      return false;
+    };
+    const auto differing = [&](const StoredTexels& stored) {
+      const std::vector<StoredTexels> chain = mipChain8(stored, l + 1);
+      uint64_t n = 0;
+      for (const SeamEdge& e : r.edges) {
+        if (e.kind != CutKind::kInvisibleX1) continue;
+        const uint32_t samples = std::max(1u, uint32_t(std::ceil(8.0 * std::max(e.texelsA, e.texelsB))));
+        for (uint32_t i = 0; i < samples; ++i) {
+          const double t = (i + 0.5) / samples;
+          const glm::dvec2 a = glm::dvec2(e.uvA0) + t * (glm::dvec2(e.uvA1) - glm::dvec2(e.uvA0));
+          const glm::dvec2 c = glm::dvec2(e.uvB0) + t * (glm::dvec2(e.uvB1) - glm::dvec2(e.uvB0));
+          for (uint32_t j = 0; j <= l; ++j) {
+            if (!nearNode(a, double(1u << j) + 1) && !nearNode(c, double(1u << j) + 1)) continue;
+            double d = 0;
+            for (uint32_t ch = 0; ch < 2; ++ch)
+              d = std::max(d, std::abs(sampleBilinearCode(chain[j], b->bake.width, b->bake.height, a, ch, 8) -
+                                       sampleBilinearCode(chain[j], b->bake.width, b->bake.height, c, ch, 8)));
+            n += d > 1.0 / 16;
+          }
+        }
+      }
+      return n;
+    };
+    const uint64_t dWith = differing(with), dCopies = differing(copies), dUnenforced = differing(unenforced);
+    std::printf("spot l = %u: near-node x1 lookups differing: %llu with node relations, %llu copies, %llu unenforced\n",
+                l, (unsigned long long)dWith, (unsigned long long)dCopies, (unsigned long long)dUnenforced);
+    EXPECT_LE(dWith, dCopies) << "l = " << l;
+    EXPECT_GT(dUnenforced, dWith) << "must-fail: node values without enforceNodeCodes, l = " << l;
+  }
+}
+
+// A node relation survives atlas.json (texel_grid.h NodeRelation; atlas_json.h "nodes").
+TEST(AtlasBake, NodeRelationsRoundTripThroughAtlasJson) {
+  const auto b = build(spot(), texels(1 << 16, 2));
+  ASSERT_FALSE(b->bake.nodes.empty());
+  const AtlasDescription d = describeAtlas(b->bake);
+  const AtlasFile back = parseAtlasJson(nlohmann::json::parse(atlasJsonText(d, "mesh.obj")), "test.json");
+  ASSERT_EQ(back.description.nodes.size(), b->bake.nodes.size());
+  for (size_t k = 0; k < b->bake.nodes.size(); ++k) {
+    const NodeRelation &x = back.description.nodes[k], &y = b->bake.nodes[k];
+    EXPECT_EQ(x.slots, y.slots);
+    EXPECT_EQ(x.fields, y.fields);
+    EXPECT_EQ(x.coefficients, y.coefficients);
+    EXPECT_EQ(x.summed, y.summed);
+    ASSERT_EQ(x.texels.size(), y.texels.size());
+    for (size_t t = 0; t < x.texels.size(); ++t)
+      EXPECT_TRUE(x.texels[t].texel == y.texels[t].texel && x.texels[t].base == y.texels[t].base &&
+                  x.texels[t].from == y.texels[t].from);
+  }
+  // Must-fail: a coefficient outside -4..4 is rejected, naming the node.
+  nlohmann::json j = nlohmann::json::parse(atlasJsonText(d, "mesh.obj"));
+  j["nodes"][0]["coefficients"][0] = 7;
+  try {
+    parseAtlasJson(j, "bad.json");
+    ADD_FAILURE() << "accepted a coefficient 7";
+  } catch (const core::InvalidInput& e) {
+    EXPECT_NE(std::string(e.what()).find("node 0"), std::string::npos) << e.what();
   }
 }
 

@@ -93,13 +93,42 @@
 //    rounding included, and level l sees equal sums.
 //  - where: every level-(l-1) padding texel of the strip (P x P level-0 texels) except the first
 //    or the last when its node is flat or has three corners: the node relations below reach its
-//    texels (extensions; valence-3 corner squares, whose equality needs the same delta on the
-//    three cuts at the node), so those stay plain copies (delta = 0: the copy bias remains within
-//    P level-0 texels, half a level-l texel, of such nodes; verify reports it apart, cmd_verify.h).
-//    At the other nodes (five or more corners, mesh boundary, beside a visible cut) no relation
-//    reaches the end unit and it gets pads too.
+//    texels. At flat nodes whose arcs are all x1 the end units are part of the node's joint
+//    relation ("Padding at nodes"); at valence-3 nodes (corner squares whose equality needs the
+//    same delta on the three cuts) and flat nodes beside a visible cut they stay plain copies
+//    (delta = 0: the copy bias remains within P level-0 texels, half a level-l texel, of such
+//    nodes; verify reports it apart, cmd_verify.h). At the other nodes (five or more corners, mesh
+//    boundary) no relation reaches the end unit and it gets pads too.
 //  - only a bake that can evaluate its function at a* (bakeSurfaceFunction: the analytic signal)
 //    uses it; AO, normal and transfer bakes keep the copies (finishTexels without pad values).
+// Padding at nodes (l >= 1; NodeRelation in texel_grid.h). Around a flat node v whose arcs are all
+// x1 cuts the patches' texel grids form one lattice (no holonomy); take the 2P x 2P block of cells
+// around v, four P x P quadrants, each owned by the patch covering it (a corner one, a straight
+// side two). Every patch X has a texel at every cell: its own (covered) or a padding texel (an end
+// unit of a cut's strip, or its corner square), which the copies above make the owner's texel
+// (base). Write X's padding texel as base + D_X(cell). The lookups that must agree across the cut
+// between X and Y on the ray rho from v, at each level j <= l:
+//  - along the cut's end unit (cells beside rho): column sums, kept by the pad pairing D_X(c) =
+//    D_Y(mirror c) texel by texel (one pad field per cut, as TexelPad's delta);
+//  - on the cut within 2^(j-1) level-0 texels of v: the first level-j column past v, the cells of
+//    the two quadrants beside the opposite ray within 2^j of v: sum over them of D_X = of D_Y;
+//  - at level l the node's own texel (all 4 P^2 cells, v is a level-l texel centre): sum of D_X
+//    equal for every X.
+// Taken cell-orbit by cell-orbit (the cells (+-x, +-y) of one position in the quadrants) these are
+// integer linear equations between the slots (X, quadrant); their solutions, by elimination with
+// the corner squares first, are the fields: the pads are free fields, a corner square a fixed
+// combination of them (for a T-node corner_B = pad_AC - pad_BC; an X-node has one corner free).
+// The corner squares need the combination only for the sums over the nested blocks of the first 4^j
+// leaves (j = 0 .. l-1, Morton order, v's corner first) -- the only sums a lookup on a cut reads --
+// so they keep their own continued-point values elsewhere, adjusted ring by ring. Values: each pad
+// field is the mean of its two continued-point offsets (as TexelPad); a free corner field by least
+// squares on the ring sums; stored codes: fields whole with block sums multiples of 4^j (within the
+// pads' 0..255 bounds), corner squares likewise with forced prefix blocks (enforceNodeCodes), so
+// the box filter maps the relation onto itself at every level and level l sees equal sums; where a
+// code would still leave 0..255 the node's offsets are scaled by 7/8 towards copies, up to 15
+// times, then copies (counted). Limit: the first-order targets satisfy these equations only when
+// the maps agree in the cut direction on both sides of v; a straight side whose map changes scale
+// across v (spot's T-nodes, about 5x) forces the corner squares away from their continued points.
 // Corners and T-nodes (l >= 1). Near a node the lookups also read the P x P padding square
 // outside a patch corner, which no arc's strip covers. Where it is well defined it gets copies too:
 //  - flat nodes (interior, only rectangles around, four quarter turns: an X-node of four corners
@@ -145,6 +174,9 @@ struct AtlasBakeReport {
   uint32_t snappedVertices = 0;    // vertices inside kept arcs given mirrored positions (below)
   uint32_t extendedEnds = 0;       // x1 arc ends at flat nodes whose relation continues (l >= 1)
   uint32_t valence3Nodes = 0;      // nodes of three corners whose corner squares copy one square
+  uint32_t nodeRelations = 0;      // flat nodes given a NodeRelation (l >= 1, "Padding at nodes")
+  uint32_t nodeRelationsSkipped = 0;  // flat nodes left as copies: an arc at them is no x1 cut, a
+                                      // patch meets them twice, or no integer field basis (counted)
 };
 
 // At the atlas's MIP level (AtlasResult::mipLevel): level-0 image atlas.width() x height().

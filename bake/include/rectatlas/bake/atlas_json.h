@@ -13,7 +13,9 @@
 //     "patches": [ {"x":..,"y":..,"w":..,"h":..}, ... ],   // level-0 texel rectangles
 //     "cuts": [ {"kind": "x1"|"x2"|"visible", "patch_a": i, "patch_b": j,
 //                "copies": [[a,b],...], "midpoints": [[t,a,b],...],
-//                "pads": [[padA,inB,padB,inA],...]} ] }   // x1 at mip_level >= 1 (texel_grid.h)
+//                "pads": [[padA,inB,padB,inA],...]} ],   // x1 at mip_level >= 1 (texel_grid.h)
+//     "nodes": [ {"slots": s, "fields": f, "coefficients": [s x f ints], "summed": [s 0/1],
+//                 "texels": [[texel,base,from],...]} ] }   // optional; mip_level >= 1 (NodeRelation)
 // A visible cut has no copies and no midpoints; "copies" / "midpoints" / "pads" may be left out
 // when empty (the writer leaves out "pads" then, so files without pads read as before).
 // The writer puts one patch and one cut per line.

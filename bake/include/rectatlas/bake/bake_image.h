@@ -35,8 +35,14 @@ struct Image {
 //    padB = inA + delta, delta = ((a* - inB) + (b* - inA)) / 2, before the dilation reads them;
 //    pads without a continued point, and every pad without padValues, stay copies;
 // Deterministic: layers are processed in ascending texel order and read only earlier layers.
+// 2c. node relations (texel_grid.h NodeRelation), when nodeValues is given (channels floats per
+//    node texel, samples.nodeTriangle order: the function at its continued point): per channel
+//    the offsets value - base give the pad fields (mean of each pad pair), corner squares keep
+//    their offsets adjusted to the fields' combination on the nested leaf blocks (atlas_bake.h
+//    "Padding at nodes"); a node with a texel without continued point, and every node without
+//    nodeValues, stays copies;
 void finishTexels(const BakeAtlas& atlas, const TexelSamples& samples, Image& image,
-                  const std::vector<float>* padValues = nullptr);
+                  const std::vector<float>* padValues = nullptr, const std::vector<float>* nodeValues = nullptr);
 
 // Step 3 of finishTexels as data, so that it can run elsewhere (the device, render/device_dilation.h):
 // per texel whether it holds a value when the dilation starts (role != kEmpty) and the patch whose
@@ -102,5 +108,15 @@ void enforceMidpointCodes(const TexelSamples& samples, uint32_t channels, std::v
 // sees equal sums on both sides, whatever the codes (tie rounding too). Codes stay in 0 .. maxCode
 // (D = 0 is always allowed). image is the float image the codes were quantized from.
 void enforcePadCodes(const TexelSamples& samples, const Image& image, uint32_t maxCode, std::vector<uint16_t>& codes);
+
+// The same for node relations (texel_grid.h NodeRelation): per node and channel where the float
+// image satisfies the relation (within 1e-5), integer fields nearest to the fields of the codes'
+// offsets (pads: the mean of their pair; corner squares: forced nested block sums), each with block sums of every level-j block (j = 1 .. l-1) multiples of
+// 4^j, and code(texel) = code(base) + its combination: the box filter then maps the relation onto
+// itself at every level below l and level l sees equal sums around the node (atlas_bake.h
+// "Padding at nodes"). When a code would leave 0 .. maxCode the node channel's targets are scaled
+// by 7/8 towards plain copies, up to 15 times, then plain copies (every field 0): returns the
+// number of such scalings. (quantize does not report it yet.)
+uint32_t enforceNodeCodes(const TexelSamples& samples, const Image& image, uint32_t maxCode, std::vector<uint16_t>& codes);
 
 }  // namespace rectatlas::bake

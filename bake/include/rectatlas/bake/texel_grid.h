@@ -60,6 +60,29 @@ struct TexelPad {
   uint32_t padA = 0, inB = 0, padB = 0, inA = 0;
 };
 
+// The padding texels near one flat node at MIP level l >= 1 (atlas_bake.h "Padding at nodes"): the
+// P x P end units of the node's x1 cuts and the patches' corner squares (P = 2^(l-1)), each the
+// copy of one covered texel (base) plus an integer combination of `fields` offset fields:
+//   value(texel) = value(base) + sum_f coefficients[slot * fields + f] * field_f(leaf),
+// with a field a function of the leaf (the texel's position in its P x P block, 4^(l-1) leaves
+// in Morton order, x bit first, as TexelPad units); for a corner-square slot (summed) only the
+// sums over the leaves 0 .. 4^j - 1 (j = 0 .. l-1) follow that combination. Texels are listed slot-major: texel
+// slot * 4^(l-1) + leaf. Any field values keep every level 0..l continuous across the node's cuts
+// (the coefficients span the solutions of the continuity relations, atlas_bake.h); the bake picks
+// them nearest to the function at the texels' continued points (from: a covered texel of the
+// texel's own patch whose triangle's map is continued), and enforceNodeCodes keeps them exact on
+// the stored codes. The texels are also listed as copies of base, what they are without values.
+struct NodeTexel {
+  uint32_t texel = 0, base = 0, from = 0;
+};
+struct NodeRelation {
+  uint32_t slots = 0, fields = 0;
+  std::vector<int8_t> coefficients;  // slots x fields
+  std::vector<uint8_t> summed;       // per slot: 1 = a corner square, whose relation holds for
+                                     // the sums of the nested leaf blocks 4^j (j < l) only
+  std::vector<NodeTexel> texels;     // slots x 4^(l-1)
+};
+
 // A fine-side texel of a x2 cut whose value is the average of texels a and b (its two neighbours
 // along the cut, each a copy of a coarse texel).
 struct TexelMidpoint {
@@ -93,6 +116,7 @@ struct BakeAtlas {
 
   std::vector<PatchRect> patches;
   std::vector<Cut> cuts;
+  std::vector<NodeRelation> nodes = {};  // l >= 1 only (above)
 
   uint32_t triangleCount() const { return static_cast<uint32_t>(triangles.size()); }
   uint32_t texelCount() const { return width * height; }
@@ -101,7 +125,8 @@ struct BakeAtlas {
   // The first broken invariant, or "" when none: array sizes, finite values, unit normals, patch
   // rectangles inside the image, each triangle's UVs inside its patch rectangle (1e-3 texel slack),
   // cut texels inside their cut's patches, midpoints adjacent to both of their texels, pads only on
-// x1 cuts at l >= 1, in whole units of 4^(l-1), each pad's four texels in their patches.
+// x1 cuts at l >= 1, in whole units of 4^(l-1), each pad's four texels in their patches, node
+  // relations only at l >= 1 with slots x fields coefficients in -4..4 and slots x 4^(l-1) texels.
   std::string validate() const;
 };
 
@@ -125,6 +150,7 @@ struct AtlasDescription {
   std::vector<PatchRect> patches;   // empty: one patch covering the whole image
   std::vector<Cut> cuts;            // built with makeX1Cut / makeX2Cut against the result
   uint32_t mipLevel = 0;            // copied to BakeAtlas::mipLevel
+  std::vector<NodeRelation> nodes = {};  // copied to BakeAtlas::nodes
 };
 
 // Builds a BakeAtlas from a mesh with OBJ texture coordinates (vt in [0, 1], v = 0 at the image's

@@ -45,6 +45,12 @@ struct TexelSamples {
   std::vector<uint32_t> padTriangle;       // 2 per pad: the triangle whose map is continued
   std::vector<glm::vec3> padPosition, padNormal;  // 2 per pad: the point (object space), the
                                                   // inside texel's normal
+  // Node relations (texel_grid.h NodeRelation, copied from the atlas) and, per node texel (all
+  // nodes' texels in order), the continued point of its own patch's map from its `from` texel,
+  // as for pads (kNoTriangle: none; the node stays copies).
+  std::vector<NodeRelation> nodes;
+  std::vector<uint32_t> nodeTriangle;
+  std::vector<glm::vec3> nodePosition, nodeNormal;
 };
 
 // Locates every texel centre of every patch in the patch's triangles (in triangle order; a centre
