@@ -55,10 +55,9 @@ struct BakeAllOptions {
   std::string shard;         // "i/n"
   double texels = 0;         // 0: from the mesh size (defaultTexels)
   // MIP level 0 by default, not the 2: spot's control mesh (the default scene) still
-  // fails `verify` at l = 2 (x1_0 at 32 pixels per texel, level 0, band 0.0361 vs interior 0.0298
-  // + 1/255 with the node relations of bake/atlas_bake.h "Padding at nodes", 0.0425 without; x1_1
-  // level 2 by 0.0008): at its T-nodes the straight side's map changes scale across the node, so
-  // continuity forces the corner squares away from their continued points. qf_bunny_5k passes.
+  // fails `verify` at l = 2: texture space, x1 cut 7 (seam edge 83-325) differs by 4.1 codes at
+  // level 2, with or without the node relations of bake/atlas_bake.h "Padding at nodes" (the
+  // renders pass). qf_bunny_5k passes. README "Known limits".
   uint32_t mipLevel = 0;
   uint32_t samples = 64;
   std::string layout = "gmcg";
