@@ -666,6 +666,7 @@ uint32_t reidentifyRegions(FencedRegions& F, const LayoutMesh& lm, std::vector<u
 void dissolveRegion(FencedRegions& F, const HalfedgeMesh& m, uint32_t r) {
   FencedRegion& R = F.regions[r];
   RA_CHECK(R.kind == RegionKind::Regular || R.kind == RegionKind::Irregular);
+  --(R.kind == RegionKind::Regular ? F.report.regular : F.report.irregular);
   R.kind = RegionKind::Dissolved;
   ++F.report.dissolved;
   std::vector<uint32_t> singular;
@@ -695,7 +696,7 @@ void dissolveRegion(FencedRegions& F, const HalfedgeMesh& m, uint32_t r) {
     F.vertexRegion[v] = static_cast<uint32_t>(F.regions.size());
     F.regions.push_back(D);
   }
-  F.recount();
+  F.report.degenerate += static_cast<uint32_t>(singular.size());  // recount() in O(1)
 }
 
 }  // namespace rectatlas::core::layout

@@ -22,48 +22,91 @@ std::vector<uint8_t> tracedEdges(const layout::MotorcycleGraph& g) {
   return traced;
 }
 
-// Track removal (layout/track_removal.h) on a final graph g and its patches P. Returns whether
-// the removal was kept (else it was undone: counted in reverted).
+// A candidate layout's graph before track removal, kept so that the other track orders
+// (tryTrackOrders) run only on the candidate finally chosen.
+struct RemovalBase {
+  bool valid = false;
+  std::vector<uint32_t> edgeMotorcycle;
+  layout::PatchLayout patches;
+  layout::VirtualTurns turns;
+  bool hasTurns = false;
+};
+
+// Removal of `order` from base (whose graph is g before removal) into g and P, when it removes
+// more than `report` says; kept only if the re-extracted layout agrees with its prediction
+// (else counted in reverted).
+void applyRemoval(const layout::LayoutMesh& lm, const std::vector<uint8_t>& original,
+                  const layout::PatchLayout& base, const std::vector<uint32_t>& baseMotorcycle,
+                  const layout::VirtualTurns* vt, layout::TrackOrder order,
+                  layout::MotorcycleGraph& g, layout::PatchLayout& P,
+                  layout::TrackRemovalReport& report, uint32_t& reverted) {
+  std::vector<uint8_t> traced = original;
+  const layout::TrackRemovalReport rep = layout::removeRedundantTracks(lm, base, traced, vt, order);
+  if (rep.removedTracks <= report.removedTracks) return;
+  layout::PatchLayout Q = layout::extractPatches(lm, traced, vt);
+  if (Q.patches.size() + rep.removedTracks != base.patches.size() ||
+      Q.nonRectangularPatches() != base.nonRectangularPatches()) {
+    ++reverted;
+    return;
+  }
+  P = std::move(Q);
+  g.edgeMotorcycle = baseMotorcycle;
+  for (size_t e = 0; e < traced.size(); ++e)
+    if (!traced[e]) g.edgeMotorcycle[e] = kInvalidIndex;
+  report = rep;
+}
+
+// Track removal (layout/track_removal.h) on a final graph g and its patches P, in
+// options.trackOrder. With base null and tryTrackOrders, the two other orders too (most
+// removals win, ties the earlier: the authors keep the best of several attempts,
+// METHOD-NOTES); with base, the graph before removal is kept there for finishTrackOrders.
 void removeTracks(const layout::LayoutMesh& lm, const LayoutOptions& options,
                   const layout::VirtualTurns* vt, layout::MotorcycleGraph& g,
                   layout::PatchLayout& P, layout::TrackRemovalReport& report, uint32_t& reverted,
-                  double& seconds) {
+                  double& seconds, RemovalBase* base = nullptr) {
   report = {};
+  if (base) base->valid = false;
   if (!options.removeTracks) return;
   const auto t0 = Clock::now();
   const std::vector<uint8_t> original = tracedEdges(g);
-  const uint32_t before = static_cast<uint32_t>(P.patches.size()), nonRect = P.nonRectangularPatches();
-  // The chosen order first, then (tryTrackOrders) the two others; most removals win, ties the
-  // earlier (the authors keep the best of several attempts, METHOD-NOTES).
-  std::vector<uint8_t> traced = original, trial;
-  layout::TrackRemovalReport rep =
-      layout::removeRedundantTracks(lm, P, traced, vt, options.trackOrder);
-  if (options.tryTrackOrders)
+  const std::vector<uint32_t> motorcycle = g.edgeMotorcycle;
+  const layout::PatchLayout P0 = P;
+  applyRemoval(lm, original, P0, motorcycle, vt, options.trackOrder, g, P, report, reverted);
+  if (options.tryTrackOrders && !base)
     for (layout::TrackOrder order : {layout::TrackOrder::ArcIndex, layout::TrackOrder::LongestFirst,
-                                     layout::TrackOrder::ShortestFirst}) {
-      if (order == options.trackOrder) continue;
-      trial = original;
-      const layout::TrackRemovalReport r = layout::removeRedundantTracks(lm, P, trial, vt, order);
-      if (r.removedTracks > rep.removedTracks) rep = r, traced.swap(trial);
-    }
-  if (rep.removedTracks) {
-    layout::PatchLayout Q = layout::extractPatches(lm, traced, vt);
-    if (Q.patches.size() + rep.removedTracks == before && Q.nonRectangularPatches() == nonRect) {
-      P = std::move(Q);
-      for (size_t e = 0; e < traced.size(); ++e)
-        if (!traced[e]) g.edgeMotorcycle[e] = kInvalidIndex;
-      report = rep;
-    } else {
-      ++reverted;
-    }
+                                     layout::TrackOrder::ShortestFirst})
+      if (order != options.trackOrder)
+        applyRemoval(lm, original, P0, motorcycle, vt, order, g, P, report, reverted);
+  if (base && options.tryTrackOrders) {
+    base->valid = true;
+    base->edgeMotorcycle = motorcycle;
+    base->patches = std::move(P0);
+    base->hasTurns = vt != nullptr;
+    if (vt) base->turns = *vt;
   }
   seconds += secondsSince(t0);
 }
 
+// The other track orders on the chosen candidate's graph before removal (see RemovalBase).
+void finishTrackOrders(LayoutResult& R, const LayoutOptions& options, const RemovalBase& base,
+                       layout::TrackRemovalReport& report) {
+  if (!base.valid) return;
+  const auto t0 = Clock::now();
+  std::vector<uint8_t> original(base.edgeMotorcycle.size());
+  for (size_t e = 0; e < original.size(); ++e) original[e] = base.edgeMotorcycle[e] != kInvalidIndex;
+  const layout::VirtualTurns* vt = base.hasTurns ? &base.turns : nullptr;
+  for (layout::TrackOrder order : {layout::TrackOrder::ArcIndex, layout::TrackOrder::LongestFirst,
+                                   layout::TrackOrder::ShortestFirst})
+    if (order != options.trackOrder)
+      applyRemoval(R.layoutMesh, original, base.patches, base.edgeMotorcycle, vt, order, R.graph,
+                   R.patches, report, R.fallbacks.removalReverted);
+  R.seconds.trackRemoval += secondsSince(t0);
+}
+
 void removeTracks(LayoutResult& R, const LayoutOptions& options, const layout::VirtualTurns* vt,
-                  layout::TrackRemovalReport& report) {
+                  layout::TrackRemovalReport& report, RemovalBase* base = nullptr) {
   removeTracks(R.layoutMesh, options, vt, R.graph, R.patches, report, R.fallbacks.removalReverted,
-               R.seconds.trackRemoval);
+               R.seconds.trackRemoval, base);
 }
 
 // Whether candidate layout B (patch count, non-rectangular open patches) beats A: fewer patches,
@@ -79,7 +122,8 @@ namespace {
 
 // The Mcg mode (§3.1) with its respawn fallback, into R.graph and R.patches, with reduced
 // spawning as options.motorcycles says.
-void computeMcgOnce(LayoutResult& R, const LayoutOptions& options, layout::MotorcycleGraphOptions mcg) {
+void computeMcgOnce(LayoutResult& R, const LayoutOptions& options, layout::MotorcycleGraphOptions mcg,
+                    RemovalBase* base) {
   const HalfedgeMesh& m = R.layoutMesh.mesh();
   std::vector<uint8_t> fullSpawn;
   for (uint32_t round = 0;; ++round) {
@@ -111,16 +155,18 @@ void computeMcgOnce(LayoutResult& R, const LayoutOptions& options, layout::Motor
     ++R.fallbacks.respawnRounds;
   }
   R.tracedPatches = R.patchCount();
-  removeTracks(R, options, nullptr, R.trackRemoval);
+  removeTracks(R, options, nullptr, R.trackRemoval, base);
 }
 
 // The Mcg mode: reduced spawning, then (spawnAlternative) every motorcycle spawned; the layout
 // with fewer patches after track removal is kept (ties: reduced).
 void computeMcg(LayoutResult& R, const LayoutOptions& options) {
-  computeMcgOnce(R, options, options.motorcycles);
+  const bool alternative =
+      options.spawnAlternative && options.removeTracks && options.motorcycles.reducedSpawning;
+  RemovalBase reducedBase, fullBase;
+  computeMcgOnce(R, options, options.motorcycles, alternative ? &reducedBase : nullptr);
   R.fullSpawningChosen = !options.motorcycles.reducedSpawning;
-  if (!options.spawnAlternative || !options.removeTracks || !options.motorcycles.reducedSpawning)
-    return;
+  if (!alternative) return;
   layout::MotorcycleGraph graph = std::move(R.graph);
   layout::PatchLayout patches = std::move(R.patches);
   const LayoutFallbacks fallbacks = R.fallbacks;
@@ -129,10 +175,11 @@ void computeMcg(LayoutResult& R, const LayoutOptions& options) {
   R.fallbacks.respawnRounds = R.fallbacks.fullSpawning = 0;
   layout::MotorcycleGraphOptions full = options.motorcycles;
   full.reducedSpawning = false;
-  computeMcgOnce(R, options, full);
+  computeMcgOnce(R, options, full, &fullBase);
   if (better(R.patches, patches)) {
     R.fullSpawningChosen = true;
     R.fallbacks.removalReverted += fallbacks.removalReverted;
+    finishTrackOrders(R, options, fullBase, R.trackRemoval);
     return;
   }
   R.graph = std::move(graph);
@@ -142,6 +189,7 @@ void computeMcg(LayoutResult& R, const LayoutOptions& options) {
   R.fallbacks.removalReverted = reverted;
   R.trackRemoval = removal;
   R.tracedPatches = traced;
+  finishTrackOrders(R, options, reducedBase, R.trackRemoval);
 }
 
 // Gmcg's alternative (layout.h, spawnAlternative): on the final fenced regions, every motorcycle
@@ -150,7 +198,7 @@ void computeMcg(LayoutResult& R, const LayoutOptions& options) {
 // patches after track removal.
 void tryFullSpawning(LayoutResult& R, const LayoutOptions& options,
                      layout::SpawningOptions spawnOptions, layout::StartCache& starts,
-                     layout::RegionRouter& router) {
+                     layout::RegionRouter& router, RemovalBase& base) {
   auto t0 = Clock::now();
   spawnOptions.reducedSpawning = false;
   const layout::SpawnPlan plan =
@@ -171,7 +219,7 @@ void tryFullSpawning(LayoutResult& R, const LayoutOptions& options,
   const uint32_t traced = static_cast<uint32_t>(P.patches.size());
   layout::TrackRemovalReport removal;
   removeTracks(R.layoutMesh, options, &g.virtualTurns, g.graph, P, removal,
-               R.fallbacks.removalReverted, R.seconds.trackRemoval);
+               R.fallbacks.removalReverted, R.seconds.trackRemoval, &base);
   if (!better(P, R.patches) || !layout::validate(P, R.layoutMesh).empty()) return;
   R.graph = std::move(g.graph);
   R.patches = std::move(P);
@@ -269,10 +317,15 @@ bool computeGmcg(LayoutResult& R, const LayoutOptions& options) {
     const layout::PatchLayout& P = R.patches;
     auto accept = [&]() {
       R.tracedPatches = R.patchCount();
-      removeTracks(R, options, &virtualTurns, R.trackRemoval);
+      const bool alternative =
+          options.spawnAlternative && options.removeTracks && spawnOptions.reducedSpawning;
+      RemovalBase reducedBase, fullBase;
+      removeTracks(R, options, &virtualTurns, R.trackRemoval, alternative ? &reducedBase : nullptr);
       R.fullSpawningChosen = !spawnOptions.reducedSpawning;
-      if (options.spawnAlternative && options.removeTracks && spawnOptions.reducedSpawning)
-        tryFullSpawning(R, options, spawnOptions, starts, router);
+      if (alternative) {
+        tryFullSpawning(R, options, spawnOptions, starts, router, fullBase);
+        finishTrackOrders(R, options, R.fullSpawningChosen ? fullBase : reducedBase, R.trackRemoval);
+      }
       return true;
     };
     if (P.nonRectangularPatches() == 0) {

@@ -3,7 +3,8 @@
 // singularities of the refined mesh, fenced regions (regular / irregular / degenerate), the
 // singularity reduction 1 - (irregular + degenerate) / singularities, the fallbacks taken, the
 // Gmcg layout time (best of 3, mcg run included, without reading the file or building the
-// halfedge mesh), faces per second, and whether validate() passes. gmcg_tr / mcg_tr: the patch
+// halfedge mesh), faces per second, the same in CPU seconds (faces/cs: the machine is shared),
+// and whether validate() passes. gmcg_tr / mcg_tr: the patch
 // counts of the traced graphs before track removal (layout/track_removal.h).
 // Then the Gmcg rounds' speed against the previous path (fastRounds) on the largest meshes.
 // Usage: bench_layout [CORPUS_DIR] [--tmax X] [--order 0|1|2] [--no-removal] [--speed-only]
@@ -99,18 +100,20 @@ int main(int argc, char** argv) {
   }
   std::sort(files.begin(), files.end());
   if (speedOnly) files.clear();
-  std::printf("%-36s %7s %7s %7s %7s %7s %6s %15s %6s %8s %8s %9s  %s\n", "mesh", "faces", "gmcg",
-              "mcg", "gmcg_tr", "mcg_tr", "singul", "regions r/i/d", "reduct", "seconds", "faces/s",
-              "valid", "fallbacks");
+  std::printf("%-36s %7s %7s %7s %7s %7s %6s %15s %6s %8s %8s %8s %8s %9s  %s\n", "mesh", "faces",
+              "gmcg", "mcg", "gmcg_tr", "mcg_tr", "singul", "regions r/i/d", "reduct", "seconds",
+              "faces/s", "cpu s", "faces/cs", "valid", "fallbacks");
   int failures = 0;
   for (const fs::path& file : files) {
     try {
       const HalfedgeMesh mesh = HalfedgeMesh::build(readMesh(file.string()));
-      double best = 1e300;
+      double best = 1e300, bestCpu = 1e300;
       LayoutResult result;
       for (int i = 0; i < runs; ++i) {
         const auto t0 = Clock::now();
+        const std::clock_t c0 = std::clock();
         result = computeLayout(mesh, options);
+        bestCpu = std::min(bestCpu, double(std::clock() - c0) / CLOCKS_PER_SEC);
         best = std::min(best, std::chrono::duration<double>(Clock::now() - t0).count());
       }
       const std::string problem = result.validate();
@@ -118,11 +121,12 @@ int main(int argc, char** argv) {
       const RegionCounts rc = regionCounts(result);
       char regions[64];
       std::snprintf(regions, sizeof regions, "%u/%u/%u", rc.regular, rc.irregular, rc.degenerate);
-      std::printf("%-36s %7u %7u %7u %7u %7u %6u %15s %6.2f %8.4f %8.0f %9s  %s\n",
+      std::printf("%-36s %7u %7u %7u %7u %7u %6u %15s %6.2f %8.4f %8.0f %8.4f %8.0f %9s  %s\n",
                   file.filename().string().c_str(), mesh.faceCount(), result.patchCount(),
                   result.mcgPatches, result.tracedPatches, result.mcgTracedPatches,
                   rc.singularities, regions, rc.singularityReduction, best,
-                  mesh.faceCount() / best, problem.empty() ? "yes" : problem.c_str(),
+                  mesh.faceCount() / best, bestCpu, mesh.faceCount() / std::max(bestCpu, 1e-9),
+                  problem.empty() ? "yes" : problem.c_str(),
                   fallbacks(result.fallbacks).c_str());
     } catch (const std::exception& e) {
       ++failures;

@@ -54,7 +54,10 @@
 // beside it), as the authors' code does after tracing all motorcycles (METHOD-NOTES), and the
 // patches are extracted again. With tryTrackOrders the three candidate orders of
 // track_removal.h are all run and the one removing most chains is kept (the authors keep the
-// best of several random attempts). Counted: removed_tracks; tracedPatches keeps the count before.
+// best of several random attempts); where the spawning alternative compares two candidates,
+// they are compared after trackOrder alone and the two other orders run only on the one chosen
+// (its graph before removal is kept for that). Counted: removed_tracks; tracedPatches keeps the
+// count before.
 // The re-extracted layout must have exactly `removed` fewer patches and the same non-rectangular
 // ones, else the removal is undone (removalReverted, a fallback).
 #pragma once
@@ -98,7 +101,8 @@ struct LayoutOptions {
   bool fastRounds = true;
   layout::TrackOrder trackOrder = layout::TrackOrder::ArcIndex;
   // Track removal also tries the two other orders and keeps the one removing most (ties:
-  // trackOrder first, then arc index, longest, shortest first).
+  // trackOrder first, then arc index, longest, shortest first); with two spawning candidates,
+  // only on the one chosen after trackOrder's removal.
   bool tryTrackOrders = true;
   // Spawning alternative (both modes, with reducedSpawning and removeTracks): also trace with
   // every motorcycle
