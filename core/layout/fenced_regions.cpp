@@ -685,6 +685,7 @@ void dissolveRegion(FencedRegions& F, const HalfedgeMesh& m, uint32_t r) {
     F.halfedgeLoop[F.loopHalfedges[k]] = kInvalidIndex;
   std::sort(singular.begin(), singular.end());
   singular.erase(std::unique(singular.begin(), singular.end()), singular.end());
+  const uint8_t generation = R.generation;  // R dangles once regions grow below
   for (uint32_t v : singular) {
     FencedRegion D;
     D.kind = RegionKind::Degenerate;
@@ -692,7 +693,7 @@ void dissolveRegion(FencedRegions& F, const HalfedgeMesh& m, uint32_t r) {
     D.valence = static_cast<int32_t>(m.isBoundary(VertexId(v)) ? m.valence(VertexId(v)) + 1
                                                                : m.valence(VertexId(v)));
     D.singularities = 1;
-    D.generation = R.generation;
+    D.generation = generation;
     F.vertexRegion[v] = static_cast<uint32_t>(F.regions.size());
     F.regions.push_back(D);
   }
