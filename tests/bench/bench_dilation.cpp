@@ -13,7 +13,6 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
-#include <functional>
 #include <string>
 
 #include "rectatlas/bake/atlas_bake.h"
@@ -26,22 +25,14 @@
 #include "rectatlas/core/layout.h"
 #include "rectatlas/render/device_dilation.h"
 
+#include "bench_timing.h"
+
 namespace {
 
 using namespace rectatlas;
-using Clock = std::chrono::steady_clock;
-
-double secondsSince(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
-
-double bestOf3(const std::function<void()>& fn) {
-  double best = 1e30;
-  for (int r = 0; r < 3; ++r) {
-    const auto t0 = Clock::now();
-    fn();
-    best = std::min(best, secondsSince(t0));
-  }
-  return best;
-}
+using bench::bestOf3;
+using bench::Clock;
+using bench::secondsSince;
 
 }  // namespace
 

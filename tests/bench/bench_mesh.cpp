@@ -14,21 +14,12 @@
 #include "rectatlas/core/halfedge_mesh.h"
 #include "rectatlas/core/io.h"
 
+#include "bench_timing.h"
+
 namespace {
 
-using Clock = std::chrono::steady_clock;
+using rectatlas::bench::bestOf3;
 using OmMesh = OpenMesh::PolyMesh_ArrayKernelT<>;
-
-template <typename Fn>
-double bestOf3(Fn&& fn) {
-  double best = 1e300;
-  for (int i = 0; i < 3; ++i) {
-    const auto t0 = Clock::now();
-    fn();
-    best = std::min(best, std::chrono::duration<double>(Clock::now() - t0).count());
-  }
-  return best;
-}
 
 }  // namespace
 

@@ -23,12 +23,13 @@
 #include "rectatlas/core/io.h"
 #include "rectatlas/core/layout.h"
 
+#include "bench_timing.h"
+
 namespace {
 
 using namespace rectatlas;
-using Clock = std::chrono::steady_clock;
-
-double secondsSince(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+using bench::Clock;
+using bench::secondsSince;
 
 // The old texture's content: three waves of about 8 periods across the mesh, in [0.1, 0.9].
 struct Wave {
