@@ -5,8 +5,14 @@
 
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
+
 #include <cstdlib>
+#include <fstream>
+#include <sstream>
 #include <string>
+
+#include <nlohmann/json.hpp>
 
 #include "rectatlas/render/context.h"
 #include "rectatlas/render/texel_gbuffer.h"
@@ -61,5 +67,19 @@ class TexelRasterizerTest : public VulkanTest {
   }
   TexelRasterizer rasterizer;
 };
+
+// The rectatlas command line (RA_CLI) with `args`, its output dropped: the exit status, -1 when
+// it did not exit normally.
+inline int runCli(const std::string& args) {
+  std::ostringstream command;  // (g++ 12 -Wrestrict misfires on chains of std::string +)
+  command << "'" << RA_CLI << "' " << args << " > /dev/null";
+  const int status = std::system(command.str().c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+inline nlohmann::json readJson(const std::string& path) {
+  std::ifstream in(path);
+  return nlohmann::json::parse(in);
+}
 
 }  // namespace rectatlas::render::test

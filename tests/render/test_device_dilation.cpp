@@ -231,18 +231,6 @@ TEST_F(DeviceDilationTest, OneLayerShortDiffers) {
   EXPECT_EQ(r.dev.withinPatch, layers.withinPatch - 1);
 }
 
-int runCli(const std::string& args) {
-  std::ostringstream command;  // (g++ 12 -Wrestrict misfires on chains of std::string +)
-  command << "'" << RA_CLI << "' " << args << " > /dev/null";
-  const int status = std::system(command.str().c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
-nlohmann::json readJson(const std::string& path) {
-  std::ifstream in(path);
-  return nlohmann::json::parse(in);
-}
-
 // `bake --dilation device` on the spot control mesh's face atlas (5 x 5 texels a face, empty texels
 // inside patches and outside them): the report names the path and
 // the maps are the CPU default's, byte for byte (analytic: bakeSurfaceFunction's dilation; ao:

@@ -132,18 +132,6 @@ TEST_F(DeviceSamplesTest, HalfTexelShiftedUvsDisagree) {
   EXPECT_GT(a.maxPosition, 1e-4);
 }
 
-int runCli(const std::string& args) {
-  std::ostringstream command;  // (g++ 12 -Wrestrict misfires on chains of std::string +)
-  command << "'" << RA_CLI << "' " << args << " > /dev/null";
-  const int status = std::system(command.str().c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
-nlohmann::json readJson(const std::string& path) {
-  std::ifstream in(path);
-  return nlohmann::json::parse(in);
-}
-
 // `bake --texel-samples device` on the spot control mesh's GMCG atlas: the report names the path,
 // and the analytic map (a smooth function of the sample points) matches the CPU default's within
 // one 8-bit code everywhere (the sample points differ by float rounding only).
