@@ -256,6 +256,28 @@ void distribute(const std::vector<double>& target, const std::vector<int64_t>& l
   for (int k = 0; k < 4; ++k) distribute(target, lo, hi, first + k * size, depth - 1, c[size_t(k)], out);
 }
 
+// distribute over the whole block of target.size() = 4^depth leaves, its root value the mean of
+// the targets rounded half toward zero, within the range the leaves' bounds allow: a level's
+// block takes whole values from the ceiling of its children's lower bounds' sum / 4 to the floor
+// of their upper bounds' sum / 4 (level l needs no constraint on the root).
+void distributeBlock(const std::vector<double>& target, const std::vector<int64_t>& lo,
+                     const std::vector<int64_t>& hi, uint32_t depth, std::vector<int64_t>& out) {
+  std::vector<int64_t> l(lo), h(hi);
+  while (l.size() > 1) {
+    std::vector<int64_t> l2, h2;
+    for (size_t q = 0; q < l.size(); q += 4) {
+      const int64_t sl = l[q] + l[q + 1] + l[q + 2] + l[q + 3], sh = h[q] + h[q + 1] + h[q + 2] + h[q + 3];
+      l2.push_back(sl >= 0 ? (sl + 3) / 4 : -((-sl) / 4));
+      h2.push_back(sh >= 0 ? sh / 4 : -((-sh + 3) / 4));
+    }
+    l.swap(l2), h.swap(h2);
+  }
+  double mean = 0;
+  for (double t : target) mean += t;
+  mean /= double(target.size());
+  distribute(target, lo, hi, 0, depth, std::clamp(roundHalfToZero(mean), l[0], h[0]), out);
+}
+
 }  // namespace
 
 void enforcePadCodes(const TexelSamples& s, const Image& image, uint32_t maxCode, std::vector<uint16_t>& codes) {
@@ -285,21 +307,8 @@ void enforcePadCodes(const TexelSamples& s, const Image& image, uint32_t maxCode
         lo[i] = -std::min(inA, inB);
         hi[i] = int64_t(maxCode) - std::max(inA, inB);
       }
-      // The unit's own value: any whole number in its feasible range (level l needs no constraint).
-      std::vector<int64_t> l(lo), h(hi);
-      while (l.size() > 1) {
-        std::vector<int64_t> l2, h2;
-        for (size_t q = 0; q < l.size(); q += 4) {
-          const int64_t sl = l[q] + l[q + 1] + l[q + 2] + l[q + 3], sh = h[q] + h[q + 1] + h[q + 2] + h[q + 3];
-          l2.push_back(sl >= 0 ? (sl + 3) / 4 : -((-sl) / 4));
-          h2.push_back(sh >= 0 ? sh / 4 : -((-sh + 3) / 4));
-        }
-        l.swap(l2), h.swap(h2);
-      }
-      double mean = 0;
-      for (double t : target) mean += t;
-      mean /= double(s.padUnit);
-      distribute(target, lo, hi, 0, depth, std::clamp(roundHalfToZero(mean), l[0], h[0]), out);
+      // The unit's own value: any whole number in its feasible range.
+      distributeBlock(target, lo, hi, depth, out);
       for (size_t i = 0; i < s.padUnit; ++i) {
         const TexelPad& p = s.pads[first + i];
         const int64_t inA = codes[size_t(p.inA) * ch + c], inB = codes[size_t(p.inB) * ch + c];
@@ -369,20 +378,7 @@ void nodeOffsets(const NodeRelation& node, size_t unit, const std::vector<double
   // Integer fields within [fieldLo, fieldHi] per leaf (distribute: block sums multiples of 4^j).
   const auto roundField = [&](std::vector<double>& f) {
     if (!integer) return;
-    std::vector<int64_t> l(fieldLo), h(fieldHi);
-    while (l.size() > 1) {
-      std::vector<int64_t> l2, h2;
-      for (size_t q = 0; q < l.size(); q += 4) {
-        const int64_t sl = l[q] + l[q + 1] + l[q + 2] + l[q + 3], sh = h[q] + h[q + 1] + h[q + 2] + h[q + 3];
-        l2.push_back(sl >= 0 ? (sl + 3) / 4 : -((-sl) / 4));
-        h2.push_back(sh >= 0 ? sh / 4 : -((-sh + 3) / 4));
-      }
-      l.swap(l2), h.swap(h2);
-    }
-    double mean = 0;
-    for (double v : f) mean += v;
-    mean /= double(unit);
-    distribute(f, fieldLo, fieldHi, 0, depth, std::clamp(roundHalfToZero(mean), l[0], h[0]), whole);
+    distributeBlock(f, fieldLo, fieldHi, depth, whole);
     for (size_t q = 0; q < unit; ++q) f[q] = double(whole[q]);
   };
   for (size_t f = 0; f < F; ++f) {
