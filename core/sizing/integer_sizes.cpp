@@ -255,20 +255,32 @@ struct Milp {
   void addTerm(int row, int col, double a) { cols[col].push_back({row, a}); }
 
   enum class Outcome { Optimal, TimeLimited, Infeasible, Failed };
-  // Solves; x receives the column values (rounded for integer columns).
-  // The LP relaxation (Clp's dual simplex): Optimal, Infeasible or Failed; x the column values.
-  Outcome solveLp(std::vector<double>& x) const {
+  // The constraint matrix in column-major (CSC) form, as Clp and Cbc load it.
+  struct ColumnMatrix {
     std::vector<int> start = {0}, index;
     std::vector<double> value;
+  };
+  ColumnMatrix columnMatrix() const {
+    ColumnMatrix m;
     for (const auto& col : cols) {
-      for (const auto& [r, a] : col) index.push_back(r), value.push_back(a);
-      start.push_back(int(index.size()));
+      for (const auto& [r, a] : col) m.index.push_back(r), m.value.push_back(a);
+      m.start.push_back(int(m.index.size()));
     }
-    const int ncols = int(obj.size()), nrows = int(rowLo.size());
-    OsiClpSolverInterface solver;
+    return m;
+  }
+
+  // Loads the whole problem (matrix, bounds, objective) into a quiet Clp solver.
+  void loadInto(OsiClpSolverInterface& solver, const ColumnMatrix& m) const {
     solver.messageHandler()->setLogLevel(0);
-    solver.loadProblem(ncols, nrows, start.data(), index.data(), value.data(), colLo.data(),
-                       colHi.data(), obj.data(), rowLo.data(), rowHi.data());
+    solver.loadProblem(int(obj.size()), int(rowLo.size()), m.start.data(), m.index.data(), m.value.data(),
+                       colLo.data(), colHi.data(), obj.data(), rowLo.data(), rowHi.data());
+  }
+
+  // The LP relaxation (Clp's dual simplex): Optimal, Infeasible or Failed; x the column values.
+  Outcome solveLp(std::vector<double>& x) const {
+    const int ncols = int(obj.size());
+    OsiClpSolverInterface solver;
+    loadInto(solver, columnMatrix());
     solver.setHintParam(OsiDoDualInInitial, true, OsiHintDo);
     solver.initialSolve();
     if (solver.isProvenOptimal()) {
@@ -278,15 +290,11 @@ struct Milp {
     return solver.isProvenPrimalInfeasible() ? Outcome::Infeasible : Outcome::Failed;
   }
 
+  // Solves; x receives the column values (rounded for integer columns).
   // start: a feasible integer point given to CBC as its first incumbent (direct path only).
   Outcome solve(double seconds, std::vector<double>& x, bool direct = false,
                 const std::vector<double>* startPoint = nullptr, int maxNodes = -1) const {
-    std::vector<int> start = {0}, index;
-    std::vector<double> value;
-    for (const auto& col : cols) {
-      for (const auto& [r, a] : col) index.push_back(r), value.push_back(a);
-      start.push_back(int(index.size()));
-    }
+    const ColumnMatrix m = columnMatrix();
     // Small models go to CbcModel's branch and bound directly (no CbcMain driver: its set-up
     // costs tens of milliseconds per model, and most components have a handful of variables);
     // larger ones to the full driver with its cuts and heuristics.
@@ -294,9 +302,7 @@ struct Milp {
     Outcome outcome = Outcome::Failed;
     if (direct || startPoint || maxNodes >= 0 || ncols <= kDirectColumns) {
       OsiClpSolverInterface solver;
-      solver.messageHandler()->setLogLevel(0);
-      solver.loadProblem(ncols, nrows, start.data(), index.data(), value.data(), colLo.data(),
-                         colHi.data(), obj.data(), rowLo.data(), rowHi.data());
+      loadInto(solver, m);
       for (int c = 0; c < ncols; ++c)
         if (integer[c]) solver.setInteger(c);
       CbcModel model(solver);
@@ -319,7 +325,7 @@ struct Milp {
       if (sol) x.assign(sol, sol + ncols);
     } else {
       Cbc_Model* model = Cbc_newModel();
-      Cbc_loadProblem(model, ncols, nrows, start.data(), index.data(), value.data(), colLo.data(),
+      Cbc_loadProblem(model, ncols, nrows, m.start.data(), m.index.data(), m.value.data(), colLo.data(),
                       colHi.data(), obj.data(), rowLo.data(), rowHi.data());
       for (int c = 0; c < ncols; ++c)
         if (integer[c]) Cbc_setInteger(model, c);
