@@ -284,6 +284,28 @@ SeamCheckReport checkSeams(const BakeAtlas& atlas, const StoredTexels& texels, c
   std::map<std::pair<uint32_t, int64_t>, uint32_t> sameCutEdges;
   const auto cutKey = [](const SeamEdge& e) { return e.cut >= 0 ? int64_t(e.cut) : -1 - int64_t(e.kind); };
   for (const SeamEdge& e : report.edges) ++sameCutEdges[{e.v0, cutKey(e)}], ++sameCutEdges[{e.v1, cutKey(e)}];
+  // The ends of each cut (cut >= 0) in texture space, per patch: a sample's distance to its cut's
+  // end is measured along the cut, not along its own edge (an edge whose next edge reaches the
+  // node is no end itself: qf_armadillo_10k's x1 cut 101, seam edge 604-9239, 3.9 level-0 texels
+  // from the node at level 2, where a lookup reads the node's level-2 texel).
+  struct CutEnd {
+    uint32_t patch = 0;
+    glm::dvec2 uv{0.0};
+  };
+  std::vector<std::vector<CutEnd>> cutEnds(atlas.cuts.size());
+  for (const SeamEdge& e : report.edges) {
+    if (e.cut < 0) continue;
+    const uint32_t pa = atlas.trianglePatch[e.triangleA], pb = atlas.trianglePatch[e.triangleB];
+    if (sameCutEdges[{e.v0, cutKey(e)}] != 2)
+      cutEnds[size_t(e.cut)].insert(cutEnds[size_t(e.cut)].end(), {{pa, glm::dvec2(e.uvA0)}, {pb, glm::dvec2(e.uvB0)}});
+    if (sameCutEdges[{e.v1, cutKey(e)}] != 2)
+      cutEnds[size_t(e.cut)].insert(cutEnds[size_t(e.cut)].end(), {{pa, glm::dvec2(e.uvA1)}, {pb, glm::dvec2(e.uvB1)}});
+  }
+  const auto nearEnd = [&](int32_t cut, uint32_t patch, glm::dvec2 uv, double reach) {
+    for (const CutEnd& end : cutEnds[size_t(cut)])
+      if (end.patch == patch && glm::length(uv - end.uv) < reach) return true;
+    return false;
+  };
   std::vector<uint32_t> cutEdges(atlas.cuts.size(), 0);
   for (size_t e = 0; e < report.edges.size(); ++e) {
     const SeamEdge& edge = report.edges[e];
@@ -305,7 +327,11 @@ SeamCheckReport checkSeams(const BakeAtlas& atlas, const StoredTexels& texels, c
                                    sampleBilinearCode(chain[level], atlas.width, atlas.height, b, c,
                                                       options.subTexelBits)));
         const double reach = std::ldexp(2.0, int(level));  // level-0 texels
-        if (options.excludeCorners && ((end0 && t * texelsAlong < reach) || (end1 && (1.0 - t) * texelsAlong < reach))) {
+        const bool inCorner =
+            edge.cut >= 0 ? nearEnd(edge.cut, atlas.trianglePatch[edge.triangleA], a, reach) ||
+                                nearEnd(edge.cut, atlas.trianglePatch[edge.triangleB], b, reach)
+                          : (end0 && t * texelsAlong < reach) || (end1 && (1.0 - t) * texelsAlong < reach);
+        if (options.excludeCorners && inCorner) {
           corners[kind].push_back(d);
           continue;
         }

@@ -269,6 +269,42 @@ TEST(SeamCheck, CornerFootprintsAreReportedApartWhenExcluded) {
   EXPECT_FALSE(checkSeams(atlas, middle, exclude).passed);
 }
 
+// The footprint is measured along the cut, not along the sample's own edge: with seam edges of
+// one texel the second edge from the end is inside the 2-texel footprint too (qf_armadillo_10k's
+// x1 cut 101 at level 2: the edge before the node's short last edge read the node's texel).
+TEST(SeamCheck, CornerFootprintIsMeasuredAlongTheCut) {
+  // Two 8 x 8 patches meshed 2 x 8: the cut x = 1 has eight seam edges of 1 texel.
+  BakeAtlas atlas;
+  atlas.width = 18;
+  atlas.height = 9;
+  atlas.patches = {{0, 0, 9, 9}, {9, 0, 9, 9}};
+  test::addGridPatch(atlas, 0, {0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0}, 8, 8, 2, 8);
+  test::addGridPatch(atlas, 1, {1, 0, 0}, {1, 0, 0}, {0, 1, 0}, {9, 0}, 8, 8, 2, 8);
+  atlas.cuts.push_back(makeX1Cut(atlas, 0, {8, 0, 0, 1, 9}, 1, {9, 0, 0, 1, 9}));
+  const StoredTexels texels = bake8(atlas);
+  SeamCheckOptions exclude;
+  exclude.excludeCorners = true;
+  const SeamCheckReport ok = checkSeams(atlas, texels, exclude);
+  ASSERT_TRUE(ok.passed) << ok.firstFailure;
+  EXPECT_EQ(ok.kind(CutKind::kInvisibleX1).edges, 8u);
+  // Rows 0..2 and 6..8: two edges at each end, 8 samples per texel.
+  EXPECT_EQ(ok.kind(CutKind::kInvisibleX1).corners.samples, 4u * 8u);
+  EXPECT_EQ(ok.kind(CutKind::kInvisibleX1).all.samples, 4u * 8u);
+  // A copy at row 1 (one texel from the end, read by the second edge): inside the footprint.
+  StoredTexels second = texels;
+  second.codes[(size_t(1) * 18 + 9) * 2] += 5;
+  EXPECT_FALSE(checkSeams(atlas, second).passed);
+  const SeamCheckReport apart = checkSeams(atlas, second, exclude);
+  EXPECT_TRUE(apart.passed) << apart.firstFailure;
+  EXPECT_EQ(apart.kind(CutKind::kInvisibleX1).corners.max, 5.0 * 15 / 16);
+  // Must-fail: a copy at row 3 (three texels from the end) is read by gated samples.
+  StoredTexels third = texels;
+  third.codes[(size_t(3) * 18 + 9) * 2] += 5;
+  const SeamCheckReport r = checkSeams(atlas, third, exclude);
+  EXPECT_FALSE(r.passed);
+  EXPECT_EQ(r.kind(CutKind::kInvisibleX1).all.max, 5.0 * 15 / 16);
+}
+
 TEST(SeamCheck, WrongSizeIsInvalidInput) {
   const BakeAtlas atlas = conformingX1Atlas();
   EXPECT_THROW(checkSeams(atlas, StoredTexels{4, 4, 1, std::vector<uint8_t>(16)}), core::InvalidInput);

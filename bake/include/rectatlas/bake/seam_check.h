@@ -98,8 +98,9 @@ struct SeamCheckOptions {
   uint32_t samplesPerTexel = 8;  // along the edge, per level-0 texel of its longer side
   uint32_t subTexelBits = 8;
   double levelTolerance = 0.0;   // extra codes allowed on levels >= 1 (see above)
-  // Samples within 2^(j + 1) level-0 texels (along the edge) of a cut's end at level j are
-  // reported in KindCheck::corners, not gated. For atlases at MIP level l >= 1, whose padding
+  // Samples within 2^(j + 1) level-0 texels of their cut's end at level j (along the cut: the
+  // texture-space distance to the end's UV on the same patch; seam edges of no cut: along the
+  // edge) are reported in KindCheck::corners, not gated. For atlases at MIP level l >= 1, whose padding
   // square outside a patch corner has no partner texel (bake/atlas_bake.h: no claim at corners).
   bool excludeCorners = false;
 };
