@@ -11,6 +11,7 @@
 
 #include "rectatlas/core/check.h"
 #include "rectatlas/core/errors.h"
+#include "rectatlas/core/mesh_measure.h"
 
 namespace rectatlas::core {
 
@@ -48,21 +49,12 @@ AtlasStatistics statistics(const LayoutResult& layout, const AtlasResult& A) {
     const Vec2d q0{A.uv[tri[0]].x * W, A.uv[tri[0]].y * H};
     const Vec2d u1{A.uv[tri[1]].x * W - q0.x, A.uv[tri[1]].y * H - q0.y};
     const Vec2d u2{A.uv[tri[2]].x * W - q0.x, A.uv[tri[2]].y * H - q0.y};
-    const double nn = norm(cross(e1, e2));
-    a3[t] = 0.5 * nn;
-    const double signedUv = 0.5 * (u1.x * u2.y - u1.y * u2.x);
-    auv[t] = std::abs(signedUv);
+    a3[t] = 0.5 * norm(cross(e1, e2));
+    auv[t] = 0.5 * std::abs(u1.x * u2.y - u1.y * u2.x);
     total3 += a3[t];
     totalUv += auv[t];
-    // Jacobian from the triangle's local frame (e1 along x) to texel space.
-    const double l1 = norm(e1);
-    if (l1 > 0 && nn > 0 && auv[t] > 0) {
-      const double qx = dot(e2, e1) / l1, qy = nn / l1;
-      const double j00 = u1.x / l1, j10 = u1.y / l1;
-      const double j01 = (-u1.x * qx / l1 + u2.x) / qy, j11 = (-u1.y * qx / l1 + u2.y) / qy;
-      const double det = j00 * j11 - j01 * j10;
-      mips[t] = (j00 * j00 + j01 * j01 + j10 * j10 + j11 * j11) / std::abs(det);
-    }
+    const MapJacobian J = mapJacobian(e1, e2, u1, u2);  // to texel space
+    if (J.valid && auv[t] > 0) mips[t] = J.frobenius2() / std::abs(J.det());
   }
   std::vector<double> rho, ratio, mipsOk;
   for (size_t t = 0; t < n; ++t) {

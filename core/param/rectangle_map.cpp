@@ -12,6 +12,7 @@
 #include <utility>
 
 #include "rectatlas/core/check.h"
+#include "rectatlas/core/mesh_measure.h"
 #include "rectatlas/core/param/symmetric_dirichlet.h"
 #include "rectatlas/core/union_find.h"
 
@@ -311,16 +312,10 @@ struct Pass {
 // no area.
 double triangleMips(const Vec3d& p0, const Vec3d& p1, const Vec3d& p2, const Vec2d& q0,
                     const Vec2d& q1, const Vec2d& q2) {
-  const Vec3d e1 = p1 - p0, e2 = p2 - p0;
-  const double l1 = norm(e1), nn = norm(cross(e1, e2));
-  const double det2 = (q1.x - q0.x) * (q2.y - q0.y) - (q1.y - q0.y) * (q2.x - q0.x);
-  if (!(l1 > 0) || !(nn > 0) || !(det2 > 0)) return HUGE_VAL;
-  const double qx = dot(e2, e1) / l1, qy = nn / l1;
-  const double ux = q1.x - q0.x, uy = q1.y - q0.y, vx = q2.x - q0.x, vy = q2.y - q0.y;
-  const double j00 = ux / l1, j10 = uy / l1;
-  const double j01 = (-ux * qx / l1 + vx) / qy, j11 = (-uy * qx / l1 + vy) / qy;
-  const double det = j00 * j11 - j01 * j10;
-  return (j00 * j00 + j01 * j01 + j10 * j10 + j11 * j11) / det;
+  const Vec2d u1{q1.x - q0.x, q1.y - q0.y}, u2{q2.x - q0.x, q2.y - q0.y};
+  if (!(u1.x * u2.y - u1.y * u2.x > 0)) return HUGE_VAL;
+  const MapJacobian J = mapJacobian(p1 - p0, p2 - p0, u1, u2);
+  return J.valid ? J.frobenius2() / J.det() : HUGE_VAL;
 }
 
 // With every vertex placed, each quad of an embeddable patch takes the diagonal whose two
@@ -806,15 +801,12 @@ double patchEnergy(const HalfedgeMesh& mesh, const RectangleMaps& maps, uint32_t
     const Vec3d e2 = mesh.position(VertexId(maps.vertexOf[tri[2]])) - p0;
     const Vec2d u1{maps.uv[tri[1]].x - maps.uv[tri[0]].x, maps.uv[tri[1]].y - maps.uv[tri[0]].y};
     const Vec2d u2{maps.uv[tri[2]].x - maps.uv[tri[0]].x, maps.uv[tri[2]].y - maps.uv[tri[0]].y};
-    const double nn = norm(cross(e1, e2)), l1 = norm(e1);
-    if (!(nn > 0 && l1 > 0)) continue;  // zero 3D area: no distortion to measure
-    const double qx = dot(e2, e1) / l1, qy = nn / l1;
-    const double j00 = u1.x / l1, j10 = u1.y / l1;
-    const double j01 = (-u1.x * qx / l1 + u2.x) / qy, j11 = (-u1.y * qx / l1 + u2.y) / qy;
-    const double det = j00 * j11 - j01 * j10;
+    const MapJacobian J = mapJacobian(e1, e2, u1, u2);
+    if (!J.valid) continue;  // zero 3D area: no distortion to measure
+    const double det = J.det(), a3 = 0.5 * norm(cross(e1, e2));
     if (!(det > 0)) return HUGE_VAL;
-    tris.push_back({0.5 * nn, j00 * j00 + j01 * j01 + j10 * j10 + j11 * j11, det});
-    a3Total += 0.5 * nn;
+    tris.push_back({a3, J.frobenius2(), det});
+    a3Total += a3;
     auvTotal += 0.5 * std::abs(u1.x * u2.y - u1.y * u2.x);
   }
   if (!(a3Total > 0 && auvTotal > 0)) return 0;

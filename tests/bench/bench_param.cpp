@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "rectatlas/core/atlas.h"
+#include "rectatlas/core/mesh_measure.h"
 #include "rectatlas/core/halfedge_mesh.h"
 #include "rectatlas/core/io.h"
 #include "rectatlas/core/layout.h"
@@ -47,17 +48,11 @@ static std::vector<double> triangleMips(const HalfedgeMesh& mesh, const param::R
     const Vec3d e2 = mesh.position(VertexId(M.vertexOf[tri[2]])) - p0;
     const Vec2d u1{M.uv[tri[1]].x - M.uv[tri[0]].x, M.uv[tri[1]].y - M.uv[tri[0]].y};
     const Vec2d u2{M.uv[tri[2]].x - M.uv[tri[0]].x, M.uv[tri[2]].y - M.uv[tri[0]].y};
-    const double nn = norm(cross(e1, e2)), l1 = norm(e1);
-    a3[t] = 0.5 * nn;
+    a3[t] = 0.5 * norm(cross(e1, e2));
     auv[t] = 0.5 * std::abs(u1.x * u2.y - u1.y * u2.x);
     total3 += a3[t], totalUv += auv[t];
-    if (l1 > 0 && nn > 0 && auv[t] > 0) {
-      const double qx = dot(e2, e1) / l1, qy = nn / l1;
-      const double j00 = u1.x / l1, j10 = u1.y / l1;
-      const double j01 = (-u1.x * qx / l1 + u2.x) / qy, j11 = (-u1.y * qx / l1 + u2.y) / qy;
-      const double det = j00 * j11 - j01 * j10;
-      mips[t] = (j00 * j00 + j01 * j01 + j10 * j10 + j11 * j11) / std::abs(det);
-    }
+    const MapJacobian J = mapJacobian(e1, e2, u1, u2);
+    if (J.valid && auv[t] > 0) mips[t] = J.frobenius2() / std::abs(J.det());
   }
   for (size_t t = 0; t < n; ++t)
     if (!(a3[t] > 1e-14 * total3) || !(auv[t] > 1e-14 * totalUv)) mips[t] = std::nan("");
@@ -168,11 +163,8 @@ int main(int argc, char** argv) {
                          (slide.uv[tri[1]].y - slide.uv[tri[0]].y) / a};
           const Vec2d u2{a * (slide.uv[tri[2]].x - slide.uv[tri[0]].x),
                          (slide.uv[tri[2]].y - slide.uv[tri[0]].y) / a};
-          const double nn = norm(cross(e1, e2)), l1 = norm(e1);
-          const double qx = dot(e2, e1) / l1, qy = nn / l1;
-          const double j00 = u1.x / l1, j10 = u1.y / l1;
-          const double j01 = (-u1.x * qx / l1 + u2.x) / qy, j11 = (-u1.y * qx / l1 + u2.y) / qy;
-          const double m = (j00 * j00 + j01 * j01 + j10 * j10 + j11 * j11) / std::abs(j00 * j11 - j01 * j10);
+          const MapJacobian J = mapJacobian(e1, e2, u1, u2);
+          const double m = J.frobenius2() / std::abs(J.det());
           if (write) mAspect[t] = m;
           sum += m, c += 1;
         }
