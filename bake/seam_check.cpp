@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <numeric>
 #include <sstream>
 #include <utility>
 
@@ -175,61 +176,102 @@ std::vector<SeamEdge> findSeamEdges(const BakeAtlas& atlas) {
     size_t e = s;
     while (e < sides.size() && sides[e].lo == sides[s].lo && sides[e].hi == sides[s].hi) ++e;
     if (e - s >= 2) {
-      const EdgeSide& A = sides[s];
-      const EdgeSide& B = sides[s + 1];
-      SeamEdge edge;
-      edge.v0 = A.lo, edge.v1 = A.hi;
-      edge.triangleA = A.triangle, edge.triangleB = B.triangle;
-      edge.uvA0 = atlas.cornerUvs[A.cornerLo], edge.uvA1 = atlas.cornerUvs[A.cornerHi];
-      edge.uvB0 = atlas.cornerUvs[B.cornerLo], edge.uvB1 = atlas.cornerUvs[B.cornerHi];
-      if (!sameUvs(atlas, A, B)) {
-        edge.length3d = glm::length(atlas.positions[edge.v1] - atlas.positions[edge.v0]);
-        edge.texelsA = glm::length(edge.uvA1 - edge.uvA0);
-        edge.texelsB = glm::length(edge.uvB1 - edge.uvB0);
-        const uint32_t pa = atlas.trianglePatch[A.triangle], pb = atlas.trianglePatch[B.triangle];
-        const auto found = cutsOf.find(std::minmax(pa, pb));
-        if (found != cutsOf.end()) {
-          // Points inside the edge, not its end points: at l >= 1 the texels at a patch corner
-          // belong to no relation (bake/atlas_bake.h).
-          Bracket bracketA[3], bracketB[3];
-          const glm::vec2 dA = edge.uvA1 - edge.uvA0, dB = edge.uvB1 - edge.uvB0;
-          const int axisA = std::abs(dA.x) >= std::abs(dA.y) ? 0 : 1;
-          const int axisB = std::abs(dB.x) >= std::abs(dB.y) ? 0 : 1;
-          for (int q = 0; q < 3; ++q) {
-            const float t = 0.25f * float(q + 1);
-            const glm::vec2 a = glm::mix(edge.uvA0, edge.uvA1, t), b = glm::mix(edge.uvB0, edge.uvB1, t);
-            bracketA[q] = bracketTexels(atlas, a, axisA);
-            bracketB[q] = bracketTexels(atlas, b, axisB);
-          }
-          // Votes out of 12: per point and side, 1 for each of the two texels bracketing it along
-          // the edge that is in the cut's relations. An edge on a cut has both (12); a short edge
-          // beside a cut's end has its nearest texels in the cut but not the far bracket, and of
-          // two cuts that share a node's texels the one the edge runs along has more.
-          int bestScore = -1, best = -1;
-          for (uint32_t c : found->second) {
-            const auto inCut = [&](const std::vector<uint32_t>& texels) {
-              for (uint32_t t : texels)
-                if (std::binary_search(cutTexels[c].begin(), cutTexels[c].end(), t)) return true;
-              return false;
-            };
-            int score = 0;
-            for (int q = 0; q < 3; ++q)
-              for (int k = 0; k < 2; ++k)
-                score += (inCut(bracketA[q].texels[k]) ? 1 : 0) + (inCut(bracketB[q].texels[k]) ? 1 : 0);
-            if (score > bestScore) bestScore = score, best = int32_t(c);
-          }
-          // The texels decide, even for the only cut between two patches: two patches can also
-          // meet along a crack of the input (coincident but unwelded vertices: a boundary of the
-          // layout, so no relation), and such an edge is not on the cut they share elsewhere.
-          // Only an invisible cut with no relation at all (nothing to vote with, itself a defect)
-          // takes the edges between its two patches.
-          const bool onlyEmptyCut = pa != pb && found->second.size() == 1 && cutTexels[size_t(best)].empty();
-          if (bestScore >= 8 || onlyEmptyCut) {
-            edge.cut = best;
-            edge.kind = atlas.cuts[size_t(best)].kind;
-          }
+      // The mesh's own edges among the sides: a side's vertex ids (not welded) at its lo and hi.
+      const auto ends = [&](const EdgeSide& x) {
+        return std::pair{atlas.triangles[x.cornerLo / 3][x.cornerLo % 3], atlas.triangles[x.cornerHi / 3][x.cornerHi % 3]};
+      };
+      // Which sides are compared. Each mesh edge (two sides on the same vertices) whose UVs differ
+      // is one seam edge: a cut of the mesh itself, also where coincident sheets of the input lie
+      // on the same position (duplicate faces on their own vertices, or unwelded copies of a
+      // vertex stitched by degenerate faces) and must not hide it (fg_a4f_tanker: 42 x1 cuts were
+      // on no seam edge when only the first two sides of a welded edge were compared). With no
+      // such pair, the first two sides, which may be a crack (below).
+      std::vector<size_t> order(e - s);
+      std::iota(order.begin(), order.end(), s);
+      std::stable_sort(order.begin(), order.end(), [&](size_t x, size_t y) { return ends(sides[x]) < ends(sides[y]); });
+      std::vector<std::pair<size_t, size_t>> pairs;
+      bool meshEdges = false;
+      for (size_t k = 0; k < order.size();) {
+        size_t m = k + 1;
+        while (m < order.size() && ends(sides[order[m]]) == ends(sides[order[k]])) ++m;
+        for (size_t j = k + 1; j < m; ++j) {
+          meshEdges = true;
+          if (!sameUvs(atlas, sides[order[k]], sides[order[j]])) pairs.push_back({order[k], order[j]});
         }
-        edges.push_back(edge);
+        k = m;
+      }
+      const bool meshEdgeSeams = !pairs.empty();
+      if (!meshEdgeSeams) pairs.push_back({s, s + 1});
+      for (const std::pair<size_t, size_t>& pair : pairs) {
+        const size_t ia = pair.first, ib = pair.second;
+        const EdgeSide& A = sides[ia];
+        const EdgeSide& B = sides[ib];
+        SeamEdge edge;
+        edge.v0 = A.lo, edge.v1 = A.hi;
+        edge.triangleA = A.triangle, edge.triangleB = B.triangle;
+        edge.uvA0 = atlas.cornerUvs[A.cornerLo], edge.uvA1 = atlas.cornerUvs[A.cornerHi];
+        edge.uvB0 = atlas.cornerUvs[B.cornerLo], edge.uvB1 = atlas.cornerUvs[B.cornerHi];
+        // A crack across degenerate faces: the two sides are on different vertices of one position
+        // and each continues, on its own vertices and with the same UVs, into another triangle of
+        // this welded edge (fg_a4f_tanker: input triangles with two coincident corners join two
+        // unwelded copies of a vertex; their refined quads have zero area in 3D, positive in UV).
+        // The sides are joined through the mesh inside their patch, not across a cut, whatever
+        // texels they share with one: visible, reported (SeamEdge::crack).
+        const auto continued = [&](size_t x) {
+          for (size_t y = s; y < e; ++y)
+            if (y != x && ends(sides[y]) == ends(sides[x]) && sameUvs(atlas, sides[x], sides[y])) return true;
+          return false;
+        };
+        edge.crack = !meshEdgeSeams && meshEdges && ends(A) != ends(B) && continued(ia) && continued(ib);
+        if (!sameUvs(atlas, A, B)) {
+          edge.length3d = glm::length(atlas.positions[edge.v1] - atlas.positions[edge.v0]);
+          edge.texelsA = glm::length(edge.uvA1 - edge.uvA0);
+          edge.texelsB = glm::length(edge.uvB1 - edge.uvB0);
+          const uint32_t pa = atlas.trianglePatch[A.triangle], pb = atlas.trianglePatch[B.triangle];
+          const auto found = cutsOf.find(std::minmax(pa, pb));
+          if (found != cutsOf.end() && !edge.crack) {
+            // Points inside the edge, not its end points: at l >= 1 the texels at a patch corner
+            // belong to no relation (bake/atlas_bake.h).
+            Bracket bracketA[3], bracketB[3];
+            const glm::vec2 dA = edge.uvA1 - edge.uvA0, dB = edge.uvB1 - edge.uvB0;
+            const int axisA = std::abs(dA.x) >= std::abs(dA.y) ? 0 : 1;
+            const int axisB = std::abs(dB.x) >= std::abs(dB.y) ? 0 : 1;
+            for (int q = 0; q < 3; ++q) {
+              const float t = 0.25f * float(q + 1);
+              const glm::vec2 a = glm::mix(edge.uvA0, edge.uvA1, t), b = glm::mix(edge.uvB0, edge.uvB1, t);
+              bracketA[q] = bracketTexels(atlas, a, axisA);
+              bracketB[q] = bracketTexels(atlas, b, axisB);
+            }
+            // Votes out of 12: per point and side, 1 for each of the two texels bracketing it along
+            // the edge that is in the cut's relations. An edge on a cut has both (12); a short edge
+            // beside a cut's end has its nearest texels in the cut but not the far bracket, and of
+            // two cuts that share a node's texels the one the edge runs along has more.
+            int bestScore = -1, best = -1;
+            for (uint32_t c : found->second) {
+              const auto inCut = [&](const std::vector<uint32_t>& texels) {
+                for (uint32_t t : texels)
+                  if (std::binary_search(cutTexels[c].begin(), cutTexels[c].end(), t)) return true;
+                return false;
+              };
+              int score = 0;
+              for (int q = 0; q < 3; ++q)
+                for (int k = 0; k < 2; ++k)
+                  score += (inCut(bracketA[q].texels[k]) ? 1 : 0) + (inCut(bracketB[q].texels[k]) ? 1 : 0);
+              if (score > bestScore) bestScore = score, best = int32_t(c);
+            }
+            // The texels decide, even for the only cut between two patches: two patches can also
+            // meet along a crack of the input (coincident but unwelded vertices: a boundary of the
+            // layout, so no relation), and such an edge is not on the cut they share elsewhere.
+            // Only an invisible cut with no relation at all (nothing to vote with, itself a defect)
+            // takes the edges between its two patches.
+            const bool onlyEmptyCut = pa != pb && found->second.size() == 1 && cutTexels[size_t(best)].empty();
+            if (bestScore >= 8 || onlyEmptyCut) {
+              edge.cut = best;
+              edge.kind = atlas.cuts[size_t(best)].kind;
+            }
+          }
+          edges.push_back(edge);
+        }
       }
     }
     s = e;
@@ -280,6 +322,7 @@ SeamCheckReport checkSeams(const BakeAtlas& atlas, const StoredTexels& texels, c
     worst[k].resize(chain.size());
   }
   std::array<std::vector<double>, 3> corners;  // samples in a corner footprint (excludeCorners)
+  std::vector<double> crackValues;             // samples of crack edges (also in their kind)
   // Cut ends: seam vertices with other than two seam edges of the same cut (or kind, for no cut).
   std::map<std::pair<uint32_t, int64_t>, uint32_t> sameCutEdges;
   const auto cutKey = [](const SeamEdge& e) { return e.cut >= 0 ? int64_t(e.cut) : -1 - int64_t(e.kind); };
@@ -311,6 +354,7 @@ SeamCheckReport checkSeams(const BakeAtlas& atlas, const StoredTexels& texels, c
     const SeamEdge& edge = report.edges[e];
     const size_t kind = size_t(edge.kind);
     ++report.kinds[kind].edges;
+    if (edge.crack) ++report.crackEdges;
     if (edge.cut >= 0) ++cutEdges[size_t(edge.cut)];
     const double texelsAlong = std::max(edge.texelsA, edge.texelsB);
     const uint32_t n = std::max(1u, uint32_t(std::ceil(double(perTexel) * texelsAlong)));
@@ -336,6 +380,7 @@ SeamCheckReport checkSeams(const BakeAtlas& atlas, const StoredTexels& texels, c
           continue;
         }
         values[kind][level].push_back(d);
+        if (edge.crack) crackValues.push_back(d);
         if (d > worst[kind][level].value) worst[kind][level] = {d, e, t};
       }
     }
@@ -368,6 +413,7 @@ SeamCheckReport checkSeams(const BakeAtlas& atlas, const StoredTexels& texels, c
     check.all = figures(all);
     check.corners = figures(corners[k]);
   }
+  report.cracks = figures(crackValues);
   for (uint32_t c = 0; c < atlas.cuts.size(); ++c)
     if (atlas.cuts[c].kind != CutKind::kVisible && cutEdges[c] == 0) report.unmatchedCuts.push_back(c);
   if (!report.unmatchedCuts.empty() && report.firstFailure.empty()) {

@@ -276,7 +276,7 @@ std::vector<SeamPoint> placeCameras(const bake::BakeAtlas& atlas, const std::vec
       trianglesAt[weld[v]].push_back(t);
     }
   // A non-manifold edge (three or more triangles on one welded edge) of two or more charts: the
-  // seam check pairs only two of its triangles (bake::findSeamEdges), so the seams to the others
+  // seam check pairs only the triangles of one mesh edge (bake::findSeamEdges), so the seams to the others
   // have no kind; like every seam without relations they count as visible, and a node on one is
   // not known to be of invisible cuts only (osd_catmark_nonman_edges' vertex 205, where a fin's
   // chart meets an x1 cut, was gated as one).
@@ -372,6 +372,8 @@ nlohmann::json seamCheckJson(const bake::SeamCheckReport& r) {
           {"levels", r.levels},
           {"first_failure", r.firstFailure},
           {"unmatched_cuts", r.unmatchedCuts},
+          {"crack_edges", r.crackEdges},
+          {"cracks", {{"samples", r.cracks.samples}, {"max", r.cracks.max}, {"p99", r.cracks.p99}, {"unit", "8-bit codes"}}},
           {"x1", textureSpaceJson(r.kind(bake::CutKind::kInvisibleX1))},
           {"x2", textureSpaceJson(r.kind(bake::CutKind::kInvisibleX2))},
           {"visible", textureSpaceJson(r.kind(bake::CutKind::kVisible))}};

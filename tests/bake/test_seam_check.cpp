@@ -5,7 +5,9 @@
 // texel, and when a x2 midpoint is broken. Known answers for the box-filtered chain and the lookup.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
+#include <map>
 
 #include "bake_test_util.h"
 #include "rectatlas/bake/bake_image.h"
@@ -303,6 +305,140 @@ TEST(SeamCheck, CornerFootprintIsMeasuredAlongTheCut) {
   const SeamCheckReport r = checkSeams(atlas, third, exclude);
   EXPECT_FALSE(r.passed);
   EXPECT_EQ(r.kind(CutKind::kInvisibleX1).all.max, 5.0 * 15 / 16);
+}
+
+// Coincident sheets of the input on one welded edge (fg_a4f_tanker). A duplicate face on its own
+// vertices over the cut x = 1 of conformingX1Atlas, whose two patches share the vertices of x = 1
+// (as in the atlases of this project): its triangles come first, and comparing the first two
+// sides of each welded edge paired it with patch 0 (no cut there: visible) and left the x1 cut on
+// no seam edge. The two sides of the mesh's own edge are compared instead: the cut passes, and a
+// changed copy still fails under the duplicate.
+TEST(SeamCheck, ADuplicateFaceDoesNotHideTheCutBelowIt) {
+  BakeAtlas atlas;
+  atlas.width = 15;
+  atlas.height = 5;
+  atlas.patches = {{0, 0, 5, 5}, {5, 0, 5, 5}, {10, 0, 5, 5}};
+  // Patch 2 first: [0.5, 1] x [0, 1], on its own vertices (x = 1 at the same positions).
+  test::addGridPatch(atlas, 2, {0.5f, 0, 0}, {0.5f, 0, 0}, {0, 1, 0}, {10, 0}, 4, 4, 1, 2);
+  const uint32_t first = atlas.triangleCount();
+  test::addGridPatch(atlas, 0, {0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0}, 4, 4, 2, 2);
+  test::addGridPatch(atlas, 1, {1, 0, 0}, {1, 0, 0}, {0, 1, 0}, {5, 0}, 4, 4, 2, 2);
+  // Patch 1 takes patch 0's vertices where they coincide (x = 1).
+  std::map<std::array<float, 3>, uint32_t> ofPatch0;
+  for (uint32_t t = first; t < atlas.triangleCount(); ++t)
+    if (atlas.trianglePatch[t] == 0)
+      for (uint32_t v : atlas.triangles[t]) ofPatch0.emplace(std::array<float, 3>{atlas.positions[v].x, atlas.positions[v].y, atlas.positions[v].z}, v);
+  uint32_t shared = 0;
+  for (uint32_t t = first; t < atlas.triangleCount(); ++t)
+    if (atlas.trianglePatch[t] == 1)
+      for (uint32_t& v : atlas.triangles[t])
+        if (const auto it = ofPatch0.find({atlas.positions[v].x, atlas.positions[v].y, atlas.positions[v].z}); it != ofPatch0.end())
+          v = it->second, ++shared;
+  ASSERT_EQ(shared, 6u);  // corners of patch 1 on x = 1 (its 3 vertices there), 3 per quad row
+  atlas.cuts.push_back(makeX1Cut(atlas, 0, {4, 0, 0, 1, 5}, 1, {5, 0, 0, 1, 5}));
+
+  uint32_t onCut = 0;
+  for (const SeamEdge& e : findSeamEdges(atlas)) {
+    EXPECT_FALSE(e.crack);
+    if (e.cut == 0) {
+      ++onCut;
+      EXPECT_EQ(e.kind, CutKind::kInvisibleX1);
+      EXPECT_EQ(atlas.trianglePatch[e.triangleA] + atlas.trianglePatch[e.triangleB], 1u);  // patches 0 and 1
+      EXPECT_FLOAT_EQ(e.texelsA, 2.0f);
+    } else {
+      EXPECT_EQ(e.kind, CutKind::kVisible);  // the duplicate's left side x = 0.5 over patch 0
+    }
+  }
+  EXPECT_EQ(onCut, 2u);
+  const StoredTexels texels = bake8(atlas);
+  const SeamCheckReport ok = checkSeams(atlas, texels);
+  EXPECT_TRUE(ok.passed) << ok.firstFailure;
+  EXPECT_TRUE(ok.unmatchedCuts.empty());
+  EXPECT_EQ(ok.kind(CutKind::kInvisibleX1).edges, 2u);
+  EXPECT_EQ(ok.kind(CutKind::kInvisibleX1).all.samples, 32u);
+  EXPECT_EQ(ok.kind(CutKind::kInvisibleX1).all.max, 0.0);
+  EXPECT_EQ(ok.crackEdges, 0u);
+  // Must-fail: one copy of the cut (patch 1, row 2) changed by 3 codes.
+  StoredTexels broken = texels;
+  broken.codes[(size_t(2) * 15 + 5) * 2] += 3;
+  const SeamCheckReport r = checkSeams(atlas, broken);
+  EXPECT_FALSE(r.passed);
+  EXPECT_EQ(r.kind(CutKind::kInvisibleX1).all.max, 3.0 * 15 / 16);
+}
+
+// A crack across a degenerate face inside a patch folded onto itself (fg_a4f_tanker: x1 cut 1946,
+// seam edge 7378-30592). Patch 0 (4 x 5 texels) folds at texel (2, 2): the x1 self-cut pairs
+// column 2 rows 2 + k and 2 - k, the fold's 3D edge p-q having rows 2..4 on one side and 2..0 on
+// the other. Elsewhere in 3D, on the fold's texels, the edge S = a-b has face L on one side and
+// face R on the other, R on a copy a' of a (same position, another vertex), joined by the
+// zero-area triangle (a, b, a'), whose UVs give a' 0.25 texel beside a. The welded edge a-b has
+// four sides: L and R (different vertices, different UVs: they differ by what the map gave the
+// degenerate face), each continued by a side of (a, b, a') with its own vertices and UVs. They
+// are a crack, visible, reported; the fold's own edge is the cut's and is exact.
+TEST(SeamCheck, ACrackAcrossADegenerateFaceIsNotTheCutBesideIt) {
+  const auto build = [](bool degenerate) {
+    BakeAtlas atlas;
+    atlas.width = 4;
+    atlas.height = 5;
+    atlas.patches = {{0, 0, 4, 5}};
+    // 0 = a, 1 = b, 2 = a' (a copy of a), 3 and 4: L's and R's third corners, 5 = p, 6 = q, 7, 8.
+    atlas.positions = {{0, 0, 0}, {1, 0, 0}, {0, 0, 0}, {0.5f, -1, 0}, {0.5f, 1, 0},
+                       {5, 0, 0}, {5, 1, 0}, {4.5f, 0.5f, 0}, {5.5f, 0.5f, 0}};
+    const auto add = [&](std::array<uint32_t, 3> ids, std::array<glm::vec2, 3> uv) {
+      atlas.triangles.push_back(ids);
+      atlas.trianglePatch.push_back(0);
+      for (int k = 0; k < 3; ++k) {
+        atlas.cornerUvs.push_back(uv[k]);
+        atlas.cornerNormals.push_back({0, 0, 1});
+      }
+    };
+    add({0, 3, 1}, {glm::vec2(2, 3), glm::vec2(1, 2), glm::vec2(2, 1)});     // L below S
+    add({2, 1, 4}, {glm::vec2(2.25f, 3), glm::vec2(2, 1), glm::vec2(3, 2)});  // R above S, on a'
+    add({5, 6, 7}, {glm::vec2(2, 2), glm::vec2(2, 4), glm::vec2(1, 3)});     // the fold p-q
+    add({6, 5, 8}, {glm::vec2(2, 0), glm::vec2(2, 2), glm::vec2(3, 1)});
+    if (degenerate) add({0, 1, 2}, {glm::vec2(2, 3), glm::vec2(2, 1), glm::vec2(2.25f, 3)});
+    atlas.cuts.push_back(makeX1Cut(atlas, 0, {2, 2, 0, 1, 3}, 0, {2, 2, 0, -1, 3}));
+    return atlas;
+  };
+  const BakeAtlas atlas = build(true);
+  const std::vector<SeamEdge> edges = findSeamEdges(atlas);
+  ASSERT_EQ(edges.size(), 2u);
+  // Welded ids: S = 0-1 (a' welds to a), the fold p-q = 5-6.
+  EXPECT_EQ(edges[0].v0, 0u);
+  EXPECT_EQ(edges[0].v1, 1u);
+  EXPECT_TRUE(edges[0].crack);
+  EXPECT_EQ(edges[0].kind, CutKind::kVisible);
+  EXPECT_EQ(edges[0].cut, -1);
+  EXPECT_EQ(edges[0].triangleA, 0u);  // L and R, not the degenerate triangle
+  EXPECT_EQ(edges[0].triangleB, 1u);
+  EXPECT_EQ(edges[1].v0, 5u);
+  EXPECT_EQ(edges[1].v1, 6u);
+  EXPECT_FALSE(edges[1].crack);
+  EXPECT_EQ(edges[1].kind, CutKind::kInvisibleX1);
+  EXPECT_EQ(edges[1].cut, 0);
+  const StoredTexels texels = bake8(atlas);
+  const SeamCheckReport r = checkSeams(atlas, texels);
+  EXPECT_TRUE(r.passed) << r.firstFailure;
+  EXPECT_EQ(r.crackEdges, 1u);
+  EXPECT_EQ(r.kind(CutKind::kInvisibleX1).edges, 1u);
+  EXPECT_EQ(r.kind(CutKind::kInvisibleX1).all.max, 0.0);
+  EXPECT_EQ(r.kind(CutKind::kVisible).edges, 1u);
+  EXPECT_EQ(r.cracks.samples, 17u);  // 8 per texel of the longer side (R: 2.016 texels)
+  // L and R really differ (a' is a quarter texel beside a): as an x1 cut this edge would fail.
+  EXPECT_GT(r.cracks.max, kExactTolerance);
+  // Must-fail: a copy of the fold changed (row 1, the partner of row 3) still fails.
+  StoredTexels broken = texels;
+  broken.codes[(size_t(1) * 4 + 2) * 2] += 3;
+  EXPECT_FALSE(checkSeams(atlas, broken).passed);
+  // Without the degenerate face, L and R are a crack of the input on the fold's texels with
+  // nothing joining them: the texels decide (the older rule), the edge is taken as the cut's, and
+  // its two different sides fail.
+  const BakeAtlas open = build(false);
+  const std::vector<SeamEdge> openEdges = findSeamEdges(open);
+  ASSERT_EQ(openEdges.size(), 2u);
+  EXPECT_FALSE(openEdges[0].crack);
+  EXPECT_EQ(openEdges[0].cut, 0);
+  EXPECT_FALSE(checkSeams(open, bake8(open)).passed);
 }
 
 TEST(SeamCheck, WrongSizeIsInvalidInput) {

@@ -20,7 +20,8 @@
 //   the last row or column (a blit would resample; render::cpuMipChain does the same box). Verify
 //   uploads exactly this chain, so the check and the renders see the same texels.
 // - Seam edges are found by 3D position (vertices welded by exact equality) on a conforming mesh:
-//   an edge of three or more triangles is a non-manifold seam and uses its first two; T-junctions
+//   on an edge of three or more triangles, each pair of them on the same (unwelded) vertices whose
+//   UVs differ is a seam edge, and with no such pair the first two triangles are; T-junctions
 //   along a cut (an edge of one side split on the other) are not seam edges and are not checked.
 //
 // Kind of a seam edge: among the cuts of the atlas between the two triangles' patches (either
@@ -33,6 +34,14 @@
 // no relation for; only an invisible cut with no relation at all takes such edges unvoted. An
 // invisible cut that no seam edge reaches is itself a failure (a cut placed beside the seam it
 // should cover).
+// Before any vote, a welded edge of three or more triangles whose two sides are on different
+// vertices (same positions) and each continue, on their own vertices with the same UVs, into
+// another of its triangles is a crack across degenerate faces (input triangles with two coincident
+// corners that join unwelded copies of a vertex, as on fg_a4f_tanker: zero area in 3D, positive in
+// UV): the sides are joined through the mesh, not across a cut, even where they lie on a cut's
+// texels (a patch folded onto itself there). Visible, counted in crackEdges. The sides of a cut
+// share their vertices (atlases of this project) or end their chart there (other UVs), so the
+// rule takes no cut's edge unless a third sheet continues both sides.
 //
 // Criteria (differences in 8-bit codes, the max over the channels given):
 //   invisible x1: max difference <= kExactTolerance (0 up to double rounding) at every level;
@@ -84,9 +93,12 @@ struct SeamEdge {
   int32_t cut = -1;                        // index into atlas.cuts, -1: no cut (visible)
   float length3d = 0.0f;
   float texelsA = 0.0f, texelsB = 0.0f;    // UV length of each side in level-0 texels
+  // A crack across degenerate faces (see "Kind of a seam edge"): always visible, cut -1.
+  bool crack = false;
 };
 
-// Every seam edge, in ascending (v0, v1) order with v0 < v1; kinds as above.
+// Every seam edge, in ascending (v0, v1) order with v0 < v1 (a welded edge with several mesh edges
+// whose UVs differ gives one seam edge each); kinds as above.
 std::vector<SeamEdge> findSeamEdges(const BakeAtlas& atlas);
 
 // UV charts: per triangle, the smallest triangle index of its component when triangles that
@@ -122,6 +134,8 @@ struct SeamCheckReport {
   std::vector<SeamEdge> edges;
   std::array<KindCheck, 3> kinds;        // indexed by CutKind
   std::vector<uint32_t> unmatchedCuts;   // invisible cuts no seam edge was classified to
+  uint32_t crackEdges = 0;               // seam edges that are cracks (visible, in kinds[visible])
+  DifferenceFigures cracks;              // their samples, every level (reported, not gated)
   uint32_t levels = 0;                   // levels checked (may be fewer than l + 1: 1x1 reached)
   bool passed = true;
   std::string firstFailure;              // "" when passed
