@@ -149,6 +149,8 @@ struct Round {
   uint32_t seamPatches = 0;
   double maxPatchEnergy = 0;
   double probeSeconds = 0;  // its seam rounds' probes
+  uint32_t seamRounds = 0;  // sizing solves
+  double sizingSeconds = 0;  // their seconds
 };
 
 // The §5 energy of every patch (SeamOptions): area-weighted mean symmetric Dirichlet energy at
@@ -185,12 +187,16 @@ Round solveRound(const LayoutResult& layout, const std::vector<sizing::X2Cut>& x
   const layout::PatchLayout& L = layout.patches;
   std::vector<uint8_t> forced(L.arcs.size(), 0);  // arcs made visible by the §5 threshold
   std::vector<double> arcLength;
+  // The seam rounds change only the components their new visible arcs touch.
+  sizing::SizingCache cache;
   for (uint32_t seamRound = 0;; ++seamRound) {
     R.problem = sizing::buildSizingProblem(layout, targets, &R.targetReport, &x2Cuts);
     for (sizing::ArcConstraint& c : R.problem.arcConstraints)
       c.forcedVisible = c.arc < forced.size() && forced[c.arc];
     R.texelsPerUnit = R.targetReport.texelsPerUnit;
-    R.sizes = sizing::solveIntegerSizes(R.problem, options.sizes);
+    R.sizes = sizing::solveIntegerSizes(R.problem, options.sizes, &cache);
+    ++R.seamRounds;
+    R.sizingSeconds += R.sizes.seconds;
     param::RectangleMapOptions po = options.param;
     po.texelsPerUnit = R.texelsPerUnit / std::ldexp(1.0, int(options.targets.mipLevel));
     // A probe (sizes and §5 energies); the chosen round gets the full map (computeAtlas).
@@ -360,6 +366,7 @@ AtlasResult computeAtlas(const LayoutResult& input, const AtlasOptions& options)
     chosen = solveRound(layout, A.x2Cuts, options, options.targets.texelsPerUnit, 0);
     probeSeconds = chosen.probeSeconds;
     report.rounds = 1;
+    report.sizingSeconds = chosen.sizingSeconds;
     A.packing = timedPack([&] { return pack::packAuto(chosen.rects, packOptions); });
   } else {
     const uint32_t W = report.targetWidth >> l, H = report.targetHeight >> l;  // level l
@@ -392,7 +399,8 @@ AtlasResult computeAtlas(const LayoutResult& input, const AtlasOptions& options)
       ++report.rounds;
       scale = R.texelsPerUnit;
       pack::PackResult packing = timedPack([&] { return pack::packInto(R.rects, W, H, packOptions); });
-      report.history.push_back({scale, R.rectTexels, packing.packed});
+      report.history.push_back({scale, R.rectTexels, packing.packed, R.seamRounds, R.sizingSeconds});
+      report.sizingSeconds += R.sizingSeconds;
       const double cover = double(R.rectTexels) / binTexels;
       if (packing.packed) {
         if (scale > lo) lo = scale, coverLo = cover;
@@ -545,7 +553,9 @@ nlohmann::json atlasReportJson(const AtlasResult& A) {
   for (const AtlasFillRound& r : A.fill.history)
     history.push_back({{"texels_per_unit", r.texelsPerUnit},
                        {"patch_texels", r.patchTexels},
-                       {"packed", r.packed}});
+                       {"packed", r.packed},
+                       {"seam_rounds", r.seamRounds},
+                       {"sizing_seconds", r.sizingSeconds}});
   j["atlas"] = {{"width", A.width()},
                 {"height", A.height()},
                 {"mip_level", A.mipLevel},
@@ -616,8 +626,10 @@ nlohmann::json atlasReportJson(const AtlasResult& A) {
                  {"repaired_components", A.sizes.repairedComponents},
                  {"repair_gap", A.sizes.repairGap},
                  {"cached_components", A.sizes.cachedComponents},
+                 {"reused_components", A.sizes.reusedComponents},
                  {"seconds", A.sizes.seconds}};
   j["atlas_seconds"] = {{"sizing", A.sizes.seconds},
+                        {"sizing_all_rounds", A.fill.sizingSeconds},
                         {"param", A.maps.seconds},
                         {"pack", A.packSeconds},
                         {"total", A.seconds}};

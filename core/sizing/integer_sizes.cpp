@@ -38,7 +38,6 @@ const char* toString(SolverStatus status) {
 }
 
 namespace {
-
 constexpr double kInf = std::numeric_limits<double>::max();
 constexpr int kDirectColumns = 400;  // models up to this size skip the CbcMain driver
 
@@ -817,14 +816,60 @@ std::string componentKey(const Merged& M, const Components& C, uint32_t comp) {
   return key;
 }
 
-struct CachedSolution {
-  std::vector<int32_t> x;
-  bool timeLimited = false;
+// One component's solve, in its local variable indices (its position in Components::vars):
+// what solveIntegerSizes applies to the round, and what SizingCache keeps.
+struct ComponentSolve {
+  Milp::Outcome outcome = Milp::Outcome::Failed;
+  bool windowed = false;       // method (4)
+  std::vector<int32_t> x;      // Optimal / TimeLimited: the values
+  bool repaired = false;       // windowed: the LP vertex was repaired
+  double gap = 0;              // windowed: objective above the LP bound
+  std::vector<std::vector<uint32_t>> unresolved;  // windowed, Infeasible: parity clusters
 };
+
+ComponentSolve solveComponent(const Merged& M, const Components& C, uint32_t c, bool scaled,
+                              const SizeOptions& o, uint32_t* milpVars, uint32_t* milpRows) {
+  ComponentSolve S;
+  const std::vector<uint32_t>& vars = C.vars[c];
+  std::vector<int32_t> X(M.W.size(), 1);
+  if (vars.size() > o.maxMilpVariables || (scaled && o.windowRadius > 0)) {
+    S.windowed = true;
+    WindowStats ws;
+    S.outcome = o.windowRadius > 0 ? solveWindowed(M, C, c, o, X, milpVars, milpRows, !scaled, &ws)
+                                   : Milp::Outcome::Failed;
+    S.repaired = ws.repaired;
+    S.gap = ws.gap;
+    for (const std::vector<uint32_t>& cluster : ws.unresolved) {
+      S.unresolved.emplace_back();
+      for (uint32_t v : cluster)
+        S.unresolved.back().push_back(
+            uint32_t(std::lower_bound(vars.begin(), vars.end(), v) - vars.begin()));
+    }
+  } else {
+    S.outcome = solveComponents(M, C, {c}, o, X, milpVars, milpRows);
+  }
+  if (S.outcome == Milp::Outcome::Optimal || S.outcome == Milp::Outcome::TimeLimited)
+    for (uint32_t v : vars) S.x.push_back(X[v]);
+  return S;
+}
 
 }  // namespace
 
-SizingResult solveIntegerSizes(const SizingProblem& P, const SizeOptions& o) {
+struct SizingCache::Impl {
+  struct Entry {
+    ComponentSolve solution;
+    uint64_t solve = 0;  // the call that solved or last met it
+  };
+  std::map<std::string, Entry> entries;
+  uint64_t solves = 0;  // calls so far
+};
+SizingCache::SizingCache() : impl(std::make_unique<Impl>()) {}
+SizingCache::~SizingCache() = default;
+SizingCache::SizingCache(SizingCache&&) noexcept = default;
+SizingCache& SizingCache::operator=(SizingCache&&) noexcept = default;
+size_t SizingCache::size() const { return impl ? impl->entries.size() : 0; }
+
+SizingResult solveIntegerSizes(const SizingProblem& P, const SizeOptions& o, SizingCache* shared) {
   const auto t0 = std::chrono::steady_clock::now();
   RA_CHECK_EQ(P.validate(), std::string());
   const uint32_t n = P.halfArcCount();
@@ -851,7 +896,10 @@ SizingResult solveIntegerSizes(const SizingProblem& P, const SizeOptions& o) {
     halfArcConstraints[P.arcConstraints[c].b].push_back(c);
   }
 
-  std::map<std::string, CachedSolution> cache;  // component content -> solution
+  SizingCache own;
+  if (shared && !shared->impl) shared->impl = std::make_unique<SizingCache::Impl>();
+  SizingCache::Impl& cache = shared ? *shared->impl : *own.impl;  // component content -> solution
+  ++cache.solves;
   for (uint32_t round = 0;; ++round) {
     R.rounds = round + 1;
     const Merged M = mergeSystem(P, active);
@@ -877,52 +925,59 @@ SizingResult solveIntegerSizes(const SizingProblem& P, const SizeOptions& o) {
     for (uint32_t c = 0; c < C.vars.size(); ++c) {
       // A component solved in an earlier round with the same content (the relaxations of a round
       // touch few components): the same solution (solveIntegerSizes is deterministic given it).
+      // One solved by an earlier call (SizingCache) counts as solved here.
       std::string key = componentKey(M, C, c);
-      if (const auto it = cache.find(key); it != cache.end()) {
-        for (size_t i = 0; i < C.vars[c].size(); ++i) X[C.vars[c][i]] = it->second.x[i];
-        if (it->second.timeLimited) R.status = std::max(R.status, SolverStatus::TimeLimited);
+      const auto it = cache.entries.find(key);
+      const bool hit = it != cache.entries.end();
+      const bool earlier = hit && it->second.solve != cache.solves;
+      const bool solved = hit && (it->second.solution.outcome == Milp::Outcome::Optimal ||
+                                  it->second.solution.outcome == Milp::Outcome::TimeLimited);
+      if (hit && solved && !earlier) {
+        for (size_t i = 0; i < C.vars[c].size(); ++i) X[C.vars[c][i]] = it->second.solution.x[i];
+        if (it->second.solution.outcome == Milp::Outcome::TimeLimited)
+          R.status = std::max(R.status, SolverStatus::TimeLimited);
         ++R.cachedComponents;
         continue;
       }
-      auto remember = [&](bool timeLimited) {
-        CachedSolution& e = cache[key];
-        e.timeLimited = timeLimited;
-        for (uint32_t v : C.vars[c]) e.x.push_back(X[v]);
-      };
-      if (C.vars[c].size() > o.maxMilpVariables || (scaled[c] && o.windowRadius > 0)) {
-        WindowStats ws;
-        const Milp::Outcome ow =
-            o.windowRadius > 0
-                ? solveWindowed(M, C, c, o, X, &R.milpVariables, &R.milpRows, !scaled[c], &ws)
-                : Milp::Outcome::Failed;
-        if (ow == Milp::Outcome::Optimal || ow == Milp::Outcome::TimeLimited) {
-          remember(ow == Milp::Outcome::TimeLimited);
+      if (earlier) ++R.reusedComponents, it->second.solve = cache.solves;
+      SizingCache::Impl::Entry fresh;
+      if (!hit) {
+        fresh.solution = solveComponent(M, C, c, scaled[c], o, &R.milpVariables, &R.milpRows);
+        fresh.solve = cache.solves;
+      }
+      const ComponentSolve& S = hit ? it->second.solution : fresh.solution;
+      const bool ok = S.outcome == Milp::Outcome::Optimal || S.outcome == Milp::Outcome::TimeLimited;
+      if (ok) for (size_t i = 0; i < C.vars[c].size(); ++i) X[C.vars[c][i]] = S.x[i];
+      if (S.windowed) {
+        if (ok) {
           ++R.windowedComponents;
-          R.repairedComponents += ws.repaired;
-          R.repairGap += ws.gap;
-          if (ow == Milp::Outcome::TimeLimited) {
+          R.repairedComponents += S.repaired;
+          R.repairGap += S.gap;
+          if (S.outcome == Milp::Outcome::TimeLimited) {
             R.status = SolverStatus::TimeLimited;
             ++R.timeLimitedComponents;
           }
-        } else if (ow == Milp::Outcome::Infeasible && !ws.unresolved.empty() &&
+        } else if (S.outcome == Milp::Outcome::Infeasible && !S.unresolved.empty() &&
                    round + 1 < o.maxRounds + kParityRounds) {
-          for (std::vector<uint32_t>& cluster : ws.unresolved) parity.push_back({c, std::move(cluster)});
-        } else if (ow == Milp::Outcome::Infeasible && ws.unresolved.empty()) {
+          for (const std::vector<uint32_t>& cluster : S.unresolved) {
+            parity.push_back({c, {}});
+            for (uint32_t i : cluster) parity.back().second.push_back(C.vars[c][i]);
+          }
+        } else if (S.outcome == Milp::Outcome::Infeasible && S.unresolved.empty()) {
           windowInfeasible.push_back(c);  // none in the box: infeasible, or the box too small
         } else {
           failed.push_back(c);  // none found in time: the fallback
         }
-        continue;
+      } else {
+        if (S.outcome == Milp::Outcome::Infeasible) infeasible.push_back(c);
+        else if (S.outcome == Milp::Outcome::Failed) failed.push_back(c);
+        else if (S.outcome == Milp::Outcome::TimeLimited) {
+          R.status = SolverStatus::TimeLimited;
+          ++R.timeLimitedComponents;
+        }
       }
-      const Milp::Outcome oc = solveComponents(M, C, {c}, o, X, &R.milpVariables, &R.milpRows);
-      if (oc == Milp::Outcome::Optimal || oc == Milp::Outcome::TimeLimited)
-        remember(oc == Milp::Outcome::TimeLimited);
-      if (oc == Milp::Outcome::Infeasible) infeasible.push_back(c);
-      else if (oc == Milp::Outcome::Failed) failed.push_back(c);
-      else if (oc == Milp::Outcome::TimeLimited) {
-        R.status = SolverStatus::TimeLimited;
-        ++R.timeLimitedComponents;
-      }
+      // Not found in time depends on the machine's load: solved again when met again.
+      if (!hit && S.outcome != Milp::Outcome::Failed) cache.entries.emplace(std::move(key), std::move(fresh));
     }
     // Odd cycles of a half-integral LP vertex that no integer point near them closes (method
     // (4)): each loses its shortest arc constraint on a side with T-nodes (its half-arc becomes a

@@ -269,6 +269,45 @@ TEST(Sizing, LargeCoefficientTwoComponentKeepsItsArcConstraints) {
   EXPECT_LT(R.relaxedParity, 100u);
 }
 
+// SizingCache (the atlas' seam rounds): a second solve with a few arcs forced visible reuses the
+// components they do not touch and gives exactly the result and counters of a solve without it.
+TEST(Sizing, CacheAcrossSeamRoundsGivesTheSameResult) {
+  const std::filesystem::path path =
+      std::filesystem::path(RA_SHARED_DIR) / "corpus" / "osd_catmark_car.obj";
+  if (!std::filesystem::exists(path)) GTEST_SKIP() << "no corpus mesh " << path;
+  const auto b = layoutOf(readMesh(path.string()));
+  TargetOptions t;
+  t.texels = 1 << 18;
+  SizingProblem P = buildSizingProblem(b->layout, t);  // 63 components
+  SizingCache cache;
+  const SizingResult first = solveIntegerSizes(P, {}, &cache);
+  EXPECT_EQ(first.reusedComponents, 0u);
+  EXPECT_GT(cache.size(), 0u);
+  ASSERT_GT(P.arcConstraints.size(), 40u);
+  P.arcConstraints[0].forcedVisible = true;
+  P.arcConstraints[40].forcedVisible = true;
+  const SizingResult plain = solveIntegerSizes(P);
+  const SizingResult cached = solveIntegerSizes(P, {}, &cache);
+  EXPECT_EQ(validate(P, cached), "");
+  EXPECT_GT(cached.reusedComponents, 0u);
+  EXPECT_EQ(plain.reusedComponents, 0u);
+  EXPECT_EQ(cached.length, plain.length);
+  EXPECT_EQ(cached.drop, plain.drop);
+  EXPECT_EQ(cached.relaxedArcs(), plain.relaxedArcs());
+  EXPECT_EQ(cached.relaxedSeam, plain.relaxedSeam);
+  EXPECT_EQ(cached.windowedComponents, plain.windowedComponents);
+  EXPECT_EQ(cached.repairedComponents, plain.repairedComponents);
+  EXPECT_EQ(cached.cachedComponents, plain.cachedComponents);
+  EXPECT_EQ(cached.status, plain.status);
+  EXPECT_DOUBLE_EQ(cached.repairGap, plain.repairGap);
+  EXPECT_DOUBLE_EQ(cached.objective, plain.objective);
+  // A changed problem (every target doubled) meets none of the stored components.
+  for (double& target : P.target) target *= 2;
+  const SizingResult scaled = solveIntegerSizes(P, {}, &cache);
+  EXPECT_EQ(scaled.reusedComponents, 0u);
+  EXPECT_EQ(validate(P, scaled), "");
+}
+
 TEST(Sizing, ValidateNamesABrokenRectangleConstraint) {
   const SizingProblem P = conflicting();
   SizingResult R = solveIntegerSizes(P);

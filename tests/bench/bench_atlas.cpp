@@ -181,11 +181,18 @@ int main(int argc, char** argv) {
                 a.packingUtilization(), b.packingUtilization());
   }
 
-  const std::string dir = argc > 1 ? argv[1] : RA_SHARED_DIR "/corpus";
+  std::string dir = RA_SHARED_DIR "/corpus";
+  std::vector<std::string> only;  // mesh names (file stems) to run; empty: all
+  for (int i = 1; i < argc; ++i) {
+    if (std::filesystem::is_directory(argv[i])) dir = argv[i];
+    else only.push_back(argv[i]);
+  }
   std::vector<std::string> files;
   for (const auto& e : std::filesystem::directory_iterator(dir)) {
     const std::string name = e.path().filename().string();
     if (name.rfind("bake_high", 0) == 0) continue;
+    if (!only.empty() && std::find(only.begin(), only.end(), e.path().stem().string()) == only.end())
+      continue;
     if (e.path().extension() == ".obj" || e.path().extension() == ".ply") files.push_back(e.path());
   }
   std::sort(files.begin(), files.end());

@@ -109,6 +109,8 @@ struct AtlasFillRound {
   double texelsPerUnit = 0;  // level 0
   uint64_t patchTexels = 0;  // sum of (m+1)(n+1) at level l
   bool packed = false;       // fitted the target atlas
+  uint32_t seamRounds = 0;   // sizing solves of this round (1 + §5 seam rounds)
+  double sizingSeconds = 0;  // those solves' seconds
 };
 
 struct AtlasFillReport {
@@ -117,6 +119,7 @@ struct AtlasFillReport {
   uint32_t targetWidth = 0, targetHeight = 0;  // level-0 atlas aimed at (0 in scale mode)
   bool fallback = false;   // budget mode: no round fitted, packed into a larger atlas
   double seconds = 0;      // all rounds (sizing, parametrization, packing)
+  double sizingSeconds = 0;  // all sizing solves of all rounds
   std::vector<AtlasFillRound> history;  // per round, in order
 };
 

@@ -61,6 +61,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -128,6 +129,8 @@ struct SizingResult {
   uint32_t timeLimitedComponents = 0;
   uint32_t repairedComponents = 0;
   uint32_t cachedComponents = 0;  // solves skipped: the same component solved in an earlier round
+  uint32_t reusedComponents = 0;  // solves skipped: the same component solved by an earlier call
+                                  // with the same SizingCache (counted as solved here)
   double repairGap = 0;
   double objective = 0;          // sum w (x - t)^2 at the solution
   double seconds = 0;
@@ -137,9 +140,29 @@ struct SizingResult {
   }
 };
 
+// Component solutions by content (a component's quadratics and rows), kept across calls: the
+// atlas' seam rounds (§5) solve the same problem again with a few more arcs visible, which
+// changes only the components those arcs touch. A component found in the cache takes the stored
+// outcome of its solve (the same as solving it again: each solve is deterministic given its
+// content, but for CBC's time limits), and a hit from an earlier call adds the counters its solve
+// added (windowed, repaired, time-limited, repairGap), so a call's result and report do not
+// depend on the cache but for reusedComponents and seconds. Components CBC left unsolved in time
+// are not kept. Not thread-safe: one cache per sequence of calls.
+class SizingCache {
+ public:
+  SizingCache();
+  ~SizingCache();
+  SizingCache(SizingCache&&) noexcept;
+  SizingCache& operator=(SizingCache&&) noexcept;
+  size_t size() const;  // stored components
+  struct Impl;
+  std::unique_ptr<Impl> impl;
+};
+
 // \pre problem.validate() is empty. \throw SolverError when CBC finds no integer solution for a
 // system that the relaxation made feasible (cannot happen when every patch side is a variable).
-SizingResult solveIntegerSizes(const SizingProblem& problem, const SizeOptions& options = {});
+SizingResult solveIntegerSizes(const SizingProblem& problem, const SizeOptions& options = {},
+                               SizingCache* cache = nullptr);
 
 // "" or the first broken invariant of a solution: a length < 1, a rectangle constraint whose
 // opposite sums differ, a kept arc constraint that does not hold exactly.
