@@ -10,10 +10,11 @@
 // (band_other_kind, render/verify_band.h).
 //
 // Invisible means band p99 <= interior p99 + 1/255 (render/seam_errors.h); a frame with fewer than
-// 256 interior pixels of its own is judged against the interior p99 of the same camera's frame at
-// the same level and the next lower magnification that has one (the same neighbourhood of the
-// surface; camera_reference_frames), else against the median interior p99 of the frames at the
-// same magnification and level (pooled_reference_frames; ungated_frames when none).
+// 256 interior pixels of its own is judged against the smaller of the interior p99 of the same
+// camera's frame at the same level and the next lower magnification that has one (the same
+// neighbourhood of the surface) and the median interior p99 of the frames at the same
+// magnification and level (render::deferredReference; camera_reference_frames and
+// pooled_reference_frames count which was smaller, ungated_frames the frames with neither).
 // Cuts come from the atlas
 // description (--atlas, bake/atlas_json.h; its mesh entry is ignored: MESH is the mesh verified,
 // and UVs that leave their patch rectangle are a failure, exit 2, not bad input); without it the whole image is one patch,
@@ -339,7 +340,7 @@ nlohmann::json statsJson(const render::ErrorStats& s) {
 struct KindSummary {
   size_t cameras = 0, frames = 0, framesWithBand = 0, failedFrames = 0;
   size_t pooledFrames = 0, ungatedFrames = 0;  // frames without an interior of their own (below)
-  size_t cameraReferenceFrames = 0;            // those judged by their camera's lower magnification
+  size_t cameraReferenceFrames = 0;            // those whose camera's lower magnification was the smaller reference
   size_t bandOtherKind = 0;  // band pixels left out, their nearest cut of another kind (verify_band.h)
   size_t bandSameChart = 0;  // band pixels beside a seam inside one chart only (verify_band.h)
   bool gated = false;
@@ -530,13 +531,11 @@ int runVerify(const VerifyOptions& o) {
   std::array<KindSummary, 5> kinds;
   nlohmann::json cameras = nlohmann::json::array();
   // A frame whose view is nearly all band (narrow patches around a T-node, high magnification)
-  // has no interior of its own to compare with. The error of the lookup at a surface point does
-  // not depend on the magnification, so the same camera's frame at the same level and the next
-  // lower magnification with an interior of its own is the reference of the same neighbourhood
-  // (its view contains this one). Without one, the median interior p99 of the frames at the same
-  // magnification and MIP level that have one, once every camera has rendered (the bake's interior
-  // error elsewhere on the surface: on fg_testpilot's node of 12 charts, where the texels are
-  // stretched, 0.0073 against 0.0503 of its own neighbourhood); with no such frame, ungated.
+  // has no interior of its own to compare with: once every camera has rendered, it is judged
+  // against the smaller of its camera's next lower magnification at the same level (the same
+  // neighbourhood) and the median interior p99 of the frames at the same magnification and level
+  // (the bake's interior error elsewhere); render::deferredReference says why the smaller (a
+  // stretched neighbourhood's interior let an artefact hide); with neither, ungated.
   constexpr size_t kMinInteriorPixels = 256;
   struct Deferred {
     size_t camera = 0, frame = 0, kind = 0;
@@ -671,12 +670,15 @@ int runVerify(const VerifyOptions& o) {
       }
       const double reference = ref.p99;
       const std::string kindOfReference = ref.source == InteriorReference::Source::kCamera ? "camera" : "pooled";
-      if (ref.source == InteriorReference::Source::kCamera) {
+      if (ref.source == InteriorReference::Source::kCamera)
         ++summary.cameraReferenceFrames;
-        frame["reference_pixels_per_texel"] = ref.pixelsPerTexel;
-      } else {
+      else
         ++summary.pooledFrames;
+      if (ref.cameraP99 >= 0) {
+        frame["reference_pixels_per_texel"] = ref.pixelsPerTexel;
+        frame["reference_camera_p99"] = ref.cameraP99;
       }
+      if (ref.pooledP99 >= 0) frame["reference_pooled_p99"] = ref.pooledP99;
       const bool invisible = d.bandP99 <= reference + render::kInvisibleTolerance;
       frame["reference"] = kindOfReference;
       frame["reference_interior_p99"] = reference;

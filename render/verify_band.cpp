@@ -241,15 +241,21 @@ InteriorReference deferredReference(uint32_t pixelsPerTexel,
                                     std::vector<double> pool) {
   InteriorReference r;
   for (const std::pair<uint32_t, double>& f : cameraFrames)
-    if (f.first < pixelsPerTexel && (r.source != InteriorReference::Source::kCamera || f.first > r.pixelsPerTexel)) {
-      r.source = InteriorReference::Source::kCamera;
+    if (f.first < pixelsPerTexel && (r.pixelsPerTexel == 0 || f.first > r.pixelsPerTexel)) {
       r.pixelsPerTexel = f.first;
-      r.p99 = f.second;
+      r.cameraP99 = f.second;
     }
-  if (r.source == InteriorReference::Source::kCamera || pool.empty()) return r;
-  std::sort(pool.begin(), pool.end());
-  r.source = InteriorReference::Source::kPooled;
-  r.p99 = pool[pool.size() / 2];
+  if (!pool.empty()) {
+    std::sort(pool.begin(), pool.end());
+    r.pooledP99 = pool[pool.size() / 2];
+  }
+  if (r.cameraP99 >= 0 && (r.pooledP99 < 0 || r.cameraP99 <= r.pooledP99)) {
+    r.source = InteriorReference::Source::kCamera;
+    r.p99 = r.cameraP99;
+  } else if (r.pooledP99 >= 0) {
+    r.source = InteriorReference::Source::kPooled;
+    r.p99 = r.pooledP99;
+  }
   return r;
 }
 

@@ -187,24 +187,46 @@ TEST(VerifyBand, SeamInsideOneChartHasABand) {
   EXPECT_TRUE(ok.invisible);
 }
 
-// A frame without an interior of its own takes its camera's next lower magnification at the same
-// level (fg_testpilot's node of 12 charts: band 0.0116 at 256 px per texel, its own neighbourhood's
-// interior 0.0503 at 32, the corpus-wide median 0.0073), else the pooled median, else none.
+// A frame without an interior of its own is judged against the smaller of its camera's next lower
+// magnification at the same level and the pooled median of the frames at its magnification and
+// level (fg_testpilot's node of 12 charts: band 0.0097 at 256 px per texel, its neighbourhood's
+// interior 0.0502 at 32, the run's median at 256 0.0073), else whichever exists, else none.
 TEST(VerifyBand, DeferredFrameReference) {
   using Source = InteriorReference::Source;
   const std::vector<std::pair<uint32_t, double>> camera = {{32, 0.0503}, {64, 0.02}, {1024, 0.001}};
   InteriorReference r = deferredReference(256, camera, {0.0073, 0.009, 0.001});
-  EXPECT_EQ(r.source, Source::kCamera);
+  EXPECT_EQ(r.source, Source::kPooled) << "the pooled median is smaller";
+  EXPECT_DOUBLE_EQ(r.p99, 0.0073);
   EXPECT_EQ(r.pixelsPerTexel, 64u) << "the next lower magnification, not the lowest";
-  EXPECT_DOUBLE_EQ(r.p99, 0.02);
+  EXPECT_DOUBLE_EQ(r.cameraP99, 0.02);
+  EXPECT_DOUBLE_EQ(r.pooledP99, 0.0073);
+  r = deferredReference(256, {{32, 0.005}}, {0.0073});
+  EXPECT_EQ(r.source, Source::kCamera) << "its own neighbourhood is smaller";
+  EXPECT_DOUBLE_EQ(r.p99, 0.005);
+  r = deferredReference(256, {{32, 0.0503}}, {});
+  EXPECT_EQ(r.source, Source::kCamera) << "no pool";
+  EXPECT_DOUBLE_EQ(r.p99, 0.0503);
   r = deferredReference(32, camera, {0.0073, 0.009, 0.001});
   EXPECT_EQ(r.source, Source::kPooled) << "no lower magnification of its own";
-  EXPECT_DOUBLE_EQ(r.p99, 0.0073);
+  EXPECT_EQ(r.pixelsPerTexel, 0u);
+  EXPECT_DOUBLE_EQ(r.cameraP99, -1.0);
   r = deferredReference(32, {}, {});
   EXPECT_EQ(r.source, Source::kNone);
-  // Must fail: testpilot's band against the pooled median, passes against its own neighbourhood.
-  EXPECT_GT(0.0116, deferredReference(256, {}, {0.0073}).p99 + kInvisibleTolerance);
-  EXPECT_LE(0.0116, deferredReference(256, {{32, 0.0503}}, {0.0073}).p99 + kInvisibleTolerance);
+}
+
+// Must fail: an artefact in a frame that falls back to a reference. A band 3 codes (0.0118) above
+// the run's interior at testpilot's node passed against the node's stretched neighbourhood alone
+// (0.0502 + 1/255); against the smaller reference it fails, and the band measured there passes.
+TEST(VerifyBand, ArtefactInADeferredFrameFails) {
+  const std::vector<std::pair<uint32_t, double>> node = {{32, 0.0502}};
+  const std::vector<double> pool = {0.0069, 0.0059, 0.0073, 0.0589};  // fg_testpilot, 256 px per texel
+  const InteriorReference r = deferredReference(256, node, pool);
+  ASSERT_EQ(r.source, InteriorReference::Source::kPooled);
+  EXPECT_DOUBLE_EQ(r.p99, 0.0073);
+  const double artefact = 0.0073 + 3.0 / 255;
+  EXPECT_GT(artefact, r.p99 + kInvisibleTolerance) << "fails";
+  EXPECT_LE(artefact, r.cameraP99 + kInvisibleTolerance) << "the camera reference alone let it pass";
+  EXPECT_LE(0.0097, r.p99 + kInvisibleTolerance) << "the node's measured band passes";
 }
 
 }  // namespace

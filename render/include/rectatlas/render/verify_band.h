@@ -83,17 +83,23 @@ struct BandFigures {
 BandFigures analyseFrame(const Frame& frame, const BandOptions& options, ScalarImage* errorOut = nullptr);
 
 // The interior reference of a frame with too few interior pixels of its own (a view that is nearly
-// all band: narrow patches around a node at high magnification). The error of the lookup at a
-// surface point does not depend on the magnification, so the same camera's frame at the same MIP
-// level and the next lower magnification with an interior of its own (its view contains this one)
-// is the reference of the same neighbourhood: source kCamera. Without one, the median of `pool`
-// (the interior p99 of every frame at this magnification and level that has one): kPooled; with an
-// empty pool, kNone (the frame is not gated).
+// all band: narrow patches around a node at high magnification). Two candidates: the same camera's
+// frame at the same MIP level and the next lower magnification with an interior of its own (the
+// same neighbourhood of the surface, its view contains this one: kCamera), and the median of
+// `pool` (the interior p99 of every frame at this magnification and level that has one: kPooled).
+// The reference is the SMALLER of those that exist (kNone with neither: the frame is not gated).
+// The camera's lower magnification alone was too loose: on fg_testpilot's node of 12 charts its
+// interior (0.0502 at 32 px per texel) is the error inside the stretched wedges of the fan (the
+// heat map is white inside the wedges and blue along the cuts; no silhouette in the view), so a
+// band artefact of up to 10 codes above the run's interior (0.0073) would have passed; the band at
+// the node itself is 0.0097 at 256 and 0.0045 at 1024 px per texel, within the pooled 0.0073 + 1/255.
 struct InteriorReference {
   enum class Source : uint8_t { kCamera, kPooled, kNone };
   Source source = Source::kNone;
   double p99 = 0;
-  uint32_t pixelsPerTexel = 0;  // kCamera: the magnification of the reference frame
+  uint32_t pixelsPerTexel = 0;  // the magnification of the camera's reference frame (0: none)
+  double cameraP99 = -1;        // the candidates (-1: none)
+  double pooledP99 = -1;
 };
 // cameraFrames: (pixels per texel, interior p99) of the camera's frames at this level with an interior.
 InteriorReference deferredReference(uint32_t pixelsPerTexel,
