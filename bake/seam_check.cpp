@@ -336,13 +336,37 @@ SeamCheckReport checkSeams(const BakeAtlas& atlas, const StoredTexels& texels, c
     glm::dvec2 uv{0.0};
   };
   std::vector<std::vector<CutEnd>> cutEnds(atlas.cuts.size());
+  // Ends at a node with a NodeRelation (atlas_bake.h "Padding at nodes": every level exact there)
+  // keep their samples gated (gateRelatedNodes): one of the four level-0 texels around the end's
+  // UV is a texel of the relation.
+  std::vector<uint32_t> nodeTexels;
+  if (options.gateRelatedNodes)
+    for (const NodeRelation& node : atlas.nodes)
+      for (const NodeTexel& t : node.texels) nodeTexels.push_back(t.texel);
+  std::sort(nodeTexels.begin(), nodeTexels.end());
+  const auto related = [&](glm::dvec2 uv) {
+    const double x0 = std::floor(uv.x), y0 = std::floor(uv.y);
+    for (int dy = 0; dy < 2; ++dy)
+      for (int dx = 0; dx < 2; ++dx) {
+        const double x = x0 + dx, y = y0 + dy;
+        if (x < 0 || y < 0 || x >= atlas.width || y >= atlas.height) continue;
+        if (std::binary_search(nodeTexels.begin(), nodeTexels.end(), atlas.texelIndex(uint32_t(x), uint32_t(y))))
+          return true;
+      }
+    return false;
+  };
+  const auto addEnd = [&](int32_t cut, uint32_t patch, glm::dvec2 uv) {
+    if (related(uv)) {
+      ++report.relatedCutEnds;
+      return;
+    }
+    cutEnds[size_t(cut)].push_back({patch, uv});
+  };
   for (const SeamEdge& e : report.edges) {
     if (e.cut < 0) continue;
     const uint32_t pa = atlas.trianglePatch[e.triangleA], pb = atlas.trianglePatch[e.triangleB];
-    if (sameCutEdges[{e.v0, cutKey(e)}] != 2)
-      cutEnds[size_t(e.cut)].insert(cutEnds[size_t(e.cut)].end(), {{pa, glm::dvec2(e.uvA0)}, {pb, glm::dvec2(e.uvB0)}});
-    if (sameCutEdges[{e.v1, cutKey(e)}] != 2)
-      cutEnds[size_t(e.cut)].insert(cutEnds[size_t(e.cut)].end(), {{pa, glm::dvec2(e.uvA1)}, {pb, glm::dvec2(e.uvB1)}});
+    if (sameCutEdges[{e.v0, cutKey(e)}] != 2) addEnd(e.cut, pa, glm::dvec2(e.uvA0)), addEnd(e.cut, pb, glm::dvec2(e.uvB0));
+    if (sameCutEdges[{e.v1, cutKey(e)}] != 2) addEnd(e.cut, pa, glm::dvec2(e.uvA1)), addEnd(e.cut, pb, glm::dvec2(e.uvB1));
   }
   const auto nearEnd = [&](int32_t cut, uint32_t patch, glm::dvec2 uv, double reach) {
     for (const CutEnd& end : cutEnds[size_t(cut)])

@@ -619,6 +619,67 @@ TEST(AtlasBake, SpotNodeRelationsAreExactAndNearerTheContinuedPoints) {
   }
 }
 
+// The seam check as verify runs it at l >= 1 (corner footprints excluded) gates the cut ends at a
+// node with a NodeRelation: with the relations every level is exact there; node values stored
+// without enforceNodeCodes, or one node texel a code off, must fail; without relations (plain
+// copies) the ends are excluded again.
+TEST(AtlasBake, SpotNodeRelationsAreGatedByTheSeamCheck) {
+  const auto b = build(spot(), texels(1 << 16, 2));
+  ASSERT_GE(b->bake.nodes.size(), 4u);
+  const TexelSamples s = computeTexelSamples(b->bake);
+  const Image image = bakeSurfaceFunction(b->bake, s, 2, signal);
+  const auto store = [&](const std::vector<uint16_t>& codes) {
+    StoredTexels stored{b->bake.width, b->bake.height, 2, {}};
+    for (uint16_t c : codes) stored.codes.push_back(uint8_t(c));
+    return stored;
+  };
+  SeamCheckOptions options;
+  options.mipLevel = 2;
+  options.excludeCorners = true;
+  const StoredTexels with = store(quantize(image, 255, &s));
+  const SeamCheckReport ok = checkSeams(b->bake, with, options);
+  EXPECT_TRUE(ok.passed) << ok.firstFailure;
+  // spot's related nodes are T-nodes of three x1 cuts: 3 cut ends on each of two sides.
+  EXPECT_EQ(ok.relatedCutEnds, 6u * b->bake.nodes.size());
+  SeamCheckOptions ungated = options;
+  ungated.gateRelatedNodes = false;
+  const SeamCheckReport excluded = checkSeams(b->bake, with, ungated);
+  EXPECT_TRUE(excluded.passed) << excluded.firstFailure;
+  EXPECT_EQ(excluded.relatedCutEnds, 0u);
+  // The gated samples are the ones no longer in the corner footprints.
+  const KindCheck &g = ok.kind(CutKind::kInvisibleX1), &x = excluded.kind(CutKind::kInvisibleX1);
+  EXPECT_GT(g.all.samples, x.all.samples);
+  EXPECT_EQ(g.all.samples + g.corners.samples, x.all.samples + x.corners.samples);
+
+  // Must-fail 1: node values stored without enforceNodeCodes.
+  TexelSamples withoutNodes = s;
+  withoutNodes.nodes.clear();
+  const SeamCheckReport unenforced = checkSeams(b->bake, store(quantize(image, 255, &withoutNodes)), options);
+  EXPECT_FALSE(unenforced.passed);
+  EXPECT_NE(unenforced.firstFailure.find("invisible x1 cut"), std::string::npos) << unenforced.firstFailure;
+  // Must-fail 2: one end-unit pad of the first node a code off (channel 0, away from 255).
+  {
+    StoredTexels broken = with;
+    const NodeRelation& node = b->bake.nodes[0];
+    size_t k = 0;
+    while (k < node.texels.size() && node.summed[k / (node.texels.size() / node.slots)]) ++k;
+    ASSERT_LT(k, node.texels.size());
+    uint8_t& code = broken.codes[size_t(node.texels[k].texel) * 2];
+    code = code < 255 ? uint8_t(code + 1) : uint8_t(code - 1);
+    const SeamCheckReport r = checkSeams(b->bake, broken, options);
+    EXPECT_FALSE(r.passed);
+    EXPECT_TRUE(checkSeams(b->bake, broken, ungated).passed);
+  }
+  // Plain copies (no relations): no related ends, the footprints are excluded and pass.
+  BakeAtlas plain = b->bake;
+  plain.nodes.clear();
+  const TexelSamples ps = computeTexelSamples(plain);
+  const SeamCheckReport copies =
+      checkSeams(plain, store(quantize(bakeSurfaceFunction(plain, ps, 2, signal), 255, &ps)), options);
+  EXPECT_TRUE(copies.passed) << copies.firstFailure;
+  EXPECT_EQ(copies.relatedCutEnds, 0u);
+}
+
 // A node relation survives atlas.json (texel_grid.h NodeRelation; atlas_json.h "nodes").
 TEST(AtlasBake, NodeRelationsRoundTripThroughAtlasJson) {
   const auto b = build(spot(), texels(1 << 16, 2));

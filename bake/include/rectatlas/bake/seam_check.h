@@ -115,6 +115,9 @@ struct SeamCheckOptions {
   // edge) are reported in KindCheck::corners, not gated. For atlases at MIP level l >= 1, whose padding
   // square outside a patch corner has no partner texel (bake/atlas_bake.h: no claim at corners).
   bool excludeCorners = false;
+  // With excludeCorners: the ends at a node with a NodeRelation (atlas_bake.h "Padding at nodes",
+  // which keeps every level exact there) are not excluded; counted in relatedCutEnds.
+  bool gateRelatedNodes = true;
 };
 
 struct DifferenceFigures {
@@ -136,6 +139,7 @@ struct SeamCheckReport {
   std::vector<uint32_t> unmatchedCuts;   // invisible cuts no seam edge was classified to
   uint32_t crackEdges = 0;               // seam edges that are cracks (visible, in kinds[visible])
   DifferenceFigures cracks;              // their samples, every level (reported, not gated)
+  uint32_t relatedCutEnds = 0;           // cut ends (per side) at a NodeRelation's node, gated
   uint32_t levels = 0;                   // levels checked (may be fewer than l + 1: 1x1 reached)
   bool passed = true;
   std::string firstFailure;              // "" when passed
