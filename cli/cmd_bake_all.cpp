@@ -54,10 +54,11 @@ struct BakeAllOptions {
   uint32_t jobs = 1;
   std::string shard;         // "i/n"
   double texels = 0;         // 0: from the mesh size (defaultTexels)
-  // MIP level 0 by default, not the 2: spot's control mesh (the default scene) still
-  // fails `verify` at l = 2: texture space, x1 cut 7 (seam edge 83-325) differs by 4.1 codes at
-  // level 2, with or without the node relations of bake/atlas_bake.h "Padding at nodes" (the
-  // renders pass). qf_bunny_5k passes. README "Known limits".
+  // MIP level 0 by default, not the 2: at l = 2 spot's control mesh (the default scene)
+  // passes the texture-space check but fails verify's rendered band test of x1 cut 1 at 32 pixels
+  // per texel, level 0 (band p99 0.0350 against interior p99 0.0300 + 1/255, no jump: the band
+  // sits on level-0 texel edges, the interior averages two patches of different texel sizes).
+  // README "Known limits".
   uint32_t mipLevel = 0;
   uint32_t samples = 64;
   std::string layout = "gmcg";
