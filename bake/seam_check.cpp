@@ -171,6 +171,30 @@ std::vector<SeamEdge> findSeamEdges(const BakeAtlas& atlas) {
     std::sort(cutTexels[c].begin(), cutTexels[c].end());
   }
 
+  // Triangles a renderer can show: not degenerate in 3D (twice the area above 1e-8 of the longest
+  // edge squared, as core/param's slivers).
+  std::vector<uint8_t> visible(atlas.triangleCount());
+  for (uint32_t t = 0; t < atlas.triangleCount(); ++t) {
+    const glm::vec3 &p0 = atlas.positions[atlas.triangles[t][0]], &p1 = atlas.positions[atlas.triangles[t][1]],
+                    &p2 = atlas.positions[atlas.triangles[t][2]];
+    const float l = std::max({glm::length(p1 - p0), glm::length(p2 - p1), glm::length(p0 - p2)});
+    visible[t] = glm::length(glm::cross(p1 - p0, p2 - p0)) > 1e-8f * l * l;
+  }
+  // Joined through the mesh: triangles linked by their own edges (same vertices) with the same UVs.
+  const auto endsOf = [&](const EdgeSide& x) {
+    return std::pair{atlas.triangles[x.cornerLo / 3][x.cornerLo % 3], atlas.triangles[x.cornerHi / 3][x.cornerHi % 3]};
+  };
+  core::UnionFind joined(atlas.triangleCount());
+  for (size_t s = 0; s < sides.size();) {
+    size_t e = s;
+    while (e < sides.size() && sides[e].lo == sides[s].lo && sides[e].hi == sides[s].hi) ++e;
+    for (size_t x = s; x < e; ++x)
+      for (size_t y = x + 1; y < e; ++y)
+        if (endsOf(sides[x]) == endsOf(sides[y]) && sameUvs(atlas, sides[x], sides[y]))
+          joined.unite(sides[x].triangle, sides[y].triangle);
+    s = e;
+  }
+
   std::vector<SeamEdge> edges;
   for (size_t s = 0; s < sides.size();) {
     size_t e = s;
@@ -185,7 +209,8 @@ std::vector<SeamEdge> findSeamEdges(const BakeAtlas& atlas) {
       // on the same position (duplicate faces on their own vertices, or unwelded copies of a
       // vertex stitched by degenerate faces) and must not hide it (fg_a4f_tanker: 42 x1 cuts were
       // on no seam edge when only the first two sides of a welded edge were compared). With no
-      // such pair, the first two sides, which may be a crack (below).
+      // such pair, the first two sides of triangles that are not degenerate in 3D (else the first
+      // two), which may be a crack (below).
       std::vector<size_t> order(e - s);
       std::iota(order.begin(), order.end(), s);
       std::stable_sort(order.begin(), order.end(), [&](size_t x, size_t y) { return ends(sides[x]) < ends(sides[y]); });
@@ -201,7 +226,12 @@ std::vector<SeamEdge> findSeamEdges(const BakeAtlas& atlas) {
         k = m;
       }
       const bool meshEdgeSeams = !pairs.empty();
-      if (!meshEdgeSeams) pairs.push_back({s, s + 1});
+      if (!meshEdgeSeams) {
+        std::vector<size_t> shown;
+        for (size_t x = s; x < e && shown.size() < 2; ++x)
+          if (visible[sides[x].triangle]) shown.push_back(x);
+        pairs.push_back(shown.size() == 2 ? std::pair{shown[0], shown[1]} : std::pair{s, s + 1});
+      }
       for (const std::pair<size_t, size_t>& pair : pairs) {
         const size_t ia = pair.first, ib = pair.second;
         const EdgeSide& A = sides[ia];
@@ -211,18 +241,19 @@ std::vector<SeamEdge> findSeamEdges(const BakeAtlas& atlas) {
         edge.triangleA = A.triangle, edge.triangleB = B.triangle;
         edge.uvA0 = atlas.cornerUvs[A.cornerLo], edge.uvA1 = atlas.cornerUvs[A.cornerHi];
         edge.uvB0 = atlas.cornerUvs[B.cornerLo], edge.uvB1 = atlas.cornerUvs[B.cornerHi];
-        // A crack across degenerate faces: the two sides are on different vertices of one position
-        // and each continues, on its own vertices and with the same UVs, into another triangle of
-        // this welded edge (fg_a4f_tanker: input triangles with two coincident corners join two
-        // unwelded copies of a vertex; their refined quads have zero area in 3D, positive in UV).
-        // The sides are joined through the mesh inside their patch, not across a cut, whatever
-        // texels they share with one: visible, reported (SeamEdge::crack).
+        // A crack across degenerate faces: the two sides are on different vertices of one position,
+        // joined through the mesh (above), and each continues, on its own vertices and with the
+        // same UVs, into another triangle of this welded edge (fg_a4f_tanker: input triangles with
+        // two coincident corners join two unwelded copies of a vertex; their refined quads have
+        // zero area in 3D, positive in UV). The sides are joined inside their patch, not across a
+        // cut, whatever texels they share with one: visible, reported (SeamEdge::crack).
         const auto continued = [&](size_t x) {
           for (size_t y = s; y < e; ++y)
             if (y != x && ends(sides[y]) == ends(sides[x]) && sameUvs(atlas, sides[x], sides[y])) return true;
           return false;
         };
-        edge.crack = !meshEdgeSeams && meshEdges && ends(A) != ends(B) && continued(ia) && continued(ib);
+        edge.crack = !meshEdgeSeams && meshEdges && ends(A) != ends(B) &&
+                     joined.find(A.triangle) == joined.find(B.triangle) && continued(ia) && continued(ib);
         if (!sameUvs(atlas, A, B)) {
           edge.length3d = glm::length(atlas.positions[edge.v1] - atlas.positions[edge.v0]);
           edge.texelsA = glm::length(edge.uvA1 - edge.uvA0);

@@ -21,7 +21,8 @@
 //   uploads exactly this chain, so the check and the renders see the same texels.
 // - Seam edges are found by 3D position (vertices welded by exact equality) on a conforming mesh:
 //   on an edge of three or more triangles, each pair of them on the same (unwelded) vertices whose
-//   UVs differ is a seam edge, and with no such pair the first two triangles are; T-junctions
+//   UVs differ is a seam edge, and with no such pair the first two triangles that are not
+//   degenerate in 3D are (what a renderer shows; else the first two); T-junctions
 //   along a cut (an edge of one side split on the other) are not seam edges and are not checked.
 //
 // Kind of a seam edge: among the cuts of the atlas between the two triangles' patches (either
@@ -35,7 +36,8 @@
 // invisible cut that no seam edge reaches is itself a failure (a cut placed beside the seam it
 // should cover).
 // Before any vote, a welded edge of three or more triangles whose two sides are on different
-// vertices (same positions) and each continue, on their own vertices with the same UVs, into
+// vertices (same positions), joined through the mesh (triangles linked by their own edges with the
+// same UVs), and each continue, on their own vertices with the same UVs, into
 // another of its triangles is a crack across degenerate faces (input triangles with two coincident
 // corners that join unwelded copies of a vertex, as on fg_a4f_tanker: zero area in 3D, positive in
 // UV): the sides are joined through the mesh, not across a cut, even where they lie on a cut's
