@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <iterator>
 #include <nlohmann/json.hpp>
 
 namespace rectatlas::core {
@@ -45,7 +46,8 @@ void applyRemoval(const layout::LayoutMesh& lm, const std::vector<uint8_t>& orig
   if (rep.removedTracks <= report.removedTracks) return;
   layout::PatchLayout Q = layout::extractPatches(lm, traced, vt);
   if (Q.patches.size() + rep.removedTracks != base.patches.size() ||
-      Q.nonRectangularPatches() != base.nonRectangularPatches()) {
+      Q.nonRectangularPatches() != base.nonRectangularPatches() ||
+      !layout::findSideChords(Q, lm).empty()) {
     ++reverted;
     return;
   }
@@ -315,6 +317,7 @@ bool computeGmcg(LayoutResult& R, const LayoutOptions& options) {
     R.patches = layout::extractPatches(R.layoutMesh, tracedEdges(R.graph), &virtualTurns);
     R.seconds.patches += secondsSince(t0);
     const layout::PatchLayout& P = R.patches;
+    const std::vector<layout::SideChord> chords = layout::findSideChords(P, R.layoutMesh);
     auto accept = [&]() {
       R.tracedPatches = R.patchCount();
       const bool alternative =
@@ -328,7 +331,7 @@ bool computeGmcg(LayoutResult& R, const LayoutOptions& options) {
       }
       return true;
     };
-    if (P.nonRectangularPatches() == 0) {
+    if (P.nonRectangularPatches() == 0 && chords.empty()) {
       if (regularize(round)) continue;
       return accept();
     }
@@ -347,7 +350,7 @@ bool computeGmcg(LayoutResult& R, const LayoutOptions& options) {
       ++R.fallbacks.respawnRounds;
       continue;
     }
-    if (!closedBad) {  // open patches may be non-rectangular (patches.h)
+    if (!closedBad && chords.empty()) {  // open patches may be non-rectangular (patches.h)
       if (regularize(round)) continue;
       return accept();
     }
@@ -362,8 +365,33 @@ bool computeGmcg(LayoutResult& R, const LayoutOptions& options) {
     }
     std::sort(toDissolve.begin(), toDissolve.end());
     toDissolve.erase(std::unique(toDissolve.begin(), toDissolve.end()), toDissolve.end());
-    if (toDissolve.empty()) return false;
-    dissolve(toDissolve, R.fallbacks.dissolveInvalid, round);
+    // Side chords (patches.h): the regions whose routes made the ear, i.e. those holding the
+    // chord's faces or ends; else every region under the patch.
+    std::vector<uint32_t> chordRegions;
+    for (const layout::SideChord& c : chords) {
+      const size_t before = chordRegions.size();
+      const HalfedgeId h = HalfedgeMesh::halfedge(EdgeId(c.edge));
+      for (const uint32_t r : {R.regions.faceRegion[m.face(h).idx],
+                               R.regions.faceRegion[m.face(HalfedgeMesh::twin(h)).idx],
+                               R.regions.vertexRegion[m.tail(h).idx], R.regions.vertexRegion[m.head(h).idx]})
+        if (r != kInvalidIndex && R.regions.regions[r].faceCount &&
+            (R.regions.regions[r].kind == layout::RegionKind::Regular ||
+             R.regions.regions[r].kind == layout::RegionKind::Irregular))
+          chordRegions.push_back(r);
+      if (chordRegions.size() != before) continue;
+      const layout::Patch& Q = P.patches[c.patch];
+      for (uint32_t i = Q.firstFace; i < Q.firstFace + Q.faceCount; ++i)
+        if (R.regions.faceRegion[P.faces[i]] != kInvalidIndex)
+          chordRegions.push_back(R.regions.faceRegion[P.faces[i]]);
+    }
+    std::sort(chordRegions.begin(), chordRegions.end());
+    chordRegions.erase(std::unique(chordRegions.begin(), chordRegions.end()), chordRegions.end());
+    std::vector<uint32_t> onlyChord;
+    std::set_difference(chordRegions.begin(), chordRegions.end(), toDissolve.begin(), toDissolve.end(),
+                        std::back_inserter(onlyChord));
+    if (toDissolve.empty() && onlyChord.empty()) return false;
+    if (!toDissolve.empty()) dissolve(toDissolve, R.fallbacks.dissolveInvalid, round);
+    if (!onlyChord.empty()) dissolve(onlyChord, R.fallbacks.dissolveChord, round);
   }
   return false;
 }
@@ -485,6 +513,7 @@ nlohmann::json layoutReportJson(const LayoutResult& R) {
   fallback("stopping_pairs", fb.stoppingPairs);
   fallback("dissolve_trace", fb.dissolveTrace);
   fallback("dissolve_invalid", fb.dissolveInvalid);
+  fallback("dissolve_chord", fb.dissolveChord);
   fallback("mcg_layout", fb.mcgLayout);
   fallback("removal_reverted", fb.removalReverted);
   j["removed_tracks"] = R.trackRemoval.removedTracks;

@@ -2,6 +2,7 @@
 #include "rectatlas/core/layout/patches.h"
 
 #include <algorithm>
+#include <array>
 
 #include "rectatlas/core/check.h"
 
@@ -208,6 +209,52 @@ PatchLayout extractPatches(const LayoutMesh& lm, const std::vector<uint8_t>& edg
   return L;
 }
 
+std::vector<SideChord> findSideChords(const PatchLayout& L, const LayoutMesh& lm) {
+  const HalfedgeMesh& m = lm.mesh();
+  std::vector<SideChord> chords;
+  std::vector<uint32_t> posOf(m.halfedgeCount(), kInvalidIndex);
+  for (uint32_t k = 0; k < L.loopHalfedges.size(); ++k) posOf[L.loopHalfedges[k]] = k;
+  std::vector<uint32_t> sideOf(L.loopHalfedges.size(), kInvalidIndex);  // rectangles only
+  for (const Patch& p : L.patches) {
+    if (!p.rectangular() || p.sideCount != 4) continue;
+    for (uint32_t s = p.firstSide; s < p.firstSide + p.sideCount; ++s)
+      for (uint32_t k = L.sides[s].first; k < L.sides[s].first + L.sides[s].count; ++k) sideOf[k] = s;
+  }
+  // The loop position leaving the local vertex at h's tail (h inside a patch): rotating as the
+  // loop walk does (patches.h) from h reaches the loop halfedge out of its class of corners.
+  auto outPos = [&](HalfedgeId h) {
+    HalfedgeId g = h;
+    do {
+      g = m.next(HalfedgeMesh::twin(g));
+      if (L.edgeInGraph[HalfedgeMesh::edge(g).idx]) return posOf[g.idx];
+    } while (g != h);
+    return kInvalidIndex;  // an inner vertex
+  };
+  // The sides through the vertex at the tail of loop position k: its own, and at a corner (the
+  // first halfedge of a side) the side before too.
+  auto sidesAt = [&](uint32_t k, uint32_t patch) -> std::array<uint32_t, 2> {
+    const uint32_t s = sideOf[k];
+    if (s == kInvalidIndex || L.sides[s].first != k) return {s, s};
+    const Patch& P = L.patches[patch];
+    return {s, s == P.firstSide ? P.firstSide + P.sideCount - 1 : s - 1};
+  };
+  for (uint32_t e = 0; e < m.edgeCount(); ++e) {
+    if (L.edgeInGraph[e]) continue;
+    const HalfedgeId h = HalfedgeMesh::halfedge(EdgeId(e));
+    const uint32_t p = L.facePatch[m.face(h).idx];
+    if (!L.patches[p].rectangular()) continue;
+    const uint32_t ka = outPos(h), kb = outPos(HalfedgeMesh::twin(h));
+    if (ka == kInvalidIndex || kb == kInvalidIndex || sideOf[ka] == kInvalidIndex) continue;
+    const std::array<uint32_t, 2> a = sidesAt(ka, p), b = sidesAt(kb, p);
+    for (uint32_t s : a)
+      if (s == b[0] || s == b[1]) {
+        chords.push_back({p, e, s});
+        break;
+      }
+  }
+  return chords;
+}
+
 std::string validate(const PatchLayout& L, const LayoutMesh& lm) {
   const HalfedgeMesh& m = lm.mesh();
   const uint32_t nE = m.edgeCount(), nF = m.faceCount();
@@ -335,6 +382,15 @@ std::string validate(const PatchLayout& L, const LayoutMesh& lm) {
       }
     }
     if (k != side.first + side.count) return "side " + str(s) + " is not covered by its arcs";
+  }
+
+  // Rectangles' sides stay straight: no side chord squashes faces onto one.
+  const std::vector<SideChord> chords = findSideChords(L, lm);
+  if (!chords.empty()) {
+    const HalfedgeId h = HalfedgeMesh::halfedge(EdgeId(chords[0].edge));
+    return "patch " + str(chords[0].patch) + " has a side chord: edge " + str(chords[0].edge) + " (" +
+           str(m.tail(h).idx) + "-" + str(m.head(h).idx) + ") joins two vertices of side " +
+           str(chords[0].side) + " (" + str(chords.size()) + " side chords)";
   }
 
   // §3.10: kept CC edges are the only ones in the graph; split original faces have one inside.

@@ -42,6 +42,7 @@ std::string fallbacks(const rectatlas::core::LayoutFallbacks& f) {
   add("stop", f.stoppingPairs);
   add("dis_trace", f.dissolveTrace);
   add("dis_invalid", f.dissolveInvalid);
+  add("dis_chord", f.dissolveChord);
   add("mcg", f.mcgLayout);
   add("rm_reverted", f.removalReverted);
   return s.empty() ? "-" : s;

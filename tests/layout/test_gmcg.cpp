@@ -314,6 +314,31 @@ TEST(LayoutGmcg, FastRoundsGiveTheSameLayout) {
   }
 }
 
+// Side chords (patches.h findSideChords): with re-identification, regularization and wide
+// convexifying, routes through t2q_stanford_bunny_37k's regions detour round one or two faces
+// while their virtual turns stay straight (patch 588 had two nested ears: 4 flipped triangles in
+// the atlas). The regions at the chords are dissolved (dissolve_chord) until no rectangle has
+// one; without that check the same run ends with 5 chords in 4 patches.
+TEST(LayoutGmcg, SideChordsAreDissolved) {
+  const std::filesystem::path path = std::filesystem::path(RA_SHARED_DIR) / "corpus" / "t2q_stanford_bunny_37k.obj";
+  if (!std::filesystem::exists(path)) GTEST_SKIP() << "no corpus mesh " << path;
+  const HalfedgeMesh mesh = HalfedgeMesh::build(readMesh(path.string()));
+  LayoutOptions options;
+  options.fencedRegions.resplitGenerations = 2;
+  options.fencedRegions.resplitScale = 0.5;
+  options.fencedRegions.regularizePasses = 1;
+  options.fencedRegions.convexifyPasses = 1024;
+  options.fencedRegions.convexifyTmax = 1.5;
+  const LayoutResult r = computeLayout(mesh, options);
+  EXPECT_EQ(r.fallbacks.mcgLayout, 0u);
+  EXPECT_GT(r.fallbacks.dissolveChord, 0u);
+  EXPECT_TRUE(layout::findSideChords(r.patches, r.layoutMesh).empty());
+  EXPECT_EQ(r.validate(), "");
+  const nlohmann::json j = layoutReportJson(r);
+  EXPECT_EQ(j["fallbacks"]["dissolve_chord"].get<uint32_t>(), r.fallbacks.dissolveChord);
+  EXPECT_LT(r.patchCount() * 3, r.mcgPatches);
+}
+
 TEST(LayoutGmcg, ReportHasBothPatchCounts) {
   auto g = layoutOf(pentagon());
   const nlohmann::json j = layoutReportJson(g->result);

@@ -308,6 +308,86 @@ TEST(LayoutValidate, KeptCCEdgeOffItsArc) {
   EXPECT_NE(layout::validate(p, b->result.layoutMesh).find("kept CC edge"), std::string::npos);
 }
 
+// Side chords (patches.h findSideChords). On test::grid(6, 6), vertex (i, j) = 7j + i, the line
+// y = 3 from boundary to boundary dips round the faces of column x = 2 below it: down from (2, 3)
+// to (2, depth), across to (3, depth), up to (3, 3). Its four detour vertices get virtual turns
+// (n = 4, the path at slots 0 and 2: straight on both sides, as a Gmcg route passing singular
+// vertices is, patches.h), so both halves are rectangles with corners on the boundary at
+// (0, 0), (6, 0), (6, 3), (0, 3) and (0, 3), (6, 3), (6, 6), (0, 6). The upper one holds the
+// detour's faces: its bottom side runs round them, and the untraced edges (2, y)-(3, y) for
+// y = depth + 1..3 join two vertices of that side. With depth 2 that is one ear (face (2, 2)
+// with three edges on the side, chord (2, 3)-(3, 3)); with depth 1 two nested ones
+// (t2q_stanford_bunny_37k's patch 588: the inner face has two edges on the side and two chords).
+struct DippedLine {
+  HalfedgeMesh mesh;
+  layout::LayoutMesh lm;
+  std::vector<uint8_t> traced;
+  layout::VirtualTurns turns;
+  explicit DippedLine(uint32_t depth) : mesh(HalfedgeMesh::build(test::grid(6, 6))) {
+    lm = layout::refineForLayout(mesh);
+    traced.assign(mesh.edgeCount(), 0);
+    turns.vertexValence.assign(mesh.vertexCount(), 0);
+    turns.halfedgeSlot.assign(mesh.halfedgeCount(), -1);
+    auto v = [](uint32_t i, uint32_t j) { return j * 7 + i; };
+    std::vector<uint32_t> path = {v(0, 3), v(1, 3), v(2, 3)};
+    for (uint32_t j = 3; j-- > depth;) path.push_back(v(2, j));
+    for (uint32_t j = depth; j <= 3; ++j) path.push_back(v(3, j));
+    path.insert(path.end(), {v(4, 3), v(5, 3), v(6, 3)});
+    auto halfedge = [&](uint32_t a, uint32_t b) {
+      HalfedgeId found;
+      mesh.forEachOutgoing(VertexId(a), [&](HalfedgeId h) {
+        if (mesh.head(h).idx == b) found = h;
+      });
+      EXPECT_TRUE(found.valid()) << a << " - " << b;
+      return found;
+    };
+    for (size_t k = 0; k + 1 < path.size(); ++k) traced[HalfedgeMesh::edge(halfedge(path[k], path[k + 1])).idx] = 1;
+    for (size_t k = 1; k + 1 < path.size(); ++k) {
+      const uint32_t w = path[k];
+      if (w != v(2, 3) && w != v(3, 3) && w != v(2, depth) && w != v(3, depth)) continue;
+      turns.vertexValence[w] = 4;
+      turns.halfedgeSlot[halfedge(w, path[k - 1]).idx] = 0;
+      turns.halfedgeSlot[halfedge(w, path[k + 1]).idx] = 2;
+    }
+  }
+};
+
+TEST(LayoutValidate, SideChordsOfAnEarAreFound) {
+  for (uint32_t depth : {2u, 1u}) {
+    SCOPED_TRACE(depth);
+    const DippedLine d(depth);
+    const layout::PatchLayout p = layout::extractPatches(d.lm, d.traced, &d.turns);
+    ASSERT_EQ(p.patches.size(), 2u);
+    ASSERT_EQ(p.nonRectangularPatches(), 0u);
+    const std::vector<layout::SideChord> chords = layout::findSideChords(p, d.lm);
+    ASSERT_EQ(chords.size(), 3u - depth);
+    const uint32_t upper = p.facePatch[3 * 6 + 2];  // face (2, 3)
+    std::vector<uint32_t> expected;
+    for (uint32_t y = depth + 1; y <= 3; ++y)
+      d.mesh.forEachOutgoing(VertexId(y * 7 + 2), [&](HalfedgeId h) {
+        if (d.mesh.head(h).idx == y * 7 + 3) expected.push_back(HalfedgeMesh::edge(h).idx);
+      });
+    for (const layout::SideChord& c : chords) {
+      EXPECT_EQ(c.patch, upper);
+      EXPECT_NE(std::find(expected.begin(), expected.end(), c.edge), expected.end()) << c.edge;
+      // The side is the upper patch's bottom side, from (0, 3) to (6, 3).
+      const layout::PatchSide& side = p.sides[c.side];
+      EXPECT_EQ(d.mesh.tail(HalfedgeId(p.loopHalfedges[side.first])).idx, 3u * 7);
+      EXPECT_EQ(d.mesh.head(HalfedgeId(p.loopHalfedges[side.first + side.count - 1])).idx, 3u * 7 + 6);
+    }
+    EXPECT_NE(layout::validate(p, d.lm).find("side chord"), std::string::npos) << layout::validate(p, d.lm);
+    // With real turns each half has two concave turns and two more corners: open
+    // non-rectangles, whose chords are none (only rectangles' sides are straight).
+    const layout::PatchLayout real = layout::extractPatches(d.lm, d.traced);
+    EXPECT_EQ(real.nonRectangularPatches(), 2u);
+    EXPECT_TRUE(layout::findSideChords(real, d.lm).empty());
+    EXPECT_EQ(layout::validate(real, d.lm), "");
+  }
+  // The straight line y = 3: no chord.
+  DippedLine straight(3);
+  EXPECT_TRUE(layout::findSideChords(layout::extractPatches(straight.lm, straight.traced, &straight.turns), straight.lm).empty());
+}
+
 // validate() on every corpus mesh except the two largest (left to tests/bench/bench_layout).
 TEST(LayoutCorpus, EveryMeshIsValid) {
   namespace fs = std::filesystem;

@@ -27,6 +27,10 @@
 //   - respawn: as in Mcg, omitted motorcycles restored on the loops of non-rectangular patches;
 //   - dissolve_invalid: regions with faces in a closed patch that is still not a rectangle are
 //     dissolved (the combinatorial check of patches.h is the final judge);
+//   - dissolve_chord: regions at a side chord of a rectangle (patches.h findSideChords: a route
+//     whose virtual turns are straight while it detours round one or two faces, which a map
+//     with straight sides squashes flat) are dissolved, those holding the chord's faces or ends
+//     (else every region under the patch); track removal that would make a chord is reverted;
 //   - after each dissolve, in the first half of the rounds, the dissolved regions' singular
 //     vertices are re-identified (fenced_regions.h reidentifyRegions: T_max x resplitScale^g
 //     for generation g <= resplitGenerations), and once the cascade settles every degenerate
@@ -119,6 +123,7 @@ struct LayoutFallbacks {
   uint32_t stoppingPairs = 0;    // Gmcg: Fig. 10 stopping pairs in the final graph
   uint32_t dissolveTrace = 0;    // Gmcg: regions dissolved for want of an admissible route
   uint32_t dissolveInvalid = 0;  // Gmcg: regions dissolved under a non-rectangular closed patch
+  uint32_t dissolveChord = 0;    // Gmcg: regions dissolved at a side chord (patches.h)
   uint32_t mcgLayout = 0;        // Gmcg: 1 when the Mcg layout was used instead
   uint32_t gmcgRounds = 0;       // Gmcg: traces run (1 when no fallback needed a retrace)
   uint32_t removalReverted = 0;  // track removal undone: the re-extracted layout disagreed with

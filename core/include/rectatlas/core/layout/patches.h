@@ -104,12 +104,26 @@ struct VirtualTurns {
 PatchLayout extractPatches(const LayoutMesh& layoutMesh, const std::vector<uint8_t>& edgeTraced,
                            const VirtualTurns* virtualTurns = nullptr);
 
+// Side chords ("ears"): an edge inside a rectangular patch (not in the graph) whose two ends
+// lie on one side of the patch (a side's corners count as on it). The side detours round the
+// faces between the chord and the side (one quad with three edges on the side and its fourth the
+// chord, or nested ones), and a map that keeps the side straight squashes them all onto its line
+// (rectangle_map.h: zero or flipped UV area). Virtual turns (Gmcg) make them: a route passing a
+// singular vertex is straight by its slots while its real faces turn round the ear. Ends are
+// taken per local vertex (a vertex the loop passes twice has one class of face corners each).
+struct SideChord {
+  uint32_t patch = 0, edge = 0, side = 0;  // side: into PatchLayout::sides
+};
+// Cost O(E + loop halfedges).
+std::vector<SideChord> findSideChords(const PatchLayout& layout, const LayoutMesh& layoutMesh);
+
 // Names the first broken invariant, or returns "": every face in exactly one patch, patches
 // connected and maximal across untraced edges, loops closed and covering every boundary halfedge
 // of their patch, every closed patch (no mesh boundary on its loops) a rectangle, every side a
-// chain of arcs between corners, every kept CC edge on an arc, the original faces split only by
-// kept CC edges. Open patches may be non-rectangular (the mesh boundary is fixed, §5 packs them by
-// their bounding rectangle): they are counted by nonRectangularPatches(), not rejected.
+// chain of arcs between corners, every kept CC edge on an arc, no side chord in a rectangle
+// (findSideChords), the original faces split only by kept CC edges. Open patches may be
+// non-rectangular (the mesh boundary is fixed, §5 packs them by their bounding rectangle): they
+// are counted by nonRectangularPatches(), not rejected.
 std::string validate(const PatchLayout& layout, const LayoutMesh& layoutMesh);
 
 }  // namespace rectatlas::core::layout
