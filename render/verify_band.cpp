@@ -121,7 +121,9 @@ std::vector<uint8_t> idCutPixels(const HostImage& patch) {
 // Seams inside one chart (a patch glued to itself, such as a strip whose two ends are one x1 cut:
 // the chart id does not change across it): 4-adjacent covered pixels of one id whose texture
 // positions are more than max(minTexels, 8 x the frame's median step between such neighbours)
-// level-0 texels apart. Marks both pixels of each such pair; returns the threshold (0: none).
+// level-0 texels apart. Marks both pixels of each such pair: 2 when both lie within that
+// threshold of a cut side of the chart (a seam), else 1 (the chart over itself: a silhouette);
+// returns the threshold (0: none).
 float uvJumpPixels(const HostImage& patch, const CutSides& sides, float minTexels, std::vector<uint8_t>* marked) {
   const uint32_t w = patch.width, h = patch.height;
   marked->assign(size_t(w) * h, 0);
@@ -141,8 +143,17 @@ float uvJumpPixels(const HostImage& patch, const CutSides& sides, float minTexel
   if (steps.empty()) return 0.0f;
   std::nth_element(steps.begin(), steps.begin() + steps.size() / 2, steps.end());
   const float threshold = std::max(minTexels, 8.0f * steps[steps.size() / 2]);
+  const auto onSide = [&](size_t i) {
+    BandCutKind kind;
+    float distance = 0;
+    return sides.nearest(uint32_t(patch.texels[i * 4]), uv(i), kAllBandKinds, &kind, &distance) &&
+           distance <= threshold;
+  };
   forPairs([&](size_t i, size_t j, float step) {
-    if (step > threshold) (*marked)[i] = (*marked)[j] = 1;
+    if (step <= threshold) return;
+    const uint8_t mark = onSide(i) && onSide(j) ? 2 : 1;
+    (*marked)[i] = std::max((*marked)[i], mark);
+    (*marked)[j] = std::max((*marked)[j], mark);
   });
   return threshold;
 }
@@ -177,7 +188,7 @@ BandFigures analyseFrame(const Frame& frame, const BandOptions& o, ScalarImage* 
     std::vector<uint8_t> ownJumps(jumps.size(), 0);
     for (size_t i = 0; i < jumps.size(); ++i) {
       cutPixels[i] = cutPixels[i] || jumps[i];
-      ownJumps[i] = jumps[i] && ownPatches.texels[i * 4 + 3] > 0.5f;
+      ownJumps[i] = jumps[i] == 2 && ownPatches.texels[i * 4 + 3] > 0.5f;
     }
     nearJump = distanceToSources(ownJumps, w, h);
   }
@@ -217,7 +228,7 @@ BandFigures analyseFrame(const Frame& frame, const BandOptions& o, ScalarImage* 
       if (frame.patch.texels[i * 4 + 3] <= 0.5f) continue;
       for (size_t j : {x + 1 < w ? i + 1 : i, y + 1 < h ? i + w : i}) {
         if (j == i || frame.patch.texels[j * 4 + 3] <= 0.5f) continue;
-        const bool acrossJump = jumpThreshold > 0 && jumps[i] && jumps[j] &&
+        const bool acrossJump = jumpThreshold > 0 && jumps[i] == 2 && jumps[j] == 2 &&
                                 frame.patch.texels[i * 4] == frame.patch.texels[j * 4] &&
                                 glm::length(o.sides->texelUv(frame.patch.texels[i * 4 + 1], frame.patch.texels[i * 4 + 2]) -
                                             o.sides->texelUv(frame.patch.texels[j * 4 + 1], frame.patch.texels[j * 4 + 2])) >

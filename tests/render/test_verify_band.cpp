@@ -187,6 +187,44 @@ TEST(VerifyBand, SeamInsideOneChartHasABand) {
   EXPECT_TRUE(ok.invisible);
 }
 
+// A chart seen over itself is no seam (spot_control_mesh in 5 patches: at its T-node 3 and 32 px
+// per texel the ear's edge lies over the head behind it, both one chart; the 341 pixels beside
+// that silhouette, off the patch's sides, were taken as a seam's band and failed the camera with
+// the grazing view's error, band p99 0.080 against interior 0.040). Columns x >= 48 of chart 1
+// jump from u = 11.9 to u = 30 (20 texels from chart 1's only side, u = 10), with the defect at
+// columns 46..49 beside the jump: the band is the x1 cut's alone and passes; a defect beside the
+// cut still fails it.
+TEST(VerifyBand, SilhouetteInsideOneChartIsNoSeam) {
+  auto withSilhouette = [](Frame f) {
+    for (uint32_t y = 0; y < kSize; ++y)
+      for (uint32_t x = 48; x < kSize; ++x) {
+        const glm::vec2 t{30.0f + (float(x) - 47.5f) / kPixelsPerTexel, (float(y) + 0.5f) / kPixelsPerTexel};
+        f.patch.set(x, y, glm::vec4(1.0f, (t.x + 0.5f) / kAtlas, (t.y + 0.5f) / kAtlas, 1.0f));
+      }
+    return f;
+  };
+  Frame frame = withSilhouette(frameWithDefect(200));
+  for (uint32_t y = 0; y < 16; ++y)
+    for (uint32_t x = 46; x <= 49; ++x) frame.textured.set(x, y, glm::vec4(0.5f + kDefect, 0.5f, 0.5f - kDefect, 1.0f));
+  const CutSides sides = twoKindBoundary();
+  BandOptions o = optionsFor(&sides, kX1);
+  o.uvJumpTexels = 1.0f;
+  const BandFigures f = analyseFrame(frame, o);
+  EXPECT_EQ(f.bandSameChart, 0u);
+  EXPECT_EQ(f.band.count, 4u * 32u) << "columns 30..33 of the x1 half";
+  EXPECT_NEAR(f.band.max, kBase, 1e-6);
+  EXPECT_EQ(f.jump.count, 32u) << "across the x1 cut only";
+  EXPECT_TRUE(f.invisible);
+  // The silhouette's pixels (columns 47, 48) stay cut pixels for the interior: columns 44..51,
+  // within 3 pixels of them, are not interior.
+  const BandFigures noJumps = analyseFrame(frame, optionsFor(&sides, kX1));
+  EXPECT_EQ(noJumps.interior.count, f.interior.count + 8u * 64u);
+  // Beside the cut the defect still fails.
+  const BandFigures cut = analyseFrame(withSilhouette(frameWithDefect(8)), o);
+  EXPECT_NEAR(cut.band.p99, kDefect, 1e-6);
+  EXPECT_FALSE(cut.invisible);
+}
+
 // A frame without an interior of its own is judged against the smaller of its camera's next lower
 // magnification at the same level and the pooled median of the frames at its magnification and
 // level (fg_testpilot's node of 12 charts: band 0.0097 at 256 px per texel, its neighbourhood's

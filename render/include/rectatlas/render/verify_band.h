@@ -60,7 +60,10 @@ struct BandOptions {
   uint32_t kinds = kAllBandKinds;   // with sides: band pixels whose nearest cut side is of these kinds
   // With sides, > 0: seams inside one chart count as cuts too (a patch glued to itself, whose render
   // id does not change across the seam): 4-adjacent pixels of one id more than max(uvJumpTexels,
-  // 8 x the frame's median neighbour step) level-0 texels apart in texture space.
+  // 8 x the frame's median neighbour step) level-0 texels apart in texture space, both within
+  // that distance of a cut side of the chart. A jump off the chart's sides is the chart seen
+  // over itself (a silhouette: spot_control_mesh in 5 patches, t_node_3 at 32 px per texel, the
+  // ear's edge over the head behind it): its pixels are cut pixels for the interior, not a band.
   float uvJumpTexels = 0.0f;
 };
 
