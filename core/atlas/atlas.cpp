@@ -179,7 +179,8 @@ uint32_t longestSide(const LayoutResult& layout, uint32_t p, const std::vector<d
 }
 
 Round solveRound(const LayoutResult& layout, const std::vector<sizing::X2Cut>& x2Cuts,
-                 const AtlasOptions& options, double texelsPerUnit, double texels) {
+                 const AtlasOptions& options, double texelsPerUnit, double texels,
+                 sizing::SizingCache& cache) {
   Round R;
   sizing::TargetOptions targets = options.targets;
   targets.texelsPerUnit = texelsPerUnit;
@@ -187,8 +188,6 @@ Round solveRound(const LayoutResult& layout, const std::vector<sizing::X2Cut>& x
   const layout::PatchLayout& L = layout.patches;
   std::vector<uint8_t> forced(L.arcs.size(), 0);  // arcs made visible by the §5 threshold
   std::vector<double> arcLength;
-  // The seam rounds change only the components their new visible arcs touch.
-  sizing::SizingCache cache;
   for (uint32_t seamRound = 0;; ++seamRound) {
     R.problem = sizing::buildSizingProblem(layout, targets, &R.targetReport, &x2Cuts);
     for (sizing::ArcConstraint& c : R.problem.arcConstraints)
@@ -354,6 +353,9 @@ AtlasResult computeAtlas(const LayoutResult& input, const AtlasOptions& options)
         budgetAtlas(options.targets.texels, options.packing, l);
   }
 
+  // The seam rounds change only the components their new visible arcs touch; the feasibility
+  // relaxations do not depend on the scale, so the fill rounds share them.
+  sizing::SizingCache cache;
   Round chosen;
   double packSeconds = 0, probeSeconds = 0;
   auto timedPack = [&](auto&& pack) {
@@ -363,7 +365,7 @@ AtlasResult computeAtlas(const LayoutResult& input, const AtlasOptions& options)
     return result;
   };
   if (report.mode == AtlasFillMode::Scale) {
-    chosen = solveRound(layout, A.x2Cuts, options, options.targets.texelsPerUnit, 0);
+    chosen = solveRound(layout, A.x2Cuts, options, options.targets.texelsPerUnit, 0, cache);
     probeSeconds = chosen.probeSeconds;
     report.rounds = 1;
     report.sizingSeconds = chosen.sizingSeconds;
@@ -394,7 +396,7 @@ AtlasResult computeAtlas(const LayoutResult& input, const AtlasOptions& options)
     const uint32_t rounds = !minimumFits ? 1 : std::max<uint32_t>(1, F.maxRounds) * (strict ? 2 : 1);
     const double binTexels0 = double(report.targetWidth) * report.targetHeight;
     for (uint32_t round = 0; round < rounds; ++round) {
-      Round R = solveRound(layout, A.x2Cuts, options, scale, F.fillTarget * binTexels0);
+      Round R = solveRound(layout, A.x2Cuts, options, scale, F.fillTarget * binTexels0, cache);
       probeSeconds += R.probeSeconds;
       ++report.rounds;
       scale = R.texelsPerUnit;

@@ -38,6 +38,7 @@ const char* toString(SolverStatus status) {
 }
 
 namespace {
+
 constexpr double kInf = std::numeric_limits<double>::max();
 constexpr int kDirectColumns = 400;  // models up to this size skip the CbcMain driver
 
@@ -535,9 +536,10 @@ std::vector<double> boundedCentre(const Merged& M, const std::vector<uint32_t>& 
 // integral LP values. Every rectangle and arc constraint of the component holds exactly; the
 // objective is within `gap` of the LP bound. A repaired component of at most kImproveColumns
 // columns is then solved whole with the repair as CBC's start (at least as good, counted
-// time-limited when not proven). The whole-component MILP of before (CBC within its time limit,
-// no start: vox_bunny_9k's 4,723 variables found no integer point in 1 s, and its fallback made
-// 99.9% of the cut length visible) remains for a repair that outgrows kRepairVariables.
+// time-limited when not proven; within SizeOptions::improveNodes nodes). The whole-component
+// MILP of before (CBC within its time limit, no start: vox_bunny_9k's 4,723 variables found no
+// integer point in 1 s, and its fallback made 99.9% of the cut length visible) remains for a
+// repair that outgrows kRepairVariables.
 struct WindowStats {
   bool repaired = false, improved = false, timeLimited = false, recentred = false;
   double gap = 0;  // objective minus the LP bound
@@ -713,7 +715,7 @@ Milp::Outcome solveWindowed(const Merged& M, const Components& C, uint32_t comp,
       for (size_t i = 0; i < n; ++i)
         for (int32_t d = 0; d < sol[i] - full.base[i]; ++d) start[full.firstCol[i] + d] = 1;
       std::vector<double> y;
-      const Milp::Outcome whole = full.milp.solve(o.secondsLimit, y, true, &start);
+      const Milp::Outcome whole = full.milp.solve(o.secondsLimit, y, true, &start, o.improveNodes);
       if (whole == Milp::Outcome::Optimal || whole == Milp::Outcome::TimeLimited) {
         double better = 0;
         for (size_t i = 0; i < n; ++i) better += f(vars[i], full.value(i, y));
@@ -745,7 +747,8 @@ Milp::Outcome solveWindowed(const Merged& M, const Components& C, uint32_t comp,
 std::vector<uint32_t> feasibilityRelaxation(const SizingProblem& P, const Merged& M,
                                             const Components& C, uint32_t comp,
                                             const std::vector<uint8_t>& active,
-                                            const SizeOptions& o) {
+                                            const SizeOptions& o,
+                                            std::map<std::string, std::vector<uint32_t>>* memo) {
   // The component over raw half-arcs: merging may have made some of them vanish from its rows.
   const uint32_t n = P.halfArcCount();
   UnionFind raw(n);
@@ -786,6 +789,22 @@ std::vector<uint32_t> feasibilityRelaxation(const SizingProblem& P, const Merged
     milp.addRow(-kInf, 0, {{col[a.a], -m}, {col[a.b], 1.0}, {z, -bigM}});
     zs.push_back({c, z});
   }
+  // The model's content (and the constraint of each binary) as the memo's key: the relaxation
+  // does not depend on the targets, so the atlas' rounds meet the same models again.
+  std::string key;
+  auto put = [&key](const auto& value) {
+    key.append(reinterpret_cast<const char*>(&value), sizeof(value));
+  };
+  put(uint64_t(milp.obj.size()));
+  for (size_t c = 0; c < milp.obj.size(); ++c) {
+    put(milp.colLo[c]), put(milp.colHi[c]), put(milp.obj[c]), put(milp.integer[c]);
+    put(uint64_t(milp.cols[c].size()));
+    for (const auto& [r, a] : milp.cols[c]) put(r), put(a);
+  }
+  for (size_t r = 0; r < milp.rowLo.size(); ++r) put(milp.rowLo[r]), put(milp.rowHi[r]);
+  for (const auto& [c, z] : zs) put(c), put(z);
+  if (memo)
+    if (const auto it = memo->find(key); it != memo->end()) return it->second;
   std::vector<double> x;
   const Milp::Outcome out = milp.solve(o.secondsLimit, x);
   if (out != Milp::Outcome::Optimal && out != Milp::Outcome::TimeLimited)
@@ -793,6 +812,7 @@ std::vector<uint32_t> feasibilityRelaxation(const SizingProblem& P, const Merged
   std::vector<uint32_t> dropped;
   for (const auto& [c, z] : zs)
     if (x[z] > 0.5) dropped.push_back(c);
+  if (memo) memo->emplace(std::move(key), dropped);
   return dropped;
 }
 
@@ -861,6 +881,8 @@ struct SizingCache::Impl {
     uint64_t solve = 0;  // the call that solved or last met it
   };
   std::map<std::string, Entry> entries;
+  // Feasibility relaxations (§4.4) by the content of their MILP: the dropped constraints.
+  std::map<std::string, std::vector<uint32_t>> relaxations;
   uint64_t solves = 0;  // calls so far
 };
 SizingCache::SizingCache() : impl(std::make_unique<Impl>()) {}
@@ -1015,7 +1037,7 @@ SizingResult solveIntegerSizes(const SizingProblem& P, const SizeOptions& o, Siz
     for (uint32_t comp : windowInfeasible) {
       std::vector<uint32_t> dropped;
       try {
-        dropped = feasibilityRelaxation(P, M, C, comp, active, o);
+        dropped = feasibilityRelaxation(P, M, C, comp, active, o, &cache.relaxations);
       } catch (const SolverError&) {
         dropped.clear();  // no relaxation found in time on a large component: the fallback
       }
@@ -1061,7 +1083,7 @@ SizingResult solveIntegerSizes(const SizingProblem& P, const SizeOptions& o, Siz
           ++R.relaxedInfeasible;
         }
       for (uint32_t comp : infeasible)
-        for (uint32_t c : feasibilityRelaxation(P, M, C, comp, active, o)) {
+        for (uint32_t c : feasibilityRelaxation(P, M, C, comp, active, o, &cache.relaxations)) {
           active[c] = 0;
           R.drop[c] = ArcDrop::Infeasible;
           ++R.relaxedInfeasible;

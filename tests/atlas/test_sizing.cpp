@@ -279,15 +279,19 @@ TEST(Sizing, CacheAcrossSeamRoundsGivesTheSameResult) {
   TargetOptions t;
   t.texels = 1 << 18;
   SizingProblem P = buildSizingProblem(b->layout, t);  // 63 components
+  // CBC's time limits depend on the load: far enough that every solve ends by its proof or its
+  // node limit, so that two solves of one problem agree.
+  SizeOptions o;
+  o.secondsLimit = 60;
   SizingCache cache;
-  const SizingResult first = solveIntegerSizes(P, {}, &cache);
+  const SizingResult first = solveIntegerSizes(P, o, &cache);
   EXPECT_EQ(first.reusedComponents, 0u);
   EXPECT_GT(cache.size(), 0u);
   ASSERT_GT(P.arcConstraints.size(), 40u);
   P.arcConstraints[0].forcedVisible = true;
   P.arcConstraints[40].forcedVisible = true;
-  const SizingResult plain = solveIntegerSizes(P);
-  const SizingResult cached = solveIntegerSizes(P, {}, &cache);
+  const SizingResult plain = solveIntegerSizes(P, o);
+  const SizingResult cached = solveIntegerSizes(P, o, &cache);
   EXPECT_EQ(validate(P, cached), "");
   EXPECT_GT(cached.reusedComponents, 0u);
   EXPECT_EQ(plain.reusedComponents, 0u);
@@ -303,7 +307,7 @@ TEST(Sizing, CacheAcrossSeamRoundsGivesTheSameResult) {
   EXPECT_DOUBLE_EQ(cached.objective, plain.objective);
   // A changed problem (every target doubled) meets none of the stored components.
   for (double& target : P.target) target *= 2;
-  const SizingResult scaled = solveIntegerSizes(P, {}, &cache);
+  const SizingResult scaled = solveIntegerSizes(P, o, &cache);
   EXPECT_EQ(scaled.reusedComponents, 0u);
   EXPECT_EQ(validate(P, scaled), "");
 }

@@ -1,6 +1,7 @@
 // bench_atlas: packing speed (1,000 rectangles, paper §5: "within tenths of milliseconds") against
 // the previous packer as baseline in the same process, with the utilization of both, and the
-// integer sizing of every corpus mesh (§4).
+// integer sizing of every corpus mesh (§4) against its old path, also in the same process.
+// Arguments: a corpus directory and / or mesh names (file stems) to run only those.
 #include <algorithm>
 #include <chrono>
 #include <cstdint>
@@ -196,20 +197,48 @@ int main(int argc, char** argv) {
     if (e.path().extension() == ".obj" || e.path().extension() == ".ply") files.push_back(e.path());
   }
   std::sort(files.begin(), files.end());
-  std::printf("%-40s %8s %8s %8s %6s %8s %8s %8s\n", "mesh", "patches", "halfarcs", "relaxed",
-              "status", "objective", "size_s", "layout_s");
+  // Integer sizing (§4) of every corpus mesh at 2^20 texels: the current solver against the
+  // old path in the same process (SizeOptions::improveNodes = -1: the improving MILP of a
+  // repaired component bounded by the time limit alone), then a second solve with every 512th
+  // arc forced visible (as the atlas' §5 seam rounds do), with the first solve's SizingCache
+  // against none (old).
+  std::printf("%-30s %7s %8s %7s %7s %11s %11s %8s %8s %7s %8s %8s %7s %8s\n", "mesh", "patches",
+              "halfarcs", "rlx_old", "rlx_new", "obj_old", "obj_new", "old_s", "new_s", "ratio",
+              "seam_old", "seam_new", "ratio", "layout_s");
+  double sumOld = 0, sumNew = 0, sumSeamOld = 0, sumSeamNew = 0;
   for (const std::string& f : files) {
     const PolygonSoup soup = readMesh(f);
     const HalfedgeMesh mesh = HalfedgeMesh::build(soup);
     auto t = Clock::now();
     const LayoutResult layout = computeLayout(mesh);
     const double layoutSeconds = since(t);
+    sizing::SizingProblem P = sizing::buildSizingProblem(layout, {});
+    sizing::SizeOptions oldOptions;
+    oldOptions.improveNodes = -1;
     t = Clock::now();
-    const sizing::SizingProblem P = sizing::buildSizingProblem(layout, {});
-    const sizing::SizingResult R = sizing::solveIntegerSizes(P);
-    std::printf("%-40s %8u %8u %8u %6s %8.2f %8.3f %8.3f\n",
-                std::filesystem::path(f).filename().c_str(), layout.patchCount(), P.halfArcCount(),
-                R.relaxedArcs(), sizing::toString(R.status), R.objective, since(t), layoutSeconds);
+    const sizing::SizingResult A = sizing::solveIntegerSizes(P, oldOptions);
+    const double tOld = since(t);
+    sizing::SizingCache cache;
+    t = Clock::now();
+    const sizing::SizingResult B = sizing::solveIntegerSizes(P, {}, &cache);
+    const double tNew = since(t);
+    if (!sizing::validate(P, A).empty() || !sizing::validate(P, B).empty()) return 1;
+    for (size_t c = 0; c < P.arcConstraints.size(); c += 512) P.arcConstraints[c].forcedVisible = true;
+    t = Clock::now();
+    const sizing::SizingResult SA = sizing::solveIntegerSizes(P, oldOptions);
+    const double tSeamOld = since(t);
+    t = Clock::now();
+    const sizing::SizingResult SB = sizing::solveIntegerSizes(P, {}, &cache);
+    const double tSeamNew = since(t);
+    if (!sizing::validate(P, SA).empty() || !sizing::validate(P, SB).empty()) return 1;
+    sumOld += tOld, sumNew += tNew, sumSeamOld += tSeamOld, sumSeamNew += tSeamNew;
+    std::printf("%-30s %7u %8u %7u %7u %11.2f %11.2f %8.3f %8.3f %6.1fx %8.3f %8.3f %6.1fx %8.3f\n",
+                std::filesystem::path(f).stem().c_str(), layout.patchCount(), P.halfArcCount(),
+                A.relaxedArcs(), B.relaxedArcs(), A.objective, B.objective, tOld, tNew,
+                tOld / tNew, tSeamOld, tSeamNew, tSeamOld / tSeamNew, layoutSeconds);
   }
+  std::printf("%-30s %7s %8s %7s %7s %11s %11s %8.3f %8.3f %6.1fx %8.3f %8.3f %6.1fx\n", "all", "",
+              "", "", "", "", "", sumOld, sumNew, sumOld / sumNew, sumSeamOld, sumSeamNew,
+              sumSeamOld / sumSeamNew);
   return 0;
 }

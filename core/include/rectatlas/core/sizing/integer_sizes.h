@@ -85,6 +85,11 @@ struct SizeOptions {
   // Those larger components first get the windowed MILP: the exact optimum over the integers
   // within this radius of the least-squares relaxation (0: straight to the fallback).
   uint32_t windowRadius = 3;
+  // Branch-and-bound nodes of the whole-component MILP that starts from a repaired LP vertex
+  // (method (4)); -1: only secondsLimit bounds it. fg_cg57_hd_86k: 8 components of ~80 columns
+  // ran 3 s each (CBC's clock overshoots its 1 s limit under load) for the points that 2,000
+  // nodes (0.5-1 s) find; the node limit also makes those solves independent of the load.
+  int32_t improveNodes = 2000;
 };
 
 enum class SolverStatus : uint8_t {
@@ -147,7 +152,9 @@ struct SizingResult {
 // content, but for CBC's time limits), and a hit from an earlier call adds the counters its solve
 // added (windowed, repaired, time-limited, repairGap), so a call's result and report do not
 // depend on the cache but for reusedComponents and seconds. Components CBC left unsolved in time
-// are not kept. Not thread-safe: one cache per sequence of calls.
+// are not kept. The feasibility relaxations (§4.4) are kept by the content of their MILP, which
+// does not depend on the targets (the atlas' fill rounds at other scales meet them again).
+// Not thread-safe: one cache per sequence of calls.
 class SizingCache {
  public:
   SizingCache();
