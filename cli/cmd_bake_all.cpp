@@ -403,7 +403,7 @@ Command addBakeAllCommand(CLI::App& app) {
   cmd->add_option("--shard", options->shard, "i/n: only the models k of the sorted batch with k mod n = i");
   cmd->add_option("--texels", options->texels, "texel budget N_T (default: 256 per face, 2^16..2^20)");
   cmd->add_option("--mip-level", options->mipLevel,
-                  "cuts stay invisible down to MIP level l (default 0; 2 verifies on qf_bunny_5k, not yet on spot)");
+                  "cuts stay invisible down to MIP level l (default 0; at 2 the default scene fails the rendered x1 band test: README, Known limits)");
   cmd->add_option("--samples", options->samples, "AO rays per texel (default 64)");
   cmd->add_option("--layout", options->layout, "layout mode: gmcg (default) or mcg");
   cmd->add_flag("-v,--verbose", options->verbose, "print each stage to stderr even when it is not a terminal");
