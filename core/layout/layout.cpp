@@ -3,7 +3,9 @@
 
 #include <algorithm>
 #include <chrono>
+#include <exception>
 #include <iterator>
+#include <thread>
 #include <nlohmann/json.hpp>
 
 namespace rectatlas::core {
@@ -89,9 +91,10 @@ void removeTracks(const layout::LayoutMesh& lm, const LayoutOptions& options,
   seconds += secondsSince(t0);
 }
 
-// The other track orders on the chosen candidate's graph before removal (see RemovalBase).
-void finishTrackOrders(LayoutResult& R, const LayoutOptions& options, const RemovalBase& base,
-                       layout::TrackRemovalReport& report) {
+// The other track orders on the chosen candidate's graph before removal (see RemovalBase), on
+// the layout mesh lm (R.layoutMesh, or the one the Mcg run shares with the Gmcg one).
+void finishTrackOrders(LayoutResult& R, const layout::LayoutMesh& lm, const LayoutOptions& options,
+                       const RemovalBase& base, layout::TrackRemovalReport& report) {
   if (!base.valid) return;
   const auto t0 = Clock::now();
   std::vector<uint8_t> original(base.edgeMotorcycle.size());
@@ -100,14 +103,15 @@ void finishTrackOrders(LayoutResult& R, const LayoutOptions& options, const Remo
   for (layout::TrackOrder order : {layout::TrackOrder::ArcIndex, layout::TrackOrder::LongestFirst,
                                    layout::TrackOrder::ShortestFirst})
     if (order != options.trackOrder)
-      applyRemoval(R.layoutMesh, original, base.patches, base.edgeMotorcycle, vt, order, R.graph,
+      applyRemoval(lm, original, base.patches, base.edgeMotorcycle, vt, order, R.graph,
                    R.patches, report, R.fallbacks.removalReverted);
   R.seconds.trackRemoval += secondsSince(t0);
 }
 
-void removeTracks(LayoutResult& R, const LayoutOptions& options, const layout::VirtualTurns* vt,
-                  layout::TrackRemovalReport& report, RemovalBase* base = nullptr) {
-  removeTracks(R.layoutMesh, options, vt, R.graph, R.patches, report, R.fallbacks.removalReverted,
+void removeTracks(LayoutResult& R, const layout::LayoutMesh& lm, const LayoutOptions& options,
+                  const layout::VirtualTurns* vt, layout::TrackRemovalReport& report,
+                  RemovalBase* base = nullptr) {
+  removeTracks(lm, options, vt, R.graph, R.patches, report, R.fallbacks.removalReverted,
                R.seconds.trackRemoval, base);
 }
 
@@ -122,18 +126,18 @@ bool better(const layout::PatchLayout& B, const layout::PatchLayout& A) {
 
 namespace {
 
-// The Mcg mode (§3.1) with its respawn fallback, into R.graph and R.patches, with reduced
-// spawning as options.motorcycles says.
-void computeMcgOnce(LayoutResult& R, const LayoutOptions& options, layout::MotorcycleGraphOptions mcg,
-                    RemovalBase* base) {
-  const HalfedgeMesh& m = R.layoutMesh.mesh();
+// The Mcg mode (§3.1) with its respawn fallback on the layout mesh lm, into R.graph and
+// R.patches, with reduced spawning as options.motorcycles says.
+void computeMcgOnce(LayoutResult& R, const layout::LayoutMesh& lm, const LayoutOptions& options,
+                    layout::MotorcycleGraphOptions mcg, RemovalBase* base) {
+  const HalfedgeMesh& m = lm.mesh();
   std::vector<uint8_t> fullSpawn;
   for (uint32_t round = 0;; ++round) {
     auto t0 = Clock::now();
     R.graph = layout::traceMotorcycleGraph(m, mcg, fullSpawn.empty() ? nullptr : &fullSpawn);
     R.seconds.motorcycles += secondsSince(t0);
     t0 = Clock::now();
-    R.patches = layout::extractPatches(R.layoutMesh, tracedEdges(R.graph));
+    R.patches = layout::extractPatches(lm, tracedEdges(R.graph));
     R.seconds.patches += secondsSince(t0);
     if (R.patches.nonRectangularPatches() == 0 || !mcg.reducedSpawning) break;
     if (round == options.maxRespawnRounds) {
@@ -157,16 +161,16 @@ void computeMcgOnce(LayoutResult& R, const LayoutOptions& options, layout::Motor
     ++R.fallbacks.respawnRounds;
   }
   R.tracedPatches = R.patchCount();
-  removeTracks(R, options, nullptr, R.trackRemoval, base);
+  removeTracks(R, lm, options, nullptr, R.trackRemoval, base);
 }
 
 // The Mcg mode: reduced spawning, then (spawnAlternative) every motorcycle spawned; the layout
 // with fewer patches after track removal is kept (ties: reduced).
-void computeMcg(LayoutResult& R, const LayoutOptions& options) {
+void computeMcg(LayoutResult& R, const layout::LayoutMesh& lm, const LayoutOptions& options) {
   const bool alternative =
       options.spawnAlternative && options.removeTracks && options.motorcycles.reducedSpawning;
   RemovalBase reducedBase, fullBase;
-  computeMcgOnce(R, options, options.motorcycles, alternative ? &reducedBase : nullptr);
+  computeMcgOnce(R, lm, options, options.motorcycles, alternative ? &reducedBase : nullptr);
   R.fullSpawningChosen = !options.motorcycles.reducedSpawning;
   if (!alternative) return;
   layout::MotorcycleGraph graph = std::move(R.graph);
@@ -177,11 +181,11 @@ void computeMcg(LayoutResult& R, const LayoutOptions& options) {
   R.fallbacks.respawnRounds = R.fallbacks.fullSpawning = 0;
   layout::MotorcycleGraphOptions full = options.motorcycles;
   full.reducedSpawning = false;
-  computeMcgOnce(R, options, full, &fullBase);
+  computeMcgOnce(R, lm, options, full, &fullBase);
   if (better(R.patches, patches)) {
     R.fullSpawningChosen = true;
     R.fallbacks.removalReverted += fallbacks.removalReverted;
-    finishTrackOrders(R, options, fullBase, R.trackRemoval);
+    finishTrackOrders(R, lm, options, fullBase, R.trackRemoval);
     return;
   }
   R.graph = std::move(graph);
@@ -191,7 +195,7 @@ void computeMcg(LayoutResult& R, const LayoutOptions& options) {
   R.fallbacks.removalReverted = reverted;
   R.trackRemoval = removal;
   R.tracedPatches = traced;
-  finishTrackOrders(R, options, reducedBase, R.trackRemoval);
+  finishTrackOrders(R, lm, options, reducedBase, R.trackRemoval);
 }
 
 // Gmcg's alternative (layout.h, spawnAlternative): on the final fenced regions, every motorcycle
@@ -323,11 +327,13 @@ bool computeGmcg(LayoutResult& R, const LayoutOptions& options) {
       const bool alternative =
           options.spawnAlternative && options.removeTracks && spawnOptions.reducedSpawning;
       RemovalBase reducedBase, fullBase;
-      removeTracks(R, options, &virtualTurns, R.trackRemoval, alternative ? &reducedBase : nullptr);
+      removeTracks(R, R.layoutMesh, options, &virtualTurns, R.trackRemoval,
+                   alternative ? &reducedBase : nullptr);
       R.fullSpawningChosen = !spawnOptions.reducedSpawning;
       if (alternative) {
         tryFullSpawning(R, options, spawnOptions, starts, router, fullBase);
-        finishTrackOrders(R, options, R.fullSpawningChosen ? fullBase : reducedBase, R.trackRemoval);
+        finishTrackOrders(R, R.layoutMesh, options, R.fullSpawningChosen ? fullBase : reducedBase,
+                          R.trackRemoval);
       }
       return true;
     };
@@ -405,38 +411,68 @@ LayoutResult computeLayout(const HalfedgeMesh& mesh, const LayoutOptions& option
   auto t0 = Clock::now();
   R.layoutMesh = layout::refineForLayout(mesh, options.refinement);
   R.seconds.refinement = secondsSince(t0);
-  t0 = Clock::now();
-  computeMcg(R, options);
-  R.seconds.mcg = secondsSince(t0);
-  R.mcgPatches = R.patchCount();
-  R.mcgTracedPatches = R.tracedPatches;
-  R.mcgFullSpawningChosen = R.fullSpawningChosen;
-  R.mcgTrackRemoval = R.trackRemoval;
-  if (options.mode == LayoutMode::Gmcg) {
-    layout::MotorcycleGraph mcgGraph = std::move(R.graph);
-    layout::PatchLayout mcgLayout = std::move(R.patches);
-    const LayoutFallbacks mcgFallbacks = R.fallbacks;
-    R.fallbacks = {};
-    R.seconds.motorcycles = R.seconds.patches = 0;
+  // The Mcg run (the layout in Mcg mode, mcg_patches and the fallback in Gmcg mode) into M, on
+  // the same layout mesh; with concurrentMcg beside the Gmcg run (they share nothing else).
+  LayoutResult M;
+  std::exception_ptr mcgError;
+  auto runMcg = [&]() {
+    try {
+      const auto t1 = Clock::now();
+      computeMcg(M, R.layoutMesh, options);
+      M.seconds.mcg = secondsSince(t1);
+    } catch (...) {
+      mcgError = std::current_exception();
+    }
+  };
+  const bool gmcg = options.mode == LayoutMode::Gmcg;
+  std::thread mcgThread;
+  if (gmcg && options.concurrentMcg)
+    mcgThread = std::thread(runMcg);
+  else
+    runMcg();
+  auto joinMcg = [&]() {
+    if (mcgThread.joinable()) mcgThread.join();
+    if (mcgError) std::rethrow_exception(mcgError);
+  };
+  bool ok = true;
+  if (gmcg) {
     t0 = Clock::now();
-    const bool ok = computeGmcg(R, options) && R.validate().empty();
+    try {
+      ok = computeGmcg(R, options) && R.validate().empty();
+    } catch (...) {
+      if (mcgThread.joinable()) mcgThread.join();
+      throw;
+    }
     R.seconds.gmcg = secondsSince(t0);
-    if (!ok) {
-      R.graph = std::move(mcgGraph);
-      R.patches = std::move(mcgLayout);
-      const uint32_t rounds = R.fallbacks.gmcgRounds;
-      R.fallbacks = mcgFallbacks;
-      R.fallbacks.gmcgRounds = rounds;
-      R.fallbacks.mcgLayout = 1;
-      R.trackRemoval = R.mcgTrackRemoval;
-      R.tracedPatches = R.mcgTracedPatches;
-      R.fullSpawningChosen = R.mcgFullSpawningChosen;
-      const HalfedgeMesh& m = R.layoutMesh.mesh();
-      for (uint32_t r = 0; r < R.regions.regions.size(); ++r) {
-        const layout::RegionKind k = R.regions.regions[r].kind;
-        if (k == layout::RegionKind::Regular || k == layout::RegionKind::Irregular)
-          layout::dissolveRegion(R.regions, m, r);
-      }
+  }
+  joinMcg();
+  R.seconds.mcg = M.seconds.mcg;
+  R.mcgPatches = M.patchCount();
+  R.mcgTracedPatches = M.tracedPatches;
+  R.mcgFullSpawningChosen = M.fullSpawningChosen;
+  R.mcgTrackRemoval = M.trackRemoval;
+  R.seconds.trackRemoval += M.seconds.trackRemoval;  // both modes'
+  if (!gmcg) {
+    R.seconds.motorcycles = M.seconds.motorcycles;
+    R.seconds.patches = M.seconds.patches;
+  }
+  if (!gmcg || !ok) {
+    R.graph = std::move(M.graph);
+    R.patches = std::move(M.patches);
+    const uint32_t rounds = R.fallbacks.gmcgRounds;
+    R.fallbacks = M.fallbacks;
+    R.fallbacks.gmcgRounds = rounds;
+    R.trackRemoval = M.trackRemoval;
+    R.tracedPatches = M.tracedPatches;
+    R.fullSpawningChosen = M.fullSpawningChosen;
+  }
+  if (gmcg && !ok) {
+    R.fallbacks.mcgLayout = 1;
+    const HalfedgeMesh& m = R.layoutMesh.mesh();
+    for (uint32_t r = 0; r < R.regions.regions.size(); ++r) {
+      const layout::RegionKind k = R.regions.regions[r].kind;
+      if (k == layout::RegionKind::Regular || k == layout::RegionKind::Irregular)
+        layout::dissolveRegion(R.regions, m, r);
     }
   }
   R.seconds.total = secondsSince(start);

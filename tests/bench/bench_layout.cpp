@@ -6,7 +6,8 @@
 // halfedge mesh), faces per second, the same in CPU seconds (faces/cs: the machine is shared),
 // and whether validate() passes. gmcg_tr / mcg_tr: the patch
 // counts of the traced graphs before track removal (layout/track_removal.h).
-// Then the Gmcg rounds' speed against the previous path (fastRounds) on the largest meshes.
+// Then the speed of the Gmcg rounds (fastRounds) and of the concurrent Mcg run (concurrentMcg)
+// against their previous paths on the largest meshes.
 // Usage: bench_layout [CORPUS_DIR] [--tmax X] [--order 0|1|2] [--no-removal] [--speed-only]
 //        [--full-spawning] [--only SUBSTRING] [--runs N] [--resplit GENERATIONS SCALE]
 //        [--regularize PASSES] [--convexify FACES] [--convexify-tmax X] [--stop-depth N]
@@ -135,21 +136,29 @@ int main(int argc, char** argv) {
     }
     std::fflush(stdout);
   }
-  // Speed of the Gmcg rounds (LayoutOptions::fastRounds) against the previous path, in this
-  // process, alternating, best of 3 (wall and CPU seconds: the machine is shared); the two
-  // layouts must be the same graph.
-  std::printf("\n%-28s %9s %9s %9s %9s %7s %7s  %s\n", "fast rounds vs previous", "prev wall",
-              "fast wall", "prev cpu", "fast cpu", "wall x", "cpu x", "same graph");
-  for (const char* name : {"fg_cg57_hd_86k.ply", "vox_armadillo_225k.ply", "t2q_bunny_hr_33k.obj"}) {
+  // Speed of each fast path (LayoutOptions::fastRounds: the Gmcg rounds; concurrentMcg: the
+  // Mcg run beside the Gmcg one) against its previous path, the other options as given, in this
+  // process, alternating, best of --runs (wall and CPU seconds, CPU summed over threads: the
+  // machine is shared); the two layouts must be the same graph with the same mcg_patches.
+  struct FastPath {
+    const char* title;
+    bool LayoutOptions::*flag;
+  };
+  for (const FastPath& path : {FastPath{"fast rounds vs previous", &LayoutOptions::fastRounds},
+                               FastPath{"concurrent mcg vs serial", &LayoutOptions::concurrentMcg}}) {
+  std::printf("\n%-28s %9s %9s %9s %9s %7s %7s  %s\n", path.title, "prev wall", "fast wall",
+              "prev cpu", "fast cpu", "wall x", "cpu x", "same graph");
+  for (const char* name : {"fg_cg57_hd_86k.ply", "vox_armadillo_225k.ply", "t2q_bunny_hr_33k.obj",
+                           "bake_high_armadillo.obj", "vox_bunny_9k.obj"}) {
     const fs::path file = dir / name;
     if (!fs::exists(file) || std::string(name).find(only) == std::string::npos) continue;
     const HalfedgeMesh mesh = HalfedgeMesh::build(readMesh(file.string()));
     double wall[2] = {1e300, 1e300}, cpu[2] = {1e300, 1e300};
     LayoutResult result[2];
-    for (int i = 0; i < 3; ++i)
+    for (int i = 0; i < runs; ++i)
       for (int fast = 0; fast < 2; ++fast) {
         LayoutOptions o = options;
-        o.fastRounds = fast != 0;
+        o.*path.flag = fast != 0;
         const auto t0 = Clock::now();
         const std::clock_t c0 = std::clock();
         result[fast] = computeLayout(mesh, o);
@@ -157,12 +166,14 @@ int main(int argc, char** argv) {
         wall[fast] = std::min(wall[fast], std::chrono::duration<double>(Clock::now() - t0).count());
       }
     const bool same = result[0].patches.edgeInGraph == result[1].patches.edgeInGraph &&
-                      result[0].patchCount() == result[1].patchCount();
+                      result[0].patchCount() == result[1].patchCount() &&
+                      result[0].mcgPatches == result[1].mcgPatches;
     failures += !same;
-    std::printf("%-28s %9.3f %9.3f %9.3f %9.3f %7.2f %7.2f  %s (%u patches)\n", name, wall[0], wall[1],
-                cpu[0], cpu[1], wall[0] / wall[1], cpu[0] / cpu[1], same ? "yes" : "NO",
+    std::printf("%-28s %9.3f %9.3f %9.3f %9.3f %7.2f %7.2f  %s (%u patches)\n", name, wall[0],
+                wall[1], cpu[0], cpu[1], wall[0] / wall[1], cpu[0] / cpu[1], same ? "yes" : "NO",
                 result[1].patchCount());
     std::fflush(stdout);
+  }
   }
   return failures ? 1 : 0;
 }

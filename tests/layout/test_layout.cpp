@@ -458,5 +458,45 @@ TEST(LayoutCli, ReportAndLayoutFiles) {
             0);
 }
 
+// The Mcg run beside the Gmcg one (LayoutOptions::concurrentMcg) gives the layout of the run one
+// after the other: the same graph, patch counts, removals and fallbacks, in both modes, and when
+// Gmcg gives up (no round allowed: the Mcg layout is used, fallbacks.mcgLayout = 1).
+TEST(Layout, ConcurrentMcgRunIsTheSerialOne) {
+  const std::filesystem::path dir = std::filesystem::path(RA_SHARED_DIR) / "corpus";
+  if (!std::filesystem::exists(dir)) GTEST_SKIP() << "no corpus at " << dir;
+  for (const char* name : {"qf_bunny_5k.obj", "fg_testpilot.obj", "suzanne.obj"})
+    for (uint32_t rounds : {24u, 0u})
+      for (LayoutMode mode : {LayoutMode::Gmcg, LayoutMode::Mcg}) {
+        const HalfedgeMesh mesh = HalfedgeMesh::build(readMesh((dir / name).string()));
+        LayoutOptions options;
+        options.mode = mode;
+        options.maxGmcgRounds = rounds;
+        LayoutResult r[2];
+        for (int concurrent = 0; concurrent < 2; ++concurrent) {
+          options.concurrentMcg = concurrent != 0;
+          r[concurrent] = computeLayout(mesh, options);
+          EXPECT_EQ(r[concurrent].validate(), "") << name;
+        }
+        const std::string what = std::string(name) + " rounds " + std::to_string(rounds);
+        EXPECT_EQ(r[0].patches.edgeInGraph, r[1].patches.edgeInGraph) << what;
+        EXPECT_EQ(r[0].patchCount(), r[1].patchCount()) << what;
+        EXPECT_EQ(r[0].mcgPatches, r[1].mcgPatches) << what;
+        EXPECT_EQ(r[0].tracedPatches, r[1].tracedPatches) << what;
+        EXPECT_EQ(r[0].mcgTracedPatches, r[1].mcgTracedPatches) << what;
+        EXPECT_EQ(r[0].trackRemoval.removedTracks, r[1].trackRemoval.removedTracks) << what;
+        EXPECT_EQ(r[0].mcgTrackRemoval.removedTracks, r[1].mcgTrackRemoval.removedTracks) << what;
+        EXPECT_EQ(layoutReportJson(r[0])["fallbacks"], layoutReportJson(r[1])["fallbacks"]) << what;
+        EXPECT_EQ(r[0].fallbacks.gmcgRounds, r[1].fallbacks.gmcgRounds) << what;
+        if (mode == LayoutMode::Gmcg && rounds == 0) {
+          EXPECT_EQ(r[1].fallbacks.mcgLayout, 1u) << what;
+          EXPECT_EQ(r[1].patchCount(), r[1].mcgPatches) << what;
+        }
+        if (mode == LayoutMode::Mcg || rounds == 0)
+          EXPECT_EQ(r[1].patchCount(), r[1].mcgPatches) << what;
+        else
+          EXPECT_EQ(r[1].fallbacks.mcgLayout, 0u) << what;
+      }
+}
+
 }  // namespace
 }  // namespace rectatlas::core

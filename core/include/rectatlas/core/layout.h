@@ -103,6 +103,10 @@ struct LayoutOptions {
   // rounds, hopeless regions found without a search; region_routes.h direction table). false:
   // the previous path, kept as the benchmark's in-process baseline.
   bool fastRounds = true;
+  // Gmcg mode: the Mcg run (mcg_patches, and the layout when Gmcg gives up) on a second thread
+  // beside the Gmcg run, same layout (they share only the refined mesh, read-only). false: one
+  // after the other, kept as the benchmark's in-process baseline.
+  bool concurrentMcg = true;
   layout::TrackOrder trackOrder = layout::TrackOrder::ArcIndex;
   // Track removal also tries the two other orders and keeps the one removing most (ties:
   // trackOrder first, then arc index, longest, shortest first); with two spawning candidates,
