@@ -3,6 +3,7 @@
 // image loads in headless Chromium; batches keep going past a bad model and shards partition the
 // list; bad options exit 1 before any work.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <cstdlib>
@@ -36,8 +37,10 @@ nlohmann::json readJson(const fs::path& path) {
 // detection is off for the children of this test; ASan and UBSan stay on. No effect elsewhere.
 [[maybe_unused]] const bool kChildLeakChecksOff = [] { return setenv("ASAN_OPTIONS", "detect_leaks=0:abort_on_error=1", 1) == 0; }();
 
+// One folder per process: engineers and CI jobs share /tmp, and two runs of this test at once
+// removed each other's folder (BakeAll.DefaultSceneGivesTheWholeFolder failed once that way).
 fs::path freshDir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / name;
+  const fs::path dir = fs::temp_directory_path() / (name + "_" + std::to_string(getpid()));
   fs::remove_all(dir);
   return dir;
 }
