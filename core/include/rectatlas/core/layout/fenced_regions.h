@@ -73,18 +73,18 @@ struct FencedRegionOptions {
   // dissolved region of generation g < resplitGenerations seed new regions (generation g + 1)
   // with T_max scaled by resplitScale^(g + 1). 0: dissolved regions stay degenerate.
   //
-  // Off by default for now, at the values before re-identification existed (0, 0, 4 faces,
-  // 1.0 T_max). On (2, 1, 1024, 1.5: `bench_layout --resplit 2 --regularize 1 --convexify 1024
-  // --convexify-tmax 1.5`) t2q_bunny_hr_33k has 952 patches instead of 2,127 (mcg 15,345: 16x),
-  // but the atlas downstream is not ready for it yet: spot_control_mesh drops to 5 patches
-  // (MIPS 4.54 -> 3.23, R10 0.47 -> 0.30) and its T-node camera at 32 px per texel fails
-  // verify (band p99 0.080 vs interior 0.040, the default scene's bake-all exits 2), and param
-  // flips 4 triangles of t2q_stanford_bunny_37k's patch 588.
-  uint8_t resplitGenerations = 0;
+  //
+  // On by default, with regularizePasses 1 and convexifying every corner within 1.5 T_max:
+  // t2q_bunny_hr_33k 2,424 -> 1,178 patches (mcg 15,345: 13x; bench_layout). They were off for a
+  // while because downstream failed: t2q_stanford_bunny_37k's patch 588 flipped 4 triangles (two
+  // nested ears: side chords, which validate() now rejects and layout.h dissolves; 952 -> 1,178
+  // patches on t2q_bunny_hr_33k), and spot_control_mesh's default scene (5 patches) failed verify
+  // at a T-node, whose band took a silhouette of one chart over itself for a seam (verify_band.h).
+  uint8_t resplitGenerations = 2;
   double resplitScale = 0.5;
-  uint8_t regularizePasses = 0;
-  uint32_t convexifyPasses = 4;  // concave fence corners filled per region, at most
-  double convexifyTmax = 1.0;    // area cap of convexifying, in multiples of T_max
+  uint8_t regularizePasses = 1;
+  uint32_t convexifyPasses = 1024;  // concave fence corners filled per region, at most
+  double convexifyTmax = 1.5;       // area cap of convexifying, in multiples of T_max
 };
 
 struct FencedRegion {
