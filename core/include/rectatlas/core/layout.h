@@ -104,9 +104,10 @@ struct LayoutOptions {
   // the previous path, kept as the benchmark's in-process baseline.
   bool fastRounds = true;
   // Gmcg mode: the Mcg run (mcg_patches, and the layout when Gmcg gives up) on a second thread
-  // beside the Gmcg run, same layout (they share only the refined mesh, read-only). false: one
-  // after the other, kept as the benchmark's in-process baseline.
-  bool concurrentMcg = true;
+  // beside the Gmcg run, same layout (they share only the refined mesh, read-only). Off by
+  // default: on the shared 2-core machine (load 8-11) bench_layout measured it slower (0.7-0.9x
+  // wall, CPU seconds +25-37% from the two threads' memory traffic); for an idle machine.
+  bool concurrentMcg = false;
   layout::TrackOrder trackOrder = layout::TrackOrder::ArcIndex;
   // Track removal also tries the two other orders and keeps the one removing most (ties:
   // trackOrder first, then arc index, longest, shortest first); with two spawning candidates,
