@@ -66,3 +66,8 @@ target_compile_definitions(bench_dilation PRIVATE RA_SHARED_DIR="${PROJECT_SOURC
 add_executable(bench_param bench_param.cpp)
 target_link_libraries(bench_param PRIVATE rectatlas::core ra_warnings ra_sanitizers)
 target_compile_definitions(bench_param PRIVATE RA_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
+
+# bench_sizing_quality: why the §4.4 relaxations drop arc constraints (target and x / t
+# histograms) and the sizes' own distortion, per mesh at a given texel scale (issue 4).
+add_executable(bench_sizing_quality bench_sizing_quality.cpp)
+target_link_libraries(bench_sizing_quality PRIVATE rectatlas::core ra_warnings ra_sanitizers)
