@@ -1,6 +1,6 @@
 // `rectatlas atlas IN -o OUT.obj [--report R.json] [--texels N | --texels-per-unit X]
 // [--atlas WxH] [--max-size N] [--mip-level l] [--layout gmcg|mcg] [--png ATLAS.png]
-// [--layout-json L.json] [--seam-threshold E] [--split] [-v]`: the T-layout (paper §3), integer sizes (§4),
+// [--layout-json L.json] [--seam-threshold E] [--ratio-selection R] [--split] [-v]`: the T-layout (paper §3), integer sizes (§4),
 // parametrization and packing (§5) of a mesh. Writes the layout mesh split into the atlas's
 // triangles (each quad by its recorded diagonal) with one texture coordinate per patch vertex,
 // v = 0 at the image's bottom row, and the JSON report (the layout keys plus the atlas's);
@@ -47,6 +47,7 @@ struct AtlasCommandOptions {
   double seamThreshold = 50;  // §5 parametrization energy threshold (0: off)
   bool split = false;         // patch splitting into x2 cuts (§4.5)
   double splitRatio = 0;      // 0: sizing::SplitOptions' default
+  double ratioSelection = 0;  // §4.4 ratio selection bound (with reweighting); 0: off
   bool verbose = false;
 };
 
@@ -130,6 +131,14 @@ int runAtlas(const AtlasCommandOptions& o) {
   options.seams.threshold = o.seamThreshold;
   options.split.enabled = o.split;
   if (o.splitRatio > 0) options.split.splitRatio = o.splitRatio;
+  if (o.ratioSelection > 0 && o.ratioSelection < 1)
+    throw core::InvalidInput("--ratio-selection " + std::to_string(o.ratioSelection) +
+                             ": the bound must be 0 (off) or at least 1");
+  if (o.ratioSelection > 0) {
+    options.sizes.ratioSelection = true;
+    options.sizes.selectionBound = o.ratioSelection;
+    options.sizes.ratioReweights = 3;
+  }
 
   const PolygonSoup soup = readMesh(o.input);
   const HalfedgeMesh mesh = HalfedgeMesh::build(soup);
@@ -210,6 +219,13 @@ Command addAtlasCommand(CLI::App& app) {
   cmd->add_option("--seam-threshold", options->seamThreshold,
                   "parametrization energy threshold (paper section 5, default 50): a patch whose "
                   "energy exceeds it gets its longest side as a visible cut; 0 turns it off")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--ratio-selection", options->ratioSelection,
+                  "paper section 4.4: before solving the sizes, drop the least 3D length of arc "
+                  "constraints that lets every length lie within [t/R, t R] of its target, and "
+                  "reweight (up to 3 solves) before the ratio rule drops a side (1.25 is a good "
+                  "value; larger: fewer visible cuts, more distortion); 0 (default): the ratio "
+                  "rule alone (report: solver.relaxed_selected, reweight_rounds)")
       ->check(CLI::NonNegativeNumber);
   cmd->add_flag("--split", options->split,
                 "patch splitting (paper section 4.5): patches whose internal paths differ too much "

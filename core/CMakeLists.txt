@@ -31,6 +31,7 @@ add_library(rectatlas_core STATIC
   param/symmetric_dirichlet.cpp
   sizing/integer_sizes.cpp
   sizing/patch_splitting.cpp
+  sizing/ratio_selection.cpp
   sizing/sizing_problem.cpp
 )
 add_library(rectatlas::core ALIAS rectatlas_core)

@@ -24,6 +24,7 @@
 
 #include "rectatlas/core/check.h"
 #include "rectatlas/core/errors.h"
+#include "rectatlas/core/sizing/ratio_selection.h"
 #include "rectatlas/core/union_find.h"
 
 namespace rectatlas::core::sizing {
@@ -113,7 +114,8 @@ class RatioUnionFind {
   std::vector<int32_t> exp_;
 };
 
-Merged mergeSystem(const SizingProblem& P, const std::vector<uint8_t>& active) {
+Merged mergeSystem(const SizingProblem& P, const std::vector<uint8_t>& active,
+                   const std::vector<double>& weightScale) {
   const uint32_t n = P.halfArcCount();
   RatioUnionFind uf(n);
   std::vector<uint8_t> asRow(P.arcConstraints.size(), 0);
@@ -147,7 +149,7 @@ Merged mergeSystem(const SizingProblem& P, const std::vector<uint8_t>& active) {
     }
     const uint32_t v = M.varOf[h] = rootVar[r];
     const double c = M.coef[h] = std::ldexp(1.0, uf.exponent(h) - minExp[r]);
-    const double w = weight(P.target[h]);
+    const double w = weight(P.target[h]) * weightScale[h];
     M.W[v] += w * c * c;
     M.B[v] += w * c * P.target[h];
   }
@@ -904,6 +906,18 @@ SizingResult solveIntegerSizes(const SizingProblem& P, const SizeOptions& o, Siz
       R.drop[c] = ArcDrop::Seam;
       ++R.relaxedSeam;
     }
+  if (o.ratioSelection) {
+    RatioSelectionOptions so;
+    so.bound = o.selectionBound;
+    so.minTarget = o.ratioMinTarget;
+    const RatioSelection sel = selectRatioDrops(P, active, so);
+    R.selectionFailed = !sel.solved;
+    for (uint32_t c : sel.dropped) {
+      active[c] = 0;
+      R.drop[c] = ArcDrop::Selected;
+      ++R.relaxedSelected;
+    }
+  }
 
   // Half-arcs on a side with T-nodes (more than one half-arc), for the fallback.
   std::vector<uint8_t> onMultiSide(n, 0);
@@ -922,9 +936,11 @@ SizingResult solveIntegerSizes(const SizingProblem& P, const SizeOptions& o, Siz
   if (shared && !shared->impl) shared->impl = std::make_unique<SizingCache::Impl>();
   SizingCache::Impl& cache = shared ? *shared->impl : *own.impl;  // component content -> solution
   ++cache.solves;
+  std::vector<double> weightScale(n, 1.0);  // the ratio rule's reweighting
+  uint32_t maxRounds = o.maxRounds, reweightsLeft = o.ratioReweights;
   for (uint32_t round = 0;; ++round) {
     R.rounds = round + 1;
-    const Merged M = mergeSystem(P, active);
+    const Merged M = mergeSystem(P, active, weightScale);
     const Components C = findComponents(M);
     R.mergedVariables = static_cast<uint32_t>(M.W.size());
     R.closedForm = 0;
@@ -980,7 +996,7 @@ SizingResult solveIntegerSizes(const SizingProblem& P, const SizeOptions& o, Siz
             ++R.timeLimitedComponents;
           }
         } else if (S.outcome == Milp::Outcome::Infeasible && !S.unresolved.empty() &&
-                   round + 1 < o.maxRounds + kParityRounds) {
+                   round + 1 < maxRounds + kParityRounds) {
           for (const std::vector<uint32_t>& cluster : S.unresolved) {
             parity.push_back({c, {}});
             for (uint32_t i : cluster) parity.back().second.push_back(C.vars[c][i]);
@@ -1071,7 +1087,7 @@ SizingResult solveIntegerSizes(const SizingProblem& P, const SizeOptions& o, Siz
           ++R.relaxedFallback;
         }
       }
-      if (round + 1 >= o.maxRounds + 8)
+      if (round + 1 >= maxRounds + 8)
         throw SolverError("the sizing system stayed unsolved after the fallbacks");
       continue;
     }
@@ -1088,7 +1104,7 @@ SizingResult solveIntegerSizes(const SizingProblem& P, const SizeOptions& o, Siz
           R.drop[c] = ArcDrop::Infeasible;
           ++R.relaxedInfeasible;
         }
-      if (round + 1 >= o.maxRounds + 8)
+      if (round + 1 >= maxRounds + 8)
         throw SolverError("the sizing system stayed infeasible after relaxation");
       continue;
     }
@@ -1097,7 +1113,26 @@ SizingResult solveIntegerSizes(const SizingProblem& P, const SizeOptions& o, Siz
     for (uint32_t h = 0; h < n; ++h) R.length[h] = int32_t(M.coef[h]) * X[M.varOf[h]];
 
     // Ratio rule (§4.4): a side with a length outside [t/r, t r] loses its arc constraints.
-    if (round >= o.maxRounds) break;
+    if (round >= maxRounds) break;
+    if (reweightsLeft > 0) {
+      bool reweighted = false;
+      for (const SizingPatch& p : P.patches)
+        for (uint32_t s = 0; s < 4; ++s)
+          for (uint32_t i = 0; i < p.sideCount[s]; ++i) {
+            const uint32_t h = P.sideHalfArcs[p.sideFirst[s] + i];
+            const double t = P.target[h], x = R.length[h];
+            if (t >= o.ratioMinTarget && (x < t / o.ratioBound || x > t * o.ratioBound)) {
+              weightScale[h] *= o.reweightFactor;
+              reweighted = true;
+            }
+          }
+      if (reweighted) {
+        --reweightsLeft;
+        ++maxRounds;
+        ++R.reweightRounds;
+        continue;
+      }
+    }
     bool relaxed = false;
     for (const SizingPatch& p : P.patches)
       for (uint32_t s = 0; s < 4; ++s) {

@@ -121,10 +121,27 @@ SizingProblem conflicting() {
   return P;
 }
 
+// The feasibility relaxation alone (the ratio selection would drop B first: no point of its box
+// keeps both).
+SizeOptions feasibilityOnly() {
+  SizeOptions o;
+  o.ratioSelection = false;
+  return o;
+}
+
+// The ratio selection at 1.25 with reweighting (`rectatlas atlas --ratio-selection 1.25`).
+SizeOptions withSelection() {
+  SizeOptions o;
+  o.ratioSelection = true;
+  o.selectionBound = 1.25;
+  o.ratioReweights = 3;
+  return o;
+}
+
 TEST(Sizing, ConflictDropsTheShortestArc) {
   const SizingProblem P = conflicting();
   ASSERT_EQ(P.validate(), "");
-  const SizingResult R = solveIntegerSizes(P);
+  const SizingResult R = solveIntegerSizes(P, feasibilityOnly());
   EXPECT_EQ(validate(P, R), "");
   EXPECT_EQ(R.drop[0], ArcDrop::Kept);
   EXPECT_EQ(R.drop[1], ArcDrop::Infeasible);
@@ -142,10 +159,29 @@ TEST(Sizing, ConflictDropsTheShortestArc) {
 TEST(Sizing, ConflictDropsTheOtherArcWhenItIsShorter) {
   SizingProblem P = conflicting();
   P.arcConstraints[0].length = 1.0;
-  const SizingResult R = solveIntegerSizes(P);
+  const SizingResult R = solveIntegerSizes(P, feasibilityOnly());
   EXPECT_EQ(validate(P, R), "");
   EXPECT_EQ(R.drop[0], ArcDrop::Infeasible);
   EXPECT_EQ(R.drop[1], ArcDrop::Kept);
+}
+
+// The ratio selection on the conflict: the same least-length choice, made before the
+// first solve, and the same exact optimum X = 3.
+TEST(Sizing, RatioSelectionDropsTheShortestArcOfTheConflict) {
+  for (double lengthA : {5.0, 1.0}) {
+    SizingProblem P = conflicting();
+    P.arcConstraints[0].length = lengthA;
+    const SizingResult R = solveIntegerSizes(P, withSelection());
+    EXPECT_EQ(validate(P, R), "");
+    EXPECT_EQ(R.relaxedInfeasible, 0u);
+    EXPECT_EQ(R.relaxedSelected, 1u);
+    EXPECT_EQ(R.drop[lengthA > 2 ? 1 : 0], ArcDrop::Selected) << lengthA;
+    EXPECT_EQ(R.drop[lengthA > 2 ? 0 : 1], ArcDrop::Kept) << lengthA;
+  }
+  const SizingResult R = solveIntegerSizes(conflicting(), withSelection());
+  EXPECT_EQ(R.length[0], 3);
+  EXPECT_EQ(R.length[5], 3);
+  EXPECT_EQ(R.length[2] * R.length[3], 2);
 }
 
 // Components above maxMilpVariables take the windowed MILP (integer_sizes.h, method (4)): on
@@ -153,7 +189,7 @@ TEST(Sizing, ConflictDropsTheOtherArcWhenItIsShorter) {
 // as before, and the second round reaches the same exact optimum X = 3.
 TEST(Sizing, WindowedMilpOnTheConflictGivesTheSameExactAnswer) {
   const SizingProblem P = conflicting();
-  SizeOptions o;
+  SizeOptions o = feasibilityOnly();
   o.maxMilpVariables = 0;  // every component with a row goes to the windowed MILP
   const SizingResult R = solveIntegerSizes(P, o);
   EXPECT_EQ(validate(P, R), "");
@@ -177,8 +213,13 @@ TEST(Sizing, WindowedMilpMatchesTheBreakpointMilpOnCorpusMeshes) {
     TargetOptions t;
     t.texels = 1 << 18;
     const SizingProblem P = buildSizingProblem(b->layout, t);
-    const SizingResult A = solveIntegerSizes(P);
-    SizeOptions o;
+    // The drops of the ratio rule, not the selection's: with the selection's drop set on
+    // qf_bunny_5k the windowed optimum is 1% above the breakpoint MILP's (8.624 against 8.529:
+    // the window around the least-squares relaxation misses the optimum).
+    SizeOptions a;
+    a.ratioSelection = false;
+    const SizingResult A = solveIntegerSizes(P, a);
+    SizeOptions o = a;
     o.maxMilpVariables = 0;
     const SizingResult W = solveIntegerSizes(P, o);
     EXPECT_EQ(validate(P, W), "") << name;
@@ -203,11 +244,116 @@ TEST(Sizing, RatioRuleRelaxesASideFarFromItsTarget) {
   // Q: side 0 (40) and side 2 (40) are its width; sides 1 and 3 its height (10 and 10):
   // consistent. Make Q's height target 40 on side 1 and 3 instead.
   P.target = {10, 10, 10, 10, 10, 40, 10, 40};
-  const SizingResult R = solveIntegerSizes(P);
+  SizeOptions o;  // the rule alone: no selection before it, no reweighting
+  o.ratioSelection = false;
+  o.ratioReweights = 0;
+  const SizingResult R = solveIntegerSizes(P, o);
   EXPECT_EQ(validate(P, R), "");
   EXPECT_EQ(R.drop[0], ArcDrop::Ratio);
   EXPECT_EQ(R.length[1], 10);
   EXPECT_EQ(R.length[7], 40);
+}
+
+// P (targets 10 x 10) and Q (width 10, height 25) side by side, P's right side tied to Q's left
+// (arc S): one height X for both, f = 2 (4/100) (X - 10)^2 + 2 (4/625) (X - 25)^2, X = 12 (12.07
+// relaxed): Q at 12 / 25 < 1/2, so the ratio rule alone drops S. Reweighting Q's two heights by 4
+// first: f = 0.08 (X - 10)^2 + 0.0512 (X - 25)^2, X = 16 (f(16) = 7.027 < f(15) = 7.12): 16/25
+// and 16/10 are both within [1/2, 2] and S stays invisible.
+TEST(Sizing, RatioReweightingKeepsAnArcTheRatioRuleDrops) {
+  SizingProblem P;
+  P.target = {10, 10, 10, 10, 10, 25, 10, 25};
+  P.sideHalfArcs = {0, 1, 2, 3, 4, 5, 6, 7};
+  SizingPatch p, q;
+  for (uint32_t s = 0; s < 4; ++s) p.sideFirst[s] = s, p.sideCount[s] = 1;
+  for (uint32_t s = 0; s < 4; ++s) q.sideFirst[s] = 4 + s, q.sideCount[s] = 1;
+  P.patches = {p, q};
+  P.arcConstraints = {{1, 7, 1, 0, 10.0}};
+  SizeOptions before;
+  before.ratioSelection = false;
+  before.ratioReweights = 0;
+  const SizingResult B = solveIntegerSizes(P, before);
+  EXPECT_EQ(validate(P, B), "");
+  EXPECT_EQ(B.drop[0], ArcDrop::Ratio);
+  EXPECT_EQ(B.length[1], 10);
+  EXPECT_EQ(B.length[7], 25);
+
+  SizeOptions o = withSelection();
+  o.ratioSelection = false;  // the selection (1.25) would drop S: P's [8, 12.5] misses Q's [20, 31.25]
+  const SizingResult R = solveIntegerSizes(P, o);
+  EXPECT_EQ(validate(P, R), "");
+  EXPECT_EQ(R.drop[0], ArcDrop::Kept);
+  EXPECT_EQ(R.reweightRounds, 1u);
+  EXPECT_EQ(R.relaxedArcs(), 0u);
+  for (uint32_t h : {1u, 3u, 5u, 7u}) EXPECT_EQ(R.length[h], 16) << h;
+
+  const SizingResult S = solveIntegerSizes(P, withSelection());  // the selection drops S first
+  EXPECT_EQ(validate(P, S), "");
+  EXPECT_EQ(S.drop[0], ArcDrop::Selected);
+  EXPECT_EQ(S.relaxedSelected, 1u);
+}
+
+// Qa (heights 20) and Qb (heights 5) stacked on P3's left side, which is two half-arcs A' + B'
+// (targets 20 + 20, a T-node) equal to its right side (40); arc A ties Qa's right side to A', arc
+// B Qb's right side to B'. Keeping both, one solve gives Qb's height X_b = 6 (5.56 relaxed), so
+// B' is at 6 / 20 < 1/2 and the ratio rule drops every arc of P3's left side: A and B. The
+// selection (box [t/1.25, 1.25 t]: Qb's heights <= 6.25, B' >= 16) must break B and can keep A:
+// it drops B alone, and every length then meets its target exactly (objective 0).
+TEST(Sizing, RatioSelectionKeepsTheArcTheRatioRuleDropsWithItsSide) {
+  SizingProblem P;
+  //           Qa: 0  1   2   3 | Qb: 4 5  6  7 | P3: 8  9   10  11  12
+  P.target = {10, 20, 10, 20, 10, 5, 10, 5, 10, 40, 10, 20, 20};
+  P.sideHalfArcs = {0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12};
+  SizingPatch qa, qb, p3;
+  for (uint32_t s = 0; s < 4; ++s) qa.sideFirst[s] = s, qa.sideCount[s] = 1;
+  for (uint32_t s = 0; s < 4; ++s) qb.sideFirst[s] = 4 + s, qb.sideCount[s] = 1;
+  for (uint32_t s = 0; s < 4; ++s) p3.sideFirst[s] = 8 + s, p3.sideCount[s] = 1;
+  p3.sideCount[3] = 2;  // A' and B'
+  P.patches = {qa, qb, p3};
+  P.arcConstraints = {{1, 11, 1, 0, 20.0}, {5, 12, 1, 1, 20.0}};  // A, B
+  ASSERT_EQ(P.validate(), "");
+
+  SizeOptions before;
+  before.ratioSelection = false;
+  before.ratioReweights = 0;
+  const SizingResult B = solveIntegerSizes(P, before);
+  EXPECT_EQ(validate(P, B), "");
+  EXPECT_EQ(B.drop[0], ArcDrop::Ratio);
+  EXPECT_EQ(B.drop[1], ArcDrop::Ratio);
+  EXPECT_EQ(B.relaxedRatio, 2u);
+
+  const SizingResult R = solveIntegerSizes(P, withSelection());
+  EXPECT_EQ(validate(P, R), "");
+  EXPECT_FALSE(R.selectionFailed);
+  EXPECT_EQ(R.drop[0], ArcDrop::Kept);
+  EXPECT_EQ(R.drop[1], ArcDrop::Selected);
+  EXPECT_EQ(R.relaxedArcs(), 1u);
+  EXPECT_EQ(R.reweightRounds, 0u);
+  for (uint32_t h = 0; h < P.halfArcCount(); ++h) EXPECT_EQ(R.length[h], int32_t(P.target[h])) << h;
+  EXPECT_DOUBLE_EQ(R.objective, 0.0);
+}
+
+// A box with no point: side 0 is ten half-arcs of target 0.3 (each at least 1, so at least 10)
+// and side 2 one of target 3 (box [1, 1.25 x 4 = 5]). The selection's LP has no solution: it
+// selects nothing and says so; the solve goes on (side 2 at 10, every constraint exact).
+TEST(Sizing, RatioSelectionReportsAnEmptyBox) {
+  SizingProblem P;
+  P.target = std::vector<double>(10, 0.3);
+  for (double t : {3.0, 3.0, 3.0}) P.target.push_back(t);  // side 2, sides 1 and 3
+  for (uint32_t h = 0; h < 13; ++h) P.sideHalfArcs.push_back(h);
+  SizingPatch p;
+  p.sideFirst[0] = 0, p.sideCount[0] = 10;
+  p.sideFirst[1] = 11, p.sideCount[1] = 1;
+  p.sideFirst[2] = 10, p.sideCount[2] = 1;
+  p.sideFirst[3] = 12, p.sideCount[3] = 1;
+  P.patches = {p};
+  P.arcConstraints = {{11, 12, 1, 0, 1.0}};  // sides 1 and 3 tied (a torus strip)
+  ASSERT_EQ(P.validate(), "");
+  const SizingResult R = solveIntegerSizes(P, withSelection());
+  EXPECT_EQ(validate(P, R), "");
+  EXPECT_TRUE(R.selectionFailed);
+  EXPECT_EQ(R.relaxedSelected, 0u);
+  EXPECT_EQ(R.length[10], 10);
+  EXPECT_EQ(R.drop[0], ArcDrop::Kept);
 }
 
 // One patch whose side 0 is two half-arcs a, b tied by an arc constraint (one merged variable X,

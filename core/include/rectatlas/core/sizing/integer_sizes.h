@@ -52,12 +52,32 @@
 // its arc constraints on sides with T-nodes, then all of them. A component whose content (its
 // quadratics and rows) was solved in an earlier round reuses that solution (cachedComponents).
 //
-// Relaxation (§4.4). (a) A component the MILP proves infeasible gets a feasibility relaxation:
-// a second MILP over its raw half-arcs with one binary per arc constraint (big-M), minimising the
-// total 3D length of the dropped constraints; those are dropped ("infeasible") and the system is
-// solved again. (b) When a solved length leaves [t/2, 2t] of its target (where that interval
-// and the target is at least ratioMinTarget), every arc constraint on that patch side is dropped ("ratio") and the
-// system is solved again, up to maxRounds times. Dropped arc constraints are visible cuts.
+// Relaxation (§4.4). (0) Before the first solve, the ratio selection (ratio_selection.h, off by
+// default, see SizeOptions) drops the least total 3D length of arc constraints that lets every length lie within
+// [t / selectionBound, t selectionBound] (ArcDrop::Selected); it also breaks every conflict that
+// would make the system infeasible. (a) A component the MILP proves infeasible gets a
+// feasibility relaxation: a second MILP over its raw half-arcs with one binary per arc
+// constraint (big-M), minimising the total 3D length of the dropped constraints; those are
+// dropped ("infeasible") and the system is solved again. (b) When a solved length leaves
+// [t/2, 2t] of its target (where the target is at least ratioMinTarget), the weight of that
+// half-arc is first multiplied by reweightFactor and the system solved again, up to
+// ratioReweights times: the least-squares objective weighs relative errors, so a few long
+// half-arcs lose against many short ones of a chain although a solution within the range exists
+// (the selection found one). Only then does every arc constraint on that patch side get
+// dropped ("ratio"), the system solved again, up to maxRounds times. Dropped arc constraints are
+// visible cuts.
+//
+// Figures (`rectatlas atlas MESH -o DIR [--ratio-selection 1.25]`, report.json; before: the ratio
+// rule alone, the default): visible_cut_ratio / mips_mean / R10
+//   t2q_bunny_hr_33k        0.371 / 2.399 / 0.575  ->  0.146 / 2.397 / 0.638
+//   t2q_stanford_bunny_37k  0.171 / 2.201 / 0.649  ->  0.062 / 2.234 / 0.678
+//   qf_bunny_5k             0.049 / 2.073 / 0.784  ->  0.004 / 2.071 / 0.788
+//   qf_armadillo_10k        0.018 / 2.110 / 0.776  ->  0.025 / 2.095 / 0.788
+//   qf_demosthenes_6k       0.162 / 2.092 / 0.668  ->  0.192 / 2.072 / 0.785
+//   vox_bunny_9k            0.002 / 2.312 / 0.708  ->  0.026 / 2.286 / 0.731
+// The selection bound trades cuts for distortion: at 1.5, t2q_bunny_hr_33k reaches 0.046 visible
+// but mips_mean 2.51 (tests/bench/bench_sizing_quality.cpp prints the causes and the sizes' own
+// aspect error).
 #pragma once
 
 #include <cstdint>
@@ -75,6 +95,17 @@ struct SizeOptions {
   // moves a length by more than 2x, and relaxing would only make cuts visible.
   double ratioMinTarget = 4.0;
   uint32_t maxRounds = 4;      // re-solves after relaxing (each relaxation round solves again)
+  // Before the first solve, drop the least 3D length of arc constraints that lets every length
+  // lie within [t / selectionBound, t selectionBound] (ratio_selection.h; ArcDrop::Selected);
+  // the ratio rule then only catches what integer rounding and the objective push out.
+  // Off by default: with it `rectatlas bake-all scenes/spot_control_mesh.obj` fails one rendered
+  // x1 band test (texture space passes); `rectatlas atlas --ratio-selection R` turns it on.
+  bool ratioSelection = false;
+  double selectionBound = 1.25;
+  // Before the ratio rule drops anything: up to this many re-solves with the weight of every
+  // half-arc outside [t/r, t r] multiplied by reweightFactor.
+  uint32_t ratioReweights = 0;  // off by default, as ratioSelection; --ratio-selection: 3
+  double reweightFactor = 4.0;
   int32_t maxLength = 1 << 15; // upper bound of a half-arc length (texels)
   // CBC time limit per component MILP (s); on expiry the best integer point is kept, and with
   // none the component's arc constraints are dropped (ArcDrop::Fallback, counted).
@@ -109,6 +140,8 @@ enum class ArcDrop : uint8_t {
   Parity = 5,      // removed to close an odd cycle of the windowed LP's half-integral vertex
                    // that no integer point near it closes (method (4)): one per cycle, the
                    // shortest on a side with T-nodes
+  Selected = 6,    // removed before solving by the ratio selection (ratio_selection.h): the least
+                   // total 3D length whose removal lets every length lie within [t/2, 2t]
 };
 
 struct SizingResult {
@@ -123,6 +156,9 @@ struct SizingResult {
   uint32_t relaxedInfeasible = 0, relaxedRatio = 0, relaxedFallback = 0;
   uint32_t relaxedSeam = 0;      // forced visible (§5 parametrization energy threshold)
   uint32_t relaxedParity = 0;    // ArcDrop::Parity
+  uint32_t relaxedSelected = 0;  // ArcDrop::Selected
+  uint32_t reweightRounds = 0;   // solves after the ratio rule's reweighting
+  bool selectionFailed = false;  // the ratio selection's LP had no solution (nothing selected)
   uint32_t x2Fallback = 0;       // x2 constraints dropped by the fallback (in relaxedFallback): a
                                  // failed component with x2 rows loses only those first
   uint32_t fallbackComponents = 0;  // components whose arc constraints were all dropped
@@ -141,7 +177,8 @@ struct SizingResult {
   double seconds = 0;
 
   uint32_t relaxedArcs() const {
-    return relaxedInfeasible + relaxedRatio + relaxedFallback + relaxedSeam + relaxedParity;
+    return relaxedInfeasible + relaxedRatio + relaxedFallback + relaxedSeam + relaxedParity +
+           relaxedSelected;
   }
 };
 
