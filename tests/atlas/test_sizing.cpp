@@ -129,6 +129,13 @@ SizeOptions feasibilityOnly() {
   return o;
 }
 
+// A patch whose four sides are one half-arc each: first, first + 1, first + 2, first + 3.
+SizingPatch oneArcPerSide(uint32_t first) {
+  SizingPatch p;
+  for (uint32_t s = 0; s < 4; ++s) p.sideFirst[s] = first + s, p.sideCount[s] = 1;
+  return p;
+}
+
 // The ratio selection at 1.25 with reweighting (`rectatlas atlas --ratio-selection 1.25`).
 SizeOptions withSelection() {
   SizeOptions o;
@@ -233,17 +240,12 @@ TEST(Sizing, WindowedMilpMatchesTheBreakpointMilpOnCorpusMeshes) {
 TEST(Sizing, RatioRuleRelaxesASideFarFromItsTarget) {
   // One strip of two patches side by side sharing arc S; P is 10 x 10, Q's targets ask 10 x 40
   // but S forces Q's height 10: ratio 4 > 2 drops S.
+  // Q's sides 1 and 3 are its height: targets 40.
   SizingProblem P;
-  P.target = {10, 10, 10, 10, 40, 10, 40, 10};
-  P.sideHalfArcs = {0, 1, 2, 3, 4, 5, 6, 7};
-  SizingPatch p, q;
-  for (uint32_t s = 0; s < 4; ++s) p.sideFirst[s] = s, p.sideCount[s] = 1;
-  for (uint32_t s = 0; s < 4; ++s) q.sideFirst[s] = 4 + s, q.sideCount[s] = 1;
-  P.patches = {p, q};
-  P.arcConstraints = {{1, 7, 1, 0, 10.0}};  // P's right side is Q's left side (heights)
-  // Q: side 0 (40) and side 2 (40) are its width; sides 1 and 3 its height (10 and 10):
-  // consistent. Make Q's height target 40 on side 1 and 3 instead.
   P.target = {10, 10, 10, 10, 10, 40, 10, 40};
+  P.sideHalfArcs = {0, 1, 2, 3, 4, 5, 6, 7};
+  P.patches = {oneArcPerSide(0), oneArcPerSide(4)};
+  P.arcConstraints = {{1, 7, 1, 0, 10.0}};  // P's right side is Q's left side (heights)
   SizeOptions o;  // the rule alone: no selection before it, no reweighting
   o.ratioSelection = false;
   o.ratioReweights = 0;
@@ -263,10 +265,7 @@ TEST(Sizing, RatioReweightingKeepsAnArcTheRatioRuleDrops) {
   SizingProblem P;
   P.target = {10, 10, 10, 10, 10, 25, 10, 25};
   P.sideHalfArcs = {0, 1, 2, 3, 4, 5, 6, 7};
-  SizingPatch p, q;
-  for (uint32_t s = 0; s < 4; ++s) p.sideFirst[s] = s, p.sideCount[s] = 1;
-  for (uint32_t s = 0; s < 4; ++s) q.sideFirst[s] = 4 + s, q.sideCount[s] = 1;
-  P.patches = {p, q};
+  P.patches = {oneArcPerSide(0), oneArcPerSide(4)};
   P.arcConstraints = {{1, 7, 1, 0, 10.0}};
   SizeOptions before;
   before.ratioSelection = false;
@@ -303,12 +302,9 @@ TEST(Sizing, RatioSelectionKeepsTheArcTheRatioRuleDropsWithItsSide) {
   //           Qa: 0  1   2   3 | Qb: 4 5  6  7 | P3: 8  9   10  11  12
   P.target = {10, 20, 10, 20, 10, 5, 10, 5, 10, 40, 10, 20, 20};
   P.sideHalfArcs = {0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12};
-  SizingPatch qa, qb, p3;
-  for (uint32_t s = 0; s < 4; ++s) qa.sideFirst[s] = s, qa.sideCount[s] = 1;
-  for (uint32_t s = 0; s < 4; ++s) qb.sideFirst[s] = 4 + s, qb.sideCount[s] = 1;
-  for (uint32_t s = 0; s < 4; ++s) p3.sideFirst[s] = 8 + s, p3.sideCount[s] = 1;
+  SizingPatch p3 = oneArcPerSide(8);
   p3.sideCount[3] = 2;  // A' and B'
-  P.patches = {qa, qb, p3};
+  P.patches = {oneArcPerSide(0), oneArcPerSide(4), p3};
   P.arcConstraints = {{1, 11, 1, 0, 20.0}, {5, 12, 1, 1, 20.0}};  // A, B
   ASSERT_EQ(P.validate(), "");
 
