@@ -382,6 +382,34 @@ Components findComponents(const Merged& M) {
   return C;
 }
 
+// The breakpoint form over variables `vars` (local[v] their index there) and rows `rows`: columns
+// 0..n-1 the lengths in [1, maxLength] (integer when `integer`), n..2n-1 each length's objective
+// term e_i, the rows as equalities, and e_i above every secant of W x^2 - 2 B x between
+// consecutive breakpoints around relaxed[i] (the objective sum e_i is exact at the breakpoints).
+Milp breakpointModel(const Merged& M, const std::vector<uint32_t>& vars,
+                     const std::vector<uint32_t>& rows, const std::vector<uint32_t>& local,
+                     const std::vector<double>& relaxed, const SizeOptions& o, bool integer) {
+  Milp milp;
+  const int n = int(vars.size());
+  for (int i = 0; i < n; ++i) milp.addCol(1, o.maxLength, 0, integer);
+  for (int i = 0; i < n; ++i) milp.addCol(-kInf, kInf, 1, false);
+  for (uint32_t k : rows) {
+    const int r = milp.addRow(0, 0, {});
+    for (const auto& [v, a] : M.rows[k].terms) milp.addTerm(r, int(local[v]), a);
+  }
+  for (int i = 0; i < n; ++i) {
+    const double W = M.W[vars[i]], B = M.B[vars[i]];
+    auto f = [&](double x) { return W * x * x - 2 * B * x; };
+    const std::vector<int32_t> bp = breakpoints(relaxed[i], B / W, o.maxLength);
+    // e_i >= f(k0) + s (X - k0) for consecutive breakpoints k0 < k1, s the secant slope.
+    for (size_t j = 0; j + 1 < bp.size(); ++j) {
+      const double k0 = bp[j], k1 = bp[j + 1], s = (f(k1) - f(k0)) / (k1 - k0);
+      milp.addRow(f(k0) - s * k0, kInf, {{n + i, 1.0}, {i, -s}});
+    }
+  }
+  return milp;
+}
+
 // The distortion MILP over the given components (one model); X receives integer values.
 Milp::Outcome solveComponents(const Merged& M, const Components& C,
                               const std::vector<uint32_t>& comps, const SizeOptions& o,
@@ -395,24 +423,8 @@ Milp::Outcome solveComponents(const Merged& M, const Components& C,
   for (uint32_t i = 0; i < vars.size(); ++i) local[vars[i]] = i;
   const std::vector<double> relaxed = relaxedOptimum(M, vars, rows, local);
 
-  Milp milp;
-  for (uint32_t i = 0; i < vars.size(); ++i) milp.addCol(1, o.maxLength, 0, true);
-  for (uint32_t i = 0; i < vars.size(); ++i) milp.addCol(-kInf, kInf, 1, false);
-  for (uint32_t k : rows) {
-    const int r = milp.addRow(0, 0, {});
-    for (const auto& [v, a] : M.rows[k].terms) milp.addTerm(r, int(local[v]), a);
-  }
+  Milp milp = breakpointModel(M, vars, rows, local, relaxed, o, true);
   const int n = int(vars.size());
-  for (int i = 0; i < n; ++i) {
-    const double W = M.W[vars[i]], B = M.B[vars[i]];
-    auto f = [&](double x) { return W * x * x - 2 * B * x; };
-    const std::vector<int32_t> bp = breakpoints(relaxed[i], B / W, o.maxLength);
-    // e_i >= f(k0) + s (X - k0) for consecutive breakpoints k0 < k1, s the secant slope.
-    for (size_t j = 0; j + 1 < bp.size(); ++j) {
-      const double k0 = bp[j], k1 = bp[j + 1], s = (f(k1) - f(k0)) / (k1 - k0);
-      milp.addRow(f(k0) - s * k0, kInf, {{n + i, 1.0}, {i, -s}});
-    }
-  }
   if (milpVars) *milpVars += 2 * n;
   if (milpRows) *milpRows += uint32_t(milp.rowLo.size());
   std::vector<double> x;
@@ -498,23 +510,8 @@ std::vector<double> boundedCentre(const Merged& M, const std::vector<uint32_t>& 
                                   const std::vector<uint32_t>& rows,
                                   const std::vector<uint32_t>& local,
                                   const std::vector<double>& relaxed, const SizeOptions& o) {
-  Milp milp;
+  Milp milp = breakpointModel(M, vars, rows, local, relaxed, o, false);
   const int n = int(vars.size());
-  for (int i = 0; i < n; ++i) milp.addCol(1, o.maxLength, 0, false);
-  for (int i = 0; i < n; ++i) milp.addCol(-kInf, kInf, 1, false);
-  for (uint32_t k : rows) {
-    const int r = milp.addRow(0, 0, {});
-    for (const auto& [v, a] : M.rows[k].terms) milp.addTerm(r, int(local[v]), a);
-  }
-  for (int i = 0; i < n; ++i) {
-    const double W = M.W[vars[i]], B = M.B[vars[i]];
-    auto f = [&](double x) { return W * x * x - 2 * B * x; };
-    const std::vector<int32_t> bp = breakpoints(relaxed[i], B / W, o.maxLength);
-    for (size_t j = 0; j + 1 < bp.size(); ++j) {
-      const double k0 = bp[j], k1 = bp[j + 1], s = (f(k1) - f(k0)) / (k1 - k0);
-      milp.addRow(f(k0) - s * k0, kInf, {{n + i, 1.0}, {i, -s}});
-    }
-  }
   std::vector<double> x;
   if (milp.solveLp(x) != Milp::Outcome::Optimal) return {};
   x.resize(size_t(n));
