@@ -114,9 +114,11 @@ HalfedgeId halfedgeFromTo(const HalfedgeMesh& mesh, uint32_t from, uint32_t to) 
   return found;
 }
 
+// validate() must give `expected` ("": a valid layout).
 std::unique_ptr<HandLayout> handLayout(
     const PolygonSoup& soup,
-    const std::vector<std::pair<uint32_t, std::array<std::pair<uint32_t, int>, 2>>>& straight) {
+    const std::vector<std::pair<uint32_t, std::array<std::pair<uint32_t, int>, 2>>>& straight,
+    const std::string& expected = "") {
   auto b = std::make_unique<HandLayout>();
   b->mesh = HalfedgeMesh::build(soup);
   b->layout.layoutMesh = layout::refineForLayout(b->mesh);
@@ -130,7 +132,7 @@ std::unique_ptr<HandLayout> handLayout(
   }
   const std::vector<uint8_t> traced(m.edgeCount(), 0);
   b->layout.patches = layout::extractPatches(b->layout.layoutMesh, traced, &turns);
-  EXPECT_EQ(b->layout.validate(), "");
+  EXPECT_EQ(b->layout.validate(), expected);
   return b;
 }
 
@@ -144,7 +146,9 @@ AtlasOptions perUnit() {
 // side detours round Q (a = (1,0), b = (1,-1), c = (2,-1), d = (2,0)), and virtual turns (as at
 // the singular vertices where t2q_stanford_bunny_37k's traced paths pass) make the detour
 // straight, so the patch is one rectangle whose bottom side holds all four corners of Q and
-// Q's top edge a-d is a chord inside the patch.
+// Q's top edge a-d is a chord inside the patch. The layout's validate() rejects such a side chord
+// (core/layout dissolves the regions of the routes that make one); the parametrization still lifts
+// the side's middle vertices when it is given one.
 TEST(RectangleMap, QuadWithAllFourCornersOnOneSideIsLiftedNotFlipped) {
   PolygonSoup soup = test::grid(3, 2);  // vertex (i, j) = 4 j + i
   const uint32_t a = 1, d = 2;
@@ -156,7 +160,8 @@ TEST(RectangleMap, QuadWithAllFourCornersOnOneSideIsLiftedNotFlipped) {
   const auto b = handLayout(soup, {{a, {{{0, 2}, {bv, 0}}}},
                                    {bv, {{{a, 2}, {cv, 0}}}},
                                    {cv, {{{bv, 2}, {d, 0}}}},
-                                   {d, {{{cv, 2}, {3, 0}}}}});
+                                   {d, {{{cv, 2}, {3, 0}}}}},
+                            "patch 0 has a side chord: edge 4 (1-2) joins two vertices of side 3 (1 side chords)");
   const layout::PatchLayout& L = b->layout.patches;
   ASSERT_EQ(L.patches.size(), 1u);
   ASSERT_TRUE(L.patches[0].rectangular());

@@ -1,6 +1,7 @@
 // Device texel sample points (render/device_texel_samples.h, issue 6 item 6) against bake/'s CPU
 // inverse map (computeTexelSamples) on every public corpus mesh: the same texels covered, the same
-// roles, and surface positions within 1e-4 of the bounding-box diagonal, unit normals within 1e-2.
+// roles, and surface positions within 1e-4 of the bounding-box diagonal, unit normals within 1e-2
+// (but at ties: a texel centre on a crease edge, or in a sliver of no 3D area, where either triangle is right).
 // Atlases: the computed GMCG atlas (as `rectatlas bake` makes it, default budget 2^20 texels) of every corpus mesh
 // up to 10k faces, and on every mesh, large ones included, the face atlas (`bake --face-atlas 4`,
 // 2 texels a side over 40k faces), whose layout costs nothing. The computed atlases of the meshes over 10k faces (T-layout and
@@ -41,7 +42,32 @@ struct Agreement {
   uint32_t onlyCpu = 0, onlyDevice = 0, roleMismatch = 0;
   double maxPosition = 0, maxNormal = 0;  // |device - cpu|; position in units of the diagonal
   uint64_t compared = 0;
+  // Texels the two paths took from two different triangles where either is right and the normals
+  // may differ: the centre on a crease edge the two share (their corner normals differ at its
+  // ends), or a triangle without 3D area that the map gives UV area (fg_testpilot's unwelded
+  // input: the same surface point, a normal of no meaning). Positions are still checked there.
+  uint64_t ties = 0;
+  double maxTieNormal = 0;
 };
+
+bool degenerateIn3d(const bake::BakeAtlas& atlas, uint32_t t, double diagonal) {
+  const auto& [a, b, c] = atlas.triangles[t];
+  const glm::dvec3 pa(atlas.positions[a]), pb(atlas.positions[b]), pc(atlas.positions[c]);
+  return glm::length(glm::cross(pb - pa, pc - pa)) <= 1e-12 * diagonal * diagonal;
+}
+
+// Triangles s and t share an edge whose corner normals differ (by more than 1e-3) at either end.
+bool shareACrease(const bake::BakeAtlas& atlas, uint32_t s, uint32_t t) {
+  int common = 0;
+  bool differ = false;
+  for (uint32_t i = 0; i < 3; ++i)
+    for (uint32_t j = 0; j < 3; ++j)
+      if (atlas.triangles[s][i] == atlas.triangles[t][j]) {
+        ++common;
+        differ |= glm::length(atlas.cornerNormals[3 * s + i] - atlas.cornerNormals[3 * t + j]) > 1e-3f;
+      }
+  return common == 2 && differ;
+}
 
 Agreement compare(const bake::BakeAtlas& atlas, const bake::TexelSamples& cpu, const bake::TexelSamples& dev) {
   glm::vec3 lo(1e30f), hi(-1e30f);
@@ -58,7 +84,15 @@ Agreement compare(const bake::BakeAtlas& atlas, const bake::TexelSamples& cpu, c
     if (!c || !d) continue;
     ++a.compared;
     a.maxPosition = std::max(a.maxPosition, glm::length(glm::dvec3(cpu.position[texel] - dev.position[texel])) / diagonal);
-    a.maxNormal = std::max(a.maxNormal, double(glm::length(cpu.normal[texel] - dev.normal[texel])));
+    const double dn = glm::length(cpu.normal[texel] - dev.normal[texel]);
+    const uint32_t tc = cpu.triangle[texel], td = dev.triangle[texel];
+    if (tc != td && (shareACrease(atlas, tc, td) || degenerateIn3d(atlas, tc, diagonal) ||
+                     degenerateIn3d(atlas, td, diagonal))) {
+      ++a.ties;
+      a.maxTieNormal = std::max(a.maxTieNormal, dn);
+    } else {
+      a.maxNormal = std::max(a.maxNormal, dn);
+    }
   }
   return a;
 }
@@ -74,10 +108,11 @@ class DeviceSamplesTest : public TexelRasterizerTest {
     const bake::TexelSamples dev = deviceTexelSamples(ctx, rasterizer, atlas, &stats);
     const Agreement a = compare(atlas, cpu, dev);
     std::printf("%-44s %5ux%-5u covered cpu %8u device %8u, only cpu %u, only device %u, roles %u, "
-                "max |dp| %.2e diag, max |dn| %.2e; cpu %.3f s, device %.3f s (%u tiles, %u outside patch)\n",
+                "max |dp| %.2e diag, max |dn| %.2e, ties %llu (max |dn| %.2e); cpu %.3f s, device %.3f s "
+                "(%u tiles, %u outside patch)\n",
                 what.c_str(), atlas.width, atlas.height, a.cpuCovered, a.deviceCovered, a.onlyCpu, a.onlyDevice,
-                a.roleMismatch, a.maxPosition, a.maxNormal, cpuSeconds, stats.seconds, stats.tiles,
-                stats.outsidePatch);
+                a.roleMismatch, a.maxPosition, a.maxNormal, (unsigned long long)a.ties, a.maxTieNormal,
+                cpuSeconds, stats.seconds, stats.tiles, stats.outsidePatch);
     EXPECT_TRUE(stats.boundaryTexels) << what;
     EXPECT_GT(a.compared, 0u) << what;
     EXPECT_LE(a.maxPosition, 1e-4) << what;
@@ -85,6 +120,9 @@ class DeviceSamplesTest : public TexelRasterizerTest {
     // may be taken from either, and fg_testpilot's corner normals differ across a few such edges
     // (6.7e-3 at the default budget).
     EXPECT_LE(a.maxNormal, 1e-2) << what;
+    // Ties (printed; positions checked above) are texel centres on a crease edge or in slivers of
+    // no 3D area: fg_testpilot's GMCG atlas has 5, with normals 0.63 apart; face atlases of the
+    // unwelded meshes (fg_a4f_tanker) own many sliver texels, so their number is not bounded.
     return a;
   }
 };
