@@ -427,13 +427,16 @@ namespace {
 // has three corners) and on spot at l = 0. Spot at l >= 1 has nodes of five corners (and nodes
 // beside visible cuts) whose corner squares have no copy (atlas_bake.h): there the lookups are
 // compared, with the check's own sampling, everywhere farther than one level-j texel from nodes.
-StoredTexels bake8(const BakeAtlas& atlas) {
-  const TexelSamples s = computeTexelSamples(atlas);
-  const Image image = bakeSurfaceFunction(atlas, s, 2, signal);
-  const std::vector<uint16_t> codes = quantize(image, 255, &s);
+// Quantized 8-bit codes of the two-channel signal as the seam check reads them.
+StoredTexels stored8(const BakeAtlas& atlas, const std::vector<uint16_t>& codes) {
   StoredTexels stored{atlas.width, atlas.height, 2, {}};
   for (uint16_t c : codes) stored.codes.push_back(uint8_t(c));
   return stored;
+}
+
+StoredTexels bake8(const BakeAtlas& atlas) {
+  const TexelSamples s = computeTexelSamples(atlas);
+  return stored8(atlas, quantize(bakeSurfaceFunction(atlas, s, 2, signal), 255, &s));
 }
 
 TEST(AtlasBake, RealAtlasBakesPassTheSeamCheck) {
@@ -508,8 +511,7 @@ TEST(AtlasBake, RealAtlasBakesPassTheSeamCheck) {
       const TexelSamples s = computeTexelSamples(b->bake);
       ASSERT_FALSE(s.pads.empty());
       const std::vector<uint16_t> raw = quantize(bakeSurfaceFunction(b->bake, s, 2, signal), 255, nullptr);
-      StoredTexels unenforced{b->bake.width, b->bake.height, 2, {}};
-      for (uint16_t c : raw) unenforced.codes.push_back(uint8_t(c));
+      const StoredTexels unenforced = stored8(b->bake, raw);
       EXPECT_FALSE(checkSeams(b->bake, unenforced, options).kind(CutKind::kInvisibleX1).passed)
           << "must-fail: pads without enforcePadCodes, l = " << l;
     }
@@ -540,19 +542,14 @@ TEST(AtlasBake, SpotNodeRelationsAreExactAndNearerTheContinuedPoints) {
     }
     const TexelSamples s = computeTexelSamples(b->bake);
     const Image image = bakeSurfaceFunction(b->bake, s, 2, signal);
-    const auto store = [&](const std::vector<uint16_t>& codes) {
-      StoredTexels stored{b->bake.width, b->bake.height, 2, {}};
-      for (uint16_t c : codes) stored.codes.push_back(uint8_t(c));
-      return stored;
-    };
-    const StoredTexels with = store(quantize(image, 255, &s));
+    const StoredTexels with = stored8(b->bake, quantize(image, 255, &s));
     TexelSamples withoutNodes = s;
     withoutNodes.nodes.clear();
-    const StoredTexels unenforced = store(quantize(image, 255, &withoutNodes));
+    const StoredTexels unenforced = stored8(b->bake, quantize(image, 255, &withoutNodes));
     BakeAtlas plain = b->bake;
     plain.nodes.clear();
     const TexelSamples ps = computeTexelSamples(plain);
-    const StoredTexels copies = store(quantize(bakeSurfaceFunction(plain, ps, 2, signal), 255, &ps));
+    const StoredTexels copies = stored8(b->bake, quantize(bakeSurfaceFunction(plain, ps, 2, signal), 255, &ps));
 
     // Accuracy: node texels against the signal at their continued points (8-bit units), the end
     // units' pads (what lookups on the cut read) and the corner squares (forced block sums) apart.
@@ -628,15 +625,10 @@ TEST(AtlasBake, SpotNodeRelationsAreGatedByTheSeamCheck) {
   ASSERT_GE(b->bake.nodes.size(), 4u);
   const TexelSamples s = computeTexelSamples(b->bake);
   const Image image = bakeSurfaceFunction(b->bake, s, 2, signal);
-  const auto store = [&](const std::vector<uint16_t>& codes) {
-    StoredTexels stored{b->bake.width, b->bake.height, 2, {}};
-    for (uint16_t c : codes) stored.codes.push_back(uint8_t(c));
-    return stored;
-  };
   SeamCheckOptions options;
   options.mipLevel = 2;
   options.excludeCorners = true;
-  const StoredTexels with = store(quantize(image, 255, &s));
+  const StoredTexels with = stored8(b->bake, quantize(image, 255, &s));
   const SeamCheckReport ok = checkSeams(b->bake, with, options);
   EXPECT_TRUE(ok.passed) << ok.firstFailure;
   // spot's related nodes are T-nodes of three x1 cuts: 3 cut ends on each of two sides.
@@ -654,7 +646,7 @@ TEST(AtlasBake, SpotNodeRelationsAreGatedByTheSeamCheck) {
   // Must-fail 1: node values stored without enforceNodeCodes.
   TexelSamples withoutNodes = s;
   withoutNodes.nodes.clear();
-  const SeamCheckReport unenforced = checkSeams(b->bake, store(quantize(image, 255, &withoutNodes)), options);
+  const SeamCheckReport unenforced = checkSeams(b->bake, stored8(b->bake, quantize(image, 255, &withoutNodes)), options);
   EXPECT_FALSE(unenforced.passed);
   EXPECT_NE(unenforced.firstFailure.find("invisible x1 cut"), std::string::npos) << unenforced.firstFailure;
   // Must-fail 2: one end-unit pad of the first node a code off (channel 0, away from 255).
@@ -675,7 +667,7 @@ TEST(AtlasBake, SpotNodeRelationsAreGatedByTheSeamCheck) {
   plain.nodes.clear();
   const TexelSamples ps = computeTexelSamples(plain);
   const SeamCheckReport copies =
-      checkSeams(plain, store(quantize(bakeSurfaceFunction(plain, ps, 2, signal), 255, &ps)), options);
+      checkSeams(plain, stored8(b->bake, quantize(bakeSurfaceFunction(plain, ps, 2, signal), 255, &ps)), options);
   EXPECT_TRUE(copies.passed) << copies.firstFailure;
   EXPECT_EQ(copies.relatedCutEnds, 0u);
 }
