@@ -25,6 +25,7 @@
 #include "rectatlas/core/layout.h"
 #include "rectatlas/render/device_dilation.h"
 
+#include "bench_device.h"
 #include "bench_timing.h"
 
 namespace {
@@ -40,11 +41,7 @@ int main(int argc, char** argv) {
   const std::filesystem::path corpus = argc > 1 ? argv[1] : std::filesystem::path(RA_SHARED_DIR) / "corpus";
   const auto s0 = Clock::now();
   render::Context ctx;
-  std::string message;
-  if (render::createContext(ctx, {}, &message) != render::Status::Ok) {
-    std::printf("no Vulkan device: %s\n", message.c_str());
-    return 1;
-  }
+  if (!bench::openDevice(ctx)) return 1;
   render::TexelDilator dilator = render::createTexelDilator(ctx);
   const double setup = secondsSince(s0);
   std::printf("device %s; setup (instance, device, dilation pipeline) %.3f s\n", ctx.properties.deviceName, setup);
