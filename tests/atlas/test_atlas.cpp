@@ -13,6 +13,7 @@
 #include <string>
 
 #include "../mesh_builders.h"
+#include "layout_fixture.h"
 #include "rectatlas/core/atlas.h"
 #include "rectatlas/core/errors.h"
 #include "rectatlas/core/halfedge_mesh.h"
@@ -23,18 +24,8 @@
 namespace rectatlas::core {
 namespace {
 
-struct Built {
-  HalfedgeMesh mesh;
-  LayoutResult layout;
-};
-
-std::unique_ptr<Built> layoutOf(const PolygonSoup& soup, const LayoutOptions& options = {}) {
-  auto b = std::make_unique<Built>();
-  b->mesh = HalfedgeMesh::build(soup);
-  b->layout = computeLayout(b->mesh, options);
-  EXPECT_EQ(b->layout.validate(), "");
-  return b;
-}
+using rectatlas::test::Built;
+using rectatlas::test::layoutOf;
 
 AtlasOptions perUnit(double texelsPerUnit) {
   AtlasOptions o;

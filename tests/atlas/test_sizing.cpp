@@ -8,6 +8,7 @@
 #include <string>
 
 #include "../mesh_builders.h"
+#include "layout_fixture.h"
 #include "rectatlas/core/halfedge_mesh.h"
 #include "rectatlas/core/io.h"
 #include "rectatlas/core/layout.h"
@@ -17,18 +18,8 @@
 namespace rectatlas::core::sizing {
 namespace {
 
-struct Built {
-  HalfedgeMesh mesh;
-  LayoutResult layout;
-};
-
-std::unique_ptr<Built> layoutOf(const PolygonSoup& soup, const LayoutOptions& options = {}) {
-  auto b = std::make_unique<Built>();
-  b->mesh = HalfedgeMesh::build(soup);
-  b->layout = computeLayout(b->mesh, options);
-  EXPECT_EQ(b->layout.validate(), "");
-  return b;
-}
+using rectatlas::test::Built;
+using rectatlas::test::layoutOf;
 
 int32_t sideSum(const SizingProblem& P, const SizingResult& R, uint32_t patch, uint32_t side) {
   int32_t sum = 0;

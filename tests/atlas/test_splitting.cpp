@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "../mesh_builders.h"
+#include "layout_fixture.h"
 #include "rectatlas/core/atlas.h"
 #include "rectatlas/core/halfedge_mesh.h"
 #include "rectatlas/core/layout.h"
@@ -19,18 +20,8 @@
 namespace rectatlas::core {
 namespace {
 
-struct Built {
-  HalfedgeMesh mesh;
-  LayoutResult layout;
-};
-
-std::unique_ptr<Built> layoutOf(const PolygonSoup& soup, const LayoutOptions& options = {}) {
-  auto b = std::make_unique<Built>();
-  b->mesh = HalfedgeMesh::build(soup);
-  b->layout = computeLayout(b->mesh, options);
-  EXPECT_EQ(b->layout.validate(), "");
-  return b;
-}
+using rectatlas::test::Built;
+using rectatlas::test::layoutOf;
 
 // Fig. 14: a flat patch of K unit-wide columns and n rows whose vertical grid line i has height
 // rail[i] (vertex (i, j) at (i, rail[i] j / n, 0)).
