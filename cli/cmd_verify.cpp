@@ -9,12 +9,17 @@
 // of another kind (a visible cut beside an x1 camera's cut) is left out and counted
 // (band_other_kind, render/verify_band.h).
 //
-// Invisible means band p99 <= interior p99 + 1/255 (render/seam_errors.h); a frame with fewer than
-// 256 interior pixels of its own is judged against the smaller of the interior p99 of the same
-// camera's frame at the same level and the next lower magnification that has one (the same
-// neighbourhood of the surface) and the median interior p99 of the frames at the same
+// Invisible means band p99 <= interior p99 + 1/255 (render/seam_errors.h), chart by chart
+// (render::judgeCharts): the band of chart c beside chart d against the larger of the two charts'
+// interiors, each from the first of the camera's frames at the same level (this one, then lower
+// magnifications) with 256 interior pixels of that chart that reach the band's texel phase (frame
+// key "charts", per-chart figures "chart_figures"). A chart without one uses the frame's reference:
+// its interior, or with fewer than 256 interior pixels of its own the smaller of the interior p99
+// of the same camera's frame at the same level and the next lower magnification that has one (the
+// same neighbourhood of the surface) and the median interior p99 of the frames at the same
 // magnification and level (render::deferredReference; camera_reference_frames and
-// pooled_reference_frames count which was smaller, ungated_frames the frames with neither).
+// pooled_reference_frames count which was smaller, ungated_frames the frames with neither;
+// chart_reference_charts and frame_reference_charts which reference each verdict used).
 // Cuts come from the atlas
 // description (--atlas, bake/atlas_json.h; its mesh entry is ignored: MESH is the mesh verified,
 // and UVs that leave their patch rectangle are a failure, exit 2, not bad input); without it the whole image is one patch,
@@ -341,6 +346,8 @@ struct KindSummary {
   size_t cameras = 0, frames = 0, framesWithBand = 0, failedFrames = 0;
   size_t pooledFrames = 0, ungatedFrames = 0;  // frames without an interior of their own (below)
   size_t cameraReferenceFrames = 0;            // those whose camera's lower magnification was the smaller reference
+  size_t chartReferenceCharts = 0;  // chart verdicts against the chart's own interior (render::judgeCharts)
+  size_t frameReferenceCharts = 0;  // chart verdicts against the frame's reference (the chart has none)
   size_t bandOtherKind = 0;  // band pixels left out, their nearest cut of another kind (verify_band.h)
   size_t bandSameChart = 0;  // band pixels beside a seam inside one chart only (verify_band.h)
   bool gated = false;
@@ -537,14 +544,16 @@ int runVerify(const VerifyOptions& o) {
   // (the bake's interior error elsewhere); render::deferredReference says why the smaller (a
   // stretched neighbourhood's interior let an artefact hide); with neither, ungated.
   constexpr size_t kMinInteriorPixels = 256;
-  struct Deferred {
+  // Every camera frame, judged once all are rendered: chart by chart (render::judgeCharts) against
+  // the interior of its own chart, the frame's reference for a chart without one.
+  struct Judged {
     size_t camera = 0, frame = 0, kind = 0;
     uint32_t ppt = 0, level = 0;
-    double bandP99 = 0;
     bool gated = false;
     std::string name;
+    FrameFigures figures;
   };
-  std::vector<Deferred> deferred;
+  std::vector<Judged> judged;
   std::map<std::pair<uint32_t, uint32_t>, std::vector<double>> interiorByView;
   // (camera, level) -> (pixels per texel, interior p99) of its frames with an interior of their own.
   std::map<std::pair<size_t, uint32_t>, std::vector<std::pair<uint32_t, double>>> interiorOfCamera;
@@ -579,7 +588,7 @@ int runVerify(const VerifyOptions& o) {
     const uint32_t levels = std::min<uint32_t>(mipLevel + 1, uint32_t(chain.size()));
 
     const auto renderOne = [&](const std::string& name, const DrawParams& params, const std::vector<uint32_t>& own,
-                               float interiorFrom, uint32_t bandKinds) {
+                               float interiorFrom, uint32_t bandKinds, uint32_t level) {
       const Frame frame = renderFrame(ctx, renderer, target, mesh, texture, params);
       const auto t0 = Clock::now();
       ScalarImage error;
@@ -590,6 +599,7 @@ int runVerify(const VerifyOptions& o) {
       band.sides = &cutSides;
       band.kinds = bandKinds;
       band.uvJumpTexels = 1.0f;  // a patch glued to itself (vox_bunny_9k's x1 cut 4859: column 310 to 251)
+      band.level = level;
       FrameFigures f = analyseFrame(frame, band, &error);
       if (o.writeImages) {
         writePng((dir / (name + "_render.png")).string(), onBackground(frame.textured, frame.patch));
@@ -606,7 +616,6 @@ int runVerify(const VerifyOptions& o) {
       ++summary.cameras;
       nlohmann::json frames = nlohmann::json::array();
       double cameraSeconds = 0;
-      bool cameraPassed = true;
       for (uint32_t ppt : o.pixelsPerTexel) {
         const float half = 0.5f * float(o.viewport) / float(ppt) * p.texelWorld;
         const float distance = 16.0f * half;
@@ -620,76 +629,111 @@ int runVerify(const VerifyOptions& o) {
         for (uint32_t level = 0; level < levels; ++level) {
           params.mipLevel = float(level);
           const std::string name = p.name + "_ppt" + std::to_string(ppt) + "_L" + std::to_string(level);
-          const FrameFigures f = renderOne(name, params, p.charts, interiorFrom, p.bandKinds);
+          const FrameFigures f = renderOne(name, params, p.charts, interiorFrom, p.bandKinds, level);
           summary.add(f);
-          const bool ownReference = f.interior.count >= kMinInteriorPixels;
-          if (ownReference) {
+          if (f.interior.count >= kMinInteriorPixels) {
             interiorByView[{ppt, level}].push_back(f.interior.p99);
             interiorOfCamera[{cameras.size(), level}].push_back({ppt, f.interior.p99});
           }
-          else if (f.band.count > 0)
-            deferred.push_back({cameras.size(), frames.size(), size_t(p.kind), ppt, level, f.band.p99, p.gated, name});
-          const bool failed = ownReference && p.gated && f.band.count > 0 && !f.invisible;
-          if (failed) {
-            ++summary.failedFrames;
-            cameraPassed = false;
-            if (passed) {
-              std::ostringstream s;
-              s << name << ": band p99 " << f.band.p99 << " > interior p99 " << f.interior.p99 << " + 1/255";
-              firstFailure = s.str();
-            }
-            passed = false;
-          }
+          judged.push_back({cameras.size(), frames.size(), size_t(p.kind), ppt, level, p.gated, name, f});
           cameraSeconds += f.seconds;
+          // "invisible" is the verdict below; "view_invisible" the whole view's band against its interior.
           frames.push_back({{"name", name}, {"pixels_per_texel", ppt}, {"level", level}, {"band", statsJson(f.band)},
                             {"interior", statsJson(f.interior)}, {"jump", statsJson(f.jump)},
-                            {"interior_difference", statsJson(f.interiorDifference)}, {"invisible", f.invisible},
-                            {"band_other_kind", f.bandOtherKind}, {"band_same_chart", f.bandSameChart},
-                            {"seconds", f.seconds}});
+                            {"interior_difference", statsJson(f.interiorDifference)}, {"invisible", false},
+                            {"view_invisible", f.invisible}, {"band_other_kind", f.bandOtherKind},
+                            {"band_same_chart", f.bandSameChart}, {"seconds", f.seconds}});
         }
       }
       summary.seconds += cameraSeconds;
       renderSeconds += cameraSeconds;
       cameras.push_back({{"name", p.name}, {"kind", kKindNames[size_t(p.kind)]}, {"gated", p.gated},
                          {"point", {p.point.x, p.point.y, p.point.z}}, {"normal", {p.normal.x, p.normal.y, p.normal.z}},
-                         {"texel_world_size", p.texelWorld}, {"where", p.where}, {"passed", cameraPassed},
+                         {"texel_world_size", p.texelWorld}, {"where", p.where}, {"passed", true},  // judged below
                          {"seconds", cameraSeconds}, {"frames", frames}});
       if (o.verbose)
-        std::fprintf(stderr, "verify: camera %s (%s) %.3f s%s\n", p.name.c_str(), kKindNames[size_t(p.kind)],
-                     cameraSeconds, cameraPassed ? "" : " FAILED");
+        std::fprintf(stderr, "verify: camera %s (%s) %.3f s\n", p.name.c_str(), kKindNames[size_t(p.kind)],
+                     cameraSeconds);
     }
-    for (const Deferred& d : deferred) {
+    // (camera, level) -> its frames' figures, for the charts' references.
+    std::map<std::pair<size_t, uint32_t>, std::vector<std::pair<uint32_t, const FrameFigures*>>> framesOfCamera;
+    for (const Judged& d : judged) framesOfCamera[{d.camera, d.level}].push_back({d.ppt, &d.figures});
+    for (const Judged& d : judged) {
       KindSummary& summary = kinds[d.kind];
       nlohmann::json& frame = cameras[d.camera]["frames"][d.frame];
-      const InteriorReference ref =
-          deferredReference(d.ppt, interiorOfCamera[{d.camera, d.level}], interiorByView[{d.ppt, d.level}]);
-      if (ref.source == InteriorReference::Source::kNone) {
+      const FrameFigures& f = d.figures;
+      if (f.band.count == 0) continue;
+      // The frame's reference: its own interior, or (too few pixels) render::deferredReference.
+      double frameReference = -1;
+      std::string kindOfReference = "frame";
+      InteriorReference ref;
+      if (f.interior.count >= kMinInteriorPixels) {
+        frameReference = f.interior.p99;
+      } else {
+        ref = deferredReference(d.ppt, interiorOfCamera[{d.camera, d.level}], interiorByView[{d.ppt, d.level}]);
+        if (ref.source != InteriorReference::Source::kNone) {
+          frameReference = ref.p99;
+          kindOfReference = ref.source == InteriorReference::Source::kCamera ? "camera" : "pooled";
+        }
+        frame["reference"] = ref.source == InteriorReference::Source::kNone ? "none" : kindOfReference;
+        if (ref.cameraP99 >= 0) {
+          frame["reference_pixels_per_texel"] = ref.pixelsPerTexel;
+          frame["reference_camera_p99"] = ref.cameraP99;
+        }
+        if (ref.pooledP99 >= 0) frame["reference_pooled_p99"] = ref.pooledP99;
+        if (frameReference >= 0) frame["reference_interior_p99"] = frameReference;
+      }
+      const std::vector<ChartVerdict> verdicts =
+          judgeCharts(f, d.ppt, framesOfCamera[{d.camera, d.level}], frameReference, kMinInteriorPixels);
+      bool invisible = true, judgedOne = false, frameUsed = false;
+      const ChartVerdict* worst = nullptr;
+      nlohmann::json chartsJson = nlohmann::json::array();
+      for (const ChartVerdict& v : verdicts) {
+        chartsJson.push_back({{"chart", v.chart}, {"other", v.other}, {"band_pixels", v.bandPixels},
+                              {"band_p99", v.bandP99}, {"chart_reference_p99", v.chartP99},
+                              {"chart_reference_pixels_per_texel", v.chartPixelsPerTexel},
+                              {"other_reference_p99", v.otherP99},
+                              {"other_reference_pixels_per_texel", v.otherPixelsPerTexel},
+                              {"reference_p99", v.referenceP99}, {"invisible", v.invisible}});
+        if (v.referenceP99 < 0) continue;
+        judgedOne = true;
+        const bool fromFrame = (v.referenceP99 == v.chartP99 && v.chartPixelsPerTexel == 0) ||
+                               (v.referenceP99 == v.otherP99 && v.otherPixelsPerTexel == 0);
+        if (fromFrame) ++summary.frameReferenceCharts, frameUsed = true;
+        else ++summary.chartReferenceCharts;
+        if (!v.invisible && (!worst || v.bandP99 - v.referenceP99 > worst->bandP99 - worst->referenceP99)) worst = &v;
+        invisible = invisible && v.invisible;
+      }
+      // A frame without chart figures (no cut sides): the whole view against the frame's reference.
+      if (verdicts.empty() && frameReference >= 0) {
+        judgedOne = true, frameUsed = true;
+        invisible = f.band.p99 <= frameReference + render::kInvisibleTolerance;
+      }
+      frame["charts"] = chartsJson;  // the band by (chart, other) and its verdict
+      nlohmann::json ownJson = nlohmann::json::array();
+      for (const render::ChartFigures& c : f.charts)
+        ownJson.push_back({{"chart", c.chart}, {"band", statsJson(c.band)}, {"band_phase", {c.bandPhase.x, c.bandPhase.y}},
+                           {"interior", statsJson(c.interior)}, {"interior_phase", {c.interiorPhase.x, c.interiorPhase.y}}});
+      frame["chart_figures"] = ownJson;
+      frame["invisible"] = judgedOne && invisible;
+      if (!judgedOne) {
         ++summary.ungatedFrames;
-        frame["reference"] = "none";
         continue;
       }
-      const double reference = ref.p99;
-      const std::string kindOfReference = ref.source == InteriorReference::Source::kCamera ? "camera" : "pooled";
-      if (ref.source == InteriorReference::Source::kCamera)
-        ++summary.cameraReferenceFrames;
-      else
-        ++summary.pooledFrames;
-      if (ref.cameraP99 >= 0) {
-        frame["reference_pixels_per_texel"] = ref.pixelsPerTexel;
-        frame["reference_camera_p99"] = ref.cameraP99;
-      }
-      if (ref.pooledP99 >= 0) frame["reference_pooled_p99"] = ref.pooledP99;
-      const bool invisible = d.bandP99 <= reference + render::kInvisibleTolerance;
-      frame["reference"] = kindOfReference;
-      frame["reference_interior_p99"] = reference;
-      frame["invisible"] = invisible;
+      if (frameUsed && ref.source == InteriorReference::Source::kCamera) ++summary.cameraReferenceFrames;
+      if (frameUsed && ref.source == InteriorReference::Source::kPooled) ++summary.pooledFrames;
       if (d.gated && !invisible) {
         ++summary.failedFrames;
         cameras[d.camera]["passed"] = false;
         if (passed) {
           std::ostringstream s;
-          s << d.name << ": band p99 " << d.bandP99 << " > " << kindOfReference << " interior p99 " << reference
-            << " + 1/255";
+          if (worst)
+            s << d.name << ": chart " << worst->chart << " beside chart " << worst->other << ": band p99 "
+              << worst->bandP99 << " > interior p99 " << worst->referenceP99 << " (charts " << worst->chartP99
+              << ", " << worst->otherP99 << ") + 1/255";
+          else
+            s << d.name << ": band p99 " << f.band.p99 << " > " << kindOfReference << " interior p99 " << frameReference
+              << " + 1/255";
           firstFailure = s.str();
         }
         passed = false;
@@ -705,7 +749,7 @@ int runVerify(const VerifyOptions& o) {
       params.viewProjection = perspectiveViewProjection(camera, 1.0f, nearPlane, farPlane);
       params.mipLevel = -1.0f;
       params.analyticK = wave;
-      const FrameFigures f = renderOne("whole", params, {}, 2.0f, kAllBandKinds);
+      const FrameFigures f = renderOne("whole", params, {}, 2.0f, kAllBandKinds, 0);
       kinds[size_t(CameraKind::kWhole)].add(f);
       kinds[size_t(CameraKind::kWhole)].cameras = 1;
       kinds[size_t(CameraKind::kWhole)].seconds = f.seconds;
@@ -745,6 +789,8 @@ int runVerify(const VerifyOptions& o) {
                         {"gated", s.gated}, {"failed_frames", s.failedFrames},
                         {"pooled_reference_frames", s.pooledFrames}, {"ungated_frames", s.ungatedFrames},
                         {"camera_reference_frames", s.cameraReferenceFrames},
+                        {"chart_reference_charts", s.chartReferenceCharts},
+                        {"frame_reference_charts", s.frameReferenceCharts},
                         {"band_other_kind_pixels", s.bandOtherKind}, {"band_same_chart_pixels", s.bandSameChart},
                         {"band_p99", s.bandP99}, {"band_max", s.bandMax},
                         {"interior_p99", s.interiorP99}, {"interior_max", s.interiorMax},

@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
+#include <tuple>
 
 #include "rectatlas/render/seam_errors.h"
 
@@ -163,6 +165,80 @@ ErrorStats statsOf(std::vector<float> values) {
   return errorStats(image);
 }
 
+// The p99 of values (the rank of errorStats), 0 when empty.
+float p99Of(std::vector<float> values) {
+  if (values.empty()) return 0.0f;
+  const size_t rank = size_t(std::ceil(0.99 * double(values.size())));
+  std::nth_element(values.begin(), values.begin() + (rank - 1), values.end());
+  return values[rank - 1];
+}
+
+// The id of the nearest pixel of another id among `own`'s covered pixels within `radius` of pixel
+// (x, y) (ties: the smaller id); its own id without one (a band beside a seam inside its chart).
+uint32_t nearestOtherChart(const HostImage& own, uint32_t x, uint32_t y, int radius) {
+  const uint32_t w = own.width, h = own.height;
+  const float mine = own.texels[(size_t(y) * w + x) * 4];
+  int best = std::numeric_limits<int>::max();
+  float bestId = mine;
+  for (int dy = -radius; dy <= radius; ++dy)
+    for (int dx = -radius; dx <= radius; ++dx) {
+      const int64_t qx = int64_t(x) + dx, qy = int64_t(y) + dy;
+      if (qx < 0 || qy < 0 || qx >= int64_t(w) || qy >= int64_t(h)) continue;
+      const float* q = &own.texels[(size_t(qy) * w + size_t(qx)) * 4];
+      if (q[3] <= 0.5f || q[0] == mine) continue;
+      const int d2 = dx * dx + dy * dy;
+      if (d2 < best || (d2 == best && q[0] < bestId)) best = d2, bestId = q[0];
+    }
+  return uint32_t(bestId);
+}
+
+// Per chart of o.charts: the band and interior errors and texel phases (ChartFigures), and the
+// band by (chart, nearest other chart) (PairFigures).
+void chartFigures(const Frame& frame, const BandOptions& o, const ScalarImage& error, const HostImage& ownPatches,
+                  const std::vector<uint8_t>& band, const std::vector<uint8_t>& interior, BandFigures* f) {
+  const uint32_t w = frame.patch.width;
+  const int radius = int(std::ceil(o.bandPixels));
+  std::map<std::pair<uint32_t, uint32_t>, std::vector<float>> byPair;
+  struct Gather {
+    std::vector<float> bandError, interiorError, bandU, bandV, interiorU, interiorV;
+  };
+  std::vector<Gather> g(o.charts.size());
+  const float scale = std::ldexp(1.0f, int(o.level));
+  const auto phase = [scale](float t) {
+    const float x = (t + 0.5f) / scale - 0.5f;  // level-0 texel-centre units to level-l ones
+    return std::abs(x - std::round(x));
+  };
+  for (size_t i = 0; i < band.size(); ++i) {
+    if (!band[i] && !interior[i]) continue;
+    const float* p = &frame.patch.texels[i * 4];
+    if (p[0] < 0.0f || std::isnan(error.values[i])) continue;
+    const auto it = std::find(o.charts.begin(), o.charts.end(), uint32_t(p[0]));
+    if (it == o.charts.end()) continue;
+    Gather& c = g[size_t(it - o.charts.begin())];
+    const glm::vec2 uv = o.sides->texelUv(p[1], p[2]);
+    if (band[i]) {
+      c.bandError.push_back(error.values[i]), c.bandU.push_back(phase(uv.x)), c.bandV.push_back(phase(uv.y));
+      const uint32_t other = nearestOtherChart(ownPatches, uint32_t(i % w), uint32_t(i / w), radius);
+      byPair[{uint32_t(p[0]), other}].push_back(error.values[i]);
+    }
+    if (interior[i])
+      c.interiorError.push_back(error.values[i]), c.interiorU.push_back(phase(uv.x)), c.interiorV.push_back(phase(uv.y));
+  }
+  std::vector<ChartFigures>& out = f->charts;
+  for (auto& [pair, values] : byPair) f->pairs.push_back({pair.first, pair.second, statsOf(std::move(values))});
+  for (size_t k = 0; k < g.size(); ++k) {
+    Gather& c = g[k];
+    if (c.bandError.empty() && c.interiorError.empty()) continue;
+    ChartFigures cf;
+    cf.chart = o.charts[k];
+    cf.bandPhase = {p99Of(std::move(c.bandU)), p99Of(std::move(c.bandV))};
+    cf.interiorPhase = {p99Of(std::move(c.interiorU)), p99Of(std::move(c.interiorV))};
+    cf.band = statsOf(std::move(c.bandError));
+    cf.interior = statsOf(std::move(c.interiorError));
+    out.push_back(cf);
+  }
+}
+
 }  // namespace
 
 BandFigures analyseFrame(const Frame& frame, const BandOptions& o, ScalarImage* errorOut) {
@@ -243,6 +319,7 @@ BandFigures analyseFrame(const Frame& frame, const BandOptions& o, ScalarImage* 
   f.jump = statsOf(std::move(valueJumps));
   f.interiorDifference = statsOf(std::move(diffs));
   f.invisible = f.band.count > 0 && f.band.p99 <= f.interior.p99 + kInvisibleTolerance;
+  if (o.sides && !o.charts.empty()) chartFigures(frame, o, error, ownPatches, band, interior, &f);
   if (errorOut) *errorOut = error;
   return f;
 }
@@ -268,6 +345,43 @@ InteriorReference deferredReference(uint32_t pixelsPerTexel,
     r.p99 = r.pooledP99;
   }
   return r;
+}
+
+std::vector<ChartVerdict> judgeCharts(const BandFigures& frame, uint32_t pixelsPerTexel,
+                                      const std::vector<std::pair<uint32_t, const BandFigures*>>& cameraFrames,
+                                      double frameReference, size_t minInteriorPixels) {
+  // The candidates: this magnification and lower ones, the highest first (ties in the given order).
+  std::vector<std::pair<uint32_t, const BandFigures*>> candidates;
+  for (const auto& c : cameraFrames)
+    if (c.first <= pixelsPerTexel && c.second) candidates.push_back(c);
+  std::stable_sort(candidates.begin(), candidates.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+  // R(chart): (p99, magnification; 0 for frameReference).
+  const auto reference = [&](uint32_t chart) -> std::pair<double, uint32_t> {
+    const auto own = std::find_if(frame.charts.begin(), frame.charts.end(),
+                                  [chart](const ChartFigures& f) { return f.chart == chart; });
+    const glm::vec2 bandPhase = own != frame.charts.end() && own->band.count > 0 ? own->bandPhase : glm::vec2(0.5f);
+    for (const std::pair<uint32_t, const BandFigures*>& c : candidates) {
+      const std::vector<ChartFigures>& charts = c.second->charts;
+      const auto it = std::find_if(charts.begin(), charts.end(), [chart](const ChartFigures& f) { return f.chart == chart; });
+      if (it != charts.end() && it->interior.count >= minInteriorPixels && reachesPhase(it->interiorPhase, bandPhase))
+        return {it->interior.p99, c.first};
+    }
+    return {frameReference, 0};
+  };
+  std::vector<ChartVerdict> out;
+  for (const PairFigures& p : frame.pairs) {
+    if (p.band.count == 0) continue;
+    ChartVerdict v;
+    v.chart = p.chart, v.other = p.other;
+    v.bandPixels = p.band.count;
+    v.bandP99 = p.band.p99;
+    std::tie(v.chartP99, v.chartPixelsPerTexel) = reference(p.chart);
+    std::tie(v.otherP99, v.otherPixelsPerTexel) = reference(p.other);
+    v.referenceP99 = std::max(v.chartP99, v.otherP99);
+    v.invisible = v.referenceP99 < 0 || v.bandP99 <= v.referenceP99 + kInvisibleTolerance;
+    out.push_back(v);
+  }
+  return out;
 }
 
 }  // namespace rectatlas::render

@@ -267,5 +267,117 @@ TEST(VerifyBand, ArtefactInADeferredFrameFails) {
   EXPECT_LE(0.0097, r.p99 + kInvisibleTolerance) << "the node's measured band passes";
 }
 
+
+// Per-chart figures (render::judgeCharts): the defect-free frame of two charts at 8 pixels per
+// texel, the band split by (chart, nearest other chart) and the texel phases of each chart's band
+// and interior (known answers: chart 0's band columns 30 and 31 lie at u = 3.8125 and 3.9375,
+// 0.1875 and 0.0625 from a level-0 texel centre; at level 1, u = 1.656 and 1.719: 0.344, 0.281).
+TEST(VerifyBand, ChartFiguresSplitTheBandByPair) {
+  const Frame frame = frameWithDefect(200);
+  const CutSides sides = twoKindBoundary();
+  BandOptions o = optionsFor(&sides, kAllBandKinds);
+  for (uint32_t level : {0u, 1u}) {
+    o.level = level;
+    const BandFigures f = analyseFrame(frame, o);
+    ASSERT_EQ(f.pairs.size(), 2u);
+    EXPECT_EQ(f.pairs[0].chart, 0u);
+    EXPECT_EQ(f.pairs[0].other, 1u);
+    EXPECT_EQ(f.pairs[0].band.count, 128u);
+    EXPECT_EQ(f.pairs[1].chart, 1u);
+    EXPECT_EQ(f.pairs[1].other, 0u);
+    EXPECT_EQ(f.pairs[1].band.count, 128u);
+    ASSERT_EQ(f.charts.size(), 2u);
+    EXPECT_EQ(f.charts[0].band.count + f.charts[1].band.count, f.band.count);
+    EXPECT_EQ(f.charts[0].interior.count + f.charts[1].interior.count, f.interior.count);
+    EXPECT_EQ(f.charts[0].interior.count, 28u * 64u) << "columns 0..27";
+    EXPECT_NEAR(f.charts[0].band.p99, kBase, 1e-6);
+    EXPECT_NEAR(f.charts[0].bandPhase.x, level == 0 ? 0.1875f : 0.34375f, 1e-5);
+    // The interior, columns 0..27, reaches every u phase; v spans 8 texels (rows 0..63).
+    EXPECT_GE(f.charts[0].interiorPhase.x, 0.43f);
+    EXPECT_GE(f.charts[0].interiorPhase.y, 0.43f);
+  }
+}
+
+// The band of one side against the larger of the two charts' interiors: on a continuous cut the
+// value is one for both sides, between their own errors (at l >= 1 the padding is off by the mean
+// of the two sides' mid-texel errors). fandisk_quads x1_0 at 32 px per texel, level 1: chart 10's
+// band 0.0549 against its own interior 0.0465 and chart 7's 0.0550 passes; 2 codes above both fails.
+TEST(VerifyBand, BandOfEachSideAgainstTheLargerOfItsTwoCharts) {
+  BandFigures f;
+  f.charts = {{7, {}, {}, {0.5f, 0.49f}, {0.49f, 0.5f}}, {10, {}, {}, {0.5f, 0.49f}, {0.49f, 0.49f}}};
+  f.charts[0].interior.count = f.charts[1].interior.count = 24064;
+  f.charts[0].interior.p99 = 0.0550, f.charts[1].interior.p99 = 0.0465;
+  f.pairs = {{7, 10, {}}, {10, 7, {}}};
+  f.pairs[0].band.count = f.pairs[1].band.count = 512;
+  f.pairs[0].band.p99 = 0.0588, f.pairs[1].band.p99 = 0.0549;
+  const std::vector<std::pair<uint32_t, const BandFigures*>> camera = {{32, &f}};
+  std::vector<ChartVerdict> v = judgeCharts(f, 32, camera, 0.0529, 256);
+  ASSERT_EQ(v.size(), 2u);
+  EXPECT_EQ(v[1].chart, 10u);
+  EXPECT_EQ(v[1].other, 7u);
+  EXPECT_DOUBLE_EQ(v[1].chartP99, 0.0465);
+  EXPECT_DOUBLE_EQ(v[1].otherP99, 0.0550);
+  EXPECT_EQ(v[1].chartPixelsPerTexel, 32u);
+  EXPECT_DOUBLE_EQ(v[1].referenceP99, 0.0550);
+  EXPECT_TRUE(v[0].invisible);
+  EXPECT_TRUE(v[1].invisible);
+  EXPECT_GT(0.0549, 0.0465 + kInvisibleTolerance) << "its own interior alone would fail it";
+  // Must fail: chart 10's band 2 codes above both interiors.
+  f.pairs[1].band.p99 = 0.0550 + 2.0 / 255;
+  v = judgeCharts(f, 32, camera, 0.0529, 256);
+  EXPECT_FALSE(v[1].invisible);
+  EXPECT_TRUE(v[0].invisible);
+  // Too few interior pixels of its own: the frame's reference stands in (kind of magnification 0).
+  f.charts[0].interior.count = 100;
+  f.pairs[1].band.p99 = 0.0549;
+  v = judgeCharts(f, 32, camera, 0.0529, 256);
+  EXPECT_DOUBLE_EQ(v[1].otherP99, 0.0529);
+  EXPECT_EQ(v[1].otherPixelsPerTexel, 0u);
+  EXPECT_DOUBLE_EQ(v[1].referenceP99, 0.0529);
+  EXPECT_TRUE(v[1].invisible);
+  // Neither reference: not judged.
+  f.charts[1].interior.count = 100;
+  v = judgeCharts(f, 32, camera, -1.0, 256);
+  EXPECT_LT(v[1].referenceP99, 0.0);
+  EXPECT_TRUE(v[1].invisible);
+}
+
+// At l >= 1 a level-0 cut runs along texel edges (phase 0.5); at 256 px per texel the interior of
+// the view, from a quarter texel off the cut, reaches only phase 0.25 across it, where the error is
+// least (qf_armadillo_10k x1_1 at level 0: band 0.0195, that interior 0.0111). The chart's interior
+// at 32 px per texel reaches the edge and is the reference; a band 2 codes above it still fails.
+TEST(VerifyBand, InteriorMustReachTheBandsTexelPhase) {
+  EXPECT_TRUE(reachesPhase({0.49f, 0.5f}, {0.5f, 0.5f}));
+  EXPECT_FALSE(reachesPhase({0.25f, 0.5f}, {0.5f, 0.5f}));
+  EXPECT_TRUE(reachesPhase({0.25f, 0.5f}, {0.01f, 0.5f})) << "a cut through texel centres: the least error";
+  BandFigures at32, at256, at1024;
+  for (BandFigures* f : {&at32, &at256, &at1024}) {
+    f->charts = {{0, {}, {}, {0.5f, 0.5f}, {0.49f, 0.49f}}, {1, {}, {}, {0.5f, 0.5f}, {0.49f, 0.49f}}};
+    f->charts[0].interior.count = f->charts[1].interior.count = 15872;
+    f->pairs = {{0, 1, {}}, {1, 0, {}}};
+    f->pairs[0].band.count = f->pairs[1].band.count = 512;
+  }
+  at32.charts[0].interior.p99 = 0.0180, at32.charts[1].interior.p99 = 0.0160;
+  at256.charts[0].interiorPhase = at256.charts[1].interiorPhase = {0.25f, 0.49f};
+  at256.charts[0].interior.p99 = 0.0111, at256.charts[1].interior.p99 = 0.0105;
+  at256.pairs[0].band.p99 = 0.0195, at256.pairs[1].band.p99 = 0.0190;
+  at1024.charts[0].interiorPhase = at1024.charts[1].interiorPhase = {0.40f, 0.49f};
+  const std::vector<std::pair<uint32_t, const BandFigures*>> camera = {{32, &at32}, {256, &at256}, {1024, &at1024}};
+  std::vector<ChartVerdict> v = judgeCharts(at256, 256, camera, 0.0111, 256);
+  ASSERT_EQ(v.size(), 2u);
+  EXPECT_EQ(v[0].chartPixelsPerTexel, 32u) << "not its own interior, nor the higher magnification";
+  EXPECT_DOUBLE_EQ(v[0].referenceP99, 0.0180);
+  EXPECT_TRUE(v[0].invisible);
+  EXPECT_TRUE(v[1].invisible);
+  EXPECT_GT(0.0195, 0.0111 + kInvisibleTolerance) << "its own interior would fail it";
+  // At 1024 px per texel the interior reaches 0.40 (within kPhaseSlack): its own.
+  v = judgeCharts(at1024, 1024, camera, 0.0, 256);
+  EXPECT_EQ(v[0].chartPixelsPerTexel, 1024u);
+  // Must fail: 2 codes above the 32 px per texel interior.
+  at256.pairs[0].band.p99 = 0.0180 + 2.0 / 255;
+  v = judgeCharts(at256, 256, camera, 0.0111, 256);
+  EXPECT_FALSE(v[0].invisible);
+}
+
 }  // namespace
 }  // namespace rectatlas::render

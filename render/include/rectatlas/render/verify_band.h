@@ -65,6 +65,24 @@ struct BandOptions {
   // over itself (a silhouette: spot_control_mesh in 5 patches, t_node_3 at 32 px per texel, the
   // ear's edge over the head behind it): its pixels are cut pixels for the interior, not a band.
   float uvJumpTexels = 0.0f;
+  uint32_t level = 0;  // the frame's MIP level: the texel phases of ChartFigures are of its texels
+};
+
+// One chart's share of a frame, for the per-chart comparison (judgeCharts): its band and interior
+// pixels (the masks of BandFigures restricted to the chart) and how far from a texel centre of the
+// frame's level they lie (the texel phase: 0 at a centre, 0.5 on a texel edge, along u and v; the
+// p99 over the pixels). The bilinear error of a smooth signal grows with that distance; at
+// l >= 1 a cut runs along level-0 texel edges, where it peaks.
+struct ChartFigures {
+  uint32_t chart = 0;
+  ErrorStats band, interior;
+  glm::vec2 bandPhase{0.0f}, interiorPhase{0.0f};
+};
+// The band pixels of `chart` whose nearest pixel of another of the camera's charts (within the
+// band) is of `other` (other == chart: beside a seam inside the chart only).
+struct PairFigures {
+  uint32_t chart = 0, other = 0;
+  ErrorStats band;
 };
 
 struct BandFigures {
@@ -72,6 +90,8 @@ struct BandFigures {
   size_t bandOtherKind = 0;  // pixels within bandPixels of the charts' cuts left out: nearest cut of another kind
   size_t bandSameChart = 0;  // band pixels beside a seam inside one chart only (uvJumpTexels)
   bool invisible = false;    // a band exists and band.p99 <= interior.p99 + kInvisibleTolerance
+  std::vector<ChartFigures> charts;  // with sides: each of options.charts with a band or interior pixel, in that order
+  std::vector<PairFigures> pairs;    // with sides: the band split by (chart, other), ordered by them
   double seconds = 0;        // not set here (the caller's timing)
 };
 
@@ -108,5 +128,43 @@ struct InteriorReference {
 InteriorReference deferredReference(uint32_t pixelsPerTexel,
                                     const std::vector<std::pair<uint32_t, double>>& cameraFrames,
                                     std::vector<double> pool);
+
+// The per-chart verdict of a frame (issue 6; DESIGN.md "Verification of seam invisibility"): the
+// band on each side of a cut against the interiors of the two charts that meet there, not of the
+// whole view. The view's interior mixes patches of different texel sizes (spot_control_mesh's x1
+// cut 0 at l = 2: the coarser side's band 9 codes like its own interior, the finer side's 3-5), and
+// a stretched wedge of a T-node fan has a larger error of its own than the run elsewhere. The value
+// on a continuous cut is one for both sides: at l >= 1 the padding is off by (aHa + bHb) / 4, the
+// mean of the two sides' mid-texel errors (bake/atlas_bake.h), so the finer side's band is above
+// its own interior (fandisk_quads x1_0 at 32 px per texel, level 1: chart 10's band 0.0549, its
+// interior 0.0465, chart 7's 0.0550) and within the larger of the two. The reference of a band
+// pixel of chart c beside chart d is max(R(c), R(d)); R(x) is x's interior in the first of the
+// camera's frames at the same level, this frame first, then by decreasing magnification, that has
+// at least minInteriorPixels of them and reaches x's band texel phase (reachesPhase): at 256 pixels
+// per texel the view is one texel and its interior, from a quarter texel off the cut, never
+// reaches the texel edge a level-0 cut runs along at l >= 1 (qf_armadillo_10k, teapot_newell_r8),
+// where the error of the texel is the largest. Every candidate interior is at least one texel (or
+// a quarter view) from every cut, so a defect of the cut's texels cannot raise its own reference.
+// Without one, R(x) is frameReference (the frame's interior, or deferredReference when it has
+// none; < 0: none). A pair with neither R is not judged.
+struct ChartVerdict {
+  uint32_t chart = 0, other = 0;
+  size_t bandPixels = 0;
+  double bandP99 = 0;
+  double chartP99 = -1, otherP99 = -1;          // R(chart), R(other) (-1: none)
+  uint32_t chartPixelsPerTexel = 0, otherPixelsPerTexel = 0;  // the magnification of each chart interior (0: frameReference)
+  double referenceP99 = -1;                     // max of those that exist
+  bool invisible = true;                        // referenceP99 < 0: not judged
+};
+inline constexpr float kPhaseSlack = 0.125f;  // an eighth of a texel, half the quarter-texel gap above
+// The interior's phase is within kPhaseSlack of the band's (or farther from the centre), along u and v.
+inline bool reachesPhase(glm::vec2 interiorPhase, glm::vec2 bandPhase) {
+  return interiorPhase.x >= bandPhase.x - kPhaseSlack && interiorPhase.y >= bandPhase.y - kPhaseSlack;
+}
+// cameraFrames: (pixels per texel, figures) of the camera's frames at this frame's level (this one
+// among them). One verdict per pair of frame.pairs.
+std::vector<ChartVerdict> judgeCharts(const BandFigures& frame, uint32_t pixelsPerTexel,
+                                      const std::vector<std::pair<uint32_t, const BandFigures*>>& cameraFrames,
+                                      double frameReference, size_t minInteriorPixels);
 
 }  // namespace rectatlas::render
