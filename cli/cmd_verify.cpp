@@ -13,8 +13,10 @@
 // (render::judgeCharts): the band of chart c beside chart d against the larger of the two charts'
 // interiors, each from the first of the camera's frames at the same level (this one, then lower
 // magnifications) with 256 interior pixels of that chart that reach the band's texel phase (frame
-// key "charts", per-chart figures "chart_figures"). A chart without one uses the frame's reference:
-// its interior, or with fewer than 256 interior pixels of its own the smaller of the interior p99
+// key "charts", per-chart figures "chart_figures"). A chart without one uses the larger of its
+// triangles' render::bilinearErrorBound at the camera's point (keys chart_bound, other_bound: the
+// error the bake's own filtering can make there, a sliver fan's stretched texels) and the frame's
+// reference: its interior, or with fewer than 256 interior pixels of its own the smaller of the interior p99
 // of the same camera's frame at the same level and the next lower magnification that has one (the
 // same neighbourhood of the surface) and the median interior p99 of the frames at the same
 // magnification and level (render::deferredReference; camera_reference_frames and
@@ -195,6 +197,7 @@ struct SeamPoint {
   glm::vec3 point{0.0f}, normal{0.0f, 0.0f, 1.0f}, up{0.0f, 1.0f, 0.0f};
   float texelWorld = 0.0f;   // world length of one level-0 texel (the finer side)
   std::vector<uint32_t> charts;  // the charts whose cuts the camera is about (the band's)
+  std::vector<uint32_t> triangles;  // at the point (its edge's two, the node's): the charts' error bounds
   uint32_t bandKinds = render::kAllBandKinds;  // the band keeps pixels whose nearest cut is of these kinds
   nlohmann::json where;      // edge or vertex, for the report
 };
@@ -252,6 +255,7 @@ std::vector<SeamPoint> placeCameras(const bake::BakeAtlas& atlas, const std::vec
       const float sa = texelWorldSize(atlas, edge.triangleA), sb = texelWorldSize(atlas, edge.triangleB);
       p.texelWorld = sa > 0 && sb > 0 ? std::min(sa, sb) : std::max(sa, sb);
       p.charts = {charts[edge.triangleA], charts[edge.triangleB]};
+      p.triangles = {edge.triangleA, edge.triangleB};
       p.where = {{"edge", {edge.v0, edge.v1}}, {"cut", edge.cut}, {"length", edge.length3d},
                  {"texels_a", edge.texelsA}, {"texels_b", edge.texelsB}};
       if (p.texelWorld > 0) points.push_back(p);
@@ -327,10 +331,41 @@ std::vector<SeamPoint> placeCameras(const bake::BakeAtlas& atlas, const std::vec
     p.up = perpendicularUp(p.normal, glm::vec3(0, 1, 0));
     p.texelWorld = texel;
     p.charts.assign(chartsAt[v].begin(), chartsAt[v].end());
+    p.triangles = trianglesAt[v];
     p.where = {{"vertex", v}, {"charts", nodes[k].first}};
     points.push_back(p);
   }
   return points;
+}
+
+// The world step of one level-0 texel along u and v on triangle t (its affine map's Jacobian
+// columns); false for a triangle of no UV area.
+bool texelAxes(const bake::BakeAtlas& atlas, uint32_t t, glm::vec3* a, glm::vec3* b) {
+  const glm::vec2 u0 = atlas.cornerUvs[3 * t], u1 = atlas.cornerUvs[3 * t + 1], u2 = atlas.cornerUvs[3 * t + 2];
+  const glm::vec3 p0 = atlas.positions[atlas.triangles[t][0]], p1 = atlas.positions[atlas.triangles[t][1]],
+                  p2 = atlas.positions[atlas.triangles[t][2]];
+  const glm::vec2 d1 = u1 - u0, d2 = u2 - u0;
+  const float det = d1.x * d2.y - d1.y * d2.x;
+  if (!(std::abs(det) > 0.0f)) return false;
+  const glm::vec3 e1 = p1 - p0, e2 = p2 - p0;
+  // [e1 e2] = J [d1 d2], so J = [e1 e2] [d1 d2]^-1.
+  *a = (e1 * d2.y - e2 * d1.y) / det;
+  *b = (e2 * d1.x - e1 * d2.x) / det;
+  return true;
+}
+
+// (chart, the largest render::bilinearErrorBound of its triangles at the point) at `level`.
+std::vector<std::pair<uint32_t, double>> chartBounds(const bake::BakeAtlas& atlas, const std::vector<uint32_t>& charts,
+                                                     const std::vector<uint32_t>& triangles, glm::vec3 wave,
+                                                     uint32_t level) {
+  std::map<uint32_t, double> byChart;
+  for (uint32_t t : triangles) {
+    glm::vec3 a, b;
+    if (!texelAxes(atlas, t, &a, &b)) continue;
+    double& bound = byChart.emplace(charts[t], 0.0).first->second;
+    bound = std::max(bound, render::bilinearErrorBound(wave, a, b, level));
+  }
+  return {byChart.begin(), byChart.end()};
 }
 
 // ---- frame figures (render/verify_band.h) ----
@@ -547,7 +582,7 @@ int runVerify(const VerifyOptions& o) {
   // Every camera frame, judged once all are rendered: chart by chart (render::judgeCharts) against
   // the interior of its own chart, the frame's reference for a chart without one.
   struct Judged {
-    size_t camera = 0, frame = 0, kind = 0;
+    size_t camera = 0, frame = 0, kind = 0, point = 0;
     uint32_t ppt = 0, level = 0;
     bool gated = false;
     std::string name;
@@ -635,7 +670,8 @@ int runVerify(const VerifyOptions& o) {
             interiorByView[{ppt, level}].push_back(f.interior.p99);
             interiorOfCamera[{cameras.size(), level}].push_back({ppt, f.interior.p99});
           }
-          judged.push_back({cameras.size(), frames.size(), size_t(p.kind), ppt, level, p.gated, name, f});
+          judged.push_back({cameras.size(), frames.size(), size_t(p.kind), size_t(&p - points.data()), ppt, level,
+                            p.gated, name, f});
           cameraSeconds += f.seconds;
           // "invisible" is the verdict below; "view_invisible" the whole view's band against its interior.
           frames.push_back({{"name", name}, {"pixels_per_texel", ppt}, {"level", level}, {"band", statsJson(f.band)},
@@ -684,7 +720,8 @@ int runVerify(const VerifyOptions& o) {
         if (frameReference >= 0) frame["reference_interior_p99"] = frameReference;
       }
       const std::vector<ChartVerdict> verdicts =
-          judgeCharts(f, d.ppt, framesOfCamera[{d.camera, d.level}], frameReference, kMinInteriorPixels);
+          judgeCharts(f, d.ppt, framesOfCamera[{d.camera, d.level}], frameReference, kMinInteriorPixels,
+                      chartBounds(atlas, charts, points[d.point].triangles, wave, d.level));
       bool invisible = true, judgedOne = false, frameUsed = false;
       const ChartVerdict* worst = nullptr;
       nlohmann::json chartsJson = nlohmann::json::array();
@@ -694,6 +731,7 @@ int runVerify(const VerifyOptions& o) {
                               {"chart_reference_pixels_per_texel", v.chartPixelsPerTexel},
                               {"other_reference_p99", v.otherP99},
                               {"other_reference_pixels_per_texel", v.otherPixelsPerTexel},
+                              {"chart_bound", v.chartBound}, {"other_bound", v.otherBound},
                               {"reference_p99", v.referenceP99}, {"invisible", v.invisible}});
         if (v.referenceP99 < 0) continue;
         judgedOne = true;

@@ -349,13 +349,20 @@ InteriorReference deferredReference(uint32_t pixelsPerTexel,
 
 std::vector<ChartVerdict> judgeCharts(const BandFigures& frame, uint32_t pixelsPerTexel,
                                       const std::vector<std::pair<uint32_t, const BandFigures*>>& cameraFrames,
-                                      double frameReference, size_t minInteriorPixels) {
+                                      double frameReference, size_t minInteriorPixels,
+                                      const std::vector<std::pair<uint32_t, double>>& bounds) {
   // The candidates: this magnification and lower ones, the highest first (ties in the given order).
   std::vector<std::pair<uint32_t, const BandFigures*>> candidates;
   for (const auto& c : cameraFrames)
     if (c.first <= pixelsPerTexel && c.second) candidates.push_back(c);
   std::stable_sort(candidates.begin(), candidates.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
-  // R(chart): (p99, magnification; 0 for frameReference).
+  const auto boundOf = [&bounds](uint32_t chart) {
+    double b = -1;
+    for (const std::pair<uint32_t, double>& x : bounds)
+      if (x.first == chart) b = std::max(b, x.second);
+    return b;
+  };
+  // R(chart): (p99, magnification; 0 for the larger of frameReference and the chart's bound).
   const auto reference = [&](uint32_t chart) -> std::pair<double, uint32_t> {
     const auto own = std::find_if(frame.charts.begin(), frame.charts.end(),
                                   [chart](const ChartFigures& f) { return f.chart == chart; });
@@ -366,7 +373,7 @@ std::vector<ChartVerdict> judgeCharts(const BandFigures& frame, uint32_t pixelsP
       if (it != charts.end() && it->interior.count >= minInteriorPixels && reachesPhase(it->interiorPhase, bandPhase))
         return {it->interior.p99, c.first};
     }
-    return {frameReference, 0};
+    return {std::max(frameReference, boundOf(chart)), 0};
   };
   std::vector<ChartVerdict> out;
   for (const PairFigures& p : frame.pairs) {
@@ -377,11 +384,19 @@ std::vector<ChartVerdict> judgeCharts(const BandFigures& frame, uint32_t pixelsP
     v.bandP99 = p.band.p99;
     std::tie(v.chartP99, v.chartPixelsPerTexel) = reference(p.chart);
     std::tie(v.otherP99, v.otherPixelsPerTexel) = reference(p.other);
+    v.chartBound = boundOf(p.chart), v.otherBound = boundOf(p.other);
     v.referenceP99 = std::max(v.chartP99, v.otherP99);
     v.invisible = v.referenceP99 < 0 || v.bandP99 <= v.referenceP99 + kInvisibleTolerance;
     out.push_back(v);
   }
   return out;
+}
+
+double bilinearErrorBound(glm::vec3 k, glm::vec3 a, glm::vec3 b, uint32_t level) {
+  const double ka = glm::dot(k, a), kb = glm::dot(k, b);
+  const double curvature = 0.5 * (ka * ka + kb * kb);  // max |f_ss| + max |f_tt| per level-0 texel step
+  const double steps = std::ldexp(1.0, 2 * int(level));  // (2^l)^2
+  return curvature * steps * (1.0 / 8.0 + (level > 0 ? 1.0 / 24.0 : 0.0)) + double(level + 1) * 0.5 / 255.0;
 }
 
 }  // namespace rectatlas::render

@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
 #include "rectatlas/render/seam_errors.h"
 #include "rectatlas/render/verify_band.h"
@@ -377,6 +378,76 @@ TEST(VerifyBand, InteriorMustReachTheBandsTexelPhase) {
   at256.pairs[0].band.p99 = 0.0180 + 2.0 / 255;
   v = judgeCharts(at256, 256, camera, 0.0111, 256);
   EXPECT_FALSE(v[0].invisible);
+}
+
+
+// Known answers of the bound, and that it bounds the real thing: 8-bit texels of
+// 0.5 + 0.5 sin(k . p) on a sheared grid (steps a, b), bilinearly interpolated at 64 x 64 points of
+// 3 x 3 cells, never leave it, and come within 60% of it (the bound is not loose).
+TEST(VerifyBand, BilinearErrorBoundBoundsTheBake) {
+  const glm::vec3 k(3.0f, 0.0f, 0.0f);
+  EXPECT_NEAR(bilinearErrorBound(k, {0.1f, 0, 0}, {0, 0.1f, 0}, 0), 0.5 * 0.09 / 8 + 0.5 / 255, 1e-7);
+  EXPECT_NEAR(bilinearErrorBound(k, {0.1f, 0, 0}, {0, 0.1f, 0}, 1), 0.5 * 0.36 * (1.0 / 8 + 1.0 / 24) + 1.0 / 255, 1e-7);
+  const glm::vec3 wave(120.5f, 96.4f, 72.3f), a(0.0035f, 0.0012f, -0.001f), b(-0.0004f, 0.0009f, 0.0002f);
+  const double bound = bilinearErrorBound(wave, a, b, 0);
+  const auto f = [&](int i, int j) {
+    const float v = 0.5f + 0.5f * std::sin(glm::dot(wave, float(i) * a + float(j) * b));
+    return std::round(v * 255.0f) / 255.0f;
+  };
+  double worst = 0;
+  for (int ci = 0; ci < 3; ++ci)
+    for (int cj = 0; cj < 3; ++cj)
+      for (int x = 0; x < 64; ++x)
+        for (int y = 0; y < 64; ++y) {
+          const float s = float(x) / 63.0f, t = float(y) / 63.0f;
+          const double lookup = (1 - s) * (1 - t) * f(ci, cj) + s * (1 - t) * f(ci + 1, cj) + (1 - s) * t * f(ci, cj + 1) +
+                                s * t * f(ci + 1, cj + 1);
+          const double exact = 0.5 + 0.5 * std::sin(glm::dot(wave, (float(ci) + s) * a + (float(cj) + t) * b));
+          worst = std::max(worst, std::abs(lookup - exact));
+        }
+  EXPECT_LE(worst, bound);
+  EXPECT_GE(worst, 0.6 * bound);
+  std::printf("bilinear error %.5f, bound %.5f\n", worst, bound);
+}
+
+// A chart with no interior anywhere (fg_testpilot's T-node 4: a fan of 14 sliver charts, the
+// frame at 256 px per texel all band, at 32 only 2547 interior pixels of the whole view, none of
+// the charts 157 and 231) is judged against the larger of the frame's reference (the pooled 0.0071
+// of the run) and its own bound: the band of 157 beside 231 (0.0155) within the bounds of their
+// triangles at the node (0.0369, 0.0350), where the pooled reference alone failed it. Must fail: a
+// band 2 codes above the bound; a chart with a small bound keeps the frame's reference.
+TEST(VerifyBand, ChartWithoutInteriorUsesItsErrorBound) {
+  BandFigures f;
+  f.charts = {{157, {}, {}, {0.18f, 0.15f}, {0.0f, 0.0f}}, {231, {}, {}, {0.18f, 0.24f}, {0.0f, 0.0f}},
+              {156, {}, {}, {0.19f, 0.32f}, {0.0f, 0.0f}}};
+  f.pairs = {{156, 157, {}}, {157, 231, {}}};
+  f.pairs[0].band.count = 240, f.pairs[0].band.p99 = 0.0060;
+  f.pairs[1].band.count = 247, f.pairs[1].band.p99 = 0.0155;
+  const std::vector<std::pair<uint32_t, const BandFigures*>> camera = {{256, &f}};
+  const std::vector<std::pair<uint32_t, double>> bounds = {{156, 0.0035}, {157, 0.0369}, {231, 0.0350}};
+  std::vector<ChartVerdict> v = judgeCharts(f, 256, camera, 0.0071, 256);
+  ASSERT_EQ(v.size(), 2u);
+  EXPECT_FALSE(v[1].invisible) << "against the pooled reference alone";
+  v = judgeCharts(f, 256, camera, 0.0071, 256, bounds);
+  EXPECT_TRUE(v[1].invisible);
+  EXPECT_DOUBLE_EQ(v[1].referenceP99, 0.0369);
+  EXPECT_DOUBLE_EQ(v[1].chartBound, 0.0369);
+  EXPECT_DOUBLE_EQ(v[1].otherBound, 0.0350);
+  EXPECT_EQ(v[1].chartPixelsPerTexel, 0u);
+  // 156 beside 157: the larger of R(156) = max(0.0071, 0.0035) and R(157) = 0.0369.
+  EXPECT_DOUBLE_EQ(v[0].chartP99, 0.0071);
+  EXPECT_TRUE(v[0].invisible);
+  // Must fail: 2 codes above the bound.
+  f.pairs[1].band.p99 = 0.0369 + 2.0 / 255;
+  v = judgeCharts(f, 256, camera, 0.0071, 256, bounds);
+  EXPECT_FALSE(v[1].invisible);
+  // A chart with an interior of its own is judged against it, not its bound.
+  f.charts[1].interior.count = 1000, f.charts[1].interior.p99 = 0.0060, f.charts[1].interiorPhase = {0.5f, 0.5f};
+  f.charts[0].interior.count = 1000, f.charts[0].interior.p99 = 0.0050, f.charts[0].interiorPhase = {0.5f, 0.5f};
+  f.pairs[1].band.p99 = 0.0155;
+  v = judgeCharts(f, 256, camera, 0.0071, 256, bounds);
+  EXPECT_DOUBLE_EQ(v[1].referenceP99, 0.0060);
+  EXPECT_FALSE(v[1].invisible);
 }
 
 }  // namespace

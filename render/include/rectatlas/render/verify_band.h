@@ -145,13 +145,15 @@ InteriorReference deferredReference(uint32_t pixelsPerTexel,
 // reaches the texel edge a level-0 cut runs along at l >= 1 (qf_armadillo_10k, teapot_newell_r8),
 // where the error of the texel is the largest. Every candidate interior is at least one texel (or
 // a quarter view) from every cut, so a defect of the cut's texels cannot raise its own reference.
-// Without one, R(x) is frameReference (the frame's interior, or deferredReference when it has
-// none; < 0: none). A pair with neither R is not judged.
+// Without one, R(x) is the larger of frameReference (the frame's interior, or deferredReference
+// when it has none; < 0: none) and x's bilinearErrorBound at the camera's point (the error the
+// bake's own filtering can make there). A pair with neither R is not judged.
 struct ChartVerdict {
   uint32_t chart = 0, other = 0;
   size_t bandPixels = 0;
   double bandP99 = 0;
   double chartP99 = -1, otherP99 = -1;          // R(chart), R(other) (-1: none)
+  double chartBound = -1, otherBound = -1;      // their bilinearErrorBound (-1: none given)
   uint32_t chartPixelsPerTexel = 0, otherPixelsPerTexel = 0;  // the magnification of each chart interior (0: frameReference)
   double referenceP99 = -1;                     // max of those that exist
   bool invisible = true;                        // referenceP99 < 0: not judged
@@ -162,9 +164,27 @@ inline bool reachesPhase(glm::vec2 interiorPhase, glm::vec2 bandPhase) {
   return interiorPhase.x >= bandPhase.x - kPhaseSlack && interiorPhase.y >= bandPhase.y - kPhaseSlack;
 }
 // cameraFrames: (pixels per texel, figures) of the camera's frames at this frame's level (this one
-// among them). One verdict per pair of frame.pairs.
+// among them). bounds: (chart, bilinearErrorBound of its triangles at the camera's point); a chart
+// without an interior of its own is judged against the larger of frameReference and its bound.
+// One verdict per pair of frame.pairs.
 std::vector<ChartVerdict> judgeCharts(const BandFigures& frame, uint32_t pixelsPerTexel,
                                       const std::vector<std::pair<uint32_t, const BandFigures*>>& cameraFrames,
-                                      double frameReference, size_t minInteriorPixels);
+                                      double frameReference, size_t minInteriorPixels,
+                                      const std::vector<std::pair<uint32_t, double>>& bounds = {});
+
+// The largest error the bake's own filtering can make on one triangle for the analytic signal
+// (0.5 + 0.5 sin(k . p + phase) per channel, render/analytic.h) stored at 8 bits: a and b are the
+// triangle's world step of one level-0 texel along u and v (its affine map's Jacobian). Bilinear
+// interpolation of f on a grid is off by at most (max |f_ss| + max |f_tt|) / 8, here
+// 0.5 ((k.a)^2 + (k.b)^2) / 8 per level-0 texel step; at level l the step is 2^l a, 2^l b and the
+// chain's box average of 2^l texels adds at most h^2 |f''| / 24 more; every level's 8-bit rounding
+// adds half a code. The reference of a chart with no interior anywhere: fg_testpilot's T-node 4
+// (vertex 830) is a fan of 14 sliver charts whose texels are 4 to 11 times longer in one world
+// direction and about 2.4 times the median texel in size, so their bilinear error (up to 8.9
+// codes by this bound on faces 5035 and 6345) is far above the run's pooled interior (0.0071 at
+// 256 px per texel, 1.8 codes) to which the frame fell back; the band there (0.0135 at 256, 0.0295 at
+// 32 on its worst pair) is that error, not the cut's, and in the heat map grows across the
+// wedges towards one corner, not along the cuts.
+double bilinearErrorBound(glm::vec3 k, glm::vec3 a, glm::vec3 b, uint32_t level);
 
 }  // namespace rectatlas::render
