@@ -151,6 +151,7 @@ struct Round {
   double probeSeconds = 0;  // its seam rounds' probes
   uint32_t seamRounds = 0;  // sizing solves
   double sizingSeconds = 0;  // their seconds
+  uint32_t probeCachedPatches = 0;  // patches its probes copied from the map cache
 };
 
 // The §5 energy of every patch (SeamOptions): area-weighted mean symmetric Dirichlet energy at
@@ -180,7 +181,7 @@ uint32_t longestSide(const LayoutResult& layout, uint32_t p, const std::vector<d
 
 Round solveRound(const LayoutResult& layout, const std::vector<sizing::X2Cut>& x2Cuts,
                  const AtlasOptions& options, double texelsPerUnit, double texels,
-                 sizing::SizingCache& cache) {
+                 sizing::SizingCache& cache, param::MapCache& mapCache) {
   Round R;
   sizing::TargetOptions targets = options.targets;
   targets.texelsPerUnit = texelsPerUnit;
@@ -201,8 +202,9 @@ Round solveRound(const LayoutResult& layout, const std::vector<sizing::X2Cut>& x
     // A probe (sizes and §5 energies); the chosen round gets the full map (computeAtlas).
     po.probe = true;
     po.probeEnergy = options.seams.threshold > 0 ? options.seams.threshold : HUGE_VAL;
-    R.maps = param::mapPatches(layout, R.sizes, po, &R.problem);
+    R.maps = param::mapPatches(layout, R.sizes, po, &R.problem, &mapCache);
     R.probeSeconds += R.maps.seconds;
+    R.probeCachedPatches += R.maps.cachedPatches;
     if (!(options.seams.threshold > 0)) break;
     const std::vector<double> energy = patchEnergies(layout, R.maps);
     R.seamPatches = 0;
@@ -356,6 +358,9 @@ AtlasResult computeAtlas(const LayoutResult& input, const AtlasOptions& options)
   // The seam rounds change only the components their new visible arcs touch; the feasibility
   // relaxations do not depend on the scale, so the fill rounds share them.
   sizing::SizingCache cache;
+  // Patches whose sides did not change are not mapped again (param::MapCache).
+  param::MapCache mapCache;
+  uint32_t probeCached = 0;
   Round chosen;
   double packSeconds = 0, probeSeconds = 0;
   auto timedPack = [&](auto&& pack) {
@@ -365,8 +370,10 @@ AtlasResult computeAtlas(const LayoutResult& input, const AtlasOptions& options)
     return result;
   };
   if (report.mode == AtlasFillMode::Scale) {
-    chosen = solveRound(layout, A.x2Cuts, options, options.targets.texelsPerUnit, 0, cache);
+    chosen = solveRound(layout, A.x2Cuts, options, options.targets.texelsPerUnit, 0, cache,
+                        mapCache);
     probeSeconds = chosen.probeSeconds;
+    probeCached = chosen.probeCachedPatches;
     report.rounds = 1;
     report.sizingSeconds = chosen.sizingSeconds;
     A.packing = timedPack([&] { return pack::packAuto(chosen.rects, packOptions); });
@@ -396,8 +403,10 @@ AtlasResult computeAtlas(const LayoutResult& input, const AtlasOptions& options)
     const uint32_t rounds = !minimumFits ? 1 : std::max<uint32_t>(1, F.maxRounds) * (strict ? 2 : 1);
     const double binTexels0 = double(report.targetWidth) * report.targetHeight;
     for (uint32_t round = 0; round < rounds; ++round) {
-      Round R = solveRound(layout, A.x2Cuts, options, scale, F.fillTarget * binTexels0, cache);
+      Round R = solveRound(layout, A.x2Cuts, options, scale, F.fillTarget * binTexels0, cache,
+                           mapCache);
       probeSeconds += R.probeSeconds;
+      probeCached += R.probeCachedPatches;
       ++report.rounds;
       scale = R.texelsPerUnit;
       pack::PackResult packing = timedPack([&] { return pack::packInto(R.rects, W, H, packOptions); });
@@ -462,11 +471,12 @@ AtlasResult computeAtlas(const LayoutResult& input, const AtlasOptions& options)
     // in full, into the same rectangles.
     param::RectangleMapOptions po = options.param;
     po.texelsPerUnit = chosen.texelsPerUnit / std::ldexp(1.0, int(l));
-    chosen.maps = param::mapPatches(layout, chosen.sizes, po, &chosen.problem);
+    chosen.maps = param::mapPatches(layout, chosen.sizes, po, &chosen.problem, &mapCache);
     for (size_t p = 0; p < chosen.rects.size(); ++p)
       RA_CHECK(chosen.rects[p].w == uint32_t(chosen.maps.patches[p].m) + 1 &&
                chosen.rects[p].h == uint32_t(chosen.maps.patches[p].n) + 1);
     chosen.maps.probeSeconds = probeSeconds;
+    chosen.maps.probeCachedPatches = probeCached;
     if (options.seams.threshold > 0) {
       chosen.seamPatches = 0, chosen.maxPatchEnergy = 0;
       for (double e : patchEnergies(layout, chosen.maps)) {
@@ -612,6 +622,10 @@ nlohmann::json atlasReportJson(const AtlasResult& A) {
                 {"slide_fallback_arcs", A.maps.slideFallbackArcs},
                 {"first_pass_flipped", A.maps.firstPassFlipped},
                 {"probe_seconds", A.maps.probeSeconds},
+                {"cached_patches", A.maps.cachedPatches},
+                {"cached_starts", A.maps.cachedStarts},
+                {"probe_cached_patches", A.maps.probeCachedPatches},
+                {"reused_first_pass", A.maps.reusedFirstPass},
                 {"slide_reverted_patches", A.maps.slideRevertedPatches},
                 {"untraced_patches", A.targetReport.untracedPatches}};
   j["solver"] = {{"status", sizing::toString(A.sizes.status)},

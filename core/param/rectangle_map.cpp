@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cmath>
 #include <exception>
+#include <memory>
 #include <thread>
 #include <utility>
 
@@ -202,6 +203,7 @@ struct Counts {
   uint32_t distortionSkipped = 0, distortionUnconverged = 0;
   uint64_t distortionIterations = 0;
   uint32_t slideRevertedPatches = 0;
+  uint32_t reusedFirstPass = 0;  // pass 2: rectangles copied from pass 1 (all arcs sliding)
 };
 
 void addCounts(RectangleMaps& R, const Counts& c) {
@@ -219,6 +221,7 @@ void addCounts(RectangleMaps& R, const Counts& c) {
   R.distortionUnconverged += c.distortionUnconverged;
   R.distortionIterations += c.distortionIterations;
   R.slideRevertedPatches += c.slideRevertedPatches;
+  R.reusedFirstPass += c.reusedFirstPass;
 }
 
 // The local vertices and the starting triangulation (shorter 3D diagonal) of every patch: the
@@ -295,6 +298,120 @@ Topology buildTopology(const LayoutResult& layout) {
   return T;
 }
 
+}  // namespace
+
+namespace {
+// One patch's map as a call left it (MapCache), with its key: the patch's side lengths.
+struct CacheEntry {
+  std::vector<int32_t> lengths;  // a rectangle: sizes.length of its half-arcs, in side order
+  double scale = 0;              // any other patch: RectangleMapOptions::texelsPerUnit
+  bool held = false;             // a probe held it at its harmonic start (uv is that start)
+  double startEnergy = std::nan("");  // patchEnergy of its harmonic start (probes' rectangles)
+  PatchMap map;
+  Counts counts;
+  std::vector<Vec2d> uv;
+  std::vector<std::array<uint32_t, 3>> triangles;
+  std::vector<uint8_t> diagonal, fixed;  // per patch face; per patch vertex (PatchOutcome)
+};
+}  // namespace
+
+struct MapCache::Impl {
+  const LayoutResult* layout = nullptr;
+  size_t patchCount = 0, faceCount = 0;
+  // The options the entries were mapped with (those a patch's map depends on).
+  bool meanValueWeights = true, minimizeDistortion = true, slideSides = true, freeBoundary = true;
+  uint32_t maxIterations = 0;
+  double relativeTolerance = 0, distortionTexelsPerUnit = 0;
+  std::unique_ptr<Topology> topology;
+  std::vector<std::vector<CacheEntry>> entries;  // per patch, at most kEntries
+  std::vector<uint8_t> next;                     // per patch: the entry to replace next
+  static constexpr size_t kEntries = 4;
+};
+
+MapCache::MapCache() : impl(std::make_unique<Impl>()) {}
+MapCache::~MapCache() = default;
+
+namespace {
+
+// The cache made ready for a call on `layout` with `options`: emptied if either differs.
+MapCache::Impl& prepareCache(MapCache& cache, const LayoutResult& layout,
+                             const RectangleMapOptions& options) {
+  MapCache::Impl& C = *cache.impl;
+  const DistortionOptions& d = options.distortion;
+  const bool same = C.layout == &layout && C.patchCount == layout.patches.patches.size() &&
+                    C.faceCount == layout.layoutMesh.mesh().faceCount() &&
+                    C.meanValueWeights == options.meanValueWeights &&
+                    C.minimizeDistortion == options.minimizeDistortion &&
+                    C.slideSides == options.slideSides && C.freeBoundary == options.freeBoundary &&
+                    C.maxIterations == d.maxIterations &&
+                    C.relativeTolerance == d.relativeTolerance &&
+                    C.distortionTexelsPerUnit == d.texelsPerUnit;
+  if (same) return C;
+  if (C.layout != &layout || C.patchCount != layout.patches.patches.size() ||
+      C.faceCount != layout.layoutMesh.mesh().faceCount())
+    C.topology.reset();
+  C.layout = &layout;
+  C.patchCount = layout.patches.patches.size();
+  C.faceCount = layout.layoutMesh.mesh().faceCount();
+  C.meanValueWeights = options.meanValueWeights;
+  C.minimizeDistortion = options.minimizeDistortion;
+  C.slideSides = options.slideSides;
+  C.freeBoundary = options.freeBoundary;
+  C.maxIterations = d.maxIterations;
+  C.relativeTolerance = d.relativeTolerance;
+  C.distortionTexelsPerUnit = d.texelsPerUnit;
+  C.entries.assign(C.patchCount, {});
+  C.next.assign(C.patchCount, 0);
+  return C;
+}
+
+// Patch p's key (CacheEntry::lengths, scale).
+void patchKey(const LayoutResult& layout, const sizing::SizingResult& sizes,
+              const RectangleMapOptions& options, const Topology& T, uint32_t p,
+              std::vector<int32_t>& lengths, double& scale) {
+  const layout::PatchLayout& L = layout.patches;
+  const layout::Patch& patch = L.patches[p];
+  lengths.clear();
+  scale = 0;
+  if (!(T.disk[p] && patch.rectangular())) {
+    scale = options.texelsPerUnit;
+    return;
+  }
+  for (uint32_t s = patch.firstSide; s < patch.firstSide + patch.sideCount; ++s)
+    for (uint32_t i = L.sides[s].firstArc; i < L.sides[s].firstArc + L.sides[s].arcCount; ++i)
+      lengths.push_back(sizes.length[i]);
+}
+
+CacheEntry* findEntry(MapCache::Impl& C, uint32_t p, const std::vector<int32_t>& lengths,
+                      double scale) {
+  for (CacheEntry& e : C.entries[p])
+    if (e.scale == scale && e.lengths == lengths) return &e;
+  return nullptr;
+}
+
+// Patch p of R (its map, uv and triangle ranges, its faces' diagonals) into `e`, or back.
+void storeEntry(const LayoutResult& layout, const RectangleMaps& R, uint32_t p, CacheEntry& e) {
+  const PatchMap& P = R.patches[p];
+  const layout::Patch& patch = layout.patches.patches[p];
+  e.map = P;
+  e.uv.assign(R.uv.begin() + P.firstVertex, R.uv.begin() + P.firstVertex + P.vertexCount);
+  e.triangles.assign(R.triangles.begin() + P.firstTriangle,
+                     R.triangles.begin() + P.firstTriangle + P.triangleCount);
+  e.diagonal.resize(patch.faceCount);
+  for (uint32_t k = 0; k < patch.faceCount; ++k)
+    e.diagonal[k] = R.faceDiagonal[layout.patches.faces[patch.firstFace + k]];
+}
+
+void copyEntry(const LayoutResult& layout, const CacheEntry& e, uint32_t p, RectangleMaps& R) {
+  PatchMap& P = R.patches[p];
+  P = e.map;
+  std::copy(e.uv.begin(), e.uv.end(), R.uv.begin() + P.firstVertex);
+  std::copy(e.triangles.begin(), e.triangles.end(), R.triangles.begin() + P.firstTriangle);
+  const layout::Patch& patch = layout.patches.patches[p];
+  for (uint32_t k = 0; k < patch.faceCount; ++k)
+    R.faceDiagonal[layout.patches.faces[patch.firstFace + k]] = e.diagonal[k];
+}
+
 // What one pass does with every patch.
 struct Pass {
   const std::vector<double>* synced = nullptr;  // per arc slot: fraction (NaN: by 3D length)
@@ -306,6 +423,8 @@ struct Pass {
   // from this one when given.
   const RectangleMaps* reuse = nullptr;
   const std::vector<Counts>* reuseCounts = nullptr;
+  // Probes read and write it; a pass that collects (the full map's pass 1) reads it.
+  MapCache::Impl* cache = nullptr;
 };
 
 // MIPS (s1/s2 + s2/s1) of triangle (a, b, c) from its 3D frame to its UV; +inf when either has
@@ -362,6 +481,51 @@ struct SlidFraction {
   double fraction = 0;
 };
 
+// Pass 1: where each side vertex of rectangle pi (not a lifted chord end: fixed[v] = 0) ended,
+// as its arc slot and its fraction of the half-arc.
+void collectFractions(const LayoutResult& layout, const sizing::SizingResult& sizes,
+                      const Topology& T, const std::vector<uint32_t>& slotBase, uint32_t pi,
+                      const RectangleMaps& R, const std::vector<uint8_t>& fixed,
+                      std::vector<SlidFraction>& fractions) {
+  const layout::PatchLayout& L = layout.patches;
+  const layout::Patch& patch = L.patches[pi];
+  const PatchMap& P = R.patches[pi];
+  if (P.kind != PatchMapKind::Rectangle) return;
+  auto localOfTail = [&](uint32_t h) { return T.localOf[h] - P.firstVertex; };
+  const Vec2d cornerUv[4] = {{0, 0}, {double(P.m), 0}, {double(P.m), double(P.n)},
+                             {0, double(P.n)}};
+  const Vec2d dir[4] = {{1, 0}, {0, 1}, {-1, 0}, {0, -1}};
+  for (int sd = 0; sd < 4; ++sd) {
+    const layout::PatchSide& side = L.sides[patch.firstSide + sd];
+    uint32_t k = side.first;
+    double offset = 0;
+    for (uint32_t i = side.firstArc; i < side.firstArc + side.arcCount; ++i) {
+      const uint32_t arc = L.sideArcs[i] / 2, count = L.arcs[arc].count;
+      const bool against = L.sideArcs[i] & 1;
+      for (uint32_t j = 0; j < count; ++j, ++k) {
+        if (j == 0) continue;
+        const uint32_t v = localOfTail(L.loopHalfedges[k]);
+        if (!fixed[v]) continue;  // a lifted chord end
+        const Vec2d q = R.uv[P.firstVertex + v];
+        const double along = (q.x - cornerUv[sd].x) * dir[sd].x + (q.y - cornerUv[sd].y) * dir[sd].y;
+        const double f = (along - offset) / sizes.length[i];
+        const uint32_t slot = slotBase[arc] + (against ? count - j : j);
+        fractions.push_back({slot, against ? 1 - f : f});
+      }
+      offset += sizes.length[i];
+    }
+  }
+}
+
+// What mapOnePatch leaves for the cache (MapCache): whether a probe held the rectangle at its
+// harmonic start (its patchEnergy there, NaN when not computed, at most probeEnergy), and the
+// boundary marks of its vertices (a lifted chord end is 0).
+struct PatchOutcome {
+  bool held = false;
+  double startEnergy = std::nan("");
+  std::vector<uint8_t> fixed;
+};
+
 // Patch p of one pass. Writes only p's entries of R (its PatchMap, its uv and triangle ranges,
 // its faces' diagonals), its counts and the fractions it slid to (slot, fraction): patches can
 // run in parallel, and the result does not depend on their order.
@@ -369,13 +533,24 @@ void mapOnePatch(const LayoutResult& layout, const sizing::SizingResult& sizes,
                  const RectangleMapOptions& options, const Topology& T,
                  const std::vector<uint32_t>& slotBase, const Pass& pass, uint32_t pi,
                  RectangleMaps& R, Counts& counts,
-                 std::vector<SlidFraction>& fractions) {
+                 std::vector<SlidFraction>& fractions, const Vec2d* harmonicStart,
+                 PatchOutcome& outcome) {
   const HalfedgeMesh& mesh = layout.layoutMesh.mesh();
   const layout::PatchLayout& L = layout.patches;
   const layout::Patch& patch = L.patches[pi];
   PatchMap& P = R.patches[pi];
   const bool disk = T.disk[pi];
-  if (pass.reuse && !(disk && patch.rectangular())) {
+  // A rectangle all of whose arcs slide in this pass (none synced) has the same sides as in the
+  // pass it would be reused from (pass 1: all sliding, none synced), so the same map: copied,
+  // with its counts (the maps' counters are those of the maps), then its diagonals chosen.
+  bool allSlide = pass.reuse && pass.slideArc && disk && patch.rectangular() &&
+                  pass.reuse->patches[pi].flipped == 0;
+  for (uint32_t s = patch.firstSide; allSlide && s < patch.firstSide + patch.sideCount; ++s) {
+    const layout::PatchSide& side = L.sides[s];
+    for (uint32_t i = side.firstArc; allSlide && i < side.firstArc + side.arcCount; ++i)
+      allSlide = (*pass.slideArc)[L.sideArcs[i] / 2] != 0;
+  }
+  if (pass.reuse && (!(disk && patch.rectangular()) || allSlide)) {
     const PatchMap& Q = pass.reuse->patches[pi];
     P = Q;
     std::copy(pass.reuse->uv.begin() + Q.firstVertex,
@@ -386,7 +561,12 @@ void mapOnePatch(const LayoutResult& layout, const sizing::SizingResult& sizes,
     for (uint32_t k = patch.firstFace; k < patch.firstFace + patch.faceCount; ++k)
       R.faceDiagonal[L.faces[k]] = pass.reuse->faceDiagonal[L.faces[k]];
     counts = (*pass.reuseCounts)[pi];
-    counts.distortionIterations = 0;  // counted with the pass they come from
+    if (!allSlide) {
+      counts.distortionIterations = 0;  // counted with the pass they come from
+      return;
+    }
+    ++counts.reusedFirstPass;
+    if (pass.chooseDiagonals) chooseDiagonalsByMips(layout, pi, R, counts);
     return;
   }
   const double scale = options.texelsPerUnit > 0 ? options.texelsPerUnit : 1;
@@ -573,19 +753,29 @@ void mapOnePatch(const LayoutResult& layout, const sizing::SizingResult& sizes,
       ++counts.liftedSideVertices;
     }
 
-    bool solved = solveInterior(R.triangles, P.firstTriangle, P.triangleCount, P.firstVertex,
-                                P.vertexCount, pos, fixed, options.meanValueWeights, R.uv);
-    if (!solved && options.meanValueWeights)
+    bool solved = true;
+    if (harmonicStart) {  // this patch's harmonic start, solved before on the same sides (MapCache)
+      for (uint32_t i = 0; i < P.vertexCount; ++i)
+        if (!fixed[i]) R.uv[P.firstVertex + i] = harmonicStart[i];
+    } else {
       solved = solveInterior(R.triangles, P.firstTriangle, P.triangleCount, P.firstVertex,
-                             P.vertexCount, pos, fixed, false, R.uv);
+                             P.vertexCount, pos, fixed, options.meanValueWeights, R.uv);
+      if (!solved && options.meanValueWeights)
+        solved = solveInterior(R.triangles, P.firstTriangle, P.triangleCount, P.firstVertex,
+                               P.vertexCount, pos, fixed, false, R.uv);
+    }
+    bool lower = options.minimizeDistortion;
+    if (solved && lower && P.kind == PatchMapKind::Rectangle && pass.probeEnergy >= 0) {
+      outcome.startEnergy = patchEnergy(mesh, R, pi);
+      outcome.held = outcome.startEnergy <= pass.probeEnergy;
+      lower = !outcome.held;
+    }
     if (!solved) {  // cannot happen for a disk (the system is an M-matrix); counted if it does
       P.kind = PatchMapKind::NonEmbeddable;
       ++counts.nonEmbeddable;
       for (uint32_t i = 0; i < P.vertexCount; ++i)
         if (!fixed[i]) R.uv[P.firstVertex + i] = {0.5 * P.m, 0.5 * P.n};
-    } else if (options.minimizeDistortion &&
-               !(P.kind == PatchMapKind::Rectangle && pass.probeEnergy >= 0 &&
-                 patchEnergy(mesh, R, pi) <= pass.probeEnergy)) {
+    } else if (lower) {
       // A non-rectangular disk has no side to keep: its boundary is free (one vertex kept
       // against translation), then checked for self-overlap and its square shrunk to the map's
       // bounding rectangle (§5: open patches packed by their bounding rectangle).
@@ -662,32 +852,9 @@ void mapOnePatch(const LayoutResult& layout, const sizing::SizingResult& sizes,
         }
       }
     }
-    if (pass.collect && P.kind == PatchMapKind::Rectangle) {
-      const Vec2d cornerUv[4] = {{0, 0}, {double(P.m), 0}, {double(P.m), double(P.n)},
-                                 {0, double(P.n)}};
-      const Vec2d dir[4] = {{1, 0}, {0, 1}, {-1, 0}, {0, -1}};
-      for (int sd = 0; sd < 4; ++sd) {
-        const layout::PatchSide& side = L.sides[patch.firstSide + sd];
-        uint32_t k = side.first;
-        double offset = 0;
-        for (uint32_t i = side.firstArc; i < side.firstArc + side.arcCount; ++i) {
-          const uint32_t arc = L.sideArcs[i] / 2, count = L.arcs[arc].count;
-          const bool against = L.sideArcs[i] & 1;
-          for (uint32_t j = 0; j < count; ++j, ++k) {
-            if (j == 0) continue;
-            const uint32_t v = localOfTail(L.loopHalfedges[k]);
-            if (!fixed[v]) continue;  // a lifted chord end
-            const Vec2d q = R.uv[P.firstVertex + v];
-            const double along = (q.x - cornerUv[sd].x) * dir[sd].x + (q.y - cornerUv[sd].y) * dir[sd].y;
-            const double f = (along - offset) / sizes.length[i];
-            const uint32_t slot = slotBase[arc] + (against ? count - j : j);
-            fractions.push_back({slot, against ? 1 - f : f});
-          }
-          offset += sizes.length[i];
-        }
-      }
-    }
   }
+  if (pass.collect) collectFractions(layout, sizes, T, slotBase, pi, R, fixed, fractions);
+  outcome.fixed = std::move(fixed);
   for (uint32_t t = P.firstTriangle; t < P.firstTriangle + P.triangleCount; ++t) {
     const auto& tri = R.triangles[t];
     if (signedArea(R.uv[tri[0]], R.uv[tri[1]], R.uv[tri[2]]) <= 0) ++P.flipped;
@@ -747,9 +914,64 @@ RectangleMaps mapPass(const LayoutResult& layout, const sizing::SizingResult& si
   const size_t n = R.patches.size();
   counts.assign(n, Counts{});
   std::vector<std::vector<SlidFraction>> fractions(n);
+  std::vector<uint8_t> cached(pass.cache ? n : 0, 0);  // 1: copied, 2: harmonic start reused
   forEachPatch(R, options.threads, [&](uint32_t p) {
-    mapOnePatch(layout, sizes, options, T, slotBase, pass, p, R, counts[p], fractions[p]);
-    if (!pass.slideArc || R.patches[p].kind != PatchMapKind::Rectangle) return;
+    std::vector<int32_t> lengths;
+    double scale = 0;
+    CacheEntry* hit = nullptr;
+    const bool probing = pass.probeEnergy >= 0;
+    if (pass.cache) {
+      patchKey(layout, sizes, options, T, p, lengths, scale);
+      hit = findEntry(*pass.cache, p, lengths, scale);
+    }
+    const Vec2d* start = nullptr;
+    if (hit) {
+      // A probe's map is the one an earlier probe made if that lowered the patch and this one
+      // would too, or held it at its start and this one would too; pass 1 is a probe's map where
+      // that lowered the patch (not a rectangle: always). Else a held start is reused.
+      const bool rectangle = hit->map.kind == PatchMapKind::Rectangle;
+      bool copy;
+      if (!rectangle)
+        copy = true;
+      else if (hit->held)
+        copy = probing && hit->startEnergy <= pass.probeEnergy;
+      else  // lowered by a probe (startEnergy above its probeEnergy)
+        copy = !probing || !(hit->startEnergy <= pass.probeEnergy);
+      if (copy) {
+        copyEntry(layout, *hit, p, R);
+        counts[p] = hit->counts;
+        if (pass.collect) collectFractions(layout, sizes, T, slotBase, p, R, hit->fixed, fractions[p]);
+        cached[p] = 1;
+        return;
+      }
+      if (hit->held) start = hit->uv.data(), cached[p] = 2;
+    }
+    PatchOutcome outcome;
+    mapOnePatch(layout, sizes, options, T, slotBase, pass, p, R, counts[p], fractions[p], start,
+                outcome);
+    // A probe keeps the patch (replacing the entry of the same key, else the oldest).
+    auto keep = [&] {
+      if (!pass.cache || !probing) return;
+      MapCache::Impl& C = *pass.cache;
+      CacheEntry* e = hit;
+      if (!e) {
+        if (C.entries[p].size() < MapCache::Impl::kEntries) {
+          C.entries[p].emplace_back();
+          e = &C.entries[p].back();
+        } else {
+          e = &C.entries[p][C.next[p]];
+          C.next[p] = uint8_t((C.next[p] + 1) % MapCache::Impl::kEntries);
+        }
+      }
+      e->lengths = lengths;
+      e->scale = scale;
+      e->held = outcome.held;
+      e->startEnergy = outcome.startEnergy;
+      e->counts = counts[p];
+      e->fixed = std::move(outcome.fixed);
+      storeEntry(layout, R, p, *e);
+    };
+    if (!pass.slideArc || R.patches[p].kind != PatchMapKind::Rectangle) return keep();
     // A side vertex slid out of its rectangle (its side's neighbours do not always share a
     // triangle with it, e.g. round a lifted chord end) or a flip: the patch again, sides fixed.
     const PatchMap& P = R.patches[p];
@@ -758,7 +980,7 @@ RectangleMaps mapPass(const LayoutResult& layout, const sizing::SizingResult& si
     for (uint32_t i = P.firstVertex; inside && i < P.firstVertex + P.vertexCount; ++i)
       inside = R.uv[i].x >= -eps && R.uv[i].x <= P.m + eps && R.uv[i].y >= -eps &&
                R.uv[i].y <= P.n + eps;
-    if (inside) return;
+    if (inside) return keep();
     Pass fixedSides = pass;
     fixedSides.slideArc = nullptr;
     const uint64_t iterations = counts[p].distortionIterations;
@@ -771,11 +993,15 @@ RectangleMaps mapPass(const LayoutResult& layout, const sizing::SizingResult& si
     const layout::Patch& patch = layout.patches.patches[p];
     for (uint32_t k = patch.firstFace; k < patch.firstFace + patch.faceCount; ++k)
       R.faceDiagonal[layout.patches.faces[k]] = T.base.faceDiagonal[layout.patches.faces[k]];
-    mapOnePatch(layout, sizes, options, T, slotBase, fixedSides, p, R, counts[p], fractions[p]);
+    outcome = PatchOutcome{};
+    mapOnePatch(layout, sizes, options, T, slotBase, fixedSides, p, R, counts[p], fractions[p],
+                start, outcome);
     counts[p].distortionIterations += iterations;
     ++counts[p].slideRevertedPatches;
+    keep();
   });
   for (const Counts& c : counts) addCounts(R, c);
+  for (uint8_t c : cached) R.cachedPatches += c == 1, R.cachedStarts += c == 2;
   if (pass.collect && fractionSum && fractionCount)
     for (const auto& list : fractions)
       for (const SlidFraction& s : list) {
@@ -817,14 +1043,22 @@ double patchEnergy(const HalfedgeMesh& mesh, const RectangleMaps& maps, uint32_t
 }
 
 RectangleMaps mapPatches(const LayoutResult& layout, const sizing::SizingResult& sizes,
-                         const RectangleMapOptions& options, const sizing::SizingProblem* problem) {
+                         const RectangleMapOptions& options, const sizing::SizingProblem* problem,
+                         MapCache* cache) {
   const auto t0 = std::chrono::steady_clock::now();
   const layout::PatchLayout& L = layout.patches;
-  const Topology T = buildTopology(layout);
+  const bool slide = options.minimizeDistortion && options.slideSides;
+  MapCache::Impl* C = cache && slide ? &prepareCache(*cache, layout, options) : nullptr;
+  std::unique_ptr<Topology> own;
+  if (!C) {
+    own = std::make_unique<Topology>(buildTopology(layout));
+  } else if (!C->topology) {
+    C->topology = std::make_unique<Topology>(buildTopology(layout));
+  }
+  const Topology& T = C ? *C->topology : *own;
   const std::vector<uint32_t> slotBase = arcSlots(L);
   std::vector<Counts> counts;
   RectangleMaps R;
-  const bool slide = options.minimizeDistortion && options.slideSides;
   // Per arc: its side vertices slide in the last pass, because nothing keeps its copies in sync:
   // an arc with at most one copy on a rectangle (the mesh boundary, or a free-boundary
   // neighbour), or, with the problem, one without a kept arc constraint (a visible cut).
@@ -854,6 +1088,7 @@ RectangleMaps mapPatches(const LayoutResult& layout, const sizing::SizingResult&
     std::vector<uint8_t> all(L.arcs.size(), 1);
     probe.slideArc = &all;
     probe.probeEnergy = std::max(0.0, options.probeEnergy);
+    probe.cache = C;
     R = mapPass(layout, sizes, options, T, slotBase, probe, counts, nullptr, nullptr);
   } else {
     // Pass 1: side vertices slide on their sides, each patch on its own. The copies of an arc
@@ -866,6 +1101,7 @@ RectangleMaps mapPatches(const LayoutResult& layout, const sizing::SizingResult&
     Pass first;
     first.slideArc = &all;
     first.collect = true;
+    first.cache = C;
     std::vector<Counts> firstCounts;
     const RectangleMaps firstMaps =
         mapPass(layout, sizes, options, T, slotBase, first, firstCounts, &sum, &count);
@@ -902,6 +1138,8 @@ RectangleMaps mapPatches(const LayoutResult& layout, const sizing::SizingResult&
     R.firstPassFlipped = firstMaps.flipped;
     R.slideRevertedPatches += firstMaps.slideRevertedPatches;
     R.distortionIterations += firstMaps.distortionIterations;
+    R.cachedPatches += firstMaps.cachedPatches;
+    R.cachedStarts += firstMaps.cachedStarts;
   }
   R.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return R;

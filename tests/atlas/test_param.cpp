@@ -1,7 +1,8 @@
 // Paper §5, parametrization (core/param): the symmetric Dirichlet minimization (exact isometry
 // recovered on a flat grid, a flipped start left alone), the two configurations that flipped on
 // the corpus (a quad with all four corners on one side, t2q_stanford_bunny_37k; a fold of two
-// quads round a valence-2 vertex, fg_a4f_tanker), and sliding sides kept in sync across cuts.
+// quads round a valence-2 vertex, fg_a4f_tanker), sliding sides kept in sync across cuts, and
+// the maps reused between calls (MapCache) and between passes.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -481,6 +482,120 @@ TEST(RectangleMap, ProbeHasTheFullSizesAndLowersOnlyPatchesAboveItsEnergy) {
   }
   EXPECT_GT(lowered, 0u);
   EXPECT_LT(lowered, probe.patches.size());
+}
+
+bool sameUv(const param::RectangleMaps& a, const param::RectangleMaps& b) {
+  if (a.uv.size() != b.uv.size() || a.triangles != b.triangles || a.faceDiagonal != b.faceDiagonal)
+    return false;
+  for (size_t i = 0; i < a.uv.size(); ++i)
+    if (a.uv[i].x != b.uv[i].x || a.uv[i].y != b.uv[i].y) return false;
+  return a.distortionIterations == b.distortionIterations && a.flipped == b.flipped;
+}
+
+// param::MapCache (the atlas' probes and full map): the maps are bit-identical to those without
+// it; a probe copies every patch whose sides did not change and that it would lower, or hold at
+// its start, as the earlier probe did; other sizes, another probe energy side or other options
+// map again; the full map's pass 1 copies the patches the probe lowered and starts SLIM from the
+// harmonic start of those it held.
+TEST(RectangleMap, MapCacheGivesTheSameMapsAndRemapsOnlyChangedPatches) {
+  const auto b = skewedBlownCube();
+  const AtlasResult A = computeAtlas(b->layout, perUnit());
+  ASSERT_EQ(A.validate(), "");
+  const HalfedgeMesh& m = b->layout.layoutMesh.mesh();
+  const uint32_t patches = static_cast<uint32_t>(A.maps.patches.size());
+  param::RectangleMapOptions o;
+  o.texelsPerUnit = 1;
+  o.probe = true;
+  o.probeEnergy = HUGE_VAL;
+  std::vector<double> start;
+  {
+    const param::RectangleMaps harmonic = param::mapPatches(b->layout, A.sizes, o, &A.problem);
+    for (uint32_t p = 0; p < patches; ++p) start.push_back(param::patchEnergy(m, harmonic, p));
+  }
+  std::vector<double> sorted = start;
+  std::sort(sorted.begin(), sorted.end());
+  ASSERT_LT(sorted.front(), sorted.back());
+  o.probeEnergy = 0.5 * (sorted.front() + sorted.back());
+  uint32_t lowered = 0;
+  for (double e : start) lowered += e > o.probeEnergy;
+  ASSERT_GT(lowered, 0u);
+  ASSERT_LT(lowered, patches);
+
+  const param::RectangleMaps plain = param::mapPatches(b->layout, A.sizes, o, &A.problem);
+  param::MapCache cache;
+  const param::RectangleMaps cold = param::mapPatches(b->layout, A.sizes, o, &A.problem, &cache);
+  EXPECT_EQ(cold.cachedPatches, 0u);
+  EXPECT_TRUE(sameUv(cold, plain));
+  const param::RectangleMaps warm = param::mapPatches(b->layout, A.sizes, o, &A.problem, &cache);
+  EXPECT_EQ(warm.cachedPatches, patches);
+  EXPECT_TRUE(sameUv(warm, plain));
+  for (uint32_t p = 0; p < patches; ++p)
+    EXPECT_EQ(warm.patches[p].energyAfter, plain.patches[p].energyAfter);
+
+  // The full map: pass 1 from the probe.
+  param::RectangleMapOptions full = o;
+  full.probe = false;
+  const param::RectangleMaps fullPlain = param::mapPatches(b->layout, A.sizes, full, &A.problem);
+  const param::RectangleMaps fullCached =
+      param::mapPatches(b->layout, A.sizes, full, &A.problem, &cache);
+  EXPECT_TRUE(sameUv(fullCached, fullPlain));
+  EXPECT_EQ(fullCached.diagonalsByMips, fullPlain.diagonalsByMips);
+  EXPECT_EQ(fullCached.cachedPatches, lowered);
+  EXPECT_EQ(fullCached.cachedStarts, patches - lowered);
+  EXPECT_EQ(fullPlain.cachedPatches + fullPlain.cachedStarts, 0u);
+
+  // A higher probe energy holds the patches the first probe lowered: those are mapped again.
+  param::RectangleMapOptions higher = o;
+  higher.probeEnergy = 2 * sorted.back();
+  const param::RectangleMaps held =
+      param::mapPatches(b->layout, A.sizes, higher, &A.problem, &cache);
+  EXPECT_EQ(held.cachedPatches, patches - lowered);
+  EXPECT_TRUE(sameUv(held, param::mapPatches(b->layout, A.sizes, higher, &A.problem)));
+  EXPECT_EQ(held.distortionIterations, 0u);
+
+  // Other sizes (every length doubled: still rectangles) miss; other options empty the cache.
+  sizing::SizingResult twice = A.sizes;
+  for (int32_t& len : twice.length) len *= 2;
+  const param::RectangleMaps big = param::mapPatches(b->layout, twice, o, &A.problem, &cache);
+  EXPECT_EQ(big.cachedPatches, 0u);
+  EXPECT_TRUE(sameUv(big, param::mapPatches(b->layout, twice, o, &A.problem)));
+  EXPECT_EQ(big.patches[0].m, 2 * plain.patches[0].m);
+  param::RectangleMapOptions fewer = o;
+  fewer.distortion.maxIterations = 2;
+  const param::RectangleMaps short2 =
+      param::mapPatches(b->layout, A.sizes, fewer, &A.problem, &cache);
+  EXPECT_EQ(short2.cachedPatches, 0u);
+  EXPECT_TRUE(sameUv(short2, param::mapPatches(b->layout, A.sizes, fewer, &A.problem)));
+  EXPECT_FALSE(sameUv(short2, plain));  // the must-fail side: fewer iterations, another map
+}
+
+// Pass 2 of the full map copies pass 1 for a rectangle none of whose arcs is synced: with every
+// arc constraint dropped (all cuts visible) each rectangle's pass-2 map is its pass-1 map (the
+// probe at energy 0: every rectangle lowered on its own), up to its diagonals; with every arc kept
+// none is copied.
+TEST(RectangleMap, PassTwoReusesPassOneWhereNoArcIsSynced) {
+  const auto b = skewedBlownCube();
+  const AtlasResult A = computeAtlas(b->layout, perUnit());
+  ASSERT_EQ(A.validate(), "");
+  sizing::SizingResult sizes = A.sizes;
+  for (sizing::ArcDrop& d : sizes.drop) d = sizing::ArcDrop::Infeasible;
+  param::RectangleMapOptions o;
+  o.texelsPerUnit = 1;
+  const param::RectangleMaps full = param::mapPatches(b->layout, sizes, o, &A.problem);
+  EXPECT_EQ(full.reusedFirstPass, full.patches.size());
+  param::RectangleMapOptions slide = o;
+  slide.probe = true;
+  slide.probeEnergy = 0;
+  const param::RectangleMaps first = param::mapPatches(b->layout, sizes, slide, &A.problem);
+  ASSERT_EQ(first.uv.size(), full.uv.size());
+  for (size_t i = 0; i < full.uv.size(); ++i) {
+    EXPECT_EQ(full.uv[i].x, first.uv[i].x);
+    EXPECT_EQ(full.uv[i].y, first.uv[i].y);
+  }
+  EXPECT_EQ(full.flipped, 0u);
+  EXPECT_EQ(full.distortionIterations, 2 * first.distortionIterations);
+  const param::RectangleMaps kept = param::mapPatches(b->layout, A.sizes, o, &A.problem);
+  EXPECT_EQ(kept.reusedFirstPass, 0u);
 }
 
 // patchEnergy (§5 threshold): exactly 4 for a map that is an isometry up to scale, +infinity once

@@ -13,11 +13,17 @@
 // MIPS as the atlas' statistics (per triangle, mean over triangles of non-zero 3D and UV area).
 // Excess MIPS - 2 of the full map is split by patch size and by triangles with three side
 // vertices. Usage: bench_param [MESH ...] (default: the six issue-4 meshes).
+// bench_param --speed [MESH ...]: only the cost of the maps as computeAtlas runs them (CPU
+// seconds of this thread, 1 thread), without param::MapCache (the baseline) and with it: a probe
+// cold, the same probe again (every patch from the cache), the full map alone and after the
+// probe (its pass 1 from the probe), each with an exact-equality check against the uncached map;
+// the probe's SLIM iterations and harmonic-start energies above the threshold.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <string>
 #include <vector>
 
@@ -59,6 +65,71 @@ static std::vector<double> triangleMips(const HalfedgeMesh& mesh, const param::R
   return mips;
 }
 
+static double cpuSeconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
+}
+
+static bool sameMaps(const param::RectangleMaps& a, const param::RectangleMaps& b) {
+  if (a.uv.size() != b.uv.size() || a.triangles != b.triangles ||
+      a.faceDiagonal != b.faceDiagonal || a.flipped != b.flipped ||
+      a.distortionIterations != b.distortionIterations || a.patches.size() != b.patches.size())
+    return false;
+  for (size_t i = 0; i < a.uv.size(); ++i)
+    if (a.uv[i].x != b.uv[i].x || a.uv[i].y != b.uv[i].y) return false;
+  for (size_t p = 0; p < a.patches.size(); ++p)
+    if (a.patches[p].m != b.patches[p].m || a.patches[p].n != b.patches[p].n ||
+        a.patches[p].energyAfter != b.patches[p].energyAfter)
+      return false;
+  return true;
+}
+
+// --speed (see the header comment).
+static void speed(const std::string& file) {
+  const PolygonSoup soup = readMesh(file);
+  const HalfedgeMesh input = HalfedgeMesh::build(soup);
+  const LayoutResult layout0 = computeLayout(input);
+  const AtlasResult A = computeAtlas(layout0, AtlasOptions{});
+  const LayoutResult& layout = A.layoutOf(layout0);
+  param::RectangleMapOptions po;
+  po.texelsPerUnit = A.targetReport.texelsPerUnit / std::ldexp(1.0, int(A.mipLevel));
+  po.threads = 1;
+  param::RectangleMapOptions probe = po;
+  probe.probe = true;
+  probe.probeEnergy = AtlasOptions{}.seams.threshold;
+  auto timed = [&](const param::RectangleMapOptions& o, param::MapCache* cache, double& s) {
+    const double t0 = cpuSeconds();
+    param::RectangleMaps M = param::mapPatches(layout, A.sizes, o, &A.problem, cache);
+    s = cpuSeconds() - t0;
+    return M;
+  };
+  double tp = 0, tf = 0, tpc = 0, tpw = 0, tfc = 0, tfa = 0;
+  const param::RectangleMaps p0 = timed(probe, nullptr, tp);
+  const param::RectangleMaps f0 = timed(po, nullptr, tf);
+  param::MapCache cache;
+  const param::RectangleMaps p1 = timed(probe, &cache, tpc);
+  const param::RectangleMaps p2 = timed(probe, &cache, tpw);
+  const param::RectangleMaps f1 = timed(po, &cache, tfc);
+  param::MapCache fresh;
+  const param::RectangleMaps f2 = timed(po, &fresh, tfa);
+  uint32_t above = 0;
+  for (const param::PatchMap& P : p0.patches) above += P.energyAfter > 0;
+  std::printf("%s: %zu patches, %zu triangles; probe lowers %u patches (%llu SLIM iterations), "
+              "full %llu iterations\n",
+              file.c_str(), p0.patches.size(), p0.triangles.size(), above,
+              (unsigned long long)p0.distortionIterations,
+              (unsigned long long)f0.distortionIterations);
+  std::printf("  CPU s, 1 thread: probe %.3f (cache cold %.3f, ratio %.2f, identical %s; warm %.3f, "
+              "ratio %.2f, %u cached, identical %s)\n",
+              tp, tpc, tp / tpc, sameMaps(p0, p1) ? "yes" : "NO", tpw, tp / tpw, p2.cachedPatches,
+              sameMaps(p0, p2) ? "yes" : "NO");
+  std::printf("  CPU s, 1 thread: full %.3f (after the probe %.3f, ratio %.2f, %u cached, %u "
+              "starts, identical %s; cache cold %.3f, identical %s)\n",
+              tf, tfc, tf / tfc, f1.cachedPatches, f1.cachedStarts, sameMaps(f0, f1) ? "yes" : "NO",
+              tfa, sameMaps(f0, f2) ? "yes" : "NO");
+}
+
 static double meanOf(const std::vector<double>& v) {
   double s = 0;
   size_t c = 0;
@@ -69,11 +140,21 @@ static double meanOf(const std::vector<double>& v) {
 
 int main(int argc, char** argv) {
   std::vector<std::string> meshes;
-  for (int i = 1; i < argc; ++i) meshes.push_back(argv[i]);
+  bool speedOnly = false;
+  for (int i = 1; i < argc; ++i) {
+    if (std::string(argv[i]) == "--speed")
+      speedOnly = true;
+    else
+      meshes.push_back(argv[i]);
+  }
   if (meshes.empty())
     for (const char* m : {"qf_bunny_5k.obj", "qf_armadillo_10k.obj", "qf_demosthenes_6k.obj",
                           "vox_bunny_9k.obj", "t2q_bunny_hr_33k.obj", "t2q_stanford_bunny_37k.obj"})
       meshes.push_back(std::string(RA_SHARED_DIR) + "/corpus/" + m);
+  if (speedOnly) {
+    for (const std::string& file : meshes) speed(file);
+    return 0;
+  }
   for (const std::string& file : meshes) {
     const PolygonSoup soup = readMesh(file);
     const HalfedgeMesh input = HalfedgeMesh::build(soup);

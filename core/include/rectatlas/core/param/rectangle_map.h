@@ -41,6 +41,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -123,7 +124,9 @@ struct RectangleMaps {
   // because their free boundary overlapped itself.
   uint32_t freeBoundaryPatches = 0, freeBoundaryReverted = 0;
   // Symmetric Dirichlet minimization: patches left at their harmonic start because it was not
-  // strictly flip-free, patches stopped by maxIterations, iterations over all patches.
+  // strictly flip-free, patches stopped by maxIterations, iterations over all patches. These and
+  // the other counters describe the maps: a patch copied from the MapCache or from pass 1
+  // (cachedPatches, reusedFirstPass) counts what its map took when it was made.
   uint32_t distortionSkipped = 0, distortionUnconverged = 0;
   uint64_t distortionIterations = 0;
   // Sliding sides: arcs whose copies' mean fractions were not strictly increasing or not all
@@ -133,8 +136,38 @@ struct RectangleMaps {
   // Rectangles mapped again with their sides fixed because a sliding side vertex left the
   // rectangle (or a triangle flipped), summed over the passes.
   uint32_t slideRevertedPatches = 0;
+  // With a MapCache: patches whose map was copied from an earlier call (a probe: from an earlier
+  // probe; the full map: its pass 1 from a probe that lowered the patch), and patches whose
+  // harmonic start was (the full map's pass 1 from a probe that held the patch there).
+  uint32_t cachedPatches = 0, cachedStarts = 0;
+  uint32_t probeCachedPatches = 0;  // computeAtlas: cachedPatches summed over its probes
+  // The full map's pass 2: rectangles none of whose arcs is synced (all sliding again), whose
+  // pass-2 map is their pass-1 map (copied, then their diagonals chosen).
+  uint32_t reusedFirstPass = 0;
   double seconds = 0;
   double probeSeconds = 0;  // computeAtlas: its fill and seam rounds' probes (not in seconds)
+};
+
+// Per-patch results of mapPatches kept between its calls on one layout, so that a patch whose
+// side lengths (sizes.length of its half-arcs; for a patch that is not a rectangle, the texel
+// scale) did not change is not mapped again: computeAtlas' fill and seam rounds probe the maps
+// of sizes that differ only on the components the new visible arcs or the new scale touch, and
+// its full map of the chosen round starts from that round's probe. The maps are the same as
+// without the cache (a patch's map depends only on those lengths, the options and the layout):
+// a probe copies a patch from an earlier probe when it lowered it, or held it at its harmonic
+// start, at the same probeEnergy side; the full map's pass 1 copies a patch a probe lowered
+// (pass 1 is that probe's map) and starts SLIM from the harmonic start of one it held. Up to
+// four entries per patch (the oldest replaced). A cache serves one layout object and one set of
+// options (texelsPerUnit, probe, probeEnergy, threads and diagonalsByMips apart): given another
+// layout (other patch or face counts) or other options, it starts again empty.
+class MapCache {
+ public:
+  MapCache();
+  ~MapCache();
+  MapCache(const MapCache&) = delete;
+  MapCache& operator=(const MapCache&) = delete;
+  struct Impl;
+  std::unique_ptr<Impl> impl;
 };
 
 // \pre layout.validate() is empty, sizes.length has one entry per half-arc and sizing::validate
@@ -145,7 +178,8 @@ struct RectangleMaps {
 // vertices, and SLIM iterations (symmetric_dirichlet.h), patches in parallel.
 RectangleMaps mapPatches(const LayoutResult& layout, const sizing::SizingResult& sizes,
                          const RectangleMapOptions& options = {},
-                         const sizing::SizingProblem* problem = nullptr);
+                         const sizing::SizingProblem* problem = nullptr,
+                         MapCache* cache = nullptr);
 
 // The §5 energy of patch p (atlas.h SeamOptions): the 3D-area-weighted mean over its triangles of
 // the symmetric Dirichlet energy s1^2 + s2^2 + s1^-2 + s2^-2 of its map scaled to the patch's own
