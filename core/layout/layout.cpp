@@ -35,25 +35,56 @@ struct RemovalBase {
   bool hasTurns = false;
 };
 
+// Working storage of one mode's run (the Mcg and the Gmcg runs each have their own: they may run
+// on two threads): extraction and removal arrays kept between the rounds and the removal runs,
+// so that these allocate nothing proportional to the layout mesh (results unchanged).
+// reuse false (LayoutOptions::fastRemoval off): every call allocates afresh, and the base layout
+// of a removal is copied: the previous path.
+struct Workspace {
+  bool reuse = true;
+  layout::PatchScratch patch;
+  layout::TrackRemovalScratch removal;
+  layout::PatchLayout spare;    // a removal's re-extraction, swapped into the result if kept
+  std::vector<uint8_t> traced;  // a removal's edges
+};
+
+void extract(Workspace& ws, const layout::LayoutMesh& lm, const std::vector<uint8_t>& traced,
+             const layout::VirtualTurns* vt, layout::PatchLayout& out) {
+  if (ws.reuse) return layout::extractPatches(lm, traced, vt, out, ws.patch);
+  out = layout::extractPatches(lm, traced, vt);
+}
+
+std::vector<layout::SideChord> sideChords(Workspace& ws, const layout::PatchLayout& P,
+                                          const layout::LayoutMesh& lm, bool firstOnly) {
+  if (ws.reuse) return layout::findSideChords(P, lm, ws.patch, firstOnly);
+  return layout::findSideChords(P, lm);
+}
+
 // Removal of `order` from base (whose graph is g before removal) into g and P, when it removes
 // more than `report` says; kept only if the re-extracted layout agrees with its prediction
-// (else counted in reverted).
+// (else counted in reverted). P must not be base.
 void applyRemoval(const layout::LayoutMesh& lm, const std::vector<uint8_t>& original,
                   const layout::PatchLayout& base, const std::vector<uint32_t>& baseMotorcycle,
                   const layout::VirtualTurns* vt, layout::TrackOrder order,
                   layout::MotorcycleGraph& g, layout::PatchLayout& P,
-                  layout::TrackRemovalReport& report, uint32_t& reverted) {
-  std::vector<uint8_t> traced = original;
-  const layout::TrackRemovalReport rep = layout::removeRedundantTracks(lm, base, traced, vt, order);
+                  layout::TrackRemovalReport& report, uint32_t& reverted, Workspace& shared) {
+  Workspace fresh;
+  Workspace& ws = shared.reuse ? shared : fresh;
+  std::vector<uint8_t>& traced = ws.traced;
+  traced.assign(original.begin(), original.end());
+  const layout::TrackRemovalReport rep =
+      shared.reuse ? layout::removeRedundantTracks(lm, base, traced, vt, order, ws.removal)
+                   : layout::removeRedundantTracks(lm, base, traced, vt, order);
   if (rep.removedTracks <= report.removedTracks) return;
-  layout::PatchLayout Q = layout::extractPatches(lm, traced, vt);
+  layout::PatchLayout& Q = ws.spare;
+  extract(ws, lm, traced, vt, Q);
   if (Q.patches.size() + rep.removedTracks != base.patches.size() ||
       Q.nonRectangularPatches() != base.nonRectangularPatches() ||
-      !layout::findSideChords(Q, lm).empty()) {
+      !sideChords(ws, Q, lm, true).empty()) {
     ++reverted;
     return;
   }
-  P = std::move(Q);
+  std::swap(P, Q);  // P's old storage becomes the next spare
   g.edgeMotorcycle = baseMotorcycle;
   for (size_t e = 0; e < traced.size(); ++e)
     if (!traced[e]) g.edgeMotorcycle[e] = kInvalidIndex;
@@ -67,20 +98,28 @@ void applyRemoval(const layout::LayoutMesh& lm, const std::vector<uint8_t>& orig
 void removeTracks(const layout::LayoutMesh& lm, const LayoutOptions& options,
                   const layout::VirtualTurns* vt, layout::MotorcycleGraph& g,
                   layout::PatchLayout& P, layout::TrackRemovalReport& report, uint32_t& reverted,
-                  double& seconds, RemovalBase* base = nullptr) {
+                  double& seconds, Workspace& ws, RemovalBase* base = nullptr) {
   report = {};
   if (base) base->valid = false;
   if (!options.removeTracks) return;
   const auto t0 = Clock::now();
   const std::vector<uint8_t> original = tracedEdges(g);
   const std::vector<uint32_t> motorcycle = g.edgeMotorcycle;
-  const layout::PatchLayout P0 = P;
-  applyRemoval(lm, original, P0, motorcycle, vt, options.trackOrder, g, P, report, reverted);
+  // The base layout moves out of P (no copy); a kept removal fills P (report.removedTracks > 0
+  // then), else the base moves back.
+  layout::PatchLayout P0;
+  if (ws.reuse)
+    P0 = std::move(P), P = layout::PatchLayout{};
+  else
+    P0 = P;  // the previous path: a copy
+  applyRemoval(lm, original, P0, motorcycle, vt, options.trackOrder, g, P, report, reverted, ws);
   if (options.tryTrackOrders && !base)
     for (layout::TrackOrder order : {layout::TrackOrder::ArcIndex, layout::TrackOrder::LongestFirst,
                                      layout::TrackOrder::ShortestFirst})
       if (order != options.trackOrder)
-        applyRemoval(lm, original, P0, motorcycle, vt, order, g, P, report, reverted);
+        applyRemoval(lm, original, P0, motorcycle, vt, order, g, P, report, reverted, ws);
+  const bool kept = report.removedTracks > 0;
+  if (!kept && ws.reuse) P = (base && options.tryTrackOrders) ? P0 : std::move(P0);
   if (base && options.tryTrackOrders) {
     base->valid = true;
     base->edgeMotorcycle = motorcycle;
@@ -94,7 +133,7 @@ void removeTracks(const layout::LayoutMesh& lm, const LayoutOptions& options,
 // The other track orders on the chosen candidate's graph before removal (see RemovalBase), on
 // the layout mesh lm (R.layoutMesh, or the one the Mcg run shares with the Gmcg one).
 void finishTrackOrders(LayoutResult& R, const layout::LayoutMesh& lm, const LayoutOptions& options,
-                       const RemovalBase& base, layout::TrackRemovalReport& report) {
+                       const RemovalBase& base, layout::TrackRemovalReport& report, Workspace& ws) {
   if (!base.valid) return;
   const auto t0 = Clock::now();
   std::vector<uint8_t> original(base.edgeMotorcycle.size());
@@ -104,15 +143,15 @@ void finishTrackOrders(LayoutResult& R, const layout::LayoutMesh& lm, const Layo
                                    layout::TrackOrder::ShortestFirst})
     if (order != options.trackOrder)
       applyRemoval(lm, original, base.patches, base.edgeMotorcycle, vt, order, R.graph,
-                   R.patches, report, R.fallbacks.removalReverted);
+                   R.patches, report, R.fallbacks.removalReverted, ws);
   R.seconds.trackRemoval += secondsSince(t0);
 }
 
 void removeTracks(LayoutResult& R, const layout::LayoutMesh& lm, const LayoutOptions& options,
                   const layout::VirtualTurns* vt, layout::TrackRemovalReport& report,
-                  RemovalBase* base = nullptr) {
+                  Workspace& ws, RemovalBase* base = nullptr) {
   removeTracks(lm, options, vt, R.graph, R.patches, report, R.fallbacks.removalReverted,
-               R.seconds.trackRemoval, base);
+               R.seconds.trackRemoval, ws, base);
 }
 
 // Whether candidate layout B (patch count, non-rectangular open patches) beats A: fewer patches,
@@ -129,7 +168,7 @@ namespace {
 // The Mcg mode (§3.1) with its respawn fallback on the layout mesh lm, into R.graph and
 // R.patches, with reduced spawning as options.motorcycles says.
 void computeMcgOnce(LayoutResult& R, const layout::LayoutMesh& lm, const LayoutOptions& options,
-                    layout::MotorcycleGraphOptions mcg, RemovalBase* base) {
+                    layout::MotorcycleGraphOptions mcg, RemovalBase* base, Workspace& ws) {
   const HalfedgeMesh& m = lm.mesh();
   std::vector<uint8_t> fullSpawn;
   for (uint32_t round = 0;; ++round) {
@@ -137,7 +176,7 @@ void computeMcgOnce(LayoutResult& R, const layout::LayoutMesh& lm, const LayoutO
     R.graph = layout::traceMotorcycleGraph(m, mcg, fullSpawn.empty() ? nullptr : &fullSpawn);
     R.seconds.motorcycles += secondsSince(t0);
     t0 = Clock::now();
-    R.patches = layout::extractPatches(lm, tracedEdges(R.graph));
+    extract(ws, lm, tracedEdges(R.graph), nullptr, R.patches);
     R.seconds.patches += secondsSince(t0);
     if (R.patches.nonRectangularPatches() == 0 || !mcg.reducedSpawning) break;
     if (round == options.maxRespawnRounds) {
@@ -161,7 +200,7 @@ void computeMcgOnce(LayoutResult& R, const layout::LayoutMesh& lm, const LayoutO
     ++R.fallbacks.respawnRounds;
   }
   R.tracedPatches = R.patchCount();
-  removeTracks(R, lm, options, nullptr, R.trackRemoval, base);
+  removeTracks(R, lm, options, nullptr, R.trackRemoval, ws, base);
 }
 
 // The Mcg mode: reduced spawning, then (spawnAlternative) every motorcycle spawned; the layout
@@ -170,7 +209,9 @@ void computeMcg(LayoutResult& R, const layout::LayoutMesh& lm, const LayoutOptio
   const bool alternative =
       options.spawnAlternative && options.removeTracks && options.motorcycles.reducedSpawning;
   RemovalBase reducedBase, fullBase;
-  computeMcgOnce(R, lm, options, options.motorcycles, alternative ? &reducedBase : nullptr);
+  Workspace ws;
+  ws.reuse = options.fastRemoval;
+  computeMcgOnce(R, lm, options, options.motorcycles, alternative ? &reducedBase : nullptr, ws);
   R.fullSpawningChosen = !options.motorcycles.reducedSpawning;
   if (!alternative) return;
   layout::MotorcycleGraph graph = std::move(R.graph);
@@ -181,11 +222,11 @@ void computeMcg(LayoutResult& R, const layout::LayoutMesh& lm, const LayoutOptio
   R.fallbacks.respawnRounds = R.fallbacks.fullSpawning = 0;
   layout::MotorcycleGraphOptions full = options.motorcycles;
   full.reducedSpawning = false;
-  computeMcgOnce(R, lm, options, full, &fullBase);
+  computeMcgOnce(R, lm, options, full, &fullBase, ws);
   if (better(R.patches, patches)) {
     R.fullSpawningChosen = true;
     R.fallbacks.removalReverted += fallbacks.removalReverted;
-    finishTrackOrders(R, lm, options, fullBase, R.trackRemoval);
+    finishTrackOrders(R, lm, options, fullBase, R.trackRemoval, ws);
     return;
   }
   R.graph = std::move(graph);
@@ -195,7 +236,7 @@ void computeMcg(LayoutResult& R, const layout::LayoutMesh& lm, const LayoutOptio
   R.fallbacks.removalReverted = reverted;
   R.trackRemoval = removal;
   R.tracedPatches = traced;
-  finishTrackOrders(R, lm, options, reducedBase, R.trackRemoval);
+  finishTrackOrders(R, lm, options, reducedBase, R.trackRemoval, ws);
 }
 
 // Gmcg's alternative (layout.h, spawnAlternative): on the final fenced regions, every motorcycle
@@ -204,7 +245,7 @@ void computeMcg(LayoutResult& R, const layout::LayoutMesh& lm, const LayoutOptio
 // patches after track removal.
 void tryFullSpawning(LayoutResult& R, const LayoutOptions& options,
                      layout::SpawningOptions spawnOptions, layout::StartCache& starts,
-                     layout::RegionRouter& router, RemovalBase& base) {
+                     layout::RegionRouter& router, RemovalBase& base, Workspace& ws) {
   auto t0 = Clock::now();
   spawnOptions.reducedSpawning = false;
   const layout::SpawnPlan plan =
@@ -218,14 +259,15 @@ void tryFullSpawning(LayoutResult& R, const LayoutOptions& options,
   R.seconds.motorcycles += secondsSince(t0);
   if (!g.dissolve.empty()) return;
   t0 = Clock::now();
-  layout::PatchLayout P = layout::extractPatches(R.layoutMesh, tracedEdges(g.graph), &g.virtualTurns);
+  layout::PatchLayout P;
+  extract(ws, R.layoutMesh, tracedEdges(g.graph), &g.virtualTurns, P);
   R.seconds.patches += secondsSince(t0);
   for (const layout::Patch& p : P.patches)
     if (!p.open && !p.rectangular()) return;
   const uint32_t traced = static_cast<uint32_t>(P.patches.size());
   layout::TrackRemovalReport removal;
   removeTracks(R.layoutMesh, options, &g.virtualTurns, g.graph, P, removal,
-               R.fallbacks.removalReverted, R.seconds.trackRemoval, &base);
+               R.fallbacks.removalReverted, R.seconds.trackRemoval, ws, &base);
   if (!better(P, R.patches) || !layout::validate(P, R.layoutMesh).empty()) return;
   R.graph = std::move(g.graph);
   R.patches = std::move(P);
@@ -255,6 +297,8 @@ bool computeGmcg(LayoutResult& R, const LayoutOptions& options) {
                               options.fastRounds);
   std::vector<uint8_t> badPatch;
   std::vector<uint32_t> toDissolve;
+  Workspace ws;
+  ws.reuse = options.fastRemoval;
   // The dissolve fallback on `list`, counted in `counter`; then (fencedRegions.resplit*) the
   // singular vertices of each dissolved region seed smaller regions, in the first half of the
   // rounds only (later rounds must settle the cascade).
@@ -318,22 +362,22 @@ bool computeGmcg(LayoutResult& R, const LayoutOptions& options) {
     R.spawning = plan.report;
     R.fallbacks.stoppingPairs = g.trace.stoppingPairs;
     t0 = Clock::now();
-    R.patches = layout::extractPatches(R.layoutMesh, tracedEdges(R.graph), &virtualTurns);
+    extract(ws, R.layoutMesh, tracedEdges(R.graph), &virtualTurns, R.patches);
     R.seconds.patches += secondsSince(t0);
     const layout::PatchLayout& P = R.patches;
-    const std::vector<layout::SideChord> chords = layout::findSideChords(P, R.layoutMesh);
+    const std::vector<layout::SideChord> chords = sideChords(ws, P, R.layoutMesh, false);
     auto accept = [&]() {
       R.tracedPatches = R.patchCount();
       const bool alternative =
           options.spawnAlternative && options.removeTracks && spawnOptions.reducedSpawning;
       RemovalBase reducedBase, fullBase;
-      removeTracks(R, R.layoutMesh, options, &virtualTurns, R.trackRemoval,
+      removeTracks(R, R.layoutMesh, options, &virtualTurns, R.trackRemoval, ws,
                    alternative ? &reducedBase : nullptr);
       R.fullSpawningChosen = !spawnOptions.reducedSpawning;
       if (alternative) {
-        tryFullSpawning(R, options, spawnOptions, starts, router, fullBase);
+        tryFullSpawning(R, options, spawnOptions, starts, router, fullBase, ws);
         finishTrackOrders(R, R.layoutMesh, options, R.fullSpawningChosen ? fullBase : reducedBase,
-                          R.trackRemoval);
+                          R.trackRemoval, ws);
       }
       return true;
     };

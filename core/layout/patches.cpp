@@ -22,11 +22,31 @@ uint32_t PatchLayout::nonRectangularPatches() const {
 
 PatchLayout extractPatches(const LayoutMesh& lm, const std::vector<uint8_t>& edgeTraced,
                            const VirtualTurns* vt) {
+  PatchLayout L;
+  PatchScratch scratch;
+  extractPatches(lm, edgeTraced, vt, L, scratch);
+  return L;
+}
+
+void extractPatches(const LayoutMesh& lm, const std::vector<uint8_t>& edgeTraced,
+                    const VirtualTurns* vt, PatchLayout& L, PatchScratch& scratch) {
   const HalfedgeMesh& m = lm.mesh();
   const uint32_t nV = m.vertexCount(), nE = m.edgeCount(), nF = m.faceCount();
   const uint32_t nH = m.halfedgeCount();
   RA_CHECK_EQ(edgeTraced.size(), size_t(nE));
-  PatchLayout L;
+  // Every member of L is replaced (storage kept): the result does not depend on what L held.
+  L.patches.clear();
+  L.faces.clear();
+  L.loops.clear();
+  L.loopHalfedges.clear();
+  L.loopSweep.clear();
+  L.corners.clear();
+  L.sides.clear();
+  L.sideArcs.clear();
+  L.arcs.clear();
+  L.arcHalfedges.clear();
+  L.ccEdgesKept = 0;
+  L.splitOriginalFaces = 0;
   L.edgeInGraph.resize(nE);
   for (uint32_t e = 0; e < nE; ++e) L.edgeInGraph[e] = edgeTraced[e] || m.isBoundary(EdgeId(e));
   auto inGraph = [&](HalfedgeId h) { return L.edgeInGraph[HalfedgeMesh::edge(h).idx] != 0; };
@@ -58,7 +78,8 @@ PatchLayout extractPatches(const LayoutMesh& lm, const std::vector<uint8_t>& edg
 
   // Boundary loops with the faces swept at each turn; corners and concave turns are nodes.
   L.vertexIsNode.assign(nV, 0);
-  std::vector<uint8_t> onLoop(nH, 0);
+  std::vector<uint8_t>& onLoop = scratch.onLoop;
+  onLoop.assign(nH, 0);
   for (Patch& p : L.patches) {
     p.firstLoop = static_cast<uint32_t>(L.loops.size());
     p.firstCorner = static_cast<uint32_t>(L.corners.size());
@@ -116,7 +137,8 @@ PatchLayout extractPatches(const LayoutMesh& lm, const std::vector<uint8_t>& edg
   }
 
   // Nodes by graph degree, then arcs between nodes; closed node-free cycles last.
-  std::vector<uint32_t> degree(nV, 0);
+  std::vector<uint32_t>& degree = scratch.degree;
+  degree.assign(nV, 0);
   for (uint32_t e = 0; e < nE; ++e) {
     if (!L.edgeInGraph[e]) continue;
     const HalfedgeId h = HalfedgeMesh::halfedge(EdgeId(e));
@@ -125,7 +147,8 @@ PatchLayout extractPatches(const LayoutMesh& lm, const std::vector<uint8_t>& edg
   for (uint32_t v = 0; v < nV; ++v)
     if (degree[v] != 0 && degree[v] != 2) L.vertexIsNode[v] = 1;
   L.edgeArc.assign(nE, kInvalidIndex);
-  std::vector<uint32_t> arcHalfedgeOfEdge(nE, kInvalidIndex);
+  std::vector<uint32_t>& arcHalfedgeOfEdge = scratch.arcHalfedgeOfEdge;
+  arcHalfedgeOfEdge.assign(nE, kInvalidIndex);
   auto walkArc = [&](HalfedgeId h, bool closed) {
     Arc arc;
     arc.closed = closed;
@@ -206,15 +229,22 @@ PatchLayout extractPatches(const LayoutMesh& lm, const std::vector<uint8_t>& edg
       ++L.splitOriginalFaces;
     }
   }
-  return L;
 }
 
 std::vector<SideChord> findSideChords(const PatchLayout& L, const LayoutMesh& lm) {
+  PatchScratch scratch;
+  return findSideChords(L, lm, scratch);
+}
+
+std::vector<SideChord> findSideChords(const PatchLayout& L, const LayoutMesh& lm,
+                                      PatchScratch& scratch, bool firstOnly) {
   const HalfedgeMesh& m = lm.mesh();
   std::vector<SideChord> chords;
-  std::vector<uint32_t> posOf(m.halfedgeCount(), kInvalidIndex);
+  std::vector<uint32_t>& posOf = scratch.posOf;
+  posOf.assign(m.halfedgeCount(), kInvalidIndex);
   for (uint32_t k = 0; k < L.loopHalfedges.size(); ++k) posOf[L.loopHalfedges[k]] = k;
-  std::vector<uint32_t> sideOf(L.loopHalfedges.size(), kInvalidIndex);  // rectangles only
+  std::vector<uint32_t>& sideOf = scratch.sideOf;  // rectangles only
+  sideOf.assign(L.loopHalfedges.size(), kInvalidIndex);
   for (const Patch& p : L.patches) {
     if (!p.rectangular() || p.sideCount != 4) continue;
     for (uint32_t s = p.firstSide; s < p.firstSide + p.sideCount; ++s)
@@ -251,6 +281,7 @@ std::vector<SideChord> findSideChords(const PatchLayout& L, const LayoutMesh& lm
         chords.push_back({p, e, s});
         break;
       }
+    if (firstOnly && !chords.empty()) break;
   }
   return chords;
 }

@@ -17,24 +17,28 @@ struct Remover {
   const PatchLayout& L;
   const VirtualTurns* vt;
   std::vector<uint8_t>& traced;
-  std::vector<uint8_t> inGraph;
+  std::vector<uint8_t>& inGraph;
   // The patch wedge at head(h) left of graph halfedge h (h has a face on its left): the next
   // graph halfedge out of head(h) along the patch loop, its predecessor, the faces it sweeps.
-  std::vector<uint32_t> wNext, wPrev, wFaces;
-  std::vector<uint32_t> degree;
+  std::vector<uint32_t>&wNext, &wPrev, &wFaces;
+  std::vector<uint32_t>& degree;
   UnionFind patches;
   std::vector<uint8_t> rect;
   std::vector<uint32_t> chain, other, back;
-  std::vector<uint32_t> edgePass;  // per edge: the last pass that tested its chain
+  std::vector<uint32_t>& edgePass;  // per edge: the last pass that tested its chain
   uint32_t pass = 0;
   static constexpr uint32_t kAny = kInvalidIndex;
   std::deque<uint32_t> queue;
   TrackRemovalReport report;
 
-  Remover(const LayoutMesh& lm, const PatchLayout& layout, std::vector<uint8_t>& t, const VirtualTurns* v)
-      : m(lm.mesh()), L(layout), vt(v), traced(t), inGraph(layout.edgeInGraph),
-        patches(layout.patches.size()) {
+  // The working arrays live in s (reused between calls; every one is reset here).
+  Remover(const LayoutMesh& lm, const PatchLayout& layout, std::vector<uint8_t>& t, const VirtualTurns* v,
+          TrackRemovalScratch& s)
+      : m(lm.mesh()), L(layout), vt(v), traced(t), inGraph(s.inGraph), wNext(s.wNext),
+        wPrev(s.wPrev), wFaces(s.wFaces), degree(s.degree), patches(layout.patches.size()),
+        edgePass(s.edgePass) {
     const uint32_t nH = m.halfedgeCount(), nV = m.vertexCount();
+    inGraph.assign(layout.edgeInGraph.begin(), layout.edgeInGraph.end());
     wNext.assign(nH, kInvalidIndex);
     wPrev.assign(nH, kInvalidIndex);
     wFaces.assign(nH, 0);
@@ -214,9 +218,17 @@ struct Remover {
 TrackRemovalReport removeRedundantTracks(const LayoutMesh& lm, const PatchLayout& L,
                                          std::vector<uint8_t>& edgeTraced,
                                          const VirtualTurns* virtualTurns, TrackOrder order) {
+  TrackRemovalScratch scratch;
+  return removeRedundantTracks(lm, L, edgeTraced, virtualTurns, order, scratch);
+}
+
+TrackRemovalReport removeRedundantTracks(const LayoutMesh& lm, const PatchLayout& L,
+                                         std::vector<uint8_t>& edgeTraced,
+                                         const VirtualTurns* virtualTurns, TrackOrder order,
+                                         TrackRemovalScratch& scratch) {
   RA_CHECK_EQ(edgeTraced.size(), size_t(lm.mesh().edgeCount()));
   RA_CHECK_EQ(L.edgeInGraph.size(), edgeTraced.size());
-  Remover r(lm, L, edgeTraced, virtualTurns);
+  Remover r(lm, L, edgeTraced, virtualTurns, scratch);
   r.run(order);
   return r.report;
 }

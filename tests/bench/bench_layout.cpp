@@ -6,12 +6,13 @@
 // halfedge mesh), faces per second, the same in CPU seconds (faces/cs: the machine is shared),
 // and whether validate() passes. gmcg_tr / mcg_tr: the patch
 // counts of the traced graphs before track removal (layout/track_removal.h).
-// Then the speed of the Gmcg rounds (fastRounds) and of the concurrent Mcg run (concurrentMcg)
-// against their previous paths on the largest meshes.
+// Then the speed of the Gmcg rounds (fastRounds), of the extraction and removal on reused
+// arrays (fastRemoval) and of the concurrent Mcg run (concurrentMcg) against their previous paths on
+// the largest meshes.
 // Usage: bench_layout [CORPUS_DIR] [--tmax X] [--order 0|1|2] [--no-removal] [--speed-only]
 //        [--full-spawning] [--only SUBSTRING] [--runs N] [--resplit GENERATIONS SCALE]
 //        [--regularize PASSES] [--convexify FACES] [--convexify-tmax X] [--stop-depth N]
-//        [--turn-penalty X] [--rounds N]
+//        [--turn-penalty X] [--rounds N] [--path SUBSTRING]
 //        (default ../shared/corpus, T_max 20, track order 0 = arc index, best of 3 runs; the
 //        others default to LayoutOptions' values: fenced_regions.h, generalized_tracing.h)
 #include <algorithm>
@@ -59,6 +60,7 @@ int main(int argc, char** argv) {
   LayoutOptions options;
   bool speedOnly = false;
   std::string only;  // substring of the file names to run
+  std::string pathOnly;  // substring of the fast paths' titles to run
   int runs = 3;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--tmax") && i + 1 < argc)
@@ -88,6 +90,8 @@ int main(int argc, char** argv) {
       options.motorcycles.reducedSpawning = false;
     else if (!std::strcmp(argv[i], "--only") && i + 1 < argc)
       only = argv[++i];
+    else if (!std::strcmp(argv[i], "--path") && i + 1 < argc)
+      pathOnly = argv[++i];
     else if (!std::strcmp(argv[i], "--runs") && i + 1 < argc)
       runs = std::max(1, std::atoi(argv[++i]));
     else
@@ -145,7 +149,9 @@ int main(int argc, char** argv) {
     bool LayoutOptions::*flag;
   };
   for (const FastPath& path : {FastPath{"fast rounds vs previous", &LayoutOptions::fastRounds},
+                               FastPath{"fast removal vs previous", &LayoutOptions::fastRemoval},
                                FastPath{"concurrent mcg vs serial", &LayoutOptions::concurrentMcg}}) {
+  if (std::string(path.title).find(pathOnly) == std::string::npos) continue;
   std::printf("\n%-28s %9s %9s %9s %9s %7s %7s  %s\n", path.title, "prev wall", "fast wall",
               "prev cpu", "fast cpu", "wall x", "cpu x", "same graph");
   for (const char* name : {"fg_cg57_hd_86k.ply", "vox_armadillo_225k.ply", "t2q_bunny_hr_33k.obj",

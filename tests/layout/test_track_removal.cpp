@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <filesystem>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -12,6 +13,7 @@
 #include "../mesh_builders.h"
 #include "rectatlas/core/atlas.h"
 #include "rectatlas/core/halfedge_mesh.h"
+#include "rectatlas/core/io.h"
 #include "rectatlas/core/layout.h"
 #include "rectatlas/core/layout/track_removal.h"
 
@@ -255,6 +257,53 @@ TEST(TrackRemoval, OffKeepsTheTracedGraph) {
   const LayoutResult r = computeLayout(m, options);
   EXPECT_EQ(r.patchCount(), 6u);
   EXPECT_EQ(r.trackRemoval.removedTracks, 0u);
+}
+
+// removeRedundantTracks with a scratch reused across calls removes the same chains as without,
+// in every order, on a traced corpus graph; and LayoutOptions::fastRemoval (reused arrays,
+// moved base layouts) gives the same layout and report in both modes, virtual turns included
+// (Gmcg), as the previous path.
+TEST(TrackRemoval, ReusedScratchRemovesTheSameChains) {
+  for (const char* name : {"qf_bunny_5k.obj", "qf_armadillo_10k.obj"}) {
+    const std::filesystem::path path = std::filesystem::path(RA_SHARED_DIR) / "corpus" / name;
+    if (!std::filesystem::exists(path)) GTEST_SKIP() << "no corpus mesh " << path;
+    const HalfedgeMesh mesh = HalfedgeMesh::build(readMesh(path.string()));
+    LayoutOptions traceOnly;
+    traceOnly.mode = LayoutMode::Mcg;
+    traceOnly.removeTracks = false;
+    const LayoutResult t = computeLayout(mesh, traceOnly);
+    std::vector<uint8_t> traced(t.graph.edgeMotorcycle.size());
+    for (size_t e = 0; e < traced.size(); ++e) traced[e] = t.graph.edgeMotorcycle[e] != kInvalidIndex;
+    layout::TrackRemovalScratch scratch;  // reused by the three orders
+    for (auto order : {layout::TrackOrder::ArcIndex, layout::TrackOrder::LongestFirst,
+                       layout::TrackOrder::ShortestFirst}) {
+      std::vector<uint8_t> a = traced, b = traced;
+      const layout::TrackRemovalReport ra =
+          layout::removeRedundantTracks(t.layoutMesh, t.patches, a, nullptr, order);
+      const layout::TrackRemovalReport rb =
+          layout::removeRedundantTracks(t.layoutMesh, t.patches, b, nullptr, order, scratch);
+      EXPECT_GT(ra.removedTracks, 5u) << name;
+      EXPECT_EQ(ra.removedTracks, rb.removedTracks) << name;
+      EXPECT_EQ(ra.removedEdges, rb.removedEdges) << name;
+      EXPECT_EQ(ra.tested, rb.tested) << name;
+      EXPECT_EQ(a, b) << name;
+    }
+    for (LayoutMode mode : {LayoutMode::Mcg, LayoutMode::Gmcg}) {
+      LayoutOptions previous;
+      previous.mode = mode;
+      previous.fastRemoval = false;
+      LayoutOptions fast;
+      fast.mode = mode;
+      const LayoutResult p = computeLayout(mesh, previous), f = computeLayout(mesh, fast);
+      EXPECT_EQ(f.validate(), "") << name;
+      EXPECT_GT(f.trackRemoval.removedTracks, 0u) << name;
+      EXPECT_EQ(p.patches.edgeInGraph, f.patches.edgeInGraph) << name;
+      EXPECT_EQ(layoutJson(p), layoutJson(f)) << name;
+      nlohmann::json jp = layoutReportJson(p), jf = layoutReportJson(f);
+      jp.erase("seconds"), jf.erase("seconds");
+      EXPECT_EQ(jp, jf) << name;
+    }
+  }
 }
 
 }  // namespace

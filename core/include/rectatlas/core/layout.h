@@ -103,6 +103,12 @@ struct LayoutOptions {
   // rounds, hopeless regions found without a search; region_routes.h direction table). false:
   // the previous path, kept as the benchmark's in-process baseline.
   bool fastRounds = true;
+  // Patch extraction and track removal on working arrays kept across the rounds and removal
+  // runs of one mode (patches.h PatchScratch, track_removal.h TrackRemovalScratch, a spare
+  // PatchLayout), the base layout of a removal moved instead of copied; same layout. false: the
+  // previous path (fresh whole-mesh arrays per call), kept as the benchmark's in-process
+  // baseline.
+  bool fastRemoval = true;
   // Gmcg mode: the Mcg run (mcg_patches, and the layout when Gmcg gives up) on a second thread
   // beside the Gmcg run, same layout (they share only the refined mesh, read-only). Off by
   // default: on the shared 2-core machine (load 8-11) bench_layout measured it slower (0.7-0.9x

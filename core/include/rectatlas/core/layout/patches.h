@@ -104,6 +104,19 @@ struct VirtualTurns {
 PatchLayout extractPatches(const LayoutMesh& layoutMesh, const std::vector<uint8_t>& edgeTraced,
                            const VirtualTurns* virtualTurns = nullptr);
 
+// Working arrays of extractPatches and findSideChords (per halfedge, edge, vertex), kept between
+// calls so that repeated extractions on one layout mesh (layout.h's rounds and track removal
+// runs) allocate nothing proportional to the mesh. Holds no result: any scratch, any state.
+struct PatchScratch {
+  std::vector<uint8_t> onLoop;
+  std::vector<uint32_t> degree, arcHalfedgeOfEdge, posOf, sideOf;
+};
+
+// The same extraction into `out`, whose storage is reused (its previous contents are replaced
+// entirely: the result equals extractPatches').
+void extractPatches(const LayoutMesh& layoutMesh, const std::vector<uint8_t>& edgeTraced,
+                    const VirtualTurns* virtualTurns, PatchLayout& out, PatchScratch& scratch);
+
 // Side chords ("ears"): an edge inside a rectangular patch (not in the graph) whose two ends
 // lie on one side of the patch (a side's corners count as on it). The side detours round the
 // faces between the chord and the side (one quad with three edges on the side and its fourth the
@@ -116,6 +129,10 @@ struct SideChord {
 };
 // Cost O(E + loop halfedges).
 std::vector<SideChord> findSideChords(const PatchLayout& layout, const LayoutMesh& layoutMesh);
+// The same with reused working arrays; firstOnly stops at the first chord found (the same first
+// chord; enough to know whether there is one).
+std::vector<SideChord> findSideChords(const PatchLayout& layout, const LayoutMesh& layoutMesh,
+                                      PatchScratch& scratch, bool firstOnly = false);
 
 // Names the first broken invariant, or returns "": every face in exactly one patch, patches
 // connected and maximal across untraced edges, loops closed and covering every boundary halfedge

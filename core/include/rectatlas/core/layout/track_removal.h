@@ -60,4 +60,17 @@ TrackRemovalReport removeRedundantTracks(const LayoutMesh& layoutMesh, const Pat
                                          const VirtualTurns* virtualTurns = nullptr,
                                          TrackOrder order = TrackOrder::ArcIndex);
 
+// Working arrays of the removal (per halfedge, edge, vertex), kept between calls so that the
+// runs of layout.h (several orders, candidates, modes) allocate nothing proportional to the
+// mesh. Holds no result.
+struct TrackRemovalScratch {
+  std::vector<uint8_t> inGraph;
+  std::vector<uint32_t> wNext, wPrev, wFaces, degree, edgePass;
+};
+// The same removal with reused working arrays (same result; test_track_removal compares them).
+TrackRemovalReport removeRedundantTracks(const LayoutMesh& layoutMesh, const PatchLayout& L,
+                                         std::vector<uint8_t>& edgeTraced,
+                                         const VirtualTurns* virtualTurns, TrackOrder order,
+                                         TrackRemovalScratch& scratch);
+
 }  // namespace rectatlas::core::layout
