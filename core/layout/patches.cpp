@@ -20,16 +20,33 @@ uint32_t PatchLayout::nonRectangularPatches() const {
   return n;
 }
 
+namespace {
+
+// rotateArcs: an arc's next edge found by rotating from the arriving halfedge (the scratch
+// overload) instead of scanning every outgoing halfedge of its vertex (the previous way, kept by
+// the overload without scratch as LayoutOptions::fastRemoval's baseline); the same edge.
+void extractInto(const LayoutMesh& lm, const std::vector<uint8_t>& edgeTraced,
+                 const VirtualTurns* vt, PatchLayout& L, PatchScratch& scratch, bool rotateArcs);
+
+}  // namespace
+
 PatchLayout extractPatches(const LayoutMesh& lm, const std::vector<uint8_t>& edgeTraced,
                            const VirtualTurns* vt) {
   PatchLayout L;
   PatchScratch scratch;
-  extractPatches(lm, edgeTraced, vt, L, scratch);
+  extractInto(lm, edgeTraced, vt, L, scratch, false);
   return L;
 }
 
 void extractPatches(const LayoutMesh& lm, const std::vector<uint8_t>& edgeTraced,
                     const VirtualTurns* vt, PatchLayout& L, PatchScratch& scratch) {
+  extractInto(lm, edgeTraced, vt, L, scratch, true);
+}
+
+namespace {
+
+void extractInto(const LayoutMesh& lm, const std::vector<uint8_t>& edgeTraced,
+                 const VirtualTurns* vt, PatchLayout& L, PatchScratch& scratch, bool rotateArcs) {
   const HalfedgeMesh& m = lm.mesh();
   const uint32_t nV = m.vertexCount(), nE = m.edgeCount(), nF = m.faceCount();
   const uint32_t nH = m.halfedgeCount();
@@ -163,11 +180,23 @@ void extractPatches(const LayoutMesh& lm, const std::vector<uint8_t>& edgeTraced
       arc.ccEdges += lm.isCC(EdgeId(e));
       const VertexId w = m.head(h);
       if (L.vertexIsNode[w.idx]) break;
+      // w is not a node, so its graph degree is 2: the other graph edge at w is the first one
+      // met rotating from h as the loop walk does (next within a face, across untraced edges;
+      // a boundary halfedge's next is the next boundary halfedge, in the graph).
       HalfedgeId g;
-      m.forEachOutgoing(w, [&](HalfedgeId o) {
-        if (inGraph(o) && HalfedgeMesh::edge(o).idx != e) g = o;
-      });
-      RA_CHECK(g.valid());
+      if (rotateArcs) {
+        g = m.next(h);
+        for (uint32_t turns = 0; !inGraph(g); ++turns) {
+          RA_CHECK_LE(turns, nF);
+          g = m.next(HalfedgeMesh::twin(g));
+        }
+        RA_CHECK(HalfedgeMesh::edge(g).idx != e);
+      } else {
+        m.forEachOutgoing(w, [&](HalfedgeId o) {
+          if (inGraph(o) && HalfedgeMesh::edge(o).idx != e) g = o;
+        });
+        RA_CHECK(g.valid());
+      }
       h = g;
     }
     arc.count = static_cast<uint32_t>(L.arcHalfedges.size()) - arc.first;
@@ -230,6 +259,8 @@ void extractPatches(const LayoutMesh& lm, const std::vector<uint8_t>& edgeTraced
     }
   }
 }
+
+}  // namespace
 
 std::vector<SideChord> findSideChords(const PatchLayout& L, const LayoutMesh& lm) {
   PatchScratch scratch;
