@@ -54,12 +54,10 @@ struct BakeAllOptions {
   uint32_t jobs = 1;
   std::string shard;         // "i/n"
   double texels = 0;         // 0: from the mesh size (defaultTexels)
-  // MIP level 0 by default, not the issue's 2: at l = 2 spot's control mesh (the default scene)
-  // passes the texture-space check but fails verify's rendered band test of x1 cut 1 at 32 pixels
-  // per texel, level 0 (band p99 0.0350 against interior p99 0.0300 + 1/255, no jump: the band
-  // sits on level-0 texel edges, the interior averages two patches of different texel sizes).
-  // README "Known limits".
-  uint32_t mipLevel = 0;
+  // MIP level 2 (issue 7): cuts stay invisible down to level 2. verify judges the band chart by
+  // chart against interiors that reach its texel phase (render::judgeCharts): at l >= 1 a level-0
+  // cut runs along texel edges, where the bilinear error peaks.
+  uint32_t mipLevel = 2;
   uint32_t samples = 64;
   std::string layout = "gmcg";
   bool verbose = false;
@@ -403,7 +401,7 @@ Command addBakeAllCommand(CLI::App& app) {
   cmd->add_option("--shard", options->shard, "i/n: only the models k of the sorted batch with k mod n = i");
   cmd->add_option("--texels", options->texels, "texel budget N_T (default: 256 per face, 2^16..2^20)");
   cmd->add_option("--mip-level", options->mipLevel,
-                  "cuts stay invisible down to MIP level l (default 0; at 2 the default scene fails the rendered x1 band test: README, Known limits)");
+                  "cuts stay invisible down to MIP level l (default 2)");
   cmd->add_option("--samples", options->samples, "AO rays per texel (default 64)");
   cmd->add_option("--layout", options->layout, "layout mode: gmcg (default) or mcg");
   cmd->add_flag("-v,--verbose", options->verbose, "print each stage to stderr even when it is not a terminal");

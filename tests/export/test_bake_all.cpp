@@ -80,7 +80,9 @@ TEST(BakeAll, DefaultSceneGivesTheWholeFolder) {
   EXPECT_EQ(figures.at("mcg_patches"), layoutReport.at("mcg_patches"));
   EXPECT_EQ(figures.at("flipped").get<int>(), 0);
   EXPECT_TRUE(figures.at("verify_passed").get<bool>());
-  EXPECT_EQ(report.at("options").at("mip_level").get<int>(), 0);
+  EXPECT_EQ(report.at("options").at("mip_level").get<int>(), 2) << "issue 7: MIP level 2 by default";
+  EXPECT_EQ(readJson(dir / "bake/atlas.json").at("mip_level").get<int>(), 2);
+  EXPECT_EQ(readJson(dir / "verify/report.json").at("mip_level").get<int>(), 2);
   ASSERT_EQ(report.at("steps").size(), 5u);
   for (const nlohmann::json& step : report.at("steps")) EXPECT_EQ(step.at("exit_code").get<int>(), 0) << step.dump();
 

@@ -8,8 +8,8 @@
 // one patch is mis-aligned for level l: moved by one level-0 texel. (Dropping an x1 cut's replication cannot
 // fail with an analytic signal: both sides are baked at the same 3D points and agree anyway; the
 // bake tests cover it with noisy AO.) End to end: `rectatlas bake` of the spot control mesh, then
-// verify on its mesh.obj, atlas.json and ao.png; and qf_bunny_5k at MIP level 2 with and without
-// its padding offsets (pads).
+// verify on its mesh.obj, atlas.json and ao.png (and at MIP level 2, bake-all's default, with one x1
+// cut shifted by a texel); and qf_bunny_5k at MIP level 2 with and without its padding offsets (pads).
 #include <sys/wait.h>
 
 #include <algorithm>
@@ -454,6 +454,67 @@ TEST_F(VerifyCli, BakedSpotAtlasVerifiesAndAShiftedCutFails) {
                             "/W' --no-images");
   std::printf("spot shifted: exit %d: %s", bad.exitCode, bad.output.c_str());
   EXPECT_EQ(bad.exitCode, 2) << bad.output;
+}
+
+// The default scene at MIP level 2, bake-all's default (issue 7): verify passes with every x1
+// frame judged chart by chart (render::judgeCharts) at levels 0..2, and fails (exit 2) when one x1
+// cut's copies are shifted by one texel along the arc: in texture space and in the rendered band,
+// at level 2 too (spot: x1_0 at 32 px per texel, level 2, band p99 0.118 against 0.093 when measured).
+TEST_F(VerifyCli, SpotAtMipLevelTwoVerifiesAndAShiftedCutFailsAtLevelTwo) {
+  const std::string dir = (std::filesystem::temp_directory_path() / "rectatlas_verify_spot_l2").string();
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const CliResult baked = run("bake '" + std::string(RA_SOURCE_DIR) + "/scenes/spot_control_mesh.obj' --mip-level 2 --maps analytic -o '" +
+                              dir + "/D'");
+  ASSERT_EQ(baked.exitCode, 0) << baked.output;
+  const CliResult ok = run("verify '" + dir + "/D/mesh.obj' --atlas '" + dir + "/D/atlas.json' -o '" + dir + "/V' --no-images");
+  std::printf("spot l = 2: exit %d: %s", ok.exitCode, ok.output.c_str());
+  ASSERT_EQ(ok.exitCode, 0) << ok.output;
+  std::ifstream in(dir + "/V/report.json");
+  const nlohmann::json report = nlohmann::json::parse(in);
+  printKinds(report);
+  EXPECT_EQ(report["mip_level"], 2);
+  EXPECT_EQ(report["texture_space"]["x1"]["max"], 0.0);
+  EXPECT_EQ(report["kinds"]["x1"]["failed_frames"], 0);
+  EXPECT_GT(report["kinds"]["x1"]["chart_reference_charts"].get<int>(), 0);
+  int levelTwo = 0;
+  for (const nlohmann::json& camera : report["cameras"])
+    for (const nlohmann::json& frame : camera["frames"])
+      if (camera["kind"] == "x1" && frame["level"] == 2) {
+        ++levelTwo;
+        EXPECT_TRUE(frame["invisible"].get<bool>()) << frame["name"];
+        EXPECT_FALSE(frame["charts"].empty()) << frame["name"];
+      }
+  EXPECT_GT(levelTwo, 0);
+
+  // Must-fail: the first x1 cut with at least 4 copies gets side b shifted by one along the arc.
+  std::ifstream atlasIn(dir + "/D/atlas.json");
+  nlohmann::json atlas = nlohmann::json::parse(atlasIn);
+  ASSERT_EQ(atlas["mip_level"], 2);
+  bool shifted = false;
+  for (nlohmann::json& cut : atlas["cuts"]) {
+    if (cut["kind"] != "x1" || cut["copies"].size() < 4) continue;
+    nlohmann::json& copies = cut["copies"];
+    for (size_t k = 0; k + 1 < copies.size(); ++k) copies[k][1] = copies[k + 1][1];
+    copies.erase(copies.size() - 1);
+    shifted = true;
+    break;
+  }
+  ASSERT_TRUE(shifted);
+  std::ofstream(dir + "/D/shifted.json") << atlas.dump() << "\n";
+  const CliResult bad = run("verify '" + dir + "/D/mesh.obj' --atlas '" + dir + "/D/shifted.json' -o '" + dir +
+                            "/W' --no-images");
+  std::printf("spot l = 2 shifted: exit %d: %s", bad.exitCode, bad.output.c_str());
+  EXPECT_EQ(bad.exitCode, 2) << bad.output;
+  std::ifstream badIn(dir + "/W/report.json");
+  const nlohmann::json badReport = nlohmann::json::parse(badIn);
+  EXPECT_FALSE(badReport["texture_space"]["x1"]["passed"].get<bool>());
+  EXPECT_GT(badReport["kinds"]["x1"]["failed_frames"].get<int>(), 0);
+  int failedAtTwo = 0;
+  for (const nlohmann::json& camera : badReport["cameras"])
+    for (const nlohmann::json& frame : camera["frames"])
+      if (camera["kind"] == "x1" && frame["level"] == 2 && !frame["invisible"].get<bool>()) ++failedAtTwo;
+  EXPECT_GT(failedAtTwo, 0) << "the rendered band at level 2";
 }
 
 // A real atlas at MIP level 2 (atlas_bake.h "Padding at the continued point"): qf_bunny_5k at
