@@ -42,12 +42,54 @@ double angleAt(const Vec3d& a, const Vec3d& b, const Vec3d& c) {
   return std::atan2(norm(cross(u, v)), dot(u, v));
 }
 
+// The factorized harmonic system of one patch (its matrix depends on its triangles, its fixed
+// vertices and the weights, not on where the boundary lies): kept by the MapCache, so that a
+// later solve on the same triangles and fixed vertices (other sides: another fill round, pass 2)
+// only builds its right-hand side and solves, with the same numbers as a new factorization.
+struct HarmonicFactor {
+  bool valid = false, ok = false;  // ok: the factorization succeeded
+  std::vector<std::array<uint32_t, 3>> tris;
+  std::vector<uint8_t> fixed;
+  std::vector<int32_t> unknown;
+  // The right-hand side's terms w uv[j] of row `row`, in the order the system adds them.
+  struct Term {
+    int32_t row;
+    uint32_t j;
+    double w;
+  };
+  std::vector<Term> terms;
+  std::unique_ptr<Eigen::SparseLU<Eigen::SparseMatrix<double>>> lu;
+};
+
+// x of the factorized system for the boundary in uv; false if the solve failed.
+bool solveFactored(const HarmonicFactor& F, uint32_t firstVertex, uint32_t vertexCount,
+                   std::vector<Vec2d>& uv) {
+  const int32_t unknowns = static_cast<int32_t>(F.lu->rows());
+  Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(unknowns, 2);
+  for (const HarmonicFactor::Term& t : F.terms) {
+    rhs(t.row, 0) += t.w * uv[firstVertex + t.j].x;
+    rhs(t.row, 1) += t.w * uv[firstVertex + t.j].y;
+  }
+  const Eigen::MatrixXd x = F.lu->solve(rhs);
+  if (F.lu->info() != Eigen::Success || !x.allFinite()) return false;
+  for (uint32_t i = 0; i < vertexCount; ++i)
+    if (F.unknown[i] >= 0) uv[firstVertex + i] = {x(F.unknown[i], 0), x(F.unknown[i], 1)};
+  return true;
+}
+
 // Solves the harmonic map of one patch: `fixed` marks boundary local vertices (their uv set),
 // the others get the weighted average of their neighbours. Returns false if the solve failed.
+// With `factor`: reuses it when it was made for the same triangles and fixed vertices, else
+// makes it.
 bool solveInterior(const std::vector<std::array<uint32_t, 3>>& tris, uint32_t firstTri,
                    uint32_t triCount, uint32_t firstVertex, uint32_t vertexCount,
                    const std::vector<Vec3d>& pos, const std::vector<uint8_t>& fixed,
-                   bool meanValue, std::vector<Vec2d>& uv) {
+                   bool meanValue, std::vector<Vec2d>& uv, HarmonicFactor* factor = nullptr) {
+  if (factor && factor->valid && factor->fixed == fixed &&
+      std::equal(factor->tris.begin(), factor->tris.end(), tris.begin() + firstTri,
+                 tris.begin() + firstTri + triCount) &&
+      factor->tris.size() == triCount)
+    return factor->ok && solveFactored(*factor, firstVertex, vertexCount, uv);
   std::vector<int32_t> unknown(vertexCount, -1);
   int32_t unknowns = 0;
   for (uint32_t i = 0; i < vertexCount; ++i)
@@ -100,6 +142,7 @@ bool solveInterior(const std::vector<std::array<uint32_t, 3>>& tris, uint32_t fi
   std::vector<Eigen::Triplet<double>> entries;
   entries.reserve(size_t(triCount) * 9);
   Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(unknowns, 2);
+  std::vector<HarmonicFactor::Term> terms;
   for (uint32_t t = firstTri; t < firstTri + triCount; ++t) {
     for (int c = 0; c < 3; ++c) {
       const uint32_t i = tris[t][c] - firstVertex;
@@ -112,6 +155,7 @@ bool solveInterior(const std::vector<std::array<uint32_t, 3>>& tris, uint32_t fi
         if (fixed[j]) {
           rhs(row, 0) += w * uv[firstVertex + j].x;
           rhs(row, 1) += w * uv[firstVertex + j].y;
+          if (factor) terms.push_back({row, j, w});
         } else {
           entries.emplace_back(row, unknown[j], -w);
         }
@@ -121,10 +165,23 @@ bool solveInterior(const std::vector<std::array<uint32_t, 3>>& tris, uint32_t fi
   Eigen::SparseMatrix<double> A(unknowns, unknowns);
   A.setFromTriplets(entries.begin(), entries.end());
   A.makeCompressed();
-  Eigen::SparseLU<Eigen::SparseMatrix<double>> lu;
+  auto owned = std::make_unique<Eigen::SparseLU<Eigen::SparseMatrix<double>>>();
+  Eigen::SparseLU<Eigen::SparseMatrix<double>>& lu = *owned;
   lu.analyzePattern(A);
   lu.factorize(A);
-  if (lu.info() != Eigen::Success) return false;
+  const bool ok = lu.info() == Eigen::Success;
+  if (factor) {
+    factor->valid = true;
+    factor->ok = ok;
+    factor->tris.assign(tris.begin() + firstTri, tris.begin() + firstTri + triCount);
+    factor->fixed = fixed;
+    factor->unknown = unknown;
+    factor->terms = std::move(terms);
+    factor->lu = ok ? std::move(owned) : nullptr;
+    if (!ok) return false;
+    return solveFactored(*factor, firstVertex, vertexCount, uv);
+  }
+  if (!ok) return false;
   const Eigen::MatrixXd x = lu.solve(rhs);
   if (lu.info() != Eigen::Success || !x.allFinite()) return false;
   for (uint32_t i = 0; i < vertexCount; ++i)
@@ -323,6 +380,8 @@ struct MapCache::Impl {
   uint32_t maxIterations = 0;
   double relativeTolerance = 0, distortionTexelsPerUnit = 0;
   std::unique_ptr<Topology> topology;
+  // Per patch: its harmonic systems with mean-value weights ([1]) and uniform ones ([0]).
+  std::vector<std::array<HarmonicFactor, 2>> factors;
   std::vector<std::vector<CacheEntry>> entries;  // per patch, at most kEntries
   std::vector<uint8_t> next;                     // per patch: the entry to replace next
   static constexpr size_t kEntries = 4;
@@ -348,8 +407,11 @@ MapCache::Impl& prepareCache(MapCache& cache, const LayoutResult& layout,
                     C.distortionTexelsPerUnit == d.texelsPerUnit;
   if (same) return C;
   if (C.layout != &layout || C.patchCount != layout.patches.patches.size() ||
-      C.faceCount != layout.layoutMesh.mesh().faceCount())
+      C.faceCount != layout.layoutMesh.mesh().faceCount()) {
     C.topology.reset();
+    C.factors.clear();
+    C.factors.resize(layout.patches.patches.size());
+  }
   C.layout = &layout;
   C.patchCount = layout.patches.patches.size();
   C.faceCount = layout.layoutMesh.mesh().faceCount();
@@ -425,6 +487,7 @@ struct Pass {
   const std::vector<Counts>* reuseCounts = nullptr;
   // Probes read and write it; a pass that collects (the full map's pass 1) reads it.
   MapCache::Impl* cache = nullptr;
+  MapCache::Impl* factors = nullptr;  // every pass: the harmonic factorizations
 };
 
 // MIPS (s1/s2 + s2/s1) of triangle (a, b, c) from its 3D frame to its UV; +inf when either has
@@ -758,11 +821,14 @@ void mapOnePatch(const LayoutResult& layout, const sizing::SizingResult& sizes,
       for (uint32_t i = 0; i < P.vertexCount; ++i)
         if (!fixed[i]) R.uv[P.firstVertex + i] = harmonicStart[i];
     } else {
+      std::array<HarmonicFactor, 2>* factor = pass.factors ? &pass.factors->factors[pi] : nullptr;
       solved = solveInterior(R.triangles, P.firstTriangle, P.triangleCount, P.firstVertex,
-                             P.vertexCount, pos, fixed, options.meanValueWeights, R.uv);
+                             P.vertexCount, pos, fixed, options.meanValueWeights, R.uv,
+                             factor ? &(*factor)[options.meanValueWeights] : nullptr);
       if (!solved && options.meanValueWeights)
         solved = solveInterior(R.triangles, P.firstTriangle, P.triangleCount, P.firstVertex,
-                               P.vertexCount, pos, fixed, false, R.uv);
+                               P.vertexCount, pos, fixed, false, R.uv,
+                               factor ? &(*factor)[0] : nullptr);
     }
     bool lower = options.minimizeDistortion;
     if (solved && lower && P.kind == PatchMapKind::Rectangle && pass.probeEnergy >= 0) {
@@ -1048,14 +1114,12 @@ RectangleMaps mapPatches(const LayoutResult& layout, const sizing::SizingResult&
   const auto t0 = std::chrono::steady_clock::now();
   const layout::PatchLayout& L = layout.patches;
   const bool slide = options.minimizeDistortion && options.slideSides;
-  MapCache::Impl* C = cache && slide ? &prepareCache(*cache, layout, options) : nullptr;
-  std::unique_ptr<Topology> own;
-  if (!C) {
-    own = std::make_unique<Topology>(buildTopology(layout));
-  } else if (!C->topology) {
-    C->topology = std::make_unique<Topology>(buildTopology(layout));
-  }
-  const Topology& T = C ? *C->topology : *own;
+  // Without a cache, a local one keeps the harmonic factorizations between the passes.
+  MapCache local;
+  MapCache::Impl& F = prepareCache(cache ? *cache : local, layout, options);
+  MapCache::Impl* C = cache && slide ? &F : nullptr;
+  if (!F.topology) F.topology = std::make_unique<Topology>(buildTopology(layout));
+  const Topology& T = *F.topology;
   const std::vector<uint32_t> slotBase = arcSlots(L);
   std::vector<Counts> counts;
   RectangleMaps R;
@@ -1081,6 +1145,7 @@ RectangleMaps mapPatches(const LayoutResult& layout, const sizing::SizingResult&
     for (size_t a = 0; a < L.arcs.size(); ++a) unsynced[a] = unsynced[a] || !kept[a];
   }
   Pass last;
+  last.factors = &F;
   if (!slide) {
     R = mapPass(layout, sizes, options, T, slotBase, last, counts, nullptr, nullptr);
   } else if (options.probe) {
@@ -1089,6 +1154,7 @@ RectangleMaps mapPatches(const LayoutResult& layout, const sizing::SizingResult&
     probe.slideArc = &all;
     probe.probeEnergy = std::max(0.0, options.probeEnergy);
     probe.cache = C;
+    probe.factors = &F;
     R = mapPass(layout, sizes, options, T, slotBase, probe, counts, nullptr, nullptr);
   } else {
     // Pass 1: side vertices slide on their sides, each patch on its own. The copies of an arc
@@ -1102,6 +1168,7 @@ RectangleMaps mapPatches(const LayoutResult& layout, const sizing::SizingResult&
     first.slideArc = &all;
     first.collect = true;
     first.cache = C;
+    first.factors = &F;
     std::vector<Counts> firstCounts;
     const RectangleMaps firstMaps =
         mapPass(layout, sizes, options, T, slotBase, first, firstCounts, &sum, &count);

@@ -16,8 +16,8 @@
 // bench_param --speed [MESH ...]: only the cost of the maps as computeAtlas runs them (CPU
 // seconds of this thread, 1 thread), without param::MapCache (the baseline) and with it: a probe
 // cold, the same probe again (every patch from the cache), the full map alone and after the
-// probe (its pass 1 from the probe), each with an exact-equality check against the uncached map;
-// the probe's SLIM iterations and harmonic-start energies above the threshold.
+// probe (its pass 1 from the probe), each with an exact-equality check against the uncached map,
+// and the same at every length doubled (another fill round: the harmonic factorizations serve).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -113,6 +113,21 @@ static void speed(const std::string& file) {
   const param::RectangleMaps f1 = timed(po, &cache, tfc);
   param::MapCache fresh;
   const param::RectangleMaps f2 = timed(po, &fresh, tfa);
+  // Another fill round: every half-arc twice as long (still rectangles): no map to copy, but the
+  // harmonic factorizations of the first sizes serve (the boundary moves, the matrix does not).
+  sizing::SizingResult twice = A.sizes;
+  for (int32_t& len : twice.length) len *= 2;
+  auto timedSizes = [&](const param::RectangleMapOptions& o, param::MapCache* c, double& sec) {
+    const double t0 = cpuSeconds();
+    param::RectangleMaps M = param::mapPatches(layout, twice, o, &A.problem, c);
+    sec = cpuSeconds() - t0;
+    return M;
+  };
+  double td = 0, tdc = 0, tfd = 0, tfdc = 0;
+  const param::RectangleMaps d0 = timedSizes(probe, nullptr, td);
+  const param::RectangleMaps d1 = timedSizes(probe, &cache, tdc);
+  const param::RectangleMaps e0 = timedSizes(po, nullptr, tfd);
+  const param::RectangleMaps e1 = timedSizes(po, &cache, tfdc);
   uint32_t above = 0;
   for (const param::PatchMap& P : p0.patches) above += P.energyAfter > 0;
   std::printf("%s: %zu patches, %zu triangles; probe lowers %u patches (%llu SLIM iterations), "
@@ -128,6 +143,11 @@ static void speed(const std::string& file) {
               "starts, identical %s; cache cold %.3f, identical %s)\n",
               tf, tfc, tf / tfc, f1.cachedPatches, f1.cachedStarts, sameMaps(f0, f1) ? "yes" : "NO",
               tfa, sameMaps(f0, f2) ? "yes" : "NO");
+  std::printf("  CPU s, 1 thread, every length doubled: probe %.3f (with the first sizes' cache "
+              "%.3f, ratio %.2f, %u cached, identical %s), full %.3f (after that probe %.3f, "
+              "ratio %.2f, identical %s)\n",
+              td, tdc, td / tdc, d1.cachedPatches, sameMaps(d0, d1) ? "yes" : "NO", tfd, tfdc,
+              tfd / tfdc, sameMaps(e0, e1) ? "yes" : "NO");
 }
 
 static double meanOf(const std::vector<double>& v) {

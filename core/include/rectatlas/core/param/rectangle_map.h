@@ -157,9 +157,13 @@ struct RectangleMaps {
 // a probe copies a patch from an earlier probe when it lowered it, or held it at its harmonic
 // start, at the same probeEnergy side; the full map's pass 1 copies a patch a probe lowered
 // (pass 1 is that probe's map) and starts SLIM from the harmonic start of one it held. Up to
-// four entries per patch (the oldest replaced). A cache serves one layout object and one set of
-// options (texelsPerUnit, probe, probeEnergy, threads and diagonalsByMips apart): given another
-// layout (other patch or face counts) or other options, it starts again empty.
+// four entries per patch (the oldest replaced). It also keeps each patch's factorized harmonic
+// system (its matrix depends on the triangles, the fixed vertices and the 3D weights, not on
+// where the sides lie): other sizes (another fill round) and pass 2 only solve it again, with the
+// same numbers; without a cache, mapPatches keeps those for its own passes. A cache serves one
+// layout object and one set of options (texelsPerUnit, probe, probeEnergy, threads and
+// diagonalsByMips apart): given another layout (other patch or face counts) it starts again
+// empty, given other options it drops its maps.
 class MapCache {
  public:
   MapCache();
@@ -175,7 +179,7 @@ class MapCache {
 // or x2 cuts) keep their copies in sync; the side vertices of the other arcs (visible cuts) and
 // of arcs with one copy on a rectangle (the mesh boundary) slide in the last pass too. Without
 // it every arc with two copies is synced. Cost: one sparse LU per patch over its interior
-// vertices, and SLIM iterations (symmetric_dirichlet.h), patches in parallel.
+// vertices (once per MapCache), and SLIM iterations (symmetric_dirichlet.h), patches in parallel.
 RectangleMaps mapPatches(const LayoutResult& layout, const sizing::SizingResult& sizes,
                          const RectangleMapOptions& options = {},
                          const sizing::SizingProblem* problem = nullptr,
