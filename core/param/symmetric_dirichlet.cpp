@@ -8,6 +8,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <utility>
+#include <vector>
 
 namespace rectatlas::core::param {
 
@@ -140,15 +142,27 @@ DistortionResult minimizeSymmetricDirichlet(const std::vector<std::array<uint32_
     out.initialEnergy = out.finalEnergy = 0;
     return out;
   }
-  std::vector<Eigen::Triplet<double>> entries;
-  entries.reserve(T.size() * 36 + size_t(n));
+  // The normal equations' entries, in the same order every iteration (the pattern does not
+  // change): the first iteration builds the matrix from triplets and records where each entry
+  // lands (slot) and whether it is the first of its slot; the others write the values straight
+  // into it, summing duplicates in the same order as setFromTriplets (the same numbers).
+  std::vector<double> values;
+  values.reserve(T.size() * 36 + size_t(n));
+  std::vector<std::pair<int32_t, int32_t>> at0;  // first iteration: (row, col) per entry
+  std::vector<int32_t> slot;
+  std::vector<uint8_t> firstOfSlot;
+  Eigen::SparseMatrix<double> H(n, n);
   Eigen::VectorXd b(n), current(n);
   Eigen::SimplicialLLT<Eigen::SparseMatrix<double>> solver;
   std::vector<Vec2d> trial(x.size());
   for (uint32_t iter = 0; iter < options.maxIterations; ++iter) {
     // Local step and assembly of the global step's normal equations.
-    entries.clear();
+    values.clear();
     b.setZero();
+    auto add = [&](int32_t r, int32_t c, double v) {
+      if (iter == 0) at0.emplace_back(r, c);
+      values.push_back(v);
+    };
     double diagonal = 0;
     for (const Tri& t : T) {
       if (!t.active) continue;
@@ -191,7 +205,7 @@ DistortionResult minimizeSymmetricDirichlet(const std::vector<std::array<uint32_
         b[at[p]] += t.area * rhsBlock[p];
         diagonal += t.area * block[p][p];
         for (int q = 0; q < 6; ++q)
-          if (at[q] >= 0) entries.emplace_back(at[p], at[q], t.area * block[p][q]);
+          if (at[q] >= 0) add(at[p], at[q], t.area * block[p][q]);
       }
     }
     // A small proximal term keeps vertices with only degenerate triangles where they are.
@@ -201,12 +215,33 @@ DistortionResult minimizeSymmetricDirichlet(const std::vector<std::array<uint32_
       if (index[2 * i + 1] >= 0) current[index[2 * i + 1]] = x[i].y;
     }
     for (int32_t i = 0; i < n; ++i) {
-      entries.emplace_back(i, i, mu);
+      add(i, i, mu);
       b[i] += mu * current[i];
     }
-    Eigen::SparseMatrix<double> H(n, n);
-    H.setFromTriplets(entries.begin(), entries.end());
-    if (iter == 0) solver.analyzePattern(H);  // the pattern is the same every iteration
+    if (iter == 0) {
+      std::vector<Eigen::Triplet<double>> entries;
+      entries.reserve(values.size());
+      for (size_t k = 0; k < values.size(); ++k)
+        entries.emplace_back(at0[k].first, at0[k].second, values[k]);
+      H.setFromTriplets(entries.begin(), entries.end());
+      H.makeCompressed();
+      slot.resize(values.size());
+      firstOfSlot.resize(values.size());
+      std::vector<uint8_t> seen(size_t(H.nonZeros()), 0);
+      for (size_t k = 0; k < values.size(); ++k) {
+        const int32_t col = at0[k].second;
+        const int32_t* begin = H.innerIndexPtr() + H.outerIndexPtr()[col];
+        const int32_t* end = H.innerIndexPtr() + H.outerIndexPtr()[col + 1];
+        slot[k] = int32_t(std::lower_bound(begin, end, at0[k].first) - H.innerIndexPtr());
+        firstOfSlot[k] = !seen[size_t(slot[k])];
+        seen[size_t(slot[k])] = 1;
+      }
+      solver.analyzePattern(H);  // the pattern is the same every iteration
+    } else {
+      double* v = H.valuePtr();
+      for (size_t k = 0; k < values.size(); ++k)
+        v[slot[k]] = firstOfSlot[k] ? values[k] : v[slot[k]] + values[k];
+    }
     solver.factorize(H);
     if (solver.info() != Eigen::Success) break;
     const Eigen::VectorXd target = solver.solve(b);
