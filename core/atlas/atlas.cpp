@@ -627,6 +627,7 @@ nlohmann::json atlasReportJson(const AtlasResult& A) {
                 {"probe_cached_patches", A.maps.probeCachedPatches},
                 {"reused_first_pass", A.maps.reusedFirstPass},
                 {"slide_reverted_patches", A.maps.slideRevertedPatches},
+                {"pinned_side_vertices", A.maps.pinnedSideVertices},
                 {"untraced_patches", A.targetReport.untracedPatches}};
   j["solver"] = {{"status", sizing::toString(A.sizes.status)},
                  {"relaxed_arcs", A.sizes.relaxedArcs()},

@@ -261,6 +261,7 @@ struct Counts {
   uint64_t distortionIterations = 0;
   uint32_t slideRevertedPatches = 0;
   uint32_t reusedFirstPass = 0;  // pass 2: rectangles copied from pass 1 (all arcs sliding)
+  uint32_t pinnedSideVertices = 0;
 };
 
 void addCounts(RectangleMaps& R, const Counts& c) {
@@ -279,6 +280,7 @@ void addCounts(RectangleMaps& R, const Counts& c) {
   R.distortionIterations += c.distortionIterations;
   R.slideRevertedPatches += c.slideRevertedPatches;
   R.reusedFirstPass += c.reusedFirstPass;
+  R.pinnedSideVertices += c.pinnedSideVertices;
 }
 
 // The local vertices and the starting triangulation (shorter 3D diagonal) of every patch: the
@@ -536,6 +538,42 @@ void chooseDiagonalsByMips(const LayoutResult& layout, uint32_t pi, RectangleMap
     R.triangles[P.firstTriangle + 2 * k + 1] = {local[other], local[c], local[d]};
     ++counts.diagonalsByMips;
   }
+}
+
+// Sliding side vertices of a triangle degenerate in 3D that holds another side vertex: they keep
+// their place (keep = 3; returns how many). Such a triangle has no energy (symmetric_dirichlet.h:
+// too degenerate to count), only the line search's positivity, which lets its UV area shrink by
+// 0.9 of the way to zero at every step: a side vertex pulled by its other triangles slides onto
+// its neighbour, and the two get one UV though their 3D edge has length (fg_a4f_tanker: a
+// visible cut's edge collapsed onto the corner of the x1 cut next to it, which the seam check
+// then read as that cut's). Degenerate: zero area for the energy (at most 1e-12 of the patch's
+// largest triangle) or a sliver (twice the area at most 1e-8 of its longest edge squared).
+uint32_t pinSideVerticesOfDegenerateTriangles(const RectangleMaps& R, const PatchMap& P,
+                                              const std::vector<Vec3d>& pos,
+                                              std::vector<uint8_t>& keep) {
+  std::vector<double> area(P.triangleCount), longest(P.triangleCount);
+  double maxArea = 0;
+  for (uint32_t t = 0; t < P.triangleCount; ++t) {
+    const auto& tri = R.triangles[P.firstTriangle + t];
+    const Vec3d &a = pos[tri[0] - P.firstVertex], &b = pos[tri[1] - P.firstVertex],
+                &c = pos[tri[2] - P.firstVertex];
+    area[t] = 0.5 * norm(cross(b - a, c - a));
+    longest[t] = std::max({norm(b - a), norm(c - b), norm(a - c)});
+    maxArea = std::max(maxArea, area[t]);
+  }
+  uint32_t pinned = 0;
+  for (uint32_t t = 0; t < P.triangleCount; ++t) {
+    if (area[t] > 1e-12 * maxArea && 2 * area[t] > 1e-8 * longest[t] * longest[t]) continue;
+    const auto& tri = R.triangles[P.firstTriangle + t];
+    uint32_t onSide = 0;
+    for (uint32_t v : tri) onSide += keep[v - P.firstVertex] != 0;
+    if (onSide < 2) continue;
+    for (uint32_t v : tri) {
+      uint8_t& k = keep[v - P.firstVertex];
+      if (k == 1 || k == 2) k = 3, ++pinned;
+    }
+  }
+  return pinned;
 }
 
 // A side vertex's place at the end of pass 1: its arc slot and its fraction of the arc.
@@ -851,6 +889,8 @@ void mapOnePatch(const LayoutResult& layout, const sizing::SizingResult& sizes,
         circle.assign(R.uv.begin() + P.firstVertex, R.uv.begin() + P.firstVertex + P.vertexCount);
       for (uint32_t i = 0; i < P.vertexCount; ++i)
         keep[i] = !fixed[i] ? 0 : (keep[i] ? keep[i] : 3);
+      if (P.kind == PatchMapKind::Rectangle)
+        counts.pinnedSideVertices += pinSideVerticesOfDegenerateTriangles(R, P, pos, keep);
       if (freeBoundary) {
         std::fill(keep.begin(), keep.end(), uint8_t(0));
         keep[localOfTail(L.loopHalfedges[L.loops[patch.firstLoop].first])] = 3;
@@ -1204,6 +1244,7 @@ RectangleMaps mapPatches(const LayoutResult& layout, const sizing::SizingResult&
     R.slideFallbackArcs = fallbackArcs;
     R.firstPassFlipped = firstMaps.flipped;
     R.slideRevertedPatches += firstMaps.slideRevertedPatches;
+    R.pinnedSideVertices += firstMaps.pinnedSideVertices;
     R.distortionIterations += firstMaps.distortionIterations;
     R.cachedPatches += firstMaps.cachedPatches;
     R.cachedStarts += firstMaps.cachedStarts;

@@ -1,8 +1,9 @@
 // Paper §5, parametrization (core/param): the symmetric Dirichlet minimization (exact isometry
 // recovered on a flat grid, a flipped start left alone), the two configurations that flipped on
 // the corpus (a quad with all four corners on one side, t2q_stanford_bunny_37k; a fold of two
-// quads round a valence-2 vertex, fg_a4f_tanker), sliding sides kept in sync across cuts, and
-// the maps reused between calls (MapCache) and between passes.
+// quads round a valence-2 vertex, fg_a4f_tanker), sliding sides kept in sync across cuts, the
+// maps reused between calls (MapCache) and between passes, and side vertices joined by
+// degenerate triangles kept apart (fg_a4f_tanker).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -618,6 +619,44 @@ TEST(RectangleMap, PatchEnergyIsFourForAnIsometryAndInfiniteWhenFlipped) {
   param::RectangleMaps square = A.maps;
   square.patches[0].kind = param::PatchMapKind::BoundingSquare;
   EXPECT_EQ(param::patchEnergy(m, square, 0), 0.0);
+}
+
+// Two side vertices joined only through triangles degenerate in 3D (fg_a4f_tanker: unwelded
+// vertices stitched by input faces with coincident corners, refined into quads on one line): the
+// bottom side runs s0 -> s1 -> s2 -> s4, quad D = (s1, s2, e, f) has all four corners on the line
+// y = z = 0 (e, f inside the patch), and so has the triangle (s0, s1, f). Those triangles have no
+// energy, s1 is held by nothing else, and the other triangles of s2 pull it towards s1: sliding,
+// s2 stopped at 0.9 of the way to s1 at every step and ended 3e-5 texels from it, one UV for a
+// 3D edge of length 0.5 (on the tanker, a visible cut's edge collapsed onto the corner of the x1
+// cut beside it, and the seam check read it as that cut's). The two keep their place, at the
+// 3D-length spacing of the side.
+TEST(RectangleMap, SideVerticesJoinedByDegenerateTrianglesDoNotSlideOntoOneUv) {
+  PolygonSoup soup;
+  const uint32_t s0 = 0, s1 = 1, f = 2, e = 3, s2 = 4, s4 = 5, t0 = 6, t1 = 7, t2 = 8, t3 = 9;
+  soup.positions = {{0, 0, 0},           {1, 0, 0},          {1.1, 0, 0},         {1.3, 0, 0},
+                    {1.5, 0, 0},         {3.98, 0, 0},       {0.03, 0.57, 0.25},  {0.9, 0.63, -0.02},
+                    {0.84, 0.75, -0.21}, {2.37, 1.2, 0.07}};
+  soup.addFace({s0, s1, f, t0});
+  soup.addFace({s1, s2, e, f});  // on one line
+  soup.addFace({f, e, t1, t0});
+  soup.addFace({e, s2, s4, t3});
+  soup.addFace({e, t3, t2, t1});
+  const auto b = handLayout(soup, {{t0, {{{t1, 1}, {s0, 0}}}}});  // t0: a corner
+  ASSERT_EQ(b->layout.patches.patches.size(), 1u);
+  ASSERT_TRUE(b->layout.patches.patches[0].rectangular());
+  AtlasOptions o = perUnit();
+  o.targets.texelsPerUnit = 4;
+  const AtlasResult A = computeAtlas(b->layout, o);
+  ASSERT_EQ(A.validate(), "");
+  EXPECT_EQ(A.maps.flipped, 0u);
+  EXPECT_EQ(A.maps.pinnedSideVertices, 4u);  // s1 and s2, in both passes
+  std::map<uint32_t, Vec2d> uv;
+  for (uint32_t i = 0; i < A.maps.vertexOf.size(); ++i) uv[A.maps.vertexOf[i]] = A.maps.uv[i];
+  const auto dist = [&](uint32_t a, uint32_t c) { return std::hypot(uv[a].x - uv[c].x, uv[a].y - uv[c].y); };
+  const double side = dist(s0, s4);
+  EXPECT_GT(side, 8.0);
+  EXPECT_NEAR(dist(s0, s1), side * 1.0 / 3.98, 1e-9);
+  EXPECT_NEAR(dist(s1, s2), side * 0.5 / 3.98, 1e-9);  // was 3e-5
 }
 
 }  // namespace

@@ -62,7 +62,10 @@ struct RectangleMapOptions {
   // Side vertices slide on their sides (two passes: slide per patch, then every copy of a synced
   // arc at the mean of the copies' fractions, fixed, while the vertices of arcs that need no sync
   // slide again: see mapPatches). A patch whose sliding vertex leaves its rectangle is mapped
-  // again with its sides fixed (slideRevertedPatches). Needs minimizeDistortion.
+  // again with its sides fixed (slideRevertedPatches). A sliding side vertex of a triangle
+  // degenerate in 3D that holds another side vertex keeps its place (pinnedSideVertices): such a
+  // triangle has no energy to stop two side vertices sliding onto one UV. Needs
+  // minimizeDistortion.
   bool slideSides = true;
   // Non-rectangular disks (BoundingSquare): the minimization frees their boundary (one vertex
   // kept), reverts to the circle map if the boundary then overlaps itself, and sizes the patch
@@ -144,6 +147,9 @@ struct RectangleMaps {
   // The full map's pass 2: rectangles none of whose arcs is synced (all sliding again), whose
   // pass-2 map is their pass-1 map (copied, then their diagonals chosen).
   uint32_t reusedFirstPass = 0;
+  // Sliding side vertices kept in place because a triangle degenerate in 3D joins them to
+  // another side vertex (its energy would not stop the two sliding onto one UV), over all passes.
+  uint32_t pinnedSideVertices = 0;
   double seconds = 0;
   double probeSeconds = 0;  // computeAtlas: its fill and seam rounds' probes (not in seconds)
 };
