@@ -293,6 +293,7 @@ struct Tracer {
           else if (h == HalfedgeMesh::twin(outH)) e2 = HalfedgeMesh::twin(inH), arrival = inH;
           if (e2.valid()) {
             ++out.trace.stoppingPairs;
+            out.trace.stoppingRegions.push_back(q);
             ++r.lateralCollisions;
             const uint8_t depth = kNoMoreFallbacks;
             newcomers.push_back(addMotorcycle(w.idx, e2, uint8_t(stopping[id] + 1)));
@@ -307,6 +308,7 @@ struct Tracer {
         }
         if (options.stoppingMotorcycles && stopping[id] < options.maxStoppingDepth && straightEntry) {
           ++out.trace.stoppingPairs;
+          out.trace.stoppingRegions.push_back(q);
           ++r.lateralCollisions;
           const HalfedgeId s1(F.loopHalfedges[po]), s2(F.loopHalfedges[F.loopPrev(q, po)] ^ 1u);
           for (HalfedgeId s : {s1, s2})
@@ -424,6 +426,9 @@ struct Tracer {
     r.motorcycles = static_cast<uint32_t>(next.size());
     std::sort(out.dissolve.begin(), out.dissolve.end());
     out.dissolve.erase(std::unique(out.dissolve.begin(), out.dissolve.end()), out.dissolve.end());
+    std::vector<uint32_t>& st = out.trace.stoppingRegions;
+    std::sort(st.begin(), st.end());
+    st.erase(std::unique(st.begin(), st.end()), st.end());
   }
 };
 

@@ -279,12 +279,11 @@ void tryFullSpawning(LayoutResult& R, const LayoutOptions& options,
   R.fullSpawningChosen = true;
 }
 
-// The Gmcg mode (§3.3-3.8) with its fallback cascade (layout.h). Returns false when it gave up.
-bool computeGmcg(LayoutResult& R, const LayoutOptions& options) {
+// The Gmcg mode (§3.3-3.8) with its fallback cascade (layout.h) on the fenced regions in R.
+// Returns false when it gave up.
+bool runGmcg(LayoutResult& R, const LayoutOptions& options) {
   const HalfedgeMesh& m = R.layoutMesh.mesh();
   auto t0 = Clock::now();
-  R.regions = layout::identifyFencedRegions(R.layoutMesh, options.fencedRegions);
-  R.seconds.regions += secondsSince(t0);
   layout::SpawningOptions spawnOptions;
   spawnOptions.reducedSpawning = options.motorcycles.reducedSpawning;
   spawnOptions.artificialSingularities = options.motorcycles.artificialSingularities;
@@ -446,6 +445,116 @@ bool computeGmcg(LayoutResult& R, const LayoutOptions& options) {
   return false;
 }
 
+// What runGmcg writes into R, saved and restored by the stopping-pair trial.
+struct GmcgState {
+  layout::FencedRegions regions;
+  layout::MotorcycleGraph graph;
+  layout::PatchLayout patches;
+  layout::SpawnReport spawning;
+  layout::GeneralizedTraceReport trace;
+  LayoutFallbacks fallbacks;
+  layout::TrackRemovalReport trackRemoval;
+  uint32_t tracedPatches = 0;
+  bool fullSpawningChosen = false;
+};
+
+GmcgState saveGmcg(LayoutResult& R) {
+  return {std::move(R.regions), std::move(R.graph), std::move(R.patches), R.spawning, R.trace,
+          R.fallbacks, R.trackRemoval, R.tracedPatches, R.fullSpawningChosen};
+}
+
+void restoreGmcg(LayoutResult& R, GmcgState&& s) {
+  R.regions = std::move(s.regions);
+  R.graph = std::move(s.graph);
+  R.patches = std::move(s.patches);
+  R.spawning = s.spawning;
+  R.trace = std::move(s.trace);
+  R.fallbacks = s.fallbacks;
+  R.trackRemoval = s.trackRemoval;
+  R.tracedPatches = s.tracedPatches;
+  R.fullSpawningChosen = s.fullSpawningChosen;
+}
+
+// Connected components of the layout faces (across interior edges); returns their count.
+uint32_t faceComponents(const HalfedgeMesh& m, std::vector<uint32_t>& component) {
+  component.assign(m.faceCount(), kInvalidIndex);
+  uint32_t count = 0;
+  std::vector<uint32_t> stack;
+  for (uint32_t f0 = 0; f0 < m.faceCount(); ++f0) {
+    if (component[f0] != kInvalidIndex) continue;
+    component[f0] = count;
+    stack.assign(1, f0);
+    while (!stack.empty()) {
+      const uint32_t f = stack.back();
+      stack.pop_back();
+      m.forEachHalfedge(FaceId(f), [&](HalfedgeId h) {
+        const FaceId n = m.face(HalfedgeMesh::twin(h));
+        if (n.valid() && component[n.idx] == kInvalidIndex) component[n.idx] = count, stack.push_back(n.idx);
+      });
+    }
+    ++count;
+  }
+  return count;
+}
+
+// The stopping-pair trial (layout.h, dissolve_stopping) on R's settled Gmcg layout: the regions
+// where stopping pairs were set are dissolved and the cascade runs again; per connected
+// component, the layout with fewer patches. Only validated layouts are kept.
+void stoppingTrial(LayoutResult& R, const LayoutOptions& options) {
+  const HalfedgeMesh& m = R.layoutMesh.mesh();
+  std::vector<uint32_t> stopped;
+  for (const uint32_t r : R.trace.stoppingRegions) {
+    const layout::RegionKind k = R.regions.regions[r].kind;
+    if (k == layout::RegionKind::Regular || k == layout::RegionKind::Irregular) stopped.push_back(r);
+  }
+  if (stopped.empty()) return;
+  std::vector<uint32_t> component;
+  const uint32_t components = faceComponents(m, component);
+  auto perComponent = [&](const layout::PatchLayout& P) {
+    std::vector<uint32_t> n(components, 0);
+    for (const layout::Patch& p : P.patches) ++n[component[P.faces[p.firstFace]]];
+    return n;
+  };
+  GmcgState base = saveGmcg(R);
+  const std::vector<uint32_t> baseCount = perComponent(base.patches);
+  // One run with `list` dissolved from the base regions; R holds its layout, true if valid.
+  auto attempt = [&](const std::vector<uint32_t>& list) {
+    restoreGmcg(R, GmcgState(base));
+    for (const uint32_t r : list) layout::dissolveRegion(R.regions, m, r);
+    R.fallbacks.dissolveStopping += static_cast<uint32_t>(list.size());
+    return runGmcg(R, options) && R.validate().empty();
+  };
+  if (!attempt(stopped)) {
+    restoreGmcg(R, std::move(base));
+    return;
+  }
+  const std::vector<uint32_t> trialCount = perComponent(R.patches);
+  std::vector<uint32_t> chosen;
+  for (const uint32_t r : stopped) {
+    const uint32_t c = component[base.regions.faces[base.regions.regions[r].firstFace]];
+    if (trialCount[c] < baseCount[c]) chosen.push_back(r);
+  }
+  if (chosen.size() == stopped.size()) {
+    if (!better(R.patches, base.patches)) restoreGmcg(R, std::move(base));
+    return;
+  }
+  GmcgState trial = saveGmcg(R);
+  if (!chosen.empty() && attempt(chosen) && better(R.patches, trial.patches) &&
+      better(R.patches, base.patches))
+    return;
+  restoreGmcg(R, better(trial.patches, base.patches) ? std::move(trial) : std::move(base));
+}
+
+// The Gmcg mode: identification (§3.6), the cascade, and the stopping-pair trial.
+bool computeGmcg(LayoutResult& R, const LayoutOptions& options) {
+  const auto t0 = Clock::now();
+  R.regions = layout::identifyFencedRegions(R.layoutMesh, options.fencedRegions);
+  R.seconds.regions += secondsSince(t0);
+  if (!runGmcg(R, options)) return false;
+  if (options.stoppingTrial) stoppingTrial(R, options);
+  return true;
+}
+
 }  // namespace
 
 LayoutResult computeLayout(const HalfedgeMesh& mesh, const LayoutOptions& options) {
@@ -594,6 +703,7 @@ nlohmann::json layoutReportJson(const LayoutResult& R) {
   fallback("dissolve_trace", fb.dissolveTrace);
   fallback("dissolve_invalid", fb.dissolveInvalid);
   fallback("dissolve_chord", fb.dissolveChord);
+  fallback("dissolve_stopping", fb.dissolveStopping);
   fallback("mcg_layout", fb.mcgLayout);
   fallback("removal_reverted", fb.removalReverted);
   j["removed_tracks"] = R.trackRemoval.removedTracks;

@@ -339,6 +339,61 @@ TEST(LayoutGmcg, SideChordsAreDissolved) {
   EXPECT_LT(r.patchCount() * 3, r.mcgPatches);
 }
 
+
+// The stopping-pair trial (layout.h, dissolve_stopping). A slab one face thick, 1 x 2 x 3 quads
+// (osd_catmark_car's component 24, positions rounded to 1e-4): its eight valence-3 corners pair
+// up across the thickness into four valence-2 regions of 4 faces, two of them abutting along
+// the middle of each long side. A star path leaving one region along that side enters the
+// other, where the only zero-turn exit crosses that region's own star exit (§3.8 refuses it):
+// five stopping pairs, seven patches, where the original graph has two. The trial dissolves the
+// four regions and keeps the two-patch layout of the eight degenerate corners.
+PolygonSoup carSlab() {
+  PolygonSoup s;
+  const double p[][3] = {
+      {0.8476, -1.2958, 0.6071}, {0.8476, -1.3168, 0.6158}, {0.8476, -1.3529, 0.5879},
+      {0.8476, -1.3835, 0.4814}, {0.8971, -1.2960, 0.6020}, {0.8921, -1.3170, 0.6100},
+      {0.9196, -1.3531, 0.5831}, {0.9464, -1.3836, 0.4814}, {0.9254, -1.3083, 0.5710},
+      {0.8476, -1.3085, 0.5741}, {0.8476, -1.3385, 0.4814}, {0.9474, -1.3403, 0.4814},
+      {0.7698, -1.3083, 0.5710}, {0.7981, -1.2960, 0.6020}, {0.8031, -1.3170, 0.6100},
+      {0.7756, -1.3531, 0.5831}, {0.7488, -1.3836, 0.4814}, {0.7478, -1.3403, 0.4814},
+      {0.8476, -1.3729, 0.4660}, {0.9286, -1.3725, 0.4660}, {0.9286, -1.3502, 0.4660},
+      {0.8476, -1.3471, 0.4660}, {0.7665, -1.3725, 0.4660}, {0.7665, -1.3502, 0.4660},
+  };
+  const uint32_t f[][4] = {
+      {8, 4, 5, 6}, {9, 0, 4, 8}, {0, 1, 5, 4}, {1, 2, 6, 5}, {2, 3, 7, 6}, {3, 18, 19, 7},
+      {19, 20, 11, 7}, {20, 21, 10, 11}, {10, 9, 8, 11}, {7, 11, 8, 6}, {12, 15, 14, 13}, {9, 12, 13, 0},
+      {0, 13, 14, 1}, {1, 14, 15, 2}, {2, 15, 16, 3}, {3, 16, 22, 18}, {23, 22, 16, 17}, {21, 23, 17, 10},
+      {10, 17, 12, 9}, {16, 15, 12, 17}, {21, 18, 22, 23}, {19, 18, 21, 20},
+  };
+  for (const auto& q : p) s.positions.push_back({q[0], q[1], q[2]});
+  for (const auto& c : f) s.addFace({c[0], c[1], c[2], c[3]});
+  return s;
+}
+
+TEST(LayoutGmcg, StoppingTrialDissolvesAbuttingValenceTwoRegions) {
+  const HalfedgeMesh mesh = HalfedgeMesh::build(carSlab());
+  ASSERT_EQ(mesh.validateConnectivity(), "");
+  LayoutOptions options;
+  options.stoppingTrial = false;
+  const LayoutResult off = computeLayout(mesh, options);
+  ASSERT_EQ(off.validate(), "");
+  EXPECT_EQ(off.patchCount(), 7u);
+  EXPECT_EQ(off.mcgPatches, 2u);
+  EXPECT_EQ(off.fallbacks.stoppingPairs, 5u);
+  EXPECT_EQ(off.fallbacks.dissolveStopping, 0u);
+  EXPECT_EQ(regionCounts(off).irregular, 4u);
+  options.stoppingTrial = true;
+  const LayoutResult on = computeLayout(mesh, options);
+  ASSERT_EQ(on.validate(), "");
+  EXPECT_EQ(on.patchCount(), 2u);
+  EXPECT_EQ(on.fallbacks.stoppingPairs, 0u);
+  EXPECT_EQ(on.fallbacks.dissolveStopping, 4u);
+  const RegionCounts c = regionCounts(on);
+  EXPECT_EQ(c.irregular, 0u);
+  EXPECT_EQ(c.degenerate, 8u);
+  EXPECT_EQ(layoutReportJson(on)["fallbacks"]["dissolve_stopping"], 4);
+}
+
 TEST(LayoutGmcg, ReportHasBothPatchCounts) {
   auto g = layoutOf(pentagon());
   const nlohmann::json j = layoutReportJson(g->result);

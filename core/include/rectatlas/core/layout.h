@@ -36,6 +36,16 @@
 //     for generation g <= resplitGenerations), and once the cascade settles every degenerate
 //     vertex seeds once more, keeping only regular regions (regularizePasses), then the graph
 //     is traced again; counted in report gmcg.reidentified (new regions);
+//   - dissolve_stopping (stoppingTrial): a stopping pair (Fig. 10) keeps the graph consistent but
+//     adds patches; where a region's singularities as degenerate regions make fewer, the paper's
+//     last strategy (dissolve) is the better one. Once the cascade has settled, every region
+//     where a stopping pair was set is dissolved and the whole cascade runs again; in each
+//     connected component whose patch count drops, those regions stay dissolved (a third run
+//     when only some components gain), else the first layout is kept. osd_catmark_car: its four
+//     wheels and two discs are slabs one face thick, whose valence-3 corner pairs make abutting
+//     valence-2 regions; a star path leaving one along the short side enters the next, where the
+//     only zero-turn exit crosses that region's star exit (§3.8: refused), so 63 stopping pairs
+//     left 10 patches per wheel where the Mcg graph has 2;
 //   - mcg_layout: after maxGmcgRounds rounds, or if validate() still fails, the Mcg layout is used
 //     and every region is dissolved (never seen on the corpus; counted so it cannot hide).
 //  The paper's first tracing fallback (cancel a motorcycle and re-choose its vertex's spawn subset)
@@ -124,6 +134,10 @@ struct LayoutOptions {
   // spawned and keep the layout with fewer patches after track removal (ties: reduced). See
   // the header comment.
   bool spawnAlternative = true;
+  // Gmcg: the stopping-pair trial (header comment, dissolve_stopping): once the cascade has
+  // settled, the regions where stopping pairs were set are dissolved and the graph is computed
+  // again; per connected component the layout with fewer patches is kept.
+  bool stoppingTrial = true;
 };
 
 // Fallbacks taken, each counted (STYLE.md: never silent). See the header comment.
@@ -135,6 +149,7 @@ struct LayoutFallbacks {
   uint32_t dissolveTrace = 0;    // Gmcg: regions dissolved for want of an admissible route
   uint32_t dissolveInvalid = 0;  // Gmcg: regions dissolved under a non-rectangular closed patch
   uint32_t dissolveChord = 0;    // Gmcg: regions dissolved at a side chord (patches.h)
+  uint32_t dissolveStopping = 0; // Gmcg: regions dissolved by the stopping-pair trial (kept)
   uint32_t mcgLayout = 0;        // Gmcg: 1 when the Mcg layout was used instead
   uint32_t gmcgRounds = 0;       // Gmcg: traces run (1 when no fallback needed a retrace)
   uint32_t removalReverted = 0;  // track removal undone: the re-extracted layout disagreed with

@@ -61,6 +61,8 @@ struct GeneralizedTraceReport {
   uint32_t failedConcave = 0;     // of those, entered at a concave fence vertex: dissolve
   uint32_t failedStopping = 0;    // of those, stopping motorcycles past the depth: dissolve
   uint32_t optimisticRoutes = 0;  // concave stoppers' collisions on the orientation test alone
+  // Regions where a stopping pair was set (sorted, unique): layout.h's dissolve_stopping trial.
+  std::vector<uint32_t> stoppingRegions;
 };
 
 struct GeneralizedGraph {
