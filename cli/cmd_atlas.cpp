@@ -47,7 +47,7 @@ struct AtlasCommandOptions {
   double seamThreshold = 50;  // §5 parametrization energy threshold (0: off)
   bool split = false;         // patch splitting into x2 cuts (§4.5)
   double splitRatio = 0;      // 0: sizing::SplitOptions' default
-  double ratioSelection = 0;  // §4.4 ratio selection bound (with reweighting); 0: off
+  double ratioSelection = -1; // §4.4 ratio selection bound (with reweighting); 0: off; < 0: SizeOptions' default (2)
   bool verbose = false;
 };
 
@@ -131,14 +131,7 @@ int runAtlas(const AtlasCommandOptions& o) {
   options.seams.threshold = o.seamThreshold;
   options.split.enabled = o.split;
   if (o.splitRatio > 0) options.split.splitRatio = o.splitRatio;
-  if (o.ratioSelection > 0 && o.ratioSelection < 1)
-    throw core::InvalidInput("--ratio-selection " + std::to_string(o.ratioSelection) +
-                             ": the bound must be 0 (off) or at least 1");
-  if (o.ratioSelection > 0) {
-    options.sizes.ratioSelection = true;
-    options.sizes.selectionBound = o.ratioSelection;
-    options.sizes.ratioReweights = 3;
-  }
+  if (o.ratioSelection >= 0) options.sizes.setRatioSelection(o.ratioSelection);
 
   const PolygonSoup soup = readMesh(o.input);
   const HalfedgeMesh mesh = HalfedgeMesh::build(soup);
@@ -223,9 +216,9 @@ Command addAtlasCommand(CLI::App& app) {
   cmd->add_option("--ratio-selection", options->ratioSelection,
                   "paper section 4.4: before solving the sizes, drop the least 3D length of arc "
                   "constraints that lets every length lie within [t/R, t R] of its target, and "
-                  "reweight (up to 3 solves) before the ratio rule drops a side (1.25 is a good "
-                  "value; larger: fewer visible cuts, more distortion); 0 (default): the ratio "
-                  "rule alone (report: solver.relaxed_selected, reweight_rounds)")
+                  "reweight (up to 3 solves) before the ratio rule drops a side; default 2, the "
+                  "ratio rule's own bound (smaller: less distortion, more visible cuts); 0: the "
+                  "ratio rule alone (report: solver.relaxed_selected, reweight_rounds)")
       ->check(CLI::NonNegativeNumber);
   cmd->add_flag("--split", options->split,
                 "patch splitting (paper section 4.5): patches whose internal paths differ too much "

@@ -106,6 +106,7 @@ ComputedAtlas computeBakeAtlas(const core::PolygonSoup& low, const BakeOptions& 
   if (o.texels > 0) options.targets.texels = o.texels;
   options.targets.texelsPerUnit = o.texelsPerUnit;
   options.targets.mipLevel = o.mipLevel;
+  if (o.ratioSelection >= 0) options.sizes.setRatioSelection(o.ratioSelection);
   const core::AtlasResult atlas = core::computeAtlas(layout, options);
   c.atlasReport = core::atlasReportJson(atlas);
   if (const std::string problem = atlas.validate(); !problem.empty()) {
@@ -231,9 +232,12 @@ int runBake(const BakeOptions& o) {
     throw core::InvalidInput("bake: --face-atlas makes its own atlas; it excludes --atlas and --atlas-obj");
   if (!o.atlasObj.empty() && !sizeMode)
     throw core::InvalidInput("bake: --atlas-obj gives UVs to bake into; it needs the image size --uv-image WxH");
-  if (!computed && (o.texels > 0 || o.texelsPerUnit > 0 || o.mipLevel != 0 || o.layout != "gmcg"))
-    throw core::InvalidInput("bake: --texels, --texels-per-unit, --mip-level and --layout size the atlas bake "
-                             "computes; they exclude --atlas and --face-atlas");
+  if (!computed && (o.texels > 0 || o.texelsPerUnit > 0 || o.mipLevel != 0 || o.layout != "gmcg" ||
+                    o.ratioSelection >= 0))
+    throw core::InvalidInput("bake: --texels, --texels-per-unit, --mip-level, --layout and --ratio-selection "
+                             "size the atlas bake computes; they exclude --atlas and --face-atlas");
+  if (o.ratioSelection > 0 && o.ratioSelection < 1)
+    throw core::InvalidInput("bake: --ratio-selection must be 0 (off) or at least 1");
   if (o.texels > 0 && o.texelsPerUnit > 0)
     throw core::InvalidInput("bake: --texels and --texels-per-unit exclude each other");
   if (o.mipLevel > 15) throw core::InvalidInput("bake: --mip-level must be at most 15");
@@ -472,6 +476,10 @@ Command addBakeCommand(CLI::App& app) {
       ->check(CLI::Range(0u, 15u));
   cmd->add_option("--layout", options->layout, "computed atlas: layout mode gmcg (default) or mcg")
       ->check(CLI::IsMember({"gmcg", "mcg"}));
+  cmd->add_option("--ratio-selection", options->ratioSelection,
+                  "computed atlas: the section 4.4 ratio selection bound R, 0 turns it off (as "
+                  "`rectatlas atlas --ratio-selection`)")
+      ->check(CLI::NonNegativeNumber);
   cmd->add_option("--maps", options->maps, "maps to bake: ao, normal, analytic (basecolor: see --transfer-from)")
       ->delimiter(',');
   cmd->add_option("--samples", options->samples, "AO rays per texel (default 64)");

@@ -23,6 +23,7 @@ struct BakeOptions {
   double texelsPerUnit = 0;       // 0: use texels
   uint32_t mipLevel = 0;
   std::string layout = "gmcg";    // gmcg or mcg
+  double ratioSelection = -1;     // §4.4 selection bound (SizeOptions::setRatioSelection); < 0: default
   // The bake.
   std::vector<std::string> maps{"ao", "normal"};
   uint32_t samples = 64;

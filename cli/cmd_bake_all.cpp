@@ -60,6 +60,7 @@ struct BakeAllOptions {
   uint32_t mipLevel = 2;
   uint32_t samples = 64;
   std::string layout = "gmcg";
+  double ratioSelection = -1;  // --ratio-selection, passed to bake when given (< 0: bake's default)
   bool verbose = false;
 };
 
@@ -184,6 +185,7 @@ nlohmann::json runModel(const BakeAllOptions& o, const ModelJob& job) {
     std::vector<std::string> bakeArgs = {"bake", job.input, "--maps", "ao,normal", "--samples", std::to_string(o.samples),
                                          "--mip-level", std::to_string(o.mipLevel), "--texels",
                                          std::to_string(uint64_t(texels)), "--layout", o.layout, "-o", bakeDir.string()};
+    if (o.ratioSelection >= 0) bakeArgs.insert(bakeArgs.end(), {"--ratio-selection", std::to_string(o.ratioSelection)});
     if (!o.high.empty()) bakeArgs.insert(bakeArgs.end(), {"--high", o.high});
     if (!o.transferFrom.empty()) bakeArgs.insert(bakeArgs.end(), {"--transfer-from", o.transferFrom});
     if (const int code = stage("bake", bakeArgs); code != 0) {
@@ -404,6 +406,9 @@ Command addBakeAllCommand(CLI::App& app) {
                   "cuts stay invisible down to MIP level l (default 2)");
   cmd->add_option("--samples", options->samples, "AO rays per texel (default 64)");
   cmd->add_option("--layout", options->layout, "layout mode: gmcg (default) or mcg");
+  cmd->add_option("--ratio-selection", options->ratioSelection,
+                  "the atlas' section 4.4 ratio selection bound R, 0 turns it off (rectatlas atlas --help)")
+      ->check(CLI::NonNegativeNumber);
   cmd->add_flag("-v,--verbose", options->verbose, "print each stage to stderr even when it is not a terminal");
   return {cmd, [options] { return runBakeAll(*options); }};
 }

@@ -29,6 +29,14 @@
 
 namespace rectatlas::core::sizing {
 
+void SizeOptions::setRatioSelection(double bound) {
+  if (!std::isfinite(bound) || bound < 0 || (bound > 0 && bound < 1))
+    throw InvalidInput("ratio selection bound " + std::to_string(bound) + ": must be 0 (off) or at least 1");
+  ratioSelection = bound > 0;
+  if (ratioSelection) selectionBound = bound;
+  ratioReweights = ratioSelection ? 3 : 0;
+}
+
 const char* toString(SolverStatus status) {
   switch (status) {
     case SolverStatus::Optimal: return "optimal";

@@ -3,12 +3,14 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <memory>
 #include <string>
 
 #include "../mesh_builders.h"
 #include "layout_fixture.h"
+#include "rectatlas/core/errors.h"
 #include "rectatlas/core/halfedge_mesh.h"
 #include "rectatlas/core/io.h"
 #include "rectatlas/core/layout.h"
@@ -112,13 +114,17 @@ SizingProblem conflicting() {
   return P;
 }
 
-// The feasibility relaxation alone (the ratio selection would drop B first: no point of its box
-// keeps both).
-SizeOptions feasibilityOnly() {
+// The §4.4 ratio rule alone, as before the ratio selection and the reweighting were on by
+// default (`rectatlas atlas --ratio-selection 0`).
+SizeOptions ratioRuleOnly() {
   SizeOptions o;
-  o.ratioSelection = false;
+  o.setRatioSelection(0);
   return o;
 }
+
+// The feasibility relaxation alone (the ratio selection would drop B first: no point of its box
+// keeps both).
+SizeOptions feasibilityOnly() { return ratioRuleOnly(); }
 
 // A patch whose four sides are one half-arc each: first, first + 1, first + 2, first + 3.
 SizingPatch oneArcPerSide(uint32_t first) {
@@ -127,12 +133,11 @@ SizingPatch oneArcPerSide(uint32_t first) {
   return p;
 }
 
-// The ratio selection at 1.25 with reweighting (`rectatlas atlas --ratio-selection 1.25`).
+// The ratio selection at 1.25 with reweighting (`rectatlas atlas --ratio-selection 1.25`; the
+// default bound is the ratio rule's 2).
 SizeOptions withSelection() {
   SizeOptions o;
-  o.ratioSelection = true;
-  o.selectionBound = 1.25;
-  o.ratioReweights = 3;
+  o.setRatioSelection(1.25);
   return o;
 }
 
@@ -214,8 +219,7 @@ TEST(Sizing, WindowedMilpMatchesTheBreakpointMilpOnCorpusMeshes) {
     // The drops of the ratio rule, not the selection's: with the selection's drop set on
     // qf_bunny_5k the windowed optimum is 1% above the breakpoint MILP's (8.624 against 8.529:
     // the window around the least-squares relaxation misses the optimum).
-    SizeOptions a;
-    a.ratioSelection = false;
+    const SizeOptions a = ratioRuleOnly();
     const SizingResult A = solveIntegerSizes(P, a);
     SizeOptions o = a;
     o.maxMilpVariables = 0;
@@ -237,10 +241,7 @@ TEST(Sizing, RatioRuleRelaxesASideFarFromItsTarget) {
   P.sideHalfArcs = {0, 1, 2, 3, 4, 5, 6, 7};
   P.patches = {oneArcPerSide(0), oneArcPerSide(4)};
   P.arcConstraints = {{1, 7, 1, 0, 10.0}};  // P's right side is Q's left side (heights)
-  SizeOptions o;  // the rule alone: no selection before it, no reweighting
-  o.ratioSelection = false;
-  o.ratioReweights = 0;
-  const SizingResult R = solveIntegerSizes(P, o);
+  const SizingResult R = solveIntegerSizes(P, ratioRuleOnly());
   EXPECT_EQ(validate(P, R), "");
   EXPECT_EQ(R.drop[0], ArcDrop::Ratio);
   EXPECT_EQ(R.length[1], 10);
@@ -258,10 +259,7 @@ TEST(Sizing, RatioReweightingKeepsAnArcTheRatioRuleDrops) {
   P.sideHalfArcs = {0, 1, 2, 3, 4, 5, 6, 7};
   P.patches = {oneArcPerSide(0), oneArcPerSide(4)};
   P.arcConstraints = {{1, 7, 1, 0, 10.0}};
-  SizeOptions before;
-  before.ratioSelection = false;
-  before.ratioReweights = 0;
-  const SizingResult B = solveIntegerSizes(P, before);
+  const SizingResult B = solveIntegerSizes(P, ratioRuleOnly());
   EXPECT_EQ(validate(P, B), "");
   EXPECT_EQ(B.drop[0], ArcDrop::Ratio);
   EXPECT_EQ(B.length[1], 10);
@@ -282,6 +280,47 @@ TEST(Sizing, RatioReweightingKeepsAnArcTheRatioRuleDrops) {
   EXPECT_EQ(S.relaxedSelected, 1u);
 }
 
+// The default: the selection at the ratio rule's own bound 2 with reweighting. On the pair above
+// its boxes overlap (P's heights [5, 20], Q's [12.5, 50]), so it selects nothing, and the
+// reweighting keeps S at X = 16 as before; the ratio rule alone drops it.
+TEST(Sizing, DefaultSelectionAtTheRatioBoundKeepsWhatTheBoundAllows) {
+  const SizeOptions d;
+  EXPECT_TRUE(d.ratioSelection);
+  EXPECT_DOUBLE_EQ(d.selectionBound, d.ratioBound);
+  EXPECT_EQ(d.ratioReweights, 3u);
+  SizingProblem P;
+  P.target = {10, 10, 10, 10, 10, 25, 10, 25};
+  P.sideHalfArcs = {0, 1, 2, 3, 4, 5, 6, 7};
+  P.patches = {oneArcPerSide(0), oneArcPerSide(4)};
+  P.arcConstraints = {{1, 7, 1, 0, 10.0}};
+  const SizingResult R = solveIntegerSizes(P, d);
+  EXPECT_EQ(validate(P, R), "");
+  EXPECT_FALSE(R.selectionFailed);
+  EXPECT_EQ(R.relaxedSelected, 0u);
+  EXPECT_EQ(R.drop[0], ArcDrop::Kept);
+  EXPECT_EQ(R.reweightRounds, 1u);
+  for (uint32_t h : {1u, 3u, 5u, 7u}) EXPECT_EQ(R.length[h], 16) << h;
+  // Q's heights asked 50 > 2 x 20: no length within [t/2, 2t] keeps S, the selection drops it.
+  P.target[5] = P.target[7] = 50;
+  const SizingResult F = solveIntegerSizes(P, d);
+  EXPECT_EQ(validate(P, F), "");
+  EXPECT_EQ(F.drop[0], ArcDrop::Selected);
+  EXPECT_EQ(F.relaxedRatio, 0u);
+  EXPECT_EQ(F.length[7], 50);
+}
+
+TEST(Sizing, SetRatioSelectionTurnsBothOnOrOffAndRejectsAnEmptyBound) {
+  SizeOptions o;
+  o.setRatioSelection(0);
+  EXPECT_FALSE(o.ratioSelection);
+  EXPECT_EQ(o.ratioReweights, 0u);
+  o.setRatioSelection(1.5);
+  EXPECT_TRUE(o.ratioSelection);
+  EXPECT_DOUBLE_EQ(o.selectionBound, 1.5);
+  EXPECT_EQ(o.ratioReweights, 3u);
+  for (double bad : {0.5, -1.0, std::nan("")}) EXPECT_THROW(o.setRatioSelection(bad), InvalidInput) << bad;
+}
+
 // Qa (heights 20) and Qb (heights 5) stacked on P3's left side, which is two half-arcs A' + B'
 // (targets 20 + 20, a T-node) equal to its right side (40); arc A ties Qa's right side to A', arc
 // B Qb's right side to B'. Keeping both, one solve gives Qb's height X_b = 6 (5.56 relaxed), so
@@ -299,10 +338,7 @@ TEST(Sizing, RatioSelectionKeepsTheArcTheRatioRuleDropsWithItsSide) {
   P.arcConstraints = {{1, 11, 1, 0, 20.0}, {5, 12, 1, 1, 20.0}};  // A, B
   ASSERT_EQ(P.validate(), "");
 
-  SizeOptions before;
-  before.ratioSelection = false;
-  before.ratioReweights = 0;
-  const SizingResult B = solveIntegerSizes(P, before);
+  const SizingResult B = solveIntegerSizes(P, ratioRuleOnly());
   EXPECT_EQ(validate(P, B), "");
   EXPECT_EQ(B.drop[0], ArcDrop::Ratio);
   EXPECT_EQ(B.drop[1], ArcDrop::Ratio);

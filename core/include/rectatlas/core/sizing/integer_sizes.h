@@ -52,9 +52,9 @@
 // its arc constraints on sides with T-nodes, then all of them. A component whose content (its
 // quadratics and rows) was solved in an earlier round reuses that solution (cachedComponents).
 //
-// Relaxation (§4.4). (0) Before the first solve, the ratio selection (ratio_selection.h, off by
-// default, see SizeOptions) drops the least total 3D length of arc constraints that lets every length lie within
-// [t / selectionBound, t selectionBound] (ArcDrop::Selected); it also breaks every conflict that
+// Relaxation (§4.4). (0) Before the first solve, the ratio selection (ratio_selection.h, on by
+// default at selectionBound = ratioBound = 2, see SizeOptions) drops the least total 3D length of
+// arc constraints that lets every length lie within [t / selectionBound, t selectionBound] (ArcDrop::Selected); it also breaks every conflict that
 // would make the system infeasible. (a) A component the MILP proves infeasible gets a
 // feasibility relaxation: a second MILP over its raw half-arcs with one binary per arc
 // constraint (big-M), minimising the total 3D length of the dropped constraints; those are
@@ -67,17 +67,19 @@
 // dropped ("ratio"), the system solved again, up to maxRounds times. Dropped arc constraints are
 // visible cuts.
 //
-// Figures (`rectatlas atlas MESH -o DIR [--ratio-selection 1.25]`, report.json; before: the ratio
-// rule alone, the default): visible_cut_ratio / mips_mean / R10
-//   t2q_bunny_hr_33k        0.371 / 2.399 / 0.575  ->  0.146 / 2.397 / 0.638
-//   t2q_stanford_bunny_37k  0.171 / 2.201 / 0.649  ->  0.062 / 2.234 / 0.678
-//   qf_bunny_5k             0.049 / 2.073 / 0.784  ->  0.004 / 2.071 / 0.788
-//   qf_armadillo_10k        0.018 / 2.110 / 0.776  ->  0.025 / 2.095 / 0.788
-//   qf_demosthenes_6k       0.162 / 2.092 / 0.668  ->  0.192 / 2.072 / 0.785
-//   vox_bunny_9k            0.002 / 2.312 / 0.708  ->  0.026 / 2.286 / 0.731
-// The selection bound trades cuts for distortion: at 1.5, t2q_bunny_hr_33k reaches 0.046 visible
-// but mips_mean 2.51 (tests/bench/bench_sizing_quality.cpp prints the causes and the sizes' own
-// aspect error).
+// Figures (`rectatlas atlas MESH -o OUT.obj --report R.json --ratio-selection R`, R = 0: the
+// ratio rule alone, the default before; 2: the default; 1.25): visible_cut_ratio / mips_mean
+//                           rule alone        R = 2 (default)    R = 1.25
+//   spot_control_mesh       0.000 / 3.204     0.000 / 3.204      0.343 / 2.967
+//   qf_bunny_5k             0.049 / 2.073     0.000 / 2.071      0.004 / 2.071
+//   qf_demosthenes_6k       0.167 / 2.081     0.167 / 2.081      0.185 / 2.071
+//   vox_bunny_9k            0.001 / 2.316     0.003 / 2.313      0.025 / 2.291
+//   t2q_bunny_hr_33k        0.454 / 2.368     0.018 / 2.690      0.182 / 2.372
+//   t2q_stanford_bunny_37k  0.183 / 2.189     0.024 / 2.369      0.064 / 2.234
+//   fg_cg57_hd_86k          0.405 / 954       0.137 / 611        -
+// A bound below the rule's trades visible cuts for distortion (1.5: t2q_bunny_hr_33k 0.054 /
+// 2.495, the default scene 0.045); tests/bench/bench_sizing_quality.cpp prints the causes and
+// the sizes' own aspect error.
 #pragma once
 
 #include <cstdint>
@@ -98,13 +100,15 @@ struct SizeOptions {
   // Before the first solve, drop the least 3D length of arc constraints that lets every length
   // lie within [t / selectionBound, t selectionBound] (ratio_selection.h; ArcDrop::Selected);
   // the ratio rule then only catches what integer rounding and the objective push out.
-  // Off by default: with it `rectatlas bake-all scenes/spot_control_mesh.obj` fails one rendered
-  // x1 band test (texture space passes); `rectatlas atlas --ratio-selection R` turns it on.
-  bool ratioSelection = false;
-  double selectionBound = 1.25;
+  // On by default at the ratio rule's own bound 2 (§4.4's threshold): it drops only what no
+  // solution within [t/2, 2t] can keep. A tighter bound trades visible cuts for distortion, and
+  // at 1.25 the default scene's 5 patches lose 7 arcs (visible_cut_ratio 0 -> 0.34) that the rule
+  // alone keeps. `--ratio-selection R` sets the bound, 0 the ratio rule alone (setRatioSelection).
+  bool ratioSelection = true;
+  double selectionBound = 2.0;
   // Before the ratio rule drops anything: up to this many re-solves with the weight of every
   // half-arc outside [t/r, t r] multiplied by reweightFactor.
-  uint32_t ratioReweights = 0;  // off by default, as ratioSelection; --ratio-selection: 3
+  uint32_t ratioReweights = 3;
   double reweightFactor = 4.0;
   int32_t maxLength = 1 << 15; // upper bound of a half-arc length (texels)
   // CBC time limit per component MILP (s); on expiry the best integer point is kept, and with
@@ -121,6 +125,11 @@ struct SizeOptions {
   // ran 3 s each (CBC's clock overshoots its 1 s limit under load) for the points that 2,000
   // nodes (0.5-1 s) find; the node limit also makes those solves independent of the load.
   int32_t improveNodes = 2000;
+
+  // `--ratio-selection R`: R = 0 turns the ratio selection and the reweighting off (the ratio
+  // rule alone), R >= 1 turns both on with selectionBound R and ratioReweights 3.
+  // \throw InvalidInput for R in (0, 1), negative or not finite.
+  void setRatioSelection(double bound);
 };
 
 enum class SolverStatus : uint8_t {
