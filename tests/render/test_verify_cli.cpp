@@ -411,6 +411,23 @@ TEST_F(VerifyCli, BakeWritesTheAnalyticMap) {
   EXPECT_EQ(checked, 121);
 }
 
+// Must-fail input for verify: DIR/D/atlas.json with the first x1 cut of at least 4 copies
+// getting side b shifted by one along the arc, written to DIR/D/shifted.json; returns the atlas
+// JSON read (false when it has no such cut).
+bool writeShiftedX1Cut(const std::string& dir, nlohmann::json* atlas) {
+  std::ifstream atlasIn(dir + "/D/atlas.json");
+  *atlas = nlohmann::json::parse(atlasIn);
+  for (nlohmann::json& cut : (*atlas)["cuts"]) {
+    if (cut["kind"] != "x1" || cut["copies"].size() < 4) continue;
+    nlohmann::json& copies = cut["copies"];
+    for (size_t k = 0; k + 1 < copies.size(); ++k) copies[k][1] = copies[k + 1][1];
+    copies.erase(copies.size() - 1);
+    std::ofstream(dir + "/D/shifted.json") << atlas->dump() << "\n";
+    return true;
+  }
+  return false;
+}
+
 // End to end on a real GMCG atlas (issue 6 item 4): `rectatlas bake` of the spot control mesh
 // writes mesh.obj, atlas.json (invisible x1 cuts with their copies, visible cuts) and ao.png;
 // verify passes on them (exit 0), ao.png's x1 copies are exact in texture space, and the same
@@ -437,19 +454,8 @@ TEST_F(VerifyCli, BakedSpotAtlasVerifiesAndAShiftedCutFails) {
   EXPECT_EQ(report["maps"]["ao.png"]["x1"]["max"], 0.0);
 
   // Must-fail: the first x1 cut with at least 4 copies gets side b shifted by one along the arc.
-  std::ifstream atlasIn(dir + "/D/atlas.json");
-  nlohmann::json atlas = nlohmann::json::parse(atlasIn);
-  bool shifted = false;
-  for (nlohmann::json& cut : atlas["cuts"]) {
-    if (cut["kind"] != "x1" || cut["copies"].size() < 4) continue;
-    nlohmann::json& copies = cut["copies"];
-    for (size_t k = 0; k + 1 < copies.size(); ++k) copies[k][1] = copies[k + 1][1];
-    copies.erase(copies.size() - 1);
-    shifted = true;
-    break;
-  }
-  ASSERT_TRUE(shifted);
-  std::ofstream(dir + "/D/shifted.json") << atlas.dump() << "\n";
+  nlohmann::json atlas;
+  ASSERT_TRUE(writeShiftedX1Cut(dir, &atlas));
   const CliResult bad = run("verify '" + dir + "/D/mesh.obj' --atlas '" + dir + "/D/shifted.json' -o '" + dir +
                             "/W' --no-images");
   std::printf("spot shifted: exit %d: %s", bad.exitCode, bad.output.c_str());
@@ -488,20 +494,9 @@ TEST_F(VerifyCli, SpotAtMipLevelTwoVerifiesAndAShiftedCutFailsAtLevelTwo) {
   EXPECT_GT(levelTwo, 0);
 
   // Must-fail: the first x1 cut with at least 4 copies gets side b shifted by one along the arc.
-  std::ifstream atlasIn(dir + "/D/atlas.json");
-  nlohmann::json atlas = nlohmann::json::parse(atlasIn);
+  nlohmann::json atlas;
+  ASSERT_TRUE(writeShiftedX1Cut(dir, &atlas));
   ASSERT_EQ(atlas["mip_level"], 2);
-  bool shifted = false;
-  for (nlohmann::json& cut : atlas["cuts"]) {
-    if (cut["kind"] != "x1" || cut["copies"].size() < 4) continue;
-    nlohmann::json& copies = cut["copies"];
-    for (size_t k = 0; k + 1 < copies.size(); ++k) copies[k][1] = copies[k + 1][1];
-    copies.erase(copies.size() - 1);
-    shifted = true;
-    break;
-  }
-  ASSERT_TRUE(shifted);
-  std::ofstream(dir + "/D/shifted.json") << atlas.dump() << "\n";
   const CliResult bad = run("verify '" + dir + "/D/mesh.obj' --atlas '" + dir + "/D/shifted.json' -o '" + dir +
                             "/W' --no-images");
   std::printf("spot l = 2 shifted: exit %d: %s", bad.exitCode, bad.output.c_str());
