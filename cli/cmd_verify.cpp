@@ -22,6 +22,12 @@
 // magnification and level (render::deferredReference; camera_reference_frames and
 // pooled_reference_frames count which was smaller, ungated_frames the frames with neither;
 // chart_reference_charts and frame_reference_charts which reference each verdict used).
+// A camera that does not see its cut (a level-0 frame with no band: another sheet of the surface
+// in front, assimp_yxa_axe_cage's x1 cuts at 32 px per texel) is moved (edgePlacements: a near
+// plane just in front of the point, each face's normal, other edges of the same cut), per
+// magnification, until one placement sees it; frames that no placement sees are "unseen": counted
+// (kinds.*.unseen_frames, unseen_cameras), not judged and in no reference; moved_frames,
+// moved_cameras and placements_retried count the moves, frames[].placement names the one used.
 // Cuts come from the atlas
 // description (--atlas, bake/atlas_json.h; its mesh entry is ignored: MESH is the mesh verified,
 // and UVs that leave their patch rectangle are a failure, exit 2, not bad input); without it the whole image is one patch,
@@ -190,11 +196,22 @@ CameraKind cameraKind(bake::CutKind k) {
   return CameraKind::kVisible;
 }
 
+// Where a camera looks from: an orthographic view of the point along -normal whose near plane
+// lies nearMargin half-views in front of the point (the eye at twice that, the far plane 8
+// half-views behind the point). A camera has one or more placements, tried in order per
+// magnification until one sees its cut (cameraPlacements).
+struct Placement {
+  std::string name;
+  glm::vec3 point{0.0f}, normal{0.0f, 0.0f, 1.0f}, up{0.0f, 1.0f, 0.0f};
+  float nearMargin = 8.0f;
+};
+
 struct SeamPoint {
   CameraKind kind = CameraKind::kVisible;
   bool gated = false;        // an invisible cut (or a T-node of invisible cuts only)
   std::string name;
   glm::vec3 point{0.0f}, normal{0.0f, 0.0f, 1.0f}, up{0.0f, 1.0f, 0.0f};
+  std::vector<Placement> placements;  // [0]: point, normal, up above; then the fallbacks
   float texelWorld = 0.0f;   // world length of one level-0 texel (the finer side)
   std::vector<uint32_t> charts;  // the charts whose cuts the camera is about (the band's)
   std::vector<uint32_t> triangles;  // at the point (its edge's two, the node's): the charts' error bounds
@@ -223,6 +240,70 @@ glm::vec3 perpendicularUp(glm::vec3 normal, glm::vec3 along) {
   return glm::normalize(up);
 }
 
+// A unit normal of the seam edge: the mean of its two faces' unit normals (faceA / faceB: that
+// face's alone); false when it is undefined (a degenerate face, two opposite faces).
+bool edgeNormal(const bake::BakeAtlas& atlas, const bake::SeamEdge& edge, int which, glm::vec3* out) {
+  const glm::vec3 na = triangleNormal(atlas, edge.triangleA), nb = triangleNormal(atlas, edge.triangleB);
+  if (!(glm::length(na) > 0.0f) || !(glm::length(nb) > 0.0f)) {
+    const glm::vec3 n = glm::length(na) > 0.0f ? na : nb;
+    if (which != 0 || !(glm::length(n) > 0.0f)) return false;
+    *out = glm::normalize(n);
+    return true;
+  }
+  const glm::vec3 n = which == 0 ? glm::normalize(na) + glm::normalize(nb) : which == 1 ? na : nb;
+  if (glm::length(n) < 1e-6f) return false;
+  *out = glm::normalize(n);
+  return true;
+}
+
+// The placements of a camera on seam edge `e` (issue 7), in the order they are tried:
+//  0 "mid": the edge's midpoint along the mean normal of its two faces, near plane 8 half-views in
+//    front (what every camera had before; most see their cut from there);
+//  1 "near": the same view with the near plane 2 half-views in front of the point, so that a
+//    surface farther in front no longer occludes it (assimp_yxa_axe_cage's x1 cuts at 32 px per
+//    texel, where the eye 16 half-views out sat behind another sheet of the cage);
+//  2, 3 "face_a", "face_b": along one face's normal, near as 1, when the other face is front-facing
+//    from there too (a fold whose mean normal grazes one side);
+//  4, 5 "edge V0-V1": the midpoints of the two longest other edges of the same cut, mean normal,
+//    near as 1 (another neighbourhood when the first one is hidden whatever the direction).
+// The orthographic view does not depend on the eye's distance, only what the near plane clips.
+std::vector<Placement> edgePlacements(const bake::BakeAtlas& atlas, const std::vector<bake::SeamEdge>& edges,
+                                      const std::vector<size_t>& sameKindByLength, size_t e) {
+  std::vector<Placement> out;
+  const auto add = [&](const bake::SeamEdge& edge, int which, const std::string& name, float margin) {
+    glm::vec3 n;
+    if (!edgeNormal(atlas, edge, which, &n)) return;
+    if (which != 0) {  // back-face aware: both faces must face the eye; not the mean's view again
+      const glm::vec3 na = glm::normalize(triangleNormal(atlas, edge.triangleA));
+      const glm::vec3 nb = glm::normalize(triangleNormal(atlas, edge.triangleB));
+      if (glm::dot(na, n) < 0.1f || glm::dot(nb, n) < 0.1f || glm::dot(na, nb) > 0.999f) return;
+    }
+    const glm::vec3 a = atlas.positions[edge.v0], b = atlas.positions[edge.v1];
+    out.push_back({name, 0.5f * (a + b), n, perpendicularUp(n, b - a), margin});
+  };
+  const bake::SeamEdge& edge = edges[e];
+  add(edge, 0, "mid", 8.0f);
+  if (out.empty()) {  // no normal at all: the first face's plane, as before
+    glm::vec3 n = triangleNormal(atlas, edge.triangleA);
+    n = glm::length(n) > 0.0f ? glm::normalize(n) : glm::vec3(0.0f, 0.0f, 1.0f);
+    const glm::vec3 a = atlas.positions[edge.v0], b = atlas.positions[edge.v1];
+    out.push_back({"mid", 0.5f * (a + b), n, perpendicularUp(n, b - a), 8.0f});
+  }
+  add(edge, 0, "near", 2.0f);
+  add(edge, 1, "face_a", 2.0f);
+  add(edge, 2, "face_b", 2.0f);
+  if (edge.cut >= 0) {
+    int others = 0;
+    for (size_t f : sameKindByLength) {
+      if (others == 2) break;
+      if (f == e || edges[f].cut != edge.cut) continue;
+      ++others;
+      add(edges[f], 0, "edge " + std::to_string(edges[f].v0) + "-" + std::to_string(edges[f].v1), 2.0f);
+    }
+  }
+  return out;
+}
+
 std::vector<SeamPoint> placeCameras(const bake::BakeAtlas& atlas, const std::vector<bake::SeamEdge>& edges,
                                     const std::vector<uint32_t>& charts, uint32_t perKind, bool gateTNodes) {
   std::vector<SeamPoint> points;
@@ -246,12 +327,8 @@ std::vector<SeamPoint> placeCameras(const bake::BakeAtlas& atlas, const std::vec
       p.gated = kind != bake::CutKind::kVisible;
       p.bandKinds = render::bandKindBit(bandKind(kind));  // its own kind's cuts only (issue 6)
       p.name = std::string(kKindNames[size_t(p.kind)]) + "_" + std::to_string(points.size());
-      const glm::vec3 a = atlas.positions[edge.v0], b = atlas.positions[edge.v1];
-      p.point = 0.5f * (a + b);
-      glm::vec3 n = glm::normalize(triangleNormal(atlas, edge.triangleA)) + glm::normalize(triangleNormal(atlas, edge.triangleB));
-      if (glm::length(n) < 1e-6f) n = triangleNormal(atlas, edge.triangleA);
-      p.normal = glm::normalize(n);
-      p.up = perpendicularUp(p.normal, b - a);
+      p.placements = edgePlacements(atlas, edges, order, e);
+      p.point = p.placements[0].point, p.normal = p.placements[0].normal, p.up = p.placements[0].up;
       const float sa = texelWorldSize(atlas, edge.triangleA), sb = texelWorldSize(atlas, edge.triangleB);
       p.texelWorld = sa > 0 && sb > 0 ? std::min(sa, sb) : std::max(sa, sb);
       p.charts = {charts[edge.triangleA], charts[edge.triangleB]};
@@ -329,6 +406,9 @@ std::vector<SeamPoint> placeCameras(const bake::BakeAtlas& atlas, const std::vec
     if (glm::length(n) < 1e-6f || texel <= 0) continue;
     p.normal = glm::normalize(n);
     p.up = perpendicularUp(p.normal, glm::vec3(0, 1, 0));
+    // The node along the mean normal of its faces, then the same view with the near plane 2
+    // half-views in front (edgePlacements' "near").
+    p.placements = {{"mid", p.point, p.normal, p.up, 8.0f}, {"near", p.point, p.normal, p.up, 2.0f}};
     p.texelWorld = texel;
     p.charts.assign(chartsAt[v].begin(), chartsAt[v].end());
     p.triangles = trianglesAt[v];
@@ -385,6 +465,10 @@ struct KindSummary {
   size_t frameReferenceCharts = 0;  // chart verdicts against the frame's reference (the chart has none)
   size_t bandOtherKind = 0;  // band pixels left out, their nearest cut of another kind (verify_band.h)
   size_t bandSameChart = 0;  // band pixels beside a seam inside one chart only (verify_band.h)
+  // Placements (edgePlacements): frames seen from a fallback placement, cameras with such a frame,
+  // level-0 renders that did not see the cut and led to the next placement, frames that no
+  // placement saw (not judged) and cameras with such a frame.
+  size_t movedFrames = 0, movedCameras = 0, placementsRetried = 0, unseenFrames = 0, unseenCameras = 0;
   bool gated = false;
   double bandP99 = 0, bandMax = 0, interiorP99 = 0, interiorMax = 0, jumpP99 = 0, jumpMax = 0;
   double interiorDiffP99 = 0, interiorDiffMax = 0, seconds = 0;
@@ -651,41 +735,74 @@ int runVerify(const VerifyOptions& o) {
       ++summary.cameras;
       nlohmann::json frames = nlohmann::json::array();
       double cameraSeconds = 0;
+      std::set<size_t> placementsUsed;
+      bool cameraUnseen = false;
       for (uint32_t ppt : o.pixelsPerTexel) {
         const float half = 0.5f * float(o.viewport) / float(ppt) * p.texelWorld;
-        const float distance = 16.0f * half;
-        const glm::vec3 eye = p.point + distance * p.normal;
-        DrawParams params;
-        params.viewProjection = orthographicViewProjection(-half, half, -half, half, 0.5f * distance, 1.5f * distance) *
-                                glm::lookAtRH(eye, p.point, p.up);
-        params.analyticK = wave;
+        const auto paramsAt = [&](const Placement& at) {
+          const float distance = 2.0f * at.nearMargin * half;
+          const glm::vec3 eye = at.point + distance * at.normal;
+          DrawParams params;
+          params.viewProjection =
+              orthographicViewProjection(-half, half, -half, half, at.nearMargin * half, distance + 8.0f * half) *
+              glm::lookAtRH(eye, at.point, at.up);
+          params.analyticK = wave;
+          return params;
+        };
         // The interior starts one texel from the cut, or a quarter of the view when a texel is larger.
         const float interiorFrom = std::min(float(ppt), 0.25f * float(o.viewport));
+        // The first placement whose level-0 frame has a band (sees the camera's cut); with none,
+        // the frames are unseen: reported, not judged, their interior in no reference.
+        size_t placement = 0;
+        FrameFigures first;
+        for (; placement < p.placements.size(); ++placement) {
+          DrawParams params = paramsAt(p.placements[placement]);
+          params.mipLevel = 0.0f;
+          first = renderOne(p.name + "_ppt" + std::to_string(ppt) + "_L0", params, p.charts, interiorFrom, p.bandKinds, 0);
+          cameraSeconds += first.seconds;
+          if (first.band.count > 0) break;
+          if (placement + 1 < p.placements.size()) ++summary.placementsRetried;
+        }
+        const bool unseen = placement == p.placements.size();
+        if (unseen) placement = p.placements.size() - 1, cameraUnseen = true;
+        placementsUsed.insert(placement);
+        DrawParams params = paramsAt(p.placements[placement]);
         for (uint32_t level = 0; level < levels; ++level) {
           params.mipLevel = float(level);
           const std::string name = p.name + "_ppt" + std::to_string(ppt) + "_L" + std::to_string(level);
-          const FrameFigures f = renderOne(name, params, p.charts, interiorFrom, p.bandKinds, level);
+          const FrameFigures f = level == 0 ? first : renderOne(name, params, p.charts, interiorFrom, p.bandKinds, level);
           summary.add(f);
-          if (f.interior.count >= kMinInteriorPixels) {
+          if (unseen) ++summary.unseenFrames;
+          else if (placement > 0) ++summary.movedFrames;
+          if (!unseen && f.interior.count >= kMinInteriorPixels) {
             interiorByView[{ppt, level}].push_back(f.interior.p99);
             interiorOfCamera[{cameras.size(), level}].push_back({ppt, f.interior.p99});
           }
           judged.push_back({cameras.size(), frames.size(), size_t(p.kind), size_t(&p - points.data()), ppt, level,
                             p.gated, name, f});
-          cameraSeconds += f.seconds;
+          if (level > 0) cameraSeconds += f.seconds;
           // "invisible" is the verdict below; "view_invisible" the whole view's band against its interior.
-          frames.push_back({{"name", name}, {"pixels_per_texel", ppt}, {"level", level}, {"band", statsJson(f.band)},
+          frames.push_back({{"name", name}, {"pixels_per_texel", ppt}, {"level", level},
+                            {"placement", p.placements[placement].name}, {"unseen", unseen},
+                            {"band", statsJson(f.band)},
                             {"interior", statsJson(f.interior)}, {"jump", statsJson(f.jump)},
                             {"interior_difference", statsJson(f.interiorDifference)}, {"invisible", false},
                             {"view_invisible", f.invisible}, {"band_other_kind", f.bandOtherKind},
                             {"band_same_chart", f.bandSameChart}, {"seconds", f.seconds}});
         }
       }
+      if (cameraUnseen) ++summary.unseenCameras;
+      if (placementsUsed.size() > 1 || !placementsUsed.count(0)) ++summary.movedCameras;
+      nlohmann::json placementsJson = nlohmann::json::array();
+      for (const Placement& at : p.placements)
+        placementsJson.push_back({{"name", at.name}, {"point", {at.point.x, at.point.y, at.point.z}},
+                                  {"normal", {at.normal.x, at.normal.y, at.normal.z}}, {"near_half_views", at.nearMargin}});
       summary.seconds += cameraSeconds;
       renderSeconds += cameraSeconds;
       cameras.push_back({{"name", p.name}, {"kind", kKindNames[size_t(p.kind)]}, {"gated", p.gated},
                          {"point", {p.point.x, p.point.y, p.point.z}}, {"normal", {p.normal.x, p.normal.y, p.normal.z}},
-                         {"texel_world_size", p.texelWorld}, {"where", p.where}, {"passed", true},  // judged below
+                         {"texel_world_size", p.texelWorld}, {"where", p.where}, {"placements", placementsJson},
+                         {"unseen", cameraUnseen}, {"passed", true},  // judged below
                          {"seconds", cameraSeconds}, {"frames", frames}});
       if (o.verbose)
         std::fprintf(stderr, "verify: camera %s (%s) %.3f s\n", p.name.c_str(), kKindNames[size_t(p.kind)],
@@ -830,6 +947,9 @@ int runVerify(const VerifyOptions& o) {
                         {"chart_reference_charts", s.chartReferenceCharts},
                         {"frame_reference_charts", s.frameReferenceCharts},
                         {"band_other_kind_pixels", s.bandOtherKind}, {"band_same_chart_pixels", s.bandSameChart},
+                        {"moved_frames", s.movedFrames}, {"moved_cameras", s.movedCameras},
+                        {"placements_retried", s.placementsRetried}, {"unseen_frames", s.unseenFrames},
+                        {"unseen_cameras", s.unseenCameras},
                         {"band_p99", s.bandP99}, {"band_max", s.bandMax},
                         {"interior_p99", s.interiorP99}, {"interior_max", s.interiorMax},
                         {"jump_p99", s.jumpP99}, {"jump_max", s.jumpMax},

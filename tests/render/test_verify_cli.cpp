@@ -10,6 +10,9 @@
 // bake tests cover it with noisy AO.) End to end: `rectatlas bake` of the spot control mesh, then
 // verify on its mesh.obj, atlas.json and ao.png (and at MIP level 2, bake-all's default, with one x1
 // cut shifted by a texel); and qf_bunny_5k at MIP level 2 with and without its padding offsets (pads).
+// A quad hovering over the strip's cut hides it from the x1 camera's first placement: the camera
+// moves and still judges the cut (a defect it sees must fail); hidden from every placement, the
+// frames are counted unseen and not judged.
 #include <sys/wait.h>
 
 #include <algorithm>
@@ -287,9 +290,14 @@ TEST_F(VerifyCli, MustFailPatchUvsMovedByHalfATexel) {
 // `shiftB` = 1 can move patch B (rectangle, UVs and copies) by one level-0 texel: its corners stay on
 // level-0 texel edges, the 3D points of its copies are unchanged, but it is no longer on the level-1
 // grid (DESIGN.md: "mis-align for MIP level l"). Writes DIR/strip.obj and DIR/atlas.json.
-void writeMipStrip(const std::string& dir, uint32_t shiftB) {
+// occluderHeight != 0: a third patch, one quad [x - 0.5, x + 0.5] x [-0.5, 1.5] at z =
+// occluderHeight (its own 4 x 4 texel rectangle below the strip's, no cuts), x = occluderX: over
+// the cut by default; shiftCopies: the
+// cut's copies on B's side taken one row further along the arc (the last row dropped).
+void writeMipStrip(const std::string& dir, uint32_t shiftB, double occluderHeight = 0.0, bool shiftCopies = false,
+                   double occluderX = 1.0) {
   constexpr uint32_t m = 8, S = 2, g = 4, side = (m + 1) * S;
-  const uint32_t W = 2 * side + 2, H = side;
+  const uint32_t W = 2 * side + 2, H = occluderHeight != 0.0 ? side + 4 : side;
   const uint32_t ax = 0, bx = side + shiftB;
   std::ostringstream obj;
   obj.precision(10);
@@ -318,27 +326,41 @@ void writeMipStrip(const std::string& dir, uint32_t shiftB) {
         faceLines.push_back(line.str());
       }
   }
+  nlohmann::json patches = {{{"x", ax}, {"y", 0}, {"w", side}, {"h", side}}, {{"x", bx}, {"y", 0}, {"w", side}, {"h", side}}};
+  if (occluderHeight != 0.0) {
+    const uint32_t first = uint32_t(vertexOf.size() + 1);
+    for (const auto& [x, y] : {std::pair{-0.5, -0.5}, std::pair{0.5, -0.5}, std::pair{0.5, 1.5}, std::pair{-0.5, 1.5}})
+      obj << "v " << occluderX + x << " " << y << " " << occluderHeight << "\n";
+    for (const auto& [u, v] : {std::pair{0.5, 2.5}, std::pair{2.5, 2.5}, std::pair{2.5, 0.5}, std::pair{0.5, 0.5}})
+      obj << "vt " << (u + 0.5) / W << " " << 1.0 - (side + v + 0.5) / H << "\n";
+    std::ostringstream line;
+    line << "f";
+    for (uint32_t c = 0; c < 4; ++c) line << " " << first + c << "/" << vt + 1 + c;
+    faceLines.push_back(line.str());
+    patches.push_back({{"x", 0}, {"y", side}, {"w", 4}, {"h", 4}});
+  }
   for (const std::string& l : faceLines) obj << l << "\n";
   std::ofstream(dir + "/strip.obj") << obj.str();
   const uint32_t aIn = ax + m * S, aPad = aIn + 1, bPad = bx, bIn = bx + 1;
+  const uint32_t along = shiftCopies ? 1 : 0;
   nlohmann::json copies = nlohmann::json::array();
-  for (uint32_t j = 1; j <= m * S; ++j) {
-    copies.push_back({j * W + aPad, j * W + bIn});
-    copies.push_back({j * W + aIn, j * W + bPad});
+  for (uint32_t j = 1; j + along <= m * S; ++j) {
+    copies.push_back({j * W + aPad, (j + along) * W + bIn});
+    copies.push_back({j * W + aIn, (j + along) * W + bPad});
   }
   const nlohmann::json atlas = {
       {"format", "rectatlas-atlas"}, {"version", 1}, {"mesh", "strip.obj"}, {"width", W}, {"height", H},
-      {"mip_level", 1},
-      {"patches", {{{"x", ax}, {"y", 0}, {"w", side}, {"h", side}}, {{"x", bx}, {"y", 0}, {"w", side}, {"h", side}}}},
+      {"mip_level", 1}, {"patches", patches},
       {"cuts", {{{"kind", "x1"}, {"patch_a", 0}, {"patch_b", 1}, {"copies", copies}, {"midpoints", nlohmann::json::array()}}}}};
   std::ofstream(dir + "/atlas.json") << atlas.dump(1) << "\n";
 }
 
-nlohmann::json verifyMipStrip(const std::string& name, uint32_t shiftB, int* exitCode) {
+nlohmann::json verifyMipStrip(const std::string& name, uint32_t shiftB, int* exitCode, double occluderHeight = 0.0,
+                              bool shiftCopies = false, double occluderX = 1.0) {
   const std::string dir = (std::filesystem::temp_directory_path() / ("rectatlas_verify_" + name)).string();
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
-  writeMipStrip(dir, shiftB);
+  writeMipStrip(dir, shiftB, occluderHeight, shiftCopies, occluderX);
   std::ostringstream args;
   args << "verify '" << dir << "/strip.obj' --atlas '" << dir << "/atlas.json' -o '" << dir << "/out' --no-images";
   const CliResult r = run(args.str());
@@ -384,6 +406,86 @@ TEST_F(VerifyCli, MustFailPatchMisalignedForMipLevelL) {
   const auto frames = framesByLevel(report);
   EXPECT_EQ(frames.count({0, false}), 0u) << "a level-0 frame failed";
   EXPECT_GT(frames.count({1, false}) ? frames.at({1, false}) : 0, 0) << "no level-1 frame failed";
+}
+
+// Frames of the x1 cameras by name.
+std::map<std::string, nlohmann::json> x1Frames(const nlohmann::json& report) {
+  std::map<std::string, nlohmann::json> out;
+  for (const nlohmann::json& camera : report["cameras"])
+    if (camera["kind"] == "x1")
+      for (const nlohmann::json& frame : camera["frames"]) out[frame["name"].get<std::string>()] = frame;
+  return out;
+}
+
+// An unseen cut moves the camera (issue 7; cmd_verify.cpp edgePlacements): the strip with a quad
+// hovering 1 unit over its cut. The x1 camera's first placement at 32 px per texel (texel 1/16,
+// half-view 0.25, near plane 2 in front) sees only the quad: no band; its "near" placement (near
+// plane 0.5 in front) clips the quad and sees exactly the band of the same atlas with the quad
+// moved 4 units aside (out of every camera's view); at 256
+// and 1024 px per texel the first placement's near plane (0.25, 0.0625) already clips the quad.
+// A quad 0.002 over the cut is in front of every placement: its frames are unseen, counted and
+// not judged, and the texture-space check still passes.
+TEST_F(VerifyCli, OccludedCutMovesTheCamera) {
+  int exitCode = -1;
+  const nlohmann::json plain = verifyMipStrip("mip_strip_aside", 0, &exitCode, 1.0, false, 5.0);
+  ASSERT_EQ(exitCode, 0);
+  const nlohmann::json report = verifyMipStrip("mip_strip_occluded", 0, &exitCode, 1.0);
+  ASSERT_EQ(exitCode, 0);
+  printKinds(report);
+  EXPECT_EQ(report["patches"], 3);
+  const nlohmann::json& x1 = report["kinds"]["x1"];
+  EXPECT_EQ(x1["cameras"], 2);
+  EXPECT_EQ(x1["moved_cameras"], 2);
+  EXPECT_EQ(x1["moved_frames"], 4);       // 2 cameras x levels 0, 1 at 32 px per texel
+  EXPECT_EQ(x1["placements_retried"], 2);
+  EXPECT_EQ(x1["unseen_frames"], 0);
+  EXPECT_EQ(x1["unseen_cameras"], 0);
+  EXPECT_EQ(x1["failed_frames"], 0);
+  EXPECT_EQ(plain["kinds"]["x1"]["moved_frames"], 0);
+  EXPECT_EQ(plain["kinds"]["x1"]["placements_retried"], 0);
+  const auto frames = x1Frames(report), plainFrames = x1Frames(plain);
+  ASSERT_EQ(frames.size(), 12u);
+  for (const auto& [name, frame] : frames) {
+    const bool at32 = frame["pixels_per_texel"] == 32;
+    EXPECT_EQ(frame["placement"], at32 ? "near" : "mid") << name;
+    EXPECT_FALSE(frame["unseen"].get<bool>()) << name;
+    EXPECT_TRUE(frame["invisible"].get<bool>()) << name;
+    // The fallback sees what the camera sees with the quad aside: the same band.
+    EXPECT_EQ(frame["band"]["count"], plainFrames.at(name)["band"]["count"]) << name;
+    EXPECT_EQ(frame["band"]["p99"], plainFrames.at(name)["band"]["p99"]) << name;
+    EXPECT_EQ(frame["band"]["max"], plainFrames.at(name)["band"]["max"]) << name;
+  }
+  EXPECT_EQ(frames.at("x1_0_ppt32_L0")["band"]["count"], 768);  // 192 rows of the strip, 2 + 2 pixels
+  EXPECT_EQ(frames.at("x1_0_ppt256_L0")["band"]["count"], 1024);
+
+  const nlohmann::json hidden = verifyMipStrip("mip_strip_hidden", 0, &exitCode, 0.002);
+  EXPECT_EQ(exitCode, 0);
+  const nlohmann::json& h = hidden["kinds"]["x1"];
+  EXPECT_EQ(h["unseen_frames"], 12);
+  EXPECT_EQ(h["unseen_cameras"], 2);
+  EXPECT_EQ(h["frames_with_band"], 0);
+  EXPECT_EQ(h["failed_frames"], 0);
+  EXPECT_TRUE(hidden["texture_space"]["x1"]["passed"].get<bool>());
+  for (const auto& [name, frame] : x1Frames(hidden)) EXPECT_TRUE(frame["unseen"].get<bool>()) << name;
+}
+
+// Must-fail: the cut seen by the fallback placement is still judged. The occluded strip with B's
+// copies one row along the arc fails (exit 2) in texture space and in the rendered band of the
+// "near" frames at 32 px per texel.
+TEST_F(VerifyCli, MustFailDefectSeenByTheFallbackPlacement) {
+  int exitCode = -1;
+  const nlohmann::json report = verifyMipStrip("mip_strip_occluded_shifted", 0, &exitCode, 1.0, true);
+  EXPECT_EQ(exitCode, 2);
+  printKinds(report);
+  EXPECT_FALSE(report["texture_space"]["x1"]["passed"].get<bool>());
+  int failedNear = 0;
+  for (const auto& [name, frame] : x1Frames(report)) {
+    if (frame["pixels_per_texel"] != 32) continue;
+    EXPECT_EQ(frame["placement"], "near") << name;
+    if (!frame["invisible"].get<bool>()) ++failedNear;
+  }
+  EXPECT_GT(failedNear, 0);
+  EXPECT_GT(report["kinds"]["x1"]["failed_frames"].get<int>(), 0);
 }
 
 // `bake --maps analytic` writes verify's reference signal: at interior texels of the z = 1 face,
