@@ -260,8 +260,24 @@ void distribute(const std::vector<double>& target, const std::vector<int64_t>& l
 // the targets rounded half toward zero, within the range the leaves' bounds allow: a level's
 // block takes whole values from the ceiling of its children's lower bounds' sum / 4 to the floor
 // of their upper bounds' sum / 4 (level l needs no constraint on the root).
-void distributeBlock(const std::vector<double>& target, const std::vector<int64_t>& lo,
+void distributeBlock(const std::vector<double>& unclamped, const std::vector<int64_t>& lo,
                      const std::vector<int64_t>& hi, uint32_t depth, std::vector<int64_t>& out) {
+  // Leaves that cannot reach their targets (a pad whose code would leave 0 .. maxCode): their
+  // excess E (the unclamped mean minus the clamped one) is either lost by the root, an error E at
+  // the level of the root, or pushed onto the n leaves with room, 4 E / n each at level 0. A
+  // lookup on the cut weighs either half, so the root takes the share n / (n + 4) of E that makes
+  // the two errors equal. Taking all of it (the unclamped mean) put qf_demosthenes_6k's cut 56 at
+  // l = 2 (level-0 layer-1 pads of up to 262 codes against 255) 6 codes off on its level-0 layer-0
+  // pads, 3 codes at the cut (band p99 0.0129 against 0.0062); none of it, 1.9 codes at level 1.
+  std::vector<double> target(unclamped);
+  for (size_t q = 0; q < target.size(); ++q) target[q] = std::clamp(target[q], double(lo[q]), double(hi[q]));
+  double clampedMean = 0, unclampedMean = 0;
+  for (size_t q = 0; q < target.size(); ++q) clampedMean += target[q], unclampedMean += unclamped[q];
+  clampedMean /= double(target.size()), unclampedMean /= double(target.size());
+  const double excess = unclampedMean - clampedMean;
+  size_t room = 0;
+  for (size_t q = 0; q < target.size(); ++q) room += excess > 0 ? target[q] < double(hi[q]) : target[q] > double(lo[q]);
+  const double rootMean = clampedMean + excess * double(room) / double(room + 4);
   std::vector<int64_t> l(lo), h(hi);
   while (l.size() > 1) {
     std::vector<int64_t> l2, h2;
@@ -272,10 +288,7 @@ void distributeBlock(const std::vector<double>& target, const std::vector<int64_
     }
     l.swap(l2), h.swap(h2);
   }
-  double mean = 0;
-  for (double t : target) mean += t;
-  mean /= double(target.size());
-  distribute(target, lo, hi, 0, depth, std::clamp(roundHalfToZero(mean), l[0], h[0]), out);
+  distribute(target, lo, hi, 0, depth, std::clamp(roundHalfToZero(rootMean), l[0], h[0]), out);
 }
 
 }  // namespace

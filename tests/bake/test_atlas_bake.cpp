@@ -703,3 +703,54 @@ TEST(AtlasBake, NodeRelationsRoundTripThroughAtlasJson) {
 
 }  // namespace
 }  // namespace rectatlas::bake
+
+namespace rectatlas::bake {
+namespace {
+
+// enforcePadCodes (bake_image.h) on one unit of 4 pads at l = 2 whose level-1 layer cannot reach
+// its offset: the stored codes keep the relation (padA - inB = padB - inA = D, the unit's D summing
+// to a multiple of 4) and the level-0 layer stays near its own offset. Layer 0 (pads 0, 1): inA 242,
+// inB 226, offset 5; layer 1 (pads 2, 3): inA 249, inB 199, offset 13, but padB = 249 + D <= 255
+// caps D at 6. The excess of the capped leaves (mean offset 9 against 5.5 within the bounds) is
+// shared so that the level-0 and the level-1 errors are equal: root 5.5 + 3.5 x 2 / 6 = 6.67 -> 7,
+// D = {8, 8, 6, 6}. Without the clamping of the leaves' targets the root took the whole mean 9 and
+// the level-0 layer 12 (7 codes off: qf_demosthenes_6k's cut 56, band p99 0.0129 against 0.0062).
+// A unit whose offsets are all within bounds keeps them: D = {5, 5, 5, 5}.
+TEST(AtlasBake, PadCodesShareWhatACappedLayerCannotTake) {
+  for (const bool capped : {true, false}) {
+    TexelSamples s;
+    s.width = 16, s.height = 1, s.padUnit = 4;
+    Image image(16, 1, 1);
+    const double inA[4] = {242, 242, capped ? 249.0 : 242.0, capped ? 249.0 : 242.0};
+    const double inB[4] = {226, 226, capped ? 199.0 : 226.0, capped ? 199.0 : 226.0};
+    const double offset[4] = {5, 5, capped ? 13.0 : 5.0, capped ? 13.0 : 5.0};
+    std::vector<uint16_t> codes(16);
+    for (uint32_t i = 0; i < 4; ++i) {
+      const TexelPad pad{4 * i, 4 * i + 1, 4 * i + 2, 4 * i + 3};
+      s.pads.push_back(pad);
+      image.texel(pad.padA)[0] = float((inB[i] + offset[i]) / 255.0);
+      image.texel(pad.inB)[0] = float(inB[i] / 255.0);
+      image.texel(pad.padB)[0] = float((inA[i] + offset[i]) / 255.0);  // 262 / 255 > 1 when capped
+      image.texel(pad.inA)[0] = float(inA[i] / 255.0);
+      for (const uint32_t t : {pad.padA, pad.inB, pad.padB, pad.inA})
+        codes[t] = uint16_t(std::clamp<long>(std::lround(image.texel(t)[0] * 255.0), 0, 255));
+    }
+    enforcePadCodes(s, image, 255, codes);
+    int64_t sum = 0;
+    std::array<int64_t, 4> d{};
+    for (uint32_t i = 0; i < 4; ++i) {
+      const TexelPad& pad = s.pads[i];
+      d[i] = int64_t(codes[pad.padA]) - int64_t(codes[pad.inB]);
+      EXPECT_EQ(d[i], int64_t(codes[pad.padB]) - int64_t(codes[pad.inA])) << "pad " << i;
+      EXPECT_LE(codes[pad.padA], 255);
+      EXPECT_LE(codes[pad.padB], 255);
+      sum += d[i];
+    }
+    EXPECT_EQ(sum % 4, 0);
+    const std::array<int64_t, 4> want = capped ? std::array<int64_t, 4>{8, 8, 6, 6} : std::array<int64_t, 4>{5, 5, 5, 5};
+    EXPECT_EQ(d, want) << (capped ? "capped" : "within bounds");
+  }
+}
+
+}  // namespace
+}  // namespace rectatlas::bake

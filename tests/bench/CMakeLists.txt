@@ -71,3 +71,10 @@ target_compile_definitions(bench_param PRIVATE RA_SHARED_DIR="${PROJECT_SOURCE_D
 # histograms) and the sizes' own distortion, per mesh at a given texel scale (issue 4).
 add_executable(bench_sizing_quality bench_sizing_quality.cpp)
 target_link_libraries(bench_sizing_quality PRIVATE rectatlas::core ra_warnings ra_sanitizers)
+
+# probe_cut: texel values and the CPU lookup error on both sides of one seam edge of a baked atlas
+# (the analytic signal as `rectatlas verify` bakes it), per MIP level and inward distance.
+add_executable(probe_cut probe_cut.cpp ${PROJECT_SOURCE_DIR}/cli/cmd_verify.cpp)
+target_include_directories(probe_cut PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(probe_cut PRIVATE rectatlas::core rectatlas::bake rectatlas::render CLI11::CLI11
+                                        ra_warnings ra_sanitizers)
