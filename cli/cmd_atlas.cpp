@@ -47,7 +47,7 @@ struct AtlasCommandOptions {
   double seamThreshold = 50;  // §5 parametrization energy threshold (0: off)
   bool split = false;         // patch splitting into x2 cuts (§4.5)
   double splitRatio = 0;      // 0: sizing::SplitOptions' default
-  double ratioSelection = -1; // §4.4 ratio selection bound (with reweighting); 0: off; < 0: SizeOptions' default (2)
+  double ratioSelection = -1; // §4.4 ratio selection bound (with reweighting); 0: off; < 0: SizeOptions' default (2 at MIP level 0, off above)
   bool verbose = false;
 };
 
@@ -217,8 +217,10 @@ Command addAtlasCommand(CLI::App& app) {
                   "paper section 4.4: before solving the sizes, drop the least 3D length of arc "
                   "constraints that lets every length lie within [t/R, t R] of its target, and "
                   "reweight (up to 3 solves) before the ratio rule drops a side; default 2, the "
-                  "ratio rule's own bound (smaller: less distortion, more visible cuts); 0: the "
-                  "ratio rule alone (report: solver.relaxed_selected, reweight_rounds)")
+                  "ratio rule's own bound, at MIP level 0 and off at --mip-level 1 or more "
+                  "(smaller: less distortion, more visible cuts); 0: the ratio rule alone; given, "
+                  "R applies at every MIP level (report: solver.ratio_selection, relaxed_selected, "
+                  "reweight_rounds)")
       ->check(CLI::NonNegativeNumber);
   cmd->add_flag("--split", options->split,
                 "patch splitting (paper section 4.5): patches whose internal paths differ too much "

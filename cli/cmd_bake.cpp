@@ -477,8 +477,8 @@ Command addBakeCommand(CLI::App& app) {
   cmd->add_option("--layout", options->layout, "computed atlas: layout mode gmcg (default) or mcg")
       ->check(CLI::IsMember({"gmcg", "mcg"}));
   cmd->add_option("--ratio-selection", options->ratioSelection,
-                  "computed atlas: the section 4.4 ratio selection bound R, 0 turns it off (as "
-                  "`rectatlas atlas --ratio-selection`)")
+                  "computed atlas: the section 4.4 ratio selection bound R, 0 turns it off (default: 2 "
+                  "at MIP level 0, off above; as `rectatlas atlas --ratio-selection`)")
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--maps", options->maps, "maps to bake: ao, normal, analytic (basecolor: see --transfer-from)")
       ->delimiter(',');

@@ -407,7 +407,8 @@ Command addBakeAllCommand(CLI::App& app) {
   cmd->add_option("--samples", options->samples, "AO rays per texel (default 64)");
   cmd->add_option("--layout", options->layout, "layout mode: gmcg (default) or mcg");
   cmd->add_option("--ratio-selection", options->ratioSelection,
-                  "the atlas' section 4.4 ratio selection bound R, 0 turns it off (rectatlas atlas --help)")
+                  "the atlas' section 4.4 ratio selection bound R, 0 turns it off (default: off at MIP "
+                  "level 1 or more, 2 at level 0; rectatlas atlas --help)")
       ->check(CLI::NonNegativeNumber);
   cmd->add_flag("-v,--verbose", options->verbose, "print each stage to stderr even when it is not a terminal");
   return {cmd, [options] { return runBakeAll(*options); }};

@@ -194,7 +194,8 @@ Round solveRound(const LayoutResult& layout, const std::vector<sizing::X2Cut>& x
     for (sizing::ArcConstraint& c : R.problem.arcConstraints)
       c.forcedVisible = c.arc < forced.size() && forced[c.arc];
     R.texelsPerUnit = R.targetReport.texelsPerUnit;
-    R.sizes = sizing::solveIntegerSizes(R.problem, options.sizes, &cache);
+    // The ratio selection and reweighting only up to SizeOptions::selectionMaxMipLevel.
+    R.sizes = sizing::solveIntegerSizes(R.problem, options.sizes.atMipLevel(targets.mipLevel), &cache);
     ++R.seamRounds;
     R.sizingSeconds += R.sizes.seconds;
     param::RectangleMapOptions po = options.param;
@@ -641,6 +642,7 @@ nlohmann::json atlasReportJson(const AtlasResult& A) {
                  {"relaxed_parity", A.sizes.relaxedParity},
                  {"relaxed_selected", A.sizes.relaxedSelected},
                  {"selection_failed", A.sizes.selectionFailed},
+                 {"ratio_selection", A.sizes.selectionBound},
                  {"reweight_rounds", A.sizes.reweightRounds},
                  {"time_limited_components", A.sizes.timeLimitedComponents},
                  {"repaired_components", A.sizes.repairedComponents},

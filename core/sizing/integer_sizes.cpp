@@ -35,6 +35,13 @@ void SizeOptions::setRatioSelection(double bound) {
   ratioSelection = bound > 0;
   if (ratioSelection) selectionBound = bound;
   ratioReweights = ratioSelection ? 3 : 0;
+  selectionMaxMipLevel = std::numeric_limits<uint32_t>::max();
+}
+
+SizeOptions SizeOptions::atMipLevel(uint32_t level) const {
+  SizeOptions o = *this;
+  if (level > selectionMaxMipLevel) o.ratioSelection = false, o.ratioReweights = 0;
+  return o;
 }
 
 const char* toString(SolverStatus status) {
@@ -916,6 +923,7 @@ SizingResult solveIntegerSizes(const SizingProblem& P, const SizeOptions& o, Siz
     so.bound = o.selectionBound;
     so.minTarget = o.ratioMinTarget;
     const RatioSelection sel = selectRatioDrops(P, active, so);
+    R.selectionBound = o.selectionBound;
     R.selectionFailed = !sel.solved;
     for (uint32_t c : sel.dropped) {
       active[c] = 0;

@@ -397,6 +397,42 @@ TEST(AtlasCorpusLarge, ArmadilloLargeComponentKeepsItsCutsInvisible) {
   EXPECT_GE(A.packing.utilization(), 0.8);
 }
 
+// The atlas solves the sizes at its MIP level with SizeOptions::atMipLevel: at l = 2 (bake-all's
+// default) the default is the ratio rule alone, the same drops and lengths as
+// `--ratio-selection 0`; an explicit bound 2 still selects and reweights there (it keeps more
+// arcs, pressing lengths to the edge of [t/2, 2t]: suzanne's patch 22 at 0.72 x 0.60 of its
+// target, and its chart 21 / 22 cut then fails verify's rendered band in bake-all).
+TEST(AtlasCorpusMip, LevelTwoSizesWithTheRatioRuleAloneByDefault) {
+  const std::filesystem::path path = std::filesystem::path(RA_SHARED_DIR) / "corpus" / "suzanne.obj";
+  if (!std::filesystem::exists(path)) GTEST_SKIP() << "no corpus mesh " << path;
+  const auto b = layoutOf(readMesh(path.string()));
+  AtlasOptions o = perUnit(132.8376121979881);  // bake-all's scale for suzanne (512 x 512)
+  o.targets.mipLevel = 2;
+  const AtlasResult D = computeAtlas(b->layout, o);
+  AtlasOptions rule = o;
+  rule.sizes.setRatioSelection(0);
+  const AtlasResult R = computeAtlas(b->layout, rule);
+  AtlasOptions two = o;
+  two.sizes.setRatioSelection(2);
+  const AtlasResult T = computeAtlas(b->layout, two);
+  for (const AtlasResult* A : {&D, &R, &T}) ASSERT_EQ(A->validate(), "");
+  EXPECT_DOUBLE_EQ(D.sizes.selectionBound, 0.0);
+  EXPECT_EQ(D.sizes.reweightRounds, 0u);
+  EXPECT_EQ(D.sizes.relaxedSelected, 0u);
+  EXPECT_GT(D.sizes.relaxedRatio, 0u);
+  EXPECT_EQ(D.sizes.length, R.sizes.length);
+  EXPECT_EQ(D.sizes.drop, R.sizes.drop);
+  EXPECT_DOUBLE_EQ(T.sizes.selectionBound, 2.0);
+  EXPECT_GT(T.sizes.reweightRounds, 0u);
+  EXPECT_LT(T.sizes.relaxedArcs(), D.sizes.relaxedArcs());
+  // At level 0 the default selects and reweights.
+  o.targets.mipLevel = 0;
+  const AtlasResult Z = computeAtlas(b->layout, o);
+  ASSERT_EQ(Z.validate(), "");
+  EXPECT_DOUBLE_EQ(Z.sizes.selectionBound, 2.0);
+  EXPECT_GT(Z.sizes.reweightRounds, 0u);
+}
+
 INSTANTIATE_TEST_SUITE_P(Small, AtlasCorpus,
                          ::testing::Values("spot_quadrangulated", "fandisk_quads", "qf_bunny_5k",
                                            "qf_stanford_bunny_holes_4k"));

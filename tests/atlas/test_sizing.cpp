@@ -321,6 +321,45 @@ TEST(Sizing, SetRatioSelectionTurnsBothOnOrOffAndRejectsAnEmptyBound) {
   for (double bad : {0.5, -1.0, std::nan("")}) EXPECT_THROW(o.setRatioSelection(bad), InvalidInput) << bad;
 }
 
+// The default applies the selection and the reweighting at MIP level 0 only (selectionMaxMipLevel
+// 0): above, atMipLevel gives the ratio rule alone; an explicit bound applies at every level.
+TEST(Sizing, AtMipLevelKeepsTheSelectionAtLevelZeroOnlyUnlessSetExplicitly) {
+  const SizeOptions d;
+  EXPECT_EQ(d.selectionMaxMipLevel, 0u);
+  const SizeOptions l0 = d.atMipLevel(0);
+  EXPECT_TRUE(l0.ratioSelection);
+  EXPECT_DOUBLE_EQ(l0.selectionBound, 2.0);
+  EXPECT_EQ(l0.ratioReweights, 3u);
+  for (uint32_t l : {1u, 2u, 15u}) {
+    const SizeOptions o = d.atMipLevel(l);
+    EXPECT_FALSE(o.ratioSelection) << l;
+    EXPECT_EQ(o.ratioReweights, 0u) << l;
+    EXPECT_DOUBLE_EQ(o.ratioBound, d.ratioBound) << l;  // the ratio rule itself is unchanged
+    EXPECT_EQ(o.maxRounds, d.maxRounds) << l;
+  }
+  SizeOptions e;
+  e.setRatioSelection(2);
+  for (uint32_t l : {0u, 2u, 15u}) {
+    const SizeOptions o = e.atMipLevel(l);
+    EXPECT_TRUE(o.ratioSelection) << l;
+    EXPECT_DOUBLE_EQ(o.selectionBound, 2.0) << l;
+    EXPECT_EQ(o.ratioReweights, 3u) << l;
+  }
+  e.setRatioSelection(0);
+  EXPECT_FALSE(e.atMipLevel(0).ratioSelection);
+  // The solver reports the bound it used.
+  SizingProblem P;
+  P.target = {10, 10, 10, 10, 10, 25, 10, 25};
+  P.sideHalfArcs = {0, 1, 2, 3, 4, 5, 6, 7};
+  P.patches = {oneArcPerSide(0), oneArcPerSide(4)};
+  P.arcConstraints = {{1, 7, 1, 0, 10.0}};
+  EXPECT_DOUBLE_EQ(solveIntegerSizes(P, d.atMipLevel(0)).selectionBound, 2.0);
+  const SizingResult R2 = solveIntegerSizes(P, d.atMipLevel(2));
+  EXPECT_DOUBLE_EQ(R2.selectionBound, 0.0);
+  EXPECT_EQ(R2.reweightRounds, 0u);
+  EXPECT_EQ(R2.drop[0], ArcDrop::Ratio);  // as the rule alone (RatioReweightingKeepsAnArc...)
+}
+
 // Qa (heights 20) and Qb (heights 5) stacked on P3's left side, which is two half-arcs A' + B'
 // (targets 20 + 20, a T-node) equal to its right side (40); arc A ties Qa's right side to A', arc
 // B Qb's right side to B'. Keeping both, one solve gives Qb's height X_b = 6 (5.56 relaxed), so

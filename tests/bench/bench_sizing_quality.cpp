@@ -9,8 +9,12 @@
 // size m x n against the targets' sums T_w x T_h, as the MIPS of an affine map (k + 1 / k) and
 // as |ln k|, weighted by target area.
 //
-// Usage: bench_sizing_quality MESH TEXELS_PER_UNIT [MESH TEXELS_PER_UNIT ...]
-// (texels per unit: report.json's atlas.texels_per_unit of `rectatlas atlas`.)
+// Usage: bench_sizing_quality [--mip-level L] MESH TEXELS_PER_UNIT [MESH TEXELS_PER_UNIT ...]
+// (texels per unit: report.json's atlas.texels_per_unit of `rectatlas atlas`, at MIP level 0;
+// --mip-level L: the sizes solved at level l as the atlas does, targets divided by 2^l;
+// RA_DEBUG_PATCH=p in the environment: per variant, patch p's lengths / targets side by side.)
+// The variants call solveIntegerSizes directly: the selection is on at every level here, as an
+// explicit `--ratio-selection R` (SizeOptions::atMipLevel is the atlas' default).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -106,21 +110,29 @@ double timed(Fn&& fn) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc < 3 || argc % 2 == 0) {
-    std::fprintf(stderr, "usage: %s MESH TEXELS_PER_UNIT [MESH TEXELS_PER_UNIT ...]\n", argv[0]);
+  int first = 1;
+  uint32_t mipLevel = 0;
+  if (argc > 2 && std::string(argv[1]) == "--mip-level") {
+    mipLevel = uint32_t(std::atoi(argv[2]));
+    first = 3;
+  }
+  if (argc - first < 2 || (argc - first) % 2 != 0) {
+    std::fprintf(stderr, "usage: %s [--mip-level L] MESH TEXELS_PER_UNIT [MESH TEXELS_PER_UNIT ...]\n",
+                 argv[0]);
     return 1;
   }
-  for (int a = 1; a + 1 < argc; a += 2) {
+  for (int a = first; a + 1 < argc; a += 2) {
     const std::string file = argv[a];
     const double tpu = std::atof(argv[a + 1]);
     const HalfedgeMesh mesh = HalfedgeMesh::build(readMesh(file));
     const LayoutResult layout = computeLayout(mesh);
     TargetOptions topt;
     topt.texelsPerUnit = tpu;
+    topt.mipLevel = mipLevel;
     const SizingProblem P = buildSizingProblem(layout, topt);
-    std::printf("%s: %u patches, %u half-arcs, %zu arc constraints, texels/unit %g\n",
+    std::printf("%s: %u patches, %u half-arcs, %zu arc constraints, texels/unit %g, MIP level %u\n",
                 std::filesystem::path(file).filename().c_str(), layout.patchCount(), P.halfArcCount(),
-                P.arcConstraints.size(), tpu);
+                P.arcConstraints.size(), tpu, mipLevel);
 
     const std::vector<double> tEdges = {1, 2, 4, 8, 16, 32, 64, 128, 256};
     Histogram targets(tEdges);
@@ -190,7 +202,7 @@ int main(int argc, char** argv) {
       double bound;  // 0: no selection
       uint32_t reweights;
     };
-    for (const Variant& v : std::vector<Variant>{{0, 3}, {2, 3}, {1.5, 3}, {1.25, 0}, {1.25, 3}}) {
+    for (const Variant& v : std::vector<Variant>{{0, 3}, {2, 0}, {2, 3}, {1.5, 0}, {1.5, 3}, {1.25, 0}, {1.25, 3}}) {
       SizeOptions sel;
       sel.ratioSelection = v.bound > 0;
       sel.selectionBound = v.bound;
@@ -200,6 +212,18 @@ int main(int argc, char** argv) {
       const std::string name = "sel r=" + std::to_string(v.bound).substr(0, 4) + " rw=" +
                                std::to_string(v.reweights);
       printRun(name.c_str(), P, R2, s2);
+      if (std::getenv("RA_DEBUG_PATCH")) {
+        const uint32_t pi = uint32_t(std::atoi(std::getenv("RA_DEBUG_PATCH")));
+        const SizingPatch& p = P.patches[pi];
+        for (uint32_t s = 0; s < 4; ++s) {
+          std::printf("    patch %u side %u:", pi, s);
+          for (uint32_t i = 0; i < p.sideCount[s]; ++i) {
+            const uint32_t h = P.sideHalfArcs[p.sideFirst[s] + i];
+            std::printf(" %d/%.2f", R2.length[h], P.target[h]);
+          }
+          std::printf("\n");
+        }
+      }
     }
     std::fflush(stdout);
   }

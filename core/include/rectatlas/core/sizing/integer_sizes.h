@@ -53,7 +53,7 @@
 // quadratics and rows) was solved in an earlier round reuses that solution (cachedComponents).
 //
 // Relaxation (§4.4). (0) Before the first solve, the ratio selection (ratio_selection.h, on by
-// default at selectionBound = ratioBound = 2, see SizeOptions) drops the least total 3D length of
+// default at selectionBound = ratioBound = 2 for sizes at MIP level 0, SizeOptions) drops the least total 3D length of
 // arc constraints that lets every length lie within [t / selectionBound, t selectionBound] (ArcDrop::Selected); it also breaks every conflict that
 // would make the system infeasible. (a) A component the MILP proves infeasible gets a
 // feasibility relaxation: a second MILP over its raw half-arcs with one binary per arc
@@ -100,7 +100,8 @@ struct SizeOptions {
   // Before the first solve, drop the least 3D length of arc constraints that lets every length
   // lie within [t / selectionBound, t selectionBound] (ratio_selection.h; ArcDrop::Selected);
   // the ratio rule then only catches what integer rounding and the objective push out.
-  // On by default at the ratio rule's own bound 2 (§4.4's threshold): it drops only what no
+  // On by default at the ratio rule's own bound 2 (§4.4's threshold; at MIP level 0 only,
+  // selectionMaxMipLevel): it drops only what no
   // solution within [t/2, 2t] can keep. A tighter bound trades visible cuts for distortion, and
   // at 1.25 the default scene's 5 patches lose 7 arcs (visible_cut_ratio 0 -> 0.34) that the rule
   // alone keeps. `--ratio-selection R` sets the bound, 0 the ratio rule alone (setRatioSelection).
@@ -126,10 +127,27 @@ struct SizeOptions {
   // nodes (0.5-1 s) find; the node limit also makes those solves independent of the load.
   int32_t improveNodes = 2000;
 
+  // The selection and the reweighting apply to sizes solved at MIP level at most this
+  // (atMipLevel; the atlas passes its level l, §5): above it, the ratio rule alone. Default 0:
+  // at l = 2 (bake-all's default) they keep the arcs the rule drops by pressing lengths to the
+  // edge of [t/2, 2t] (suzanne: patch 22 at 0.72 x 0.60 of its target, 17 / 32.95 on one side;
+  // osd_catmark_bishop: patch 80 at 5 / 8.21 by 7 / 4.66, an aspect error of 2.5 with every
+  // half-arc within the bound), and cuts the rule made visible become x1 cuts that verify's
+  // rendered band rejects: suzanne, fandisk_quads and osd_catmark_bishop exit 2 in bake-all at
+  // R = 2 and 0 with the rule alone (suzanne's chart 21 / 22 cut fails even at R = 1.25, sizes
+  // within 10% of their targets; under the rule alone every cut of chart 21 and 22 but one is
+  // visible). setRatioSelection (an explicit `--ratio-selection R`) applies R at every level.
+  uint32_t selectionMaxMipLevel = 0;
+
   // `--ratio-selection R`: R = 0 turns the ratio selection and the reweighting off (the ratio
-  // rule alone), R >= 1 turns both on with selectionBound R and ratioReweights 3.
-  // \throw InvalidInput for R in (0, 1), negative or not finite.
+  // rule alone), R >= 1 turns both on with selectionBound R and ratioReweights 3, at every MIP
+  // level (selectionMaxMipLevel = the largest). \throw InvalidInput for R in (0, 1), negative
+  // or not finite.
   void setRatioSelection(double bound);
+
+  // These options for sizes solved at MIP level l: unchanged up to selectionMaxMipLevel, above it
+  // the ratio rule alone (ratioSelection off, ratioReweights 0).
+  SizeOptions atMipLevel(uint32_t level) const;
 };
 
 enum class SolverStatus : uint8_t {
@@ -168,6 +186,7 @@ struct SizingResult {
   uint32_t relaxedSelected = 0;  // ArcDrop::Selected
   uint32_t reweightRounds = 0;   // solves after the ratio rule's reweighting
   bool selectionFailed = false;  // the ratio selection's LP had no solution (nothing selected)
+  double selectionBound = 0;     // the ratio selection's bound r used, 0: off (the rule alone)
   uint32_t x2Fallback = 0;       // x2 constraints dropped by the fallback (in relaxedFallback): a
                                  // failed component with x2 rows loses only those first
   uint32_t fallbackComponents = 0;  // components whose arc constraints were all dropped
