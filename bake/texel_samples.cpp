@@ -150,15 +150,72 @@ void markTexelRelations(const BakeAtlas& atlas, TexelSamples& s) {
   s.padTriangle.assign(2 * s.pads.size(), kNoTriangle);
   s.padPosition.assign(2 * s.pads.size(), glm::vec3(0));
   s.padNormal.assign(2 * s.pads.size(), glm::vec3(0));
-  // The continued point of `pad`: its own patch's map (the triangle holding `inside`, the texel
-  // of the same arc position and layer inside the patch) extended affinely across the cut.
+  // The continued point of `pad`: its own patch's map extended affinely across the cut, from the
+  // triangle that holds the foot of the pair on the cut (the midpoint of pad and `inside`, the
+  // texel of the same arc position and layer inside the patch): the triangle beside the cut there,
+  // whose lookups read the pad. The triangle holding `inside` itself can be another one near a node
+  // (osd_catmark_nonman_edges' cut 0 beside its valence-3 node 413: the last column's inside
+  // texels lie in the next triangles of the fan, whose maps continued across the cut missed the
+  // other side's texels by 2 texels, 11 to 34 codes; the lookups on the cut there, in the
+  // triangle beside it, were 3 codes off). The foot is searched among the triangles of inside's
+  // patch around inside's triangle (two rings of vertices); not found: inside's triangle (counted
+  // in padFeetMissed).
+  std::vector<std::vector<uint32_t>> trianglesAt(atlas.positions.size());
+  for (uint32_t t = 0; t < atlas.triangleCount(); ++t)
+    for (const uint32_t v : atlas.triangles[t]) trianglesAt[v].push_back(t);
+  s.padFeetMissed = 0;
+  std::vector<uint32_t> near;
+  const auto holding = [&](uint32_t t, glm::dvec2 q, glm::dvec3& w) {
+    const glm::dvec2 a(atlas.cornerUvs[3 * t]), b(atlas.cornerUvs[3 * t + 1]), c(atlas.cornerUvs[3 * t + 2]);
+    const double area2 = (b.x - a.x) * (c.y - a.y) - (c.x - a.x) * (b.y - a.y);
+    if (std::abs(area2) < 1e-12) return -1e300;
+    w.x = ((b.x - q.x) * (c.y - q.y) - (c.x - q.x) * (b.y - q.y)) / area2;
+    w.y = ((c.x - q.x) * (a.y - q.y) - (a.x - q.x) * (c.y - q.y)) / area2;
+    w.z = 1.0 - w.x - w.y;
+    // Signed distance to the nearest edge, in texels (as the texel location's tolerance).
+    return std::min({w.x * std::abs(area2) / glm::length(c - b), w.y * std::abs(area2) / glm::length(a - c),
+                     w.z * std::abs(area2) / glm::length(b - a)});
+  };
   const auto continued = [&](uint32_t pad, uint32_t inside, size_t slot) {
-    const uint32_t t = s.triangle[inside];
+    const uint32_t t0 = s.triangle[inside];
+    if (t0 == kNoTriangle) return;
+    const uint32_t patch = atlas.trianglePatch[t0];
+    const glm::dvec2 foot = 0.5 * (centre(pad) + centre(inside));
+    uint32_t t = t0;
+    glm::dvec3 w(0.0);
+    double best = holding(t0, foot, w);
+    glm::dvec3 bestW = w;
+    if (best < -1e-4) {
+      near.assign(1, t0);
+      for (int ring = 0; ring < 2 && best < -1e-4; ++ring) {
+        const std::vector<uint32_t> from = near;
+        for (const uint32_t f : from)
+          for (const uint32_t v : atlas.triangles[f])
+            for (const uint32_t g : trianglesAt[v])
+              if (atlas.trianglePatch[g] == patch && std::find(near.begin(), near.end(), g) == near.end()) {
+                near.push_back(g);
+                const double d = holding(g, foot, w);
+                if (d > best) best = d, t = g, bestW = w;
+              }
+      }
+    }
     glm::dvec3 du, dv;
-    if (t == kNoTriangle || !jacobianOf(atlas, t, du, dv)) return;
-    const glm::dvec2 off = centre(pad) - centre(inside);
+    glm::dvec3 from(0.0);
+    glm::dvec2 at = foot;
+    if (best < -1e-4 || !jacobianOf(atlas, t, du, dv)) {
+      ++s.padFeetMissed;
+      t = t0;
+      if (!jacobianOf(atlas, t, du, dv)) return;
+      from = glm::dvec3(s.position[inside]);
+      at = centre(inside);
+    } else {
+      const auto& tri = atlas.triangles[t];
+      from = bestW.x * glm::dvec3(atlas.positions[tri[0]]) + bestW.y * glm::dvec3(atlas.positions[tri[1]]) +
+             bestW.z * glm::dvec3(atlas.positions[tri[2]]);
+    }
+    const glm::dvec2 off = centre(pad) - at;
     s.padTriangle[slot] = t;
-    s.padPosition[slot] = glm::vec3(glm::dvec3(s.position[inside]) + du * off.x + dv * off.y);
+    s.padPosition[slot] = glm::vec3(from + du * off.x + dv * off.y);
     s.padNormal[slot] = s.normal[inside];
   };
   size_t p = 0;

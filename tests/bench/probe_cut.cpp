@@ -160,6 +160,41 @@ int main(int argc, char** argv) {
       std::printf("\n");
     }
   }
+  if (const char* at = std::getenv("PROBE_AT")) {  // "x,y": every triangle holding the UV point
+    glm::dvec2 q(0.0);
+    std::sscanf(at, "%lf,%lf", &q.x, &q.y);
+    for (uint32_t t = 0; t < atlas.triangleCount(); ++t) {
+      const glm::dvec2 a(atlas.cornerUvs[3 * t]), b(atlas.cornerUvs[3 * t + 1]), c(atlas.cornerUvs[3 * t + 2]);
+      const double d = (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x);
+      if (std::abs(d) < 1e-12) continue;
+      const double l1 = ((q.x - a.x) * (c.y - a.y) - (q.y - a.y) * (c.x - a.x)) / d;
+      const double l2 = ((b.x - a.x) * (q.y - a.y) - (b.y - a.y) * (q.x - a.x)) / d;
+      if (std::min({1 - l1 - l2, l1, l2}) < -1e-4) continue;
+      const std::array<uint32_t, 3>& v = atlas.triangles[t];
+      std::printf("at (%.3f, %.3f): triangle %u patch %u signed UV area %.4f corners (%.3f,%.3f) (%.3f,%.3f) (%.3f,%.3f) verts %u %u %u\n", q.x, q.y, t,
+                  atlas.trianglePatch[t], d / 2, a.x, a.y, b.x, b.y, c.x, c.y, v[0], v[1], v[2]);
+    }
+  }
+  if (std::getenv("PROBE_TEXELS")) {
+    // Covered texels within 2.5 texels of either side's segment: role, source and the value
+    // against the signal at the texel's own sample point (copies of another 3D point show here).
+    for (int side = 0; side < 2; ++side) {
+      const glm::dvec2 a(side == 0 ? edge->uvA0 : edge->uvB0), b(side == 0 ? edge->uvA1 : edge->uvB1);
+      const glm::dvec2 lo = glm::min(a, b) - 2.5, hi = glm::max(a, b) + 2.5;
+      for (int y = int(std::ceil(lo.y)); y <= int(std::floor(hi.y)); ++y)
+        for (int x = int(std::ceil(lo.x)); x <= int(std::floor(hi.x)); ++x) {
+          if (x < 0 || y < 0 || x >= int(atlas.width) || y >= int(atlas.height)) continue;
+          const uint32_t t = uint32_t(y) * atlas.width + uint32_t(x);
+          if (samples.triangle[t] == bake::kNoTriangle) continue;
+          const glm::vec4 f = render::analyticSignal(samples.position[t], wave);
+          double err = 0;
+          for (int c = 0; c < 3; ++c) err = std::max(err, std::abs(double(stored.codes[size_t(t) * 3 + size_t(c)]) - 255.0 * f[c]));
+          std::printf("texel %c (%d,%d) patch %u role %d source (%u,%u) code-f %.2f\n", side == 0 ? 'A' : 'B', x, y,
+                      atlas.trianglePatch[samples.triangle[t]], int(samples.role[t]), samples.source[t] % atlas.width,
+                      samples.source[t] / atlas.width, err);
+        }
+    }
+  }
   if (!listPads || edge->cut < 0) return 0;
   // Pads of the cut beside the edge: inA within 3 texels of side A's segment.
   const bake::Cut& cut = atlas.cuts[size_t(edge->cut)];

@@ -45,6 +45,8 @@ struct TexelSamples {
   std::vector<uint32_t> padTriangle;       // 2 per pad: the triangle whose map is continued
   std::vector<glm::vec3> padPosition, padNormal;  // 2 per pad: the point (object space), the
                                                   // inside texel's normal
+  uint32_t padFeetMissed = 0;  // pad sides whose foot on the cut no triangle near holds (continued
+                               // from the inside texel's own triangle instead)
   // Node relations (texel_grid.h NodeRelation, copied from the atlas) and, per node texel (all
   // nodes' texels in order), the continued point of its own patch's map from its `from` texel,
   // as for pads (kNoTriangle: none; the node stays copies).
@@ -60,8 +62,9 @@ struct TexelSamples {
 // it; midpoint texels are not baked. A copy on no triangle (the padding outside a patch boundary
 // at MIP level l >= 1, atlas_bake.h) thus takes its group's covered texel's value and counts as
 // covered; a group with no covered texel at all stays empty and is dilated.
-// Pads: padA's continued point is P(inA) + J (uv(padA) - uv(inA)), J the UV-to-3D Jacobian of the
-// triangle holding inA: the affine continuation of A's own map across the cut, in A's plane, so a
+// Pads: padA's continued point is P(F) + J (uv(padA) - uv(F)), F the foot of the pair on the cut
+// (the midpoint of padA and inA), J the UV-to-3D Jacobian of the triangle of A holding F (beside
+// the cut; near a node not always the one holding inA): the affine continuation of A's own map across the cut, in A's plane, so a
 // 3D point off the surface where the cut is a crease. That is the point whose value a bilinear
 // lookup on A's side interpolates towards (A's triangles carry A's plane up to the cut), which the
 // neighbour's surface point is not (atlas_bake.h). padB likewise from inB. Not a texel role:
