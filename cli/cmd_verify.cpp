@@ -48,6 +48,7 @@
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
+#include <tuple>
 
 #include <glm/gtc/matrix_transform.hpp>
 
@@ -212,6 +213,9 @@ struct SeamPoint {
   std::string name;
   glm::vec3 point{0.0f}, normal{0.0f, 0.0f, 1.0f}, up{0.0f, 1.0f, 0.0f};
   std::vector<Placement> placements;  // [0]: point, normal, up above; then the fallbacks
+  // A T-node camera at MIP level l >= 1: the node's UV on each of its charts, whose footprint
+  // (2^(j+1) level-0 texels at level j) is left out of the band (BandOptions::corners).
+  std::vector<std::pair<uint32_t, glm::vec2>> nodeUvs;
   float texelWorld = 0.0f;   // world length of one level-0 texel (the finer side)
   std::vector<uint32_t> charts;  // the charts whose cuts the camera is about (the band's)
   std::vector<uint32_t> triangles;  // at the point (its edge's two, the node's): the charts' error bounds
@@ -304,8 +308,32 @@ std::vector<Placement> edgePlacements(const bake::BakeAtlas& atlas, const std::v
   return out;
 }
 
+// Whether one of the four level-0 texels around the node's UV on one of its triangles is a texel
+// of a NodeRelation (atlas_bake.h "Padding at nodes": every level exact there; as the seam check's
+// gateRelatedNodes decides it, bake/seam_check.cpp).
+bool atNodeRelation(const bake::BakeAtlas& atlas, const std::vector<uint32_t>& weld, uint32_t v,
+                    const std::vector<uint32_t>& triangles) {
+  if (atlas.nodes.empty()) return false;
+  std::set<uint32_t> nodeTexels;
+  for (const bake::NodeRelation& node : atlas.nodes)
+    for (const bake::NodeTexel& t : node.texels) nodeTexels.insert(t.texel);
+  for (uint32_t t : triangles)
+    for (int k = 0; k < 3; ++k) {
+      if (weld[atlas.triangles[t][k]] != v) continue;
+      const glm::vec2 uv = atlas.cornerUvs[3 * t + k];
+      const float x0 = std::floor(uv.x), y0 = std::floor(uv.y);
+      for (int dy = 0; dy < 2; ++dy)
+        for (int dx = 0; dx < 2; ++dx) {
+          const float x = x0 + float(dx), y = y0 + float(dy);
+          if (x < 0 || y < 0 || x >= float(atlas.width) || y >= float(atlas.height)) continue;
+          if (nodeTexels.count(atlas.texelIndex(uint32_t(x), uint32_t(y)))) return true;
+        }
+    }
+  return false;
+}
+
 std::vector<SeamPoint> placeCameras(const bake::BakeAtlas& atlas, const std::vector<bake::SeamEdge>& edges,
-                                    const std::vector<uint32_t>& charts, uint32_t perKind, bool gateTNodes) {
+                                    const std::vector<uint32_t>& charts, uint32_t perKind, uint32_t mipLevel) {
   std::vector<SeamPoint> points;
   // Edges: the longest of each kind, distinct cuts first.
   for (bake::CutKind kind : {bake::CutKind::kInvisibleX1, bake::CutKind::kInvisibleX2, bake::CutKind::kVisible}) {
@@ -390,7 +418,7 @@ std::vector<SeamPoint> placeCameras(const bake::BakeAtlas& atlas, const std::vec
     const uint32_t v = nodes[k].second;
     SeamPoint p;
     p.kind = CameraKind::kTNode;
-    p.gated = gateTNodes && allInvisible[v];
+    p.gated = allInvisible[v];
     // A node of invisible cuts only: the band of its invisible cuts (a visible cut in view is not its).
     if (allInvisible[v]) p.bandKinds = render::bandKindBit(render::BandCutKind::kX1) | render::bandKindBit(render::BandCutKind::kX2);
     p.name = "t_node_" + std::to_string(points.size());
@@ -412,7 +440,17 @@ std::vector<SeamPoint> placeCameras(const bake::BakeAtlas& atlas, const std::vec
     p.texelWorld = texel;
     p.charts.assign(chartsAt[v].begin(), chartsAt[v].end());
     p.triangles = trianglesAt[v];
-    p.where = {{"vertex", v}, {"charts", nodes[k].first}};
+    if (mipLevel >= 1) {
+      std::set<std::tuple<uint32_t, float, float>> seen;
+      for (uint32_t t : trianglesAt[v])
+        for (int c = 0; c < 3; ++c)
+          if (weld[atlas.triangles[t][c]] == v) {
+            const glm::vec2 uv = atlas.cornerUvs[3 * t + c];
+            if (seen.insert({charts[t], uv.x, uv.y}).second) p.nodeUvs.push_back({charts[t], uv});
+          }
+    }
+    p.where = {{"vertex", v}, {"charts", nodes[k].first}, {"invisible_cuts_only", allInvisible[v]},
+               {"node_relation", atNodeRelation(atlas, weld, v, trianglesAt[v])}};
     points.push_back(p);
   }
   return points;
@@ -469,6 +507,8 @@ struct KindSummary {
   // level-0 renders that did not see the cut and led to the next placement, frames that no
   // placement saw (not judged) and cameras with such a frame.
   size_t movedFrames = 0, movedCameras = 0, placementsRetried = 0, unseenFrames = 0, unseenCameras = 0;
+  size_t bandCorner = 0;    // band pixels left out in a node's footprint (T-nodes at l >= 1)
+  size_t cornerFrames = 0;  // frames whose whole band lies there: not judged
   bool gated = false;
   double bandP99 = 0, bandMax = 0, interiorP99 = 0, interiorMax = 0, jumpP99 = 0, jumpMax = 0;
   double interiorDiffP99 = 0, interiorDiffMax = 0, seconds = 0;
@@ -477,6 +517,7 @@ struct KindSummary {
     if (f.band.count > 0) ++framesWithBand;
     bandOtherKind += f.bandOtherKind;
     bandSameChart += f.bandSameChart;
+    bandCorner += f.bandCorner;
     bandP99 = std::max(bandP99, f.band.p99), bandMax = std::max(bandMax, f.band.max);
     interiorP99 = std::max(interiorP99, f.interior.p99), interiorMax = std::max(interiorMax, f.interior.max);
     jumpP99 = std::max(jumpP99, f.jump.p99), jumpMax = std::max(jumpMax, f.jump.max);
@@ -563,7 +604,8 @@ int runVerify(const VerifyOptions& o) {
   bake::SeamCheckOptions checkOptions;
   checkOptions.mipLevel = mipLevel;
   // At l >= 1 the padding square outside a patch corner has no partner (bake/atlas_bake.h): no
-  // claim there, so corner footprints are reported apart and T-node cameras are not gated.
+  // claim there, so corner footprints are reported apart, and a T-node camera's band leaves out
+  // the same footprint around its node (BandOptions::corners; band_corner, corner_frames).
   checkOptions.excludeCorners = mipLevel >= 1;
   const bake::SeamCheckReport check = bake::checkSeams(atlas, stored, checkOptions);
   const double checkSeconds = secondsSince(tCheck);
@@ -633,7 +675,7 @@ int runVerify(const VerifyOptions& o) {
     std::map<uint32_t, uint32_t> index;
     for (uint32_t& c : charts) c = index.emplace(c, uint32_t(index.size())).first->second;
   }
-  const std::vector<SeamPoint> points = placeCameras(atlas, check.edges, charts, o.camerasPerKind, mipLevel == 0);
+  const std::vector<SeamPoint> points = placeCameras(atlas, check.edges, charts, o.camerasPerKind, mipLevel);
   // Both sides of every classified seam edge in its chart's texture space: the kind of the cut
   // nearest to a band pixel (render/verify_band.h).
   render::CutSides cutSides(atlas.width, atlas.height);
@@ -707,7 +749,8 @@ int runVerify(const VerifyOptions& o) {
     const uint32_t levels = std::min<uint32_t>(mipLevel + 1, uint32_t(chain.size()));
 
     const auto renderOne = [&](const std::string& name, const DrawParams& params, const std::vector<uint32_t>& own,
-                               float interiorFrom, uint32_t bandKinds, uint32_t level) {
+                               float interiorFrom, uint32_t bandKinds, uint32_t level,
+                               const std::vector<std::pair<uint32_t, glm::vec2>>& nodeUvs) {
       const Frame frame = renderFrame(ctx, renderer, target, mesh, texture, params);
       const auto t0 = Clock::now();
       ScalarImage error;
@@ -719,6 +762,12 @@ int runVerify(const VerifyOptions& o) {
       band.kinds = bandKinds;
       band.uvJumpTexels = 1.0f;  // a patch glued to itself (vox_bunny_9k's x1 cut 4859: column 310 to 251)
       band.level = level;
+      // The node's footprint at this level (level-0 texels): the seam check's 2^(j+1), and at
+      // least the reach of a level-j lookup that reads a texel of the node's P x P padding
+      // (corner squares, end units; P = 2^(l-1)): P + 2^j.
+      const float footprint = std::max(std::ldexp(2.0f, int(level)), std::ldexp(1.0f, int(mipLevel) - 1) +
+                                                                         std::ldexp(1.0f, int(level)));
+      for (const auto& [chart, uv] : nodeUvs) band.corners.push_back({chart, uv, footprint});
       FrameFigures f = analyseFrame(frame, band, &error);
       if (o.writeImages) {
         writePng((dir / (name + "_render.png")).string(), onBackground(frame.textured, frame.patch));
@@ -758,9 +807,10 @@ int runVerify(const VerifyOptions& o) {
         for (; placement < p.placements.size(); ++placement) {
           DrawParams params = paramsAt(p.placements[placement]);
           params.mipLevel = 0.0f;
-          first = renderOne(p.name + "_ppt" + std::to_string(ppt) + "_L0", params, p.charts, interiorFrom, p.bandKinds, 0);
+          first = renderOne(p.name + "_ppt" + std::to_string(ppt) + "_L0", params, p.charts, interiorFrom, p.bandKinds, 0,
+                            p.nodeUvs);
           cameraSeconds += first.seconds;
-          if (first.band.count > 0) break;
+          if (first.band.count + first.bandCorner > 0) break;
           if (placement + 1 < p.placements.size()) ++summary.placementsRetried;
         }
         const bool unseen = placement == p.placements.size();
@@ -770,7 +820,8 @@ int runVerify(const VerifyOptions& o) {
         for (uint32_t level = 0; level < levels; ++level) {
           params.mipLevel = float(level);
           const std::string name = p.name + "_ppt" + std::to_string(ppt) + "_L" + std::to_string(level);
-          const FrameFigures f = level == 0 ? first : renderOne(name, params, p.charts, interiorFrom, p.bandKinds, level);
+          const FrameFigures f =
+              level == 0 ? first : renderOne(name, params, p.charts, interiorFrom, p.bandKinds, level, p.nodeUvs);
           summary.add(f);
           if (unseen) ++summary.unseenFrames;
           else if (placement > 0) ++summary.movedFrames;
@@ -788,7 +839,8 @@ int runVerify(const VerifyOptions& o) {
                             {"interior", statsJson(f.interior)}, {"jump", statsJson(f.jump)},
                             {"interior_difference", statsJson(f.interiorDifference)}, {"invisible", false},
                             {"view_invisible", f.invisible}, {"band_other_kind", f.bandOtherKind},
-                            {"band_same_chart", f.bandSameChart}, {"seconds", f.seconds}});
+                            {"band_same_chart", f.bandSameChart}, {"band_corner", f.bandCorner},
+                            {"seconds", f.seconds}});
         }
       }
       if (cameraUnseen) ++summary.unseenCameras;
@@ -815,7 +867,10 @@ int runVerify(const VerifyOptions& o) {
       KindSummary& summary = kinds[d.kind];
       nlohmann::json& frame = cameras[d.camera]["frames"][d.frame];
       const FrameFigures& f = d.figures;
-      if (f.band.count == 0) continue;
+      if (f.band.count == 0) {
+        if (f.bandCorner > 0) ++summary.cornerFrames;
+        continue;
+      }
       // The frame's reference: its own interior, or (too few pixels) render::deferredReference.
       double frameReference = -1;
       std::string kindOfReference = "frame";
@@ -904,7 +959,7 @@ int runVerify(const VerifyOptions& o) {
       params.viewProjection = perspectiveViewProjection(camera, 1.0f, nearPlane, farPlane);
       params.mipLevel = -1.0f;
       params.analyticK = wave;
-      const FrameFigures f = renderOne("whole", params, {}, 2.0f, kAllBandKinds, 0);
+      const FrameFigures f = renderOne("whole", params, {}, 2.0f, kAllBandKinds, 0, {});
       kinds[size_t(CameraKind::kWhole)].add(f);
       kinds[size_t(CameraKind::kWhole)].cameras = 1;
       kinds[size_t(CameraKind::kWhole)].seconds = f.seconds;
@@ -947,6 +1002,7 @@ int runVerify(const VerifyOptions& o) {
                         {"chart_reference_charts", s.chartReferenceCharts},
                         {"frame_reference_charts", s.frameReferenceCharts},
                         {"band_other_kind_pixels", s.bandOtherKind}, {"band_same_chart_pixels", s.bandSameChart},
+                        {"band_corner_pixels", s.bandCorner}, {"corner_frames", s.cornerFrames},
                         {"moved_frames", s.movedFrames}, {"moved_cameras", s.movedCameras},
                         {"placements_retried", s.placementsRetried}, {"unseen_frames", s.unseenFrames},
                         {"unseen_cameras", s.unseenCameras},

@@ -288,6 +288,16 @@ BandFigures analyseFrame(const Frame& frame, const BandOptions& o, ScalarImage* 
         ++f.bandOtherKind;
       }
     }
+    if (band[i] && o.sides && !o.corners.empty()) {
+      const float* p = &frame.patch.texels[i * 4];
+      const glm::vec2 uv = o.sides->texelUv(p[1], p[2]);
+      for (const BandOptions::Footprint& c : o.corners)
+        if (float(c.chart) == p[0] && glm::length(uv - c.uv) < c.radius) {
+          band[i] = 0;
+          ++f.bandCorner;
+          break;
+        }
+    }
     if (band[i] && !(near.values[i] <= o.bandPixels)) ++f.bandSameChart;
   }
   f.band = errorStats(error, band);

@@ -188,6 +188,42 @@ TEST(VerifyBand, SeamInsideOneChartHasABand) {
   EXPECT_TRUE(ok.invisible);
 }
 
+// A T-node camera at MIP level l >= 1 leaves out the node's footprint (BandOptions::corners: the
+// padding square outside a patch corner has no partner there, bake/atlas_bake.h; the texture-space
+// check's excludeCorners). Known answer: the node at v = 2 on the x1 part (chart 0's u = 4, chart
+// 1's u = 10), radius 1 texel: the band columns 30..33 lie 0.19 and 0.06 texels from the cut, so
+// rows 8..23 are within the footprint, exactly the defect block: 64 pixels left out, the other 64
+// pass. Must fail: the node at v = 0 (rows 0..7 left out) or the footprint on chart 0 only (its
+// columns 30, 31 left out, chart 1's defect pixels kept): the defect fails the band.
+TEST(VerifyBand, NodeFootprintLeftOutOfTheBand) {
+  const Frame frame = frameWithDefect(8);
+  const CutSides sides = twoKindBoundary();
+  BandOptions o = optionsFor(&sides, kX1);
+  o.corners = {{0, {4.0f, 2.0f}, 1.0f}, {1, {10.0f, 2.0f}, 1.0f}};
+  const BandFigures f = analyseFrame(frame, o);
+  EXPECT_EQ(f.bandCorner, 64u);
+  EXPECT_EQ(f.band.count, 64u);
+  EXPECT_NEAR(f.band.max, kBase, 1e-6);
+  EXPECT_TRUE(f.invisible);
+  EXPECT_EQ(f.bandOtherKind, 128u) << "the visible half, as without the footprint";
+  EXPECT_EQ(f.interior.count, 56u * 64u) << "the interior does not change";
+  ASSERT_EQ(f.pairs.size(), 2u);
+  EXPECT_EQ(f.pairs[0].band.count + f.pairs[1].band.count, 64u);
+
+  o.corners = {{0, {4.0f, 0.0f}, 1.0f}, {1, {10.0f, 0.0f}, 1.0f}};
+  const BandFigures end = analyseFrame(frame, o);
+  EXPECT_EQ(end.bandCorner, 32u);
+  EXPECT_EQ(end.band.count, 96u);
+  EXPECT_NEAR(end.band.p99, kDefect, 1e-6);
+  EXPECT_FALSE(end.invisible);
+
+  o.corners = {{0, {4.0f, 2.0f}, 1.0f}};
+  const BandFigures one = analyseFrame(frame, o);
+  EXPECT_EQ(one.bandCorner, 32u);
+  EXPECT_NEAR(one.band.p99, kDefect, 1e-6);
+  EXPECT_FALSE(one.invisible);
+}
+
 // A chart seen over itself is no seam (spot_control_mesh in 5 patches: at its T-node 3 and 32 px
 // per texel the ear's edge lies over the head behind it, both one chart; the 341 pixels beside
 // that silhouette, off the patch's sides, were taken as a seam's band and failed the camera with

@@ -594,6 +594,26 @@ TEST_F(VerifyCli, SpotAtMipLevelTwoVerifiesAndAShiftedCutFailsAtLevelTwo) {
         EXPECT_FALSE(frame["charts"].empty()) << frame["name"];
       }
   EXPECT_GT(levelTwo, 0);
+  // T-node cameras of invisible cuts are gated at l = 2 too, their band outside the node's
+  // footprint (cmd_verify.cpp, BandOptions::corners): judged at 32 px per texel, level 0, where
+  // the view reaches 4 texels from the node; the frames whose whole band lies in the footprint
+  // (at 256 and 1024 px per texel the view is within a texel of the node) are counted apart.
+  const nlohmann::json& tNode = report["kinds"]["t_node"];
+  EXPECT_TRUE(tNode["gated"].get<bool>());
+  EXPECT_EQ(tNode["failed_frames"], 0);
+  EXPECT_GT(tNode["band_corner_pixels"].get<int>(), 0);
+  EXPECT_GT(tNode["corner_frames"].get<int>(), 0);
+  int judgedNodeFrames = 0;
+  for (const nlohmann::json& camera : report["cameras"])
+    for (const nlohmann::json& frame : camera["frames"])
+      if (camera["kind"] == "t_node" && camera["gated"].get<bool>() && frame["band"]["count"].get<int>() > 0) {
+        ++judgedNodeFrames;
+        EXPECT_EQ(frame["pixels_per_texel"], 32) << frame["name"];
+        EXPECT_GT(frame["band_corner"].get<int>(), 0) << frame["name"];
+        EXPECT_TRUE(frame["invisible"].get<bool>()) << frame["name"];
+        EXPECT_FALSE(frame["charts"].empty()) << frame["name"];
+      }
+  EXPECT_GT(judgedNodeFrames, 0);
 
   // Must-fail: the first x1 cut with at least 4 copies gets side b shifted by one along the arc.
   nlohmann::json atlas;

@@ -66,6 +66,16 @@ struct BandOptions {
   // ear's edge over the head behind it): its pixels are cut pixels for the interior, not a band.
   float uvJumpTexels = 0.0f;
   uint32_t level = 0;  // the frame's MIP level: the texel phases of ChartFigures are of its texels
+  // With sides: band pixels of `chart` within `radius` level-0 texels of `uv` (texel-centre units)
+  // in texture space are left out, counted in BandFigures::bandCorner: the footprint of a node
+  // where the bake makes no claim at MIP level l >= 1 (a T-node camera, cmd_verify.cpp; the
+  // texture-space check's excludeCorners, bake/seam_check.h).
+  struct Footprint {
+    uint32_t chart = 0;
+    glm::vec2 uv{0.0f};
+    float radius = 0.0f;
+  };
+  std::vector<Footprint> corners;
 };
 
 // One chart's share of a frame, for the per-chart comparison (judgeCharts): its band and interior
@@ -89,6 +99,7 @@ struct BandFigures {
   ErrorStats band, interior, jump, interiorDifference;
   size_t bandOtherKind = 0;  // pixels within bandPixels of the charts' cuts left out: nearest cut of another kind
   size_t bandSameChart = 0;  // band pixels beside a seam inside one chart only (uvJumpTexels)
+  size_t bandCorner = 0;     // band pixels left out in a node's footprint (BandOptions::corners)
   bool invisible = false;    // a band exists and band.p99 <= interior.p99 + kInvisibleTolerance
   std::vector<ChartFigures> charts;  // with sides: each of options.charts with a band or interior pixel, in that order
   std::vector<PairFigures> pairs;    // with sides: the band split by (chart, other), ordered by them
