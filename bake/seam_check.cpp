@@ -170,6 +170,26 @@ std::vector<SeamEdge> findSeamEdges(const BakeAtlas& atlas) {
     for (const TexelMidpoint& m : cut.midpoints) cutTexels[c].insert(cutTexels[c].end(), {m.texel, m.a, m.b});
     std::sort(cutTexels[c].begin(), cutTexels[c].end());
   }
+  // The direction each cut's texels run along on each of its two patches (0: u, 1: v, -1: no
+  // longer extent), from the bounding box of its relations there (copies a on patch A, b and
+  // midpoints on patch B): a strip along a patch side is longer along it than across, also with
+  // the 2^l-wide padding strip of a cut at MIP level l >= 1.
+  std::vector<std::array<int, 2>> cutAxis(atlas.cuts.size(), {-1, -1});
+  for (uint32_t c = 0; c < atlas.cuts.size(); ++c) {
+    const Cut& cut = atlas.cuts[c];
+    std::array<glm::uvec2, 2> lo{glm::uvec2(UINT32_MAX), glm::uvec2(UINT32_MAX)}, hi{glm::uvec2(0), glm::uvec2(0)};
+    const auto grow = [&](int side, uint32_t texel) {
+      const glm::uvec2 p(texel % atlas.width, texel / atlas.width);
+      lo[side] = glm::min(lo[side], p), hi[side] = glm::max(hi[side], p);
+    };
+    for (const TexelCopy& copy : cut.copies) grow(0, copy.a), grow(1, copy.b);
+    for (const TexelMidpoint& m : cut.midpoints) grow(1, m.texel);
+    for (int side = 0; side < 2; ++side) {
+      if (lo[side].x > hi[side].x) continue;
+      const uint32_t ex = hi[side].x - lo[side].x, ey = hi[side].y - lo[side].y;
+      cutAxis[c][side] = ex > ey ? 0 : ey > ex ? 1 : -1;
+    }
+  }
 
   // Triangles a renderer can show: not degenerate in 3D (twice the area above 1e-8 of the longest
   // edge squared, as core/param's slivers).
@@ -254,6 +274,12 @@ std::vector<SeamEdge> findSeamEdges(const BakeAtlas& atlas) {
         };
         edge.crack = !meshEdgeSeams && meshEdges && ends(A) != ends(B) &&
                      joined.find(A.triangle) == joined.find(B.triangle) && continued(ia) && continued(ib);
+        // Two coincident sheets on the same vertices (duplicate faces of the input in two
+        // patches), each continuing over the edge with its own UVs: the edge is inside both
+        // charts, no cut between them (fg_a4f_tanker's edge 36862-36863, the diagonal of a quad
+        // in patches 2077 and 2087, lay on x1 cut 3025's texels and failed it by 3.6 codes).
+        // Visible and reported as a crack, like the crack above.
+        edge.crack = edge.crack || (meshEdgeSeams && ends(A) == ends(B) && continued(ia) && continued(ib));
         if (!sameUvs(atlas, A, B)) {
           edge.length3d = glm::length(atlas.positions[edge.v1] - atlas.positions[edge.v0]);
           edge.texelsA = glm::length(edge.uvA1 - edge.uvA0);
@@ -277,7 +303,18 @@ std::vector<SeamEdge> findSeamEdges(const BakeAtlas& atlas) {
             // the edge that is in the cut's relations. An edge on a cut has both (12); a short edge
             // beside a cut's end has its nearest texels in the cut but not the far bracket, and of
             // two cuts that share a node's texels the one the edge runs along has more.
-            int bestScore = -1, best = -1;
+            // Of the cuts with enough votes, one whose texels run along the edge on both patches
+            // wins over one across it: at a node where two cuts of the same two patches meet
+            // (fg_a4f_tanker's patches 1460 and 1463, cuts 1931 and 1932 at node 6813), the first
+            // edge of one lies on texels of both, and the other's padding strip, continued past
+            // the node, can give it as many votes or more (12 against 11 there).
+            const auto along = [&](uint32_t c) {
+              const Cut& cut = atlas.cuts[c];
+              if (cut.patchA == cut.patchB) return true;
+              const int onA = cutAxis[c][cut.patchA == pa ? 0 : 1], onB = cutAxis[c][cut.patchA == pa ? 1 : 0];
+              return (onA < 0 || onA == axisA) && (onB < 0 || onB == axisB);
+            };
+            int bestScore = -1, best = -1, bestAlongScore = -1, bestAlong = -1;
             for (uint32_t c : found->second) {
               const auto inCut = [&](const std::vector<uint32_t>& texels) {
                 for (uint32_t t : texels)
@@ -289,7 +326,9 @@ std::vector<SeamEdge> findSeamEdges(const BakeAtlas& atlas) {
                 for (int k = 0; k < 2; ++k)
                   score += (inCut(bracketA[q].texels[k]) ? 1 : 0) + (inCut(bracketB[q].texels[k]) ? 1 : 0);
               if (score > bestScore) bestScore = score, best = int32_t(c);
+              if (along(c) && score > bestAlongScore) bestAlongScore = score, bestAlong = int32_t(c);
             }
+            if (bestAlongScore >= 8) bestScore = bestAlongScore, best = bestAlong;
             // The texels decide, even for the only cut between two patches: two patches can also
             // meet along a crack of the input (coincident but unwelded vertices: a boundary of the
             // layout, so no relation), and such an edge is not on the cut they share elsewhere.

@@ -274,6 +274,130 @@ TEST(SeamCheck, CornerFootprintsAreReportedApartWhenExcluded) {
 // The footprint is measured along the cut, not along the sample's own edge: with seam edges of
 // one texel the second edge from the end is inside the 2-texel footprint too (qf_armadillo_10k's
 // x1 cut 101 at level 2: the edge before the node's short last edge read the node's texel).
+// Two patches that share two cuts meeting at a node, as fg_a4f_tanker's patches 1460 and 1463
+// (cuts 1931 and 1932 at node 6813): patch 0 is [0,1]^2 at z = 0 (texels 0..4 x 0..4), patch 1
+// the surface (1 - t, 1 - s, s t / 2) over s, t in [0, 1] (texels 5 + 4 s, 4 t), whose side s = 0
+// is patch 0's top side y = 1 (cut X: patch 0's row 0, patch 1's column 5) and whose side t = 0 is
+// patch 0's right side x = 1 (cut Y: patch 0's column 4, patch 1's row 0); the corner (1, 1, 0) is
+// a corner of both. Y's relations are a strip three texels wide across (at l >= 1 a cut's pads
+// and the continued end units reach as far past a node), so near the node every texel that X's
+// first edge brackets, on both sides, is Y's too: the votes tie (12 each). The edge runs along X
+// (along u on patch 0, along v on patch 1) while Y's texels on patch 0 run along v: it is X's.
+// With the tie going to the first cut (Y), the node was no end of Y, the corner samples of Y's
+// first edge were gated and failed (5.25 codes at level 0 on the tanker at l = 2).
+TEST(SeamCheck, OfTwoCutsMeetingAtANodeAnEdgeIsOnTheOneItRunsAlong) {
+  BakeAtlas atlas;
+  atlas.width = 10;
+  atlas.height = 5;
+  atlas.patches = {{0, 0, 5, 5}, {5, 0, 5, 5}};
+  test::addGridPatch(atlas, 0, {0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0}, 4, 4, 2, 2);
+  const uint32_t base = uint32_t(atlas.positions.size());
+  for (uint32_t b = 0; b <= 2; ++b)  // t = b / 2
+    for (uint32_t a = 0; a <= 2; ++a) {  // s = a / 2
+      const float s = float(a) / 2, t = float(b) / 2;
+      atlas.positions.push_back({1.0f - t, 1.0f - s, 0.5f * s * t});
+    }
+  for (uint32_t b = 0; b < 2; ++b)
+    for (uint32_t a = 0; a < 2; ++a) {
+      const uint32_t q[4][2] = {{a, b}, {a + 1, b}, {a + 1, b + 1}, {a, b + 1}};
+      for (const auto& tri : {std::array<int, 3>{0, 1, 2}, std::array<int, 3>{0, 2, 3}}) {
+        std::array<uint32_t, 3> v{};
+        for (int k = 0; k < 3; ++k) {
+          v[k] = base + q[tri[k]][1] * 3 + q[tri[k]][0];
+          atlas.cornerUvs.push_back({5.0f + 2.0f * float(q[tri[k]][0]), 2.0f * float(q[tri[k]][1])});
+          atlas.cornerNormals.push_back({0, 0, 1});
+        }
+        atlas.triangles.push_back(v);
+        atlas.trianglePatch.push_back(1);
+      }
+    }
+  Cut y{CutKind::kInvisibleX1, 0, 1, {}, {}, {}};
+  for (uint32_t d = 0; d < 3; ++d)
+    for (uint32_t k = 0; k <= 4; ++k) y.copies.push_back({atlas.texelIndex(4 - d, k), atlas.texelIndex(5 + k, d)});
+  Cut x{CutKind::kInvisibleX1, 0, 1, {}, {}, {}};
+  for (uint32_t k = 0; k <= 4; ++k) x.copies.push_back({atlas.texelIndex(4 - k, 0), atlas.texelIndex(5, k)});
+  atlas.cuts = {y, x};
+  ASSERT_EQ(atlas.validate(), "");
+  const std::vector<SeamEdge> edges = findSeamEdges(atlas);
+  ASSERT_EQ(edges.size(), 4u);
+  int onX = 0, onY = 0;
+  for (const SeamEdge& e : edges) {
+    const bool aOnZero = atlas.trianglePatch[e.triangleA] == 0;
+    const glm::vec2 u0 = aOnZero ? e.uvA0 : e.uvB0, u1 = aOnZero ? e.uvA1 : e.uvB1;  // on patch 0
+    const bool alongRow = u0.y == 0.0f && u1.y == 0.0f;  // patch 0's top side
+    EXPECT_EQ(e.kind, CutKind::kInvisibleX1);
+    EXPECT_EQ(e.cut, alongRow ? 1 : 0) << "(" << u0.x << ", " << u0.y << ") -> (" << u1.x << ", " << u1.y << ")";
+    (alongRow ? onX : onY) += 1;
+  }
+  EXPECT_EQ(onX, 2);
+  EXPECT_EQ(onY, 2);
+}
+
+// Duplicate faces of the input in two patches (fg_a4f_tanker: the quad 36862-54862-36863-10356 in
+// patches 2077 and 2087, whose diagonal lay on x1 cut 3025's texels and failed it by 3.6 codes at
+// level 0): the two triangles of patch 1's quad [1.5, 2] x [0, 0.5] again, on the same vertices,
+// in a patch 2 with UVs 5 texels to the right, and a x1 cut between patches 1 and 2 whose copies
+// cover the quad's texels. The quad's diagonal is inside both charts: a crack (visible, no cut),
+// not a seam edge of the cut; the real cut x = 1 keeps its two edges. Must fail: without patch
+// 2's second triangle its sheet no longer continues over the diagonal, which is the cut's.
+TEST(SeamCheck, DuplicateFacesInTwoPatchesAreNoCutBetweenThem) {
+  const auto build = [](bool whole) {
+    BakeAtlas atlas = conformingX1Atlas();
+    atlas.width = 15;
+    atlas.patches.push_back({10, 0, 5, 5});
+    const uint32_t n = atlas.triangleCount();
+    for (uint32_t t = 0; t < n; ++t) {
+      if (atlas.trianglePatch[t] != 1) continue;
+      glm::vec2 lo(1e9f);
+      for (int k = 0; k < 3; ++k) lo = glm::min(lo, atlas.cornerUvs[3 * t + k]);
+      if (lo.x != 7.0f || lo.y != 2.0f) continue;  // the quad at u 7..9, v 2..4
+      atlas.triangles.push_back(atlas.triangles[t]);
+      for (int k = 0; k < 3; ++k) {
+        atlas.cornerUvs.push_back(atlas.cornerUvs[3 * t + k] + glm::vec2(5.0f, 0.0f));
+        atlas.cornerNormals.push_back(atlas.cornerNormals[3 * t + k]);
+      }
+      atlas.trianglePatch.push_back(2);
+      if (!whole) break;
+    }
+    atlas.cuts.push_back(makeX1Cut(atlas, 0, {4, 0, 0, 1, 5}, 1, {5, 0, 0, 1, 5}));
+    Cut dup{CutKind::kInvisibleX1, 1, 2, {}, {}, {}};
+    for (uint32_t j = 2; j <= 4; ++j)
+      for (uint32_t i = 7; i <= 9; ++i) dup.copies.push_back({atlas.texelIndex(i, j), atlas.texelIndex(i + 5, j)});
+    atlas.cuts.push_back(dup);
+    EXPECT_EQ(atlas.validate(), "");
+    return atlas;
+  };
+  const BakeAtlas atlas = build(true);
+  ASSERT_EQ(atlas.triangleCount(), 18u);
+  int diagonal = 0, onCut = 0;
+  for (const SeamEdge& e : findSeamEdges(atlas)) {
+    const uint32_t pa = atlas.trianglePatch[e.triangleA], pb = atlas.trianglePatch[e.triangleB];
+    if (std::min(pa, pb) == 0 && std::max(pa, pb) == 1) {
+      EXPECT_EQ(e.cut, 0);
+      ++onCut;
+      continue;
+    }
+    const bool isDiagonal = e.uvA0.x != e.uvA1.x && e.uvA0.y != e.uvA1.y;
+    if (!isDiagonal) continue;  // the duplicate sheet's boundary against patch 1
+    ++diagonal;
+    EXPECT_TRUE(e.crack);
+    EXPECT_EQ(e.kind, CutKind::kVisible);
+    EXPECT_EQ(e.cut, -1);
+  }
+  EXPECT_EQ(onCut, 2);
+  EXPECT_EQ(diagonal, 2);  // patch 1's first side against each of patch 2's
+  // Must fail: one triangle of the duplicate only; the diagonal is its sheet's boundary, on the cut.
+  const BakeAtlas half = build(false);
+  int halfDiagonal = 0;
+  for (const SeamEdge& e : findSeamEdges(half))
+    if (e.uvA0.x != e.uvA1.x && e.uvA0.y != e.uvA1.y) {
+      ++halfDiagonal;
+      EXPECT_FALSE(e.crack);
+      EXPECT_EQ(e.cut, 1);
+    }
+  EXPECT_EQ(halfDiagonal, 1);
+}
+
 TEST(SeamCheck, CornerFootprintIsMeasuredAlongTheCut) {
   // Two 8 x 8 patches meshed 2 x 8: the cut x = 1 has eight seam edges of 1 texel.
   BakeAtlas atlas;

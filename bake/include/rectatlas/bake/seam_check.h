@@ -30,7 +30,9 @@
 // the edge on its two sides (along the edge, 12 texels; a vote when one is in the cut's copies or
 // midpoints), at least 8 of them; no such cut: visible. An edge that only touches a cut at its end
 // gets about half the votes, and of two cuts sharing a node's texels the one the edge runs along
-// gets more. This holds for the only cut between two patches too: they may also meet along a
+// gets more; where both reach 8 (two cuts of the same two patches meeting at a node, whose
+// padding strips at l >= 1 overlap there), a cut whose relations run along the edge's direction
+// on both patches (their bounding box longer along it) wins over one across it. This holds for the only cut between two patches too: they may also meet along a
 // crack of the input (coincident, unwelded vertices, welded here by position) that the atlas has
 // no relation for; only an invisible cut with no relation at all takes such edges unvoted. An
 // invisible cut that no seam edge reaches is itself a failure (a cut placed beside the seam it
@@ -43,7 +45,10 @@
 // UV): the sides are joined through the mesh, not across a cut, even where they lie on a cut's
 // texels (a patch folded onto itself there). Visible, counted in crackEdges. The sides of a cut
 // share their vertices (atlases of this project) or end their chart there (other UVs), so the
-// rule takes no cut's edge unless a third sheet continues both sides.
+// rule takes no cut's edge unless a third sheet continues both sides. Likewise two sides on the
+// same vertices that each continue, with their own UVs, into another triangle of the edge are two
+// coincident sheets (duplicate faces of the input in two patches, fg_a4f_tanker), each seamless
+// there: a crack too, not a cut.
 //
 // Criteria (differences in 8-bit codes, the max over the channels given):
 //   invisible x1: max difference <= kExactTolerance (0 up to double rounding) at every level;
