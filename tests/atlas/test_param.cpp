@@ -1,13 +1,14 @@
 // Paper §5, parametrization (core/param): the symmetric Dirichlet minimization (exact isometry
-// recovered on a flat grid, a flipped start left alone), the two configurations that flipped on
-// the corpus (a quad with all four corners on one side, t2q_stanford_bunny_37k; a fold of two
-// quads round a valence-2 vertex, fg_a4f_tanker), sliding sides kept in sync across cuts, the
-// maps reused between calls (MapCache) and between passes, and side vertices joined by
-// degenerate triangles kept apart (fg_a4f_tanker).
+// recovered on flat grids, small and large, a flipped start left alone), the two configurations
+// that flipped on the corpus (a quad with all four corners on one side, t2q_stanford_bunny_37k; a
+// fold of two quads round a valence-2 vertex, fg_a4f_tanker), sliding sides kept in sync across
+// cuts, the maps reused between calls (MapCache) and between passes, the same maps at any thread
+// count, and side vertices joined by degenerate triangles kept apart (fg_a4f_tanker).
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <map>
 #include <memory>
 #include <utility>
@@ -16,6 +17,7 @@
 #include "../mesh_builders.h"
 #include "rectatlas/core/atlas.h"
 #include "rectatlas/core/halfedge_mesh.h"
+#include "rectatlas/core/io.h"
 #include "rectatlas/core/layout.h"
 #include "rectatlas/core/layout/patches.h"
 #include "rectatlas/core/layout/refinement.h"
@@ -72,6 +74,54 @@ TEST(SymmetricDirichlet, RecoversTheIsometryOfAFlatGrid) {
     EXPECT_NEAR(g.uv[v].y, g.pos[v].y, 1e-5) << v;
   }
   for (const auto& t : g.tris) EXPECT_GT(signedArea(g.uv[t[0]], g.uv[t[1]], g.uv[t[2]]), 0);
+}
+
+// A k x k grid of unit quads whose interior vertices start off their grid points (a fixed
+// pseudo-random shift, flip-free), the boundary at its own (x, y); bottom side vertices slide
+// (v kept) from a shifted start. k = 5: 16 interior vertices (36 unknowns); k = 12: 121 (253
+// unknowns): global steps on both sides of 64 unknowns (where a dense factorization pays).
+GridStart bigGridStart(uint32_t k) {
+  GridStart g;
+  for (uint32_t j = 0; j <= k; ++j)
+    for (uint32_t i = 0; i <= k; ++i) {
+      g.pos.push_back({double(i), double(j), 0});
+      const bool boundary = i == 0 || j == 0 || i == k || j == k;
+      const bool slides = j == 0 && i > 0 && i < k;
+      const double dx = boundary && !slides ? 0 : 0.3 * std::sin(1.7 * i + 2.9 * j);
+      const double dy = boundary ? 0 : 0.3 * std::cos(2.3 * i + 1.1 * j);
+      g.uv.push_back({double(i) + dx, double(j) + dy});
+      g.fixed.push_back(slides ? 2 : boundary ? 3 : 0);
+    }
+  for (uint32_t j = 0; j < k; ++j)
+    for (uint32_t i = 0; i < k; ++i) {
+      const uint32_t a = j * (k + 1) + i;
+      g.tris.push_back({a, a + 1, a + k + 2});
+      g.tris.push_back({a, a + k + 2, a + k + 1});
+    }
+  return g;
+}
+
+// Small and large global steps find the known answer: the identity map, energy 4, sliding side
+// vertices on their line, every triangle positive.
+TEST(SymmetricDirichlet, DenseAndSparseGlobalStepsBothRecoverTheIsometry) {
+  for (uint32_t k : {5u, 12u}) {
+    GridStart g = bigGridStart(k);
+    const param::DistortionResult d = param::minimizeSymmetricDirichlet(
+        g.tris, 0, uint32_t(g.tris.size()), 0, uint32_t(g.pos.size()), g.pos, g.fixed, g.uv,
+        {300, 1e-15});
+    EXPECT_FALSE(d.skipped) << k;
+    EXPECT_GT(d.initialEnergy, 4.1) << k;
+    EXPECT_NEAR(d.finalEnergy, 4.0, 1e-9) << k;
+    EXPECT_TRUE(d.converged) << k;
+    for (size_t v = 0; v < g.pos.size(); ++v) {
+      EXPECT_NEAR(g.uv[v].x, g.pos[v].x, 1e-5) << k << " " << v;
+      EXPECT_NEAR(g.uv[v].y, g.pos[v].y, 1e-5) << k << " " << v;
+      if (g.fixed[v] & 2) {
+        EXPECT_EQ(g.uv[v].y, g.pos[v].y) << k << " " << v;
+      }
+    }
+    for (const auto& t : g.tris) EXPECT_GT(signedArea(g.uv[t[0]], g.uv[t[1]], g.uv[t[2]]), 0);
+  }
 }
 
 TEST(SymmetricDirichlet, SlidingVertexStaysOnItsLine) {
@@ -391,6 +441,56 @@ TEST(RectangleMap, SameMapsAtAnyThreadCountAndTheAtlasMapsItsChosenSizes) {
   EXPECT_EQ(one.diagonalsByMips, three.diagonalsByMips);
   EXPECT_GT(one.distortionIterations, 0u);
   EXPECT_GE(A.maps.probeSeconds, 0.0);
+}
+
+// The same on a corpus mesh whose rectangles have global steps on both sides of 64 unknowns:
+// 1 and 2 threads give bit-identical maps, and so does the atlas (default thread count).
+TEST(RectangleMap, SameMapsAtOneAndTwoThreadsWithDenseAndSparseSolves) {
+  const std::filesystem::path path =
+      std::filesystem::path(RA_SHARED_DIR) / "corpus" / "qf_bunny_5k.obj";
+  if (!std::filesystem::exists(path)) GTEST_SKIP() << "no corpus mesh " << path;
+  const HalfedgeMesh input = HalfedgeMesh::build(readMesh(path.string()));
+  const LayoutResult layout0 = computeLayout(input);
+  const AtlasResult A = computeAtlas(layout0, AtlasOptions{});
+  ASSERT_EQ(A.validate(), "");
+  const LayoutResult& layout = A.layoutOf(layout0);
+  param::RectangleMapOptions o;
+  o.texelsPerUnit = A.targetReport.texelsPerUnit / std::ldexp(1.0, int(A.mipLevel));
+  o.threads = 1;
+  const param::RectangleMaps one = param::mapPatches(layout, A.sizes, o, &A.problem);
+  o.threads = 2;
+  const param::RectangleMaps two = param::mapPatches(layout, A.sizes, o, &A.problem);
+  // Free coordinates per rectangle (interior vertices twice, side vertices once at most): both
+  // sides of the dense bound appear.
+  uint32_t small = 0, large = 0;
+  for (const param::PatchMap& P : one.patches) {
+    if (P.kind != param::PatchMapKind::Rectangle) continue;
+    uint32_t interior = 0;
+    for (uint32_t i = P.firstVertex; i < P.firstVertex + P.vertexCount; ++i) {
+      const Vec2d q = one.uv[i];
+      interior += q.x > 0 && q.x < P.m && q.y > 0 && q.y < P.n;
+    }
+    small += 2 * interior + (P.vertexCount - interior) <= 64;
+    large += 2 * interior > 64;
+  }
+  EXPECT_GT(small, 0u);
+  EXPECT_GT(large, 0u);
+  ASSERT_EQ(one.uv.size(), two.uv.size());
+  size_t differ = 0;
+  for (size_t i = 0; i < one.uv.size(); ++i)
+    differ += one.uv[i].x != two.uv[i].x || one.uv[i].y != two.uv[i].y;
+  EXPECT_EQ(differ, 0u);
+  EXPECT_EQ(one.triangles, two.triangles);
+  EXPECT_EQ(one.faceDiagonal, two.faceDiagonal);
+  EXPECT_EQ(one.distortionIterations, two.distortionIterations);
+  EXPECT_GT(one.distortionIterations, 0u);
+  for (size_t p = 0; p < one.patches.size(); ++p)
+    EXPECT_EQ(one.patches[p].energyAfter, two.patches[p].energyAfter) << p;
+  // And the atlas' own map (made at the default thread count) is the same.
+  differ = 0;
+  for (size_t i = 0; i < one.uv.size(); ++i)
+    differ += one.uv[i].x != A.maps.uv[i].x || one.uv[i].y != A.maps.uv[i].y;
+  EXPECT_EQ(differ, 0u);
 }
 
 // Sliding sides are synced only where a kept arc constraint makes the cut invisible: with the
