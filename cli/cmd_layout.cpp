@@ -1,4 +1,5 @@
-// `rectatlas layout IN [--report R.json] [-o layout.json] [-v] [--layout gmcg|mcg] [--tmax X]`:
+// `rectatlas layout IN [--report R.json] [-o layout.json] [-v] [--layout gmcg|mcg] [--tmax X]
+// [--merge-cap summed|shrunk]`:
 // the T-layout of a mesh (paper §3) with its report. Exit code 2 when the layout fails validate().
 #include <chrono>
 #include <cstdio>
@@ -23,6 +24,7 @@ struct LayoutCommandOptions {
   std::string output;
   std::string mode = "gmcg";
   double tmax = 20;  // T_max in multiples of the average input face area (§3.6)
+  std::string mergeCap = "summed";  // FencedRegionOptions::mergeShrunkCap off (summed) or on
   bool verbose = false;
 };
 
@@ -33,6 +35,7 @@ int runLayout(const LayoutCommandOptions& o) {
   LayoutOptions options;
   options.mode = o.mode == "mcg" ? LayoutMode::Mcg : LayoutMode::Gmcg;  // CLI11 checked the value
   options.fencedRegions.tmax = o.tmax;
+  options.fencedRegions.mergeShrunkCap = o.mergeCap == "shrunk";
 
   auto t0 = Clock::now();
   const PolygonSoup soup = readMesh(o.input);
@@ -89,6 +92,10 @@ Command addLayoutCommand(CLI::App& app) {
                   "T_max, the largest fenced region, in multiples of the average face area "
                   "(default 20)")
       ->check(CLI::PositiveNumber);
+  cmd->add_option("--merge-cap", options->mergeCap,
+                  "T_max test of a merge of two fenced regions: summed (default, paper section 3.6: "
+                  "the two grown areas) or shrunk (the union shrunk back first)")
+      ->check(CLI::IsMember({"summed", "shrunk"}));
   cmd->add_flag("-v,--verbose", options->verbose, "print stage timings to stderr");
   return {cmd, [options] { return runLayout(*options); }};
 }

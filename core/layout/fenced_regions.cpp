@@ -32,6 +32,40 @@ Vec3d faceCentroid(const HalfedgeMesh& m, FaceId f) {
 
 double distance2(const Vec3d& a, const Vec3d& b) { return dot(a - b, a - b); }
 
+// Shrinking back (§3.6) of `faces`: faces are removed one at a time, farthest from `start`
+// first, while the region stays valid with the same valence and singular vertices inside; passes
+// repeat until none goes. Returns the number removed (faces is updated).
+uint32_t shrinkFaces(const HalfedgeMesh& m, RegionAnalyzer& analyzer, const Vec3d& start,
+                     std::vector<uint32_t>& faces) {
+  const RegionShape& sh0 = analyzer.analyze(faces);
+  RA_CHECK(sh0.valid());
+  const uint32_t singularWant = sh0.singularInside;
+  const int32_t valenceWant = sh0.valence;
+  std::vector<std::pair<double, uint32_t>> order;
+  std::vector<uint32_t> trial;
+  uint32_t removed = 0;
+  bool changed = true;
+  while (changed) {
+    changed = false;
+    order.clear();
+    for (uint32_t f : faces) order.push_back({-distance2(faceCentroid(m, FaceId(f)), start), f});
+    std::sort(order.begin(), order.end());
+    for (const auto& [negD, f] : order) {
+      (void)negD;
+      trial.clear();
+      for (uint32_t g : faces)
+        if (g != f) trial.push_back(g);
+      if (trial.empty()) continue;
+      const RegionShape& sh = analyzer.analyze(trial);
+      if (!sh.valid() || sh.valence != valenceWant || sh.singularInside != singularWant) continue;
+      faces.swap(trial);
+      ++removed;
+      changed = true;
+    }
+  }
+  return removed;
+}
+
 // A region while identification runs.
 struct Work {
   std::vector<uint32_t> faces;
@@ -432,17 +466,34 @@ void identifyInto(const LayoutMesh& lm, const FencedRegionOptions& options, doub
       if (!q.alive || q.valence == 4) continue;
       const int dw = 4 - w.valence, dq = 4 - q.valence;
       if (!((dw > 0 && dq < 0) || (dw < 0 && dq > 0))) continue;
-      if (w.area + q.area > tmax) continue;
+      // §3.6 caps the summed area; both regions have grown towards each other by then, and the
+      // expansions that did not make the contact are undone by shrinking anyway. With
+      // mergeShrunkCap the cap applies to the union shrunk back first (the region that stays).
+      const bool over = w.area + q.area > tmax;
+      if (over && !options.mergeShrunkCap) continue;
       uni = w.faces;
       uni.insert(uni.end(), q.faces.begin(), q.faces.end());
       const RegionShape& sh = analyzer.analyze(uni);
       if (!sh.valid() || sh.valence < 2) continue;
+      const int32_t uniValence = sh.valence;
+      double uniArea = w.area + q.area;
+      if (over) {
+        shrinkFaces(m, analyzer, w.start, uni);
+        uniArea = 0;
+        for (uint32_t f : uni) uniArea += area[f];
+        if (uniArea > tmax) continue;
+        ++out.report.shrunkMerges;
+      }
       ++out.report.merges;
-      for (uint32_t f : q.faces) faceWork[f] = r;
+      for (uint32_t f : w.faces) faceWork[f] = kInvalidIndex;
+      for (uint32_t f : q.faces) faceWork[f] = kInvalidIndex;
+      for (uint32_t f : uni) faceWork[f] = r;
       w.faces = uni;
       w.validFaces = uni;
-      w.area += q.area;
-      w.valence = sh.valence;
+      w.area = uniArea;
+      w.valence = uniValence;
+      if (over)  // shrunk: it may grow again from its new fence
+        for (uint32_t f : uni) pushNeighbours(r, f);
       w.members.insert(w.members.end(), q.members.begin(), q.members.end());
       q.alive = false;
       q.faces.clear();
@@ -453,41 +504,15 @@ void identifyInto(const LayoutMesh& lm, const FencedRegionOptions& options, doub
 
   // 3. Shrinking back.
   if (options.shrink) {
-    std::vector<std::pair<double, uint32_t>> order;
-    std::vector<uint32_t> trial;
     for (uint32_t r = 0; r < work.size(); ++r) {
       Work& w = work[r];
       if (!w.alive) continue;
       // Undo the expansions that did not end in a merge: back to the last valid state.
       for (uint32_t f : w.faces) faceWork[f] = kInvalidIndex;
       w.faces = w.validFaces;
+      out.report.shrunkFaces += shrinkFaces(m, analyzer, w.start, w.faces);
       w.area = 0;
       for (uint32_t f : w.faces) faceWork[f] = r, w.area += area[f];
-      const RegionShape& sh0 = analyzer.analyze(w.faces);
-      RA_CHECK(sh0.valid());
-      const uint32_t singularWant = sh0.singularInside;
-      const int32_t valenceWant = sh0.valence;
-      bool changed = true;
-      while (changed) {
-        changed = false;
-        order.clear();
-        for (uint32_t f : w.faces) order.push_back({-distance2(faceCentroid(m, FaceId(f)), w.start), f});
-        std::sort(order.begin(), order.end());
-        for (const auto& [negD, f] : order) {
-          (void)negD;
-          trial.clear();
-          for (uint32_t g : w.faces)
-            if (g != f) trial.push_back(g);
-          if (trial.empty()) continue;
-          const RegionShape& sh = analyzer.analyze(trial);
-          if (!sh.valid() || sh.valence != valenceWant || sh.singularInside != singularWant) continue;
-          faceWork[f] = kInvalidIndex;
-          w.area -= area[f];
-          w.faces.swap(trial);
-          ++out.report.shrunkFaces;
-          changed = true;
-        }
-      }
     }
   }
 

@@ -729,6 +729,7 @@ nlohmann::json layoutReportJson(const LayoutResult& R) {
                  {"merges", fr.merges},
                  {"expansions", fr.expansions},
                  {"shrunk_faces", fr.shrunkFaces},
+                 {"shrunk_merges", fr.shrunkMerges},
                  {"lone_irregular", fr.loneIrregular},
                  {"dissolved", fr.dissolved},
                  {"reidentified", fr.reidentified},

@@ -12,7 +12,7 @@
 // Usage: bench_layout [CORPUS_DIR] [--tmax X] [--order 0|1|2] [--no-removal] [--speed-only]
 //        [--full-spawning] [--only SUBSTRING] [--runs N] [--resplit GENERATIONS SCALE]
 //        [--regularize PASSES] [--convexify FACES] [--convexify-tmax X] [--stop-depth N]
-//        [--turn-penalty X] [--rounds N] [--path SUBSTRING]
+//        [--turn-penalty X] [--rounds N] [--path SUBSTRING] [--shrunk-merge-cap]
 //        (default ../shared/corpus, T_max 20, track order 0 = arc index, best of 3 runs; the
 //        others default to LayoutOptions' values: fenced_regions.h, generalized_tracing.h)
 #include <algorithm>
@@ -84,6 +84,8 @@ int main(int argc, char** argv) {
       options.fencedRegions.convexifyPasses = static_cast<uint32_t>(std::atoi(argv[++i]));
     else if (!std::strcmp(argv[i], "--convexify-tmax") && i + 1 < argc)
       options.fencedRegions.convexifyTmax = std::atof(argv[++i]);
+    else if (!std::strcmp(argv[i], "--shrunk-merge-cap"))
+      options.fencedRegions.mergeShrunkCap = true;
     else if (!std::strcmp(argv[i], "--speed-only"))
       speedOnly = true;
     else if (!std::strcmp(argv[i], "--full-spawning"))

@@ -394,6 +394,85 @@ TEST(LayoutGmcg, StoppingTrialDissolvesAbuttingValenceTwoRegions) {
   EXPECT_EQ(layoutReportJson(on)["fallbacks"]["dissolve_stopping"], 4);
 }
 
+// A 12 x 12 grid of unit quads with a notch 2 quads wide and `depth` deep cut from the middle of
+// its top side (quads (5..6, 12 - depth..11) removed). With §3.5's padding the notch's top corners
+// (5, 12) and (7, 12) (one face, padded valence 3) and its bottom corners (5, 12 - depth) and
+// (7, 12 - depth) (three faces, padded valence 5) are its singularities, besides the grid corners.
+PolygonSoup notchedGrid(uint32_t depth) {
+  PolygonSoup g = test::grid(12, 12), out;
+  out.positions = g.positions;
+  for (uint32_t j = 0; j < 12; ++j)
+    for (uint32_t i = 0; i < 12; ++i) {
+      if ((i == 5 || i == 6) && j >= 12 - depth) continue;
+      const uint32_t f = j * 12 + i;
+      out.addFace(g.corners.begin() + g.faceStart[f], g.corners.begin() + g.faceStart[f + 1]);
+    }
+  return out;
+}
+
+// Merging's T_max test (fenced_regions.h, mergeShrunkCap, off by default). Each side of a notch 6 deep pairs
+// its top corner (+1) with its bottom corner (-1), 6 faces apart along the notch wall: their
+// initial regions are the top corner's one face and the bottom corner's three. Growing closest
+// face first, the bottom region (round a concave corner, off the notch) has taken its full
+// T_max = 20 faces and the top one 6 when they first touch, so §3.6's summed areas exceed T_max
+// and the merge is refused (the grid corners' regions, which reach the bottom corners with 19
+// faces, too): all eight singularities stay degenerate, and the Gmcg layout is the Mcg one
+// (reduced spawning sends one motorcycle from each bottom corner, to the mesh boundary: 2
+// motorcycles, 3 patches). The union shrunk back is the column of 7 faces beside the wall (rows
+// 5..11 of column 4) plus the face (5, 5) under the notch: 8 faces (depth + 2), regular (the
+// pair's defects cancel), so with the shrunk cap both pairs merge, no motorcycle is spawned
+// (the grid corners have no interior edge) and the grid is one patch. Must fail: a notch 5 deep
+// at T_max = 6 faces, whose shrunk union has 7 faces, is refused under both rules.
+TEST(LayoutGmcg, MergeCapsTheShrunkUnion) {
+  const HalfedgeMesh mesh = HalfedgeMesh::build(notchedGrid(6));
+  ASSERT_EQ(mesh.validateConnectivity(), "");
+  LayoutOptions options;
+  options.fencedRegions.mergeShrunkCap = false;
+  const LayoutResult summed = computeLayout(mesh, options);
+  ASSERT_EQ(summed.validate(), "");
+  RegionCounts c = regionCounts(summed);
+  EXPECT_EQ(c.singularities, 8u);
+  EXPECT_EQ(c.regular, 0u);
+  EXPECT_EQ(c.degenerate, 8u);
+  EXPECT_EQ(summed.regions.report.merges, 0u);
+  EXPECT_EQ(summed.graph.report.motorcycles, 2u);
+  EXPECT_EQ(summed.patchCount(), 3u);
+  EXPECT_EQ(summed.mcgPatches, 3u);
+
+  options.fencedRegions.mergeShrunkCap = true;
+  const LayoutResult shrunk = computeLayout(mesh, options);
+  ASSERT_EQ(shrunk.validate(), "");
+  c = regionCounts(shrunk);
+  EXPECT_EQ(c.regular, 2u);
+  EXPECT_EQ(c.irregular, 0u);
+  EXPECT_EQ(c.degenerate, 4u);  // the grid corners
+  EXPECT_DOUBLE_EQ(c.singularityReduction, 0.5);
+  EXPECT_EQ(shrunk.regions.report.merges, 2u);
+  EXPECT_EQ(shrunk.regions.report.shrunkMerges, 2u);
+  for (const layout::FencedRegion& R : shrunk.regions.regions)
+    if (R.kind == layout::RegionKind::Regular) {
+      EXPECT_EQ(R.faceCount, 8u);
+      EXPECT_EQ(R.singularities, 2u);
+    }
+  EXPECT_EQ(shrunk.graph.report.motorcycles, 0u);
+  EXPECT_EQ(shrunk.patchCount(), 1u);
+  EXPECT_EQ(layoutReportJson(shrunk)["gmcg"]["shrunk_merges"], 2);
+
+  const HalfedgeMesh five = HalfedgeMesh::build(notchedGrid(5));
+  const layout::LayoutMesh lm = layout::refineForLayout(five, {});
+  layout::FencedRegionOptions fo;
+  fo.tmax = 8;
+  fo.mergeShrunkCap = true;
+  EXPECT_EQ(layout::identifyFencedRegions(lm, fo).report.regular, 2u);  // 7 faces fit in 8
+  fo.tmax = 6;
+  for (bool rule : {false, true}) {
+    fo.mergeShrunkCap = rule;
+    const layout::FencedRegions F = layout::identifyFencedRegions(lm, fo);
+    EXPECT_EQ(F.report.merges, 0u) << rule;
+    EXPECT_EQ(F.report.regular, 0u) << rule;
+  }
+}
+
 TEST(LayoutGmcg, ReportHasBothPatchCounts) {
   auto g = layoutOf(pentagon());
   const nlohmann::json j = layoutReportJson(g->result);

@@ -31,6 +31,20 @@
 //     Reaching a face of another irregular region, the two merge when the union is valid, within
 //     T_max, of valence >= 2, and their valence defects (4 - v) have opposite signs (the merge
 //     reduces |defect|, as the authors' candidate links do, METHOD-NOTES). A regular result stops.
+//     The T_max test (mergeShrunkCap, ours): when the two grown areas sum to more than T_max, the
+//     union is shrunk back first (step 3's rule, from the growing region's start) and merged if
+//     what is left fits; the merged region is that shrunk union and may grow again. §3.6 caps the
+//     summed area, but both regions have grown towards each other by the time they touch and
+//     step 3 undoes the growth that made no contact, so the summed cap refused pairs whose final
+//     region is well under T_max: two singularities d faces apart touch when each has grown about
+//     d / 2 faces around it. On the corpus (layout_corpus_table.sh, rectatlas layout
+//     --merge-cap shrunk against summed): t2q_bunny_hr_33k 1,178 -> 768 patches,
+//     qf_stanford_bunny_holes_4k 89 -> 75, fandisk_quads 11 -> 6, suzanne 44 -> 34,
+//     qf_armadillo_10k 142 -> 124, fg_testpilot 340 -> 342, valid on all 24 meshes. Off by
+//     default for now: the atlas fill packs the coarser layouts worse (test_atlas
+//     AtlasCorpus.ValidWithoutFlip, 2^18 texels: fandisk_quads' 6 patches cover 0.584 of 512 x
+//     512, the fill stopping after 4 rounds; spot_quadrangulated's 14 cover 0.768 in the 5
+//     rounds allowed, 0.848 in 8; the test asks 0.8).
 //  3. Shrinking back: faces are removed from the boundary, farthest from the start point first,
 //     while the region stays valid with the same valence and the same singular vertices inside.
 //  4. Convexifying (ours): a concave fence vertex takes the one outside face it has, when the
@@ -68,6 +82,8 @@ struct FencedRegionOptions {
   double tmax = 20;       // T_max, in multiples of the average input face area (§3.6)
   bool merge = true;      // merging by expansion (§3.6); false: initialization and shrinking only
   bool shrink = true;     // shrinking back (§3.6)
+  bool mergeShrunkCap = false;  // merging: T_max on the union shrunk back (step 2); false: §3.6's
+                                // summed area of the two grown regions
   uint32_t maxInitSteps = 256;  // growth steps of one initialization before it is given up
   // Re-identification after the dissolve fallback (layout.h): the singular vertices of a
   // dissolved region of generation g < resplitGenerations seed new regions (generation g + 1)
@@ -103,6 +119,7 @@ struct FencedRegionsReport {
   uint32_t regular = 0, irregular = 0, degenerate = 0;  // alive regions by kind
   uint32_t initGivenUp = 0;          // initializations dissolved into degenerate regions
   uint32_t merges = 0;               // pairs merged by expansion
+  uint32_t shrunkMerges = 0;         // of them, over T_max summed, within it shrunk (mergeShrunkCap)
   uint32_t expansions = 0;           // faces taken by expansion (before shrinking)
   uint32_t shrunkFaces = 0;          // faces removed by shrinking
   uint32_t convexified = 0;          // faces added at concave fence corners
