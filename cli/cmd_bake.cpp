@@ -340,6 +340,8 @@ int runBake(const BakeOptions& o) {
   report["texel_samples"] = {{"path", samplesPath},
                              {"requested", o.texelSamples},
                              {"seconds", samplesSeconds},
+                             {"pads", samples.pads.size()},
+                             {"pad_feet_missed", samples.padFeetMissed},
                              {"fallback", samplesFallback.empty() ? nlohmann::json(nullptr) : nlohmann::json(samplesFallback)}};
   report["samples"] = o.samples;
   BakeDilation dilation(o.dilation);

@@ -128,6 +128,12 @@ TEST(BakeCli, SpotIntoItsComputedAtlasAndBackThroughAtlasJson) {
   const nlohmann::json mip = nlohmann::json::parse(std::ifstream(dir / "mip" / "report.json"));
   EXPECT_EQ(mip["atlas"]["mip_level"], 2);
   EXPECT_EQ(mip["atlas"]["width"].get<uint32_t>(), 4 * mip["atlas"]["level_width"].get<uint32_t>());
+  // x1 pads exist only at l >= 1. A pad side whose foot on the cut no nearby triangle holds is
+  // counted (texel_samples.h padFeetMissed): on spot 4 of its 2 x 1,768 pad sides; at most 1%.
+  EXPECT_EQ(report["texel_samples"]["pads"], 0);
+  const uint32_t pads = mip["texel_samples"]["pads"].get<uint32_t>();
+  EXPECT_GT(pads, 0u);
+  EXPECT_LE(mip["texel_samples"]["pad_feet_missed"].get<uint32_t>(), 2 * pads / 100);
 
   // Bad input: exit 1, a message, nothing written.
   const fs::path err = dir / "err.txt";
