@@ -63,10 +63,8 @@ target_compile_definitions(bench_dilation PRIVATE RA_SHARED_DIR="${PROJECT_SOURC
 # bench_param: the §5 maps on the issue-4 meshes: seconds at 1 and 2 threads (ratio, identical
 # output), the atlas' probe against the full map, and the MIPS split into sync, rectangle and
 # shape (no rectangle at all) parts, by patch size.
-# Its --slim baseline (slim_reference.h) is Eigen code of its own.
-find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 add_executable(bench_param bench_param.cpp)
-target_link_libraries(bench_param PRIVATE rectatlas::core Eigen3::Eigen ra_warnings ra_sanitizers)
+target_link_libraries(bench_param PRIVATE rectatlas::core ra_warnings ra_sanitizers)
 target_compile_definitions(bench_param PRIVATE RA_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
 
 # bench_sizing_quality: why the §4.4 relaxations drop arc constraints (target and x / t

@@ -18,9 +18,6 @@
 // cold, the same probe again (every patch from the cache), the full map alone and after the
 // probe (its pass 1 from the probe), each with an exact-equality check against the uncached map,
 // and the same at every length doubled (another fill round: the harmonic factorizations serve).
-// bench_param --slim [MESH ...]: SLIM alone (minimizeSymmetricDirichlet) against the baseline
-// kept in slim_reference.h (main before the issue-4 speed work), the same patch inputs, CPU
-// seconds by patch size, iterations and final energies.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -37,7 +34,6 @@
 #include "rectatlas/core/layout.h"
 #include "rectatlas/core/param/rectangle_map.h"
 #include "rectatlas/core/param/symmetric_dirichlet.h"
-#include "slim_reference.h"
 
 using namespace rectatlas::core;
 using Clock = std::chrono::steady_clock;
@@ -154,94 +150,6 @@ static void speed(const std::string& file) {
               tfd / tfdc, sameMaps(e0, e1) ? "yes" : "NO");
 }
 
-// --slim (see the header comment): SLIM alone, the same inputs through the baseline
-// (slim_reference.h, main before the issue-4 speed work) and through minimizeSymmetricDirichlet,
-// in this process, 1 thread: every rectangle's harmonic start (its maps without minimization),
-// corners fixed, side vertices sliding on their sides, as in the atlas' pass 1.
-static void slimSpeed(const std::string& file) {
-  const PolygonSoup soup = readMesh(file);
-  const HalfedgeMesh input = HalfedgeMesh::build(soup);
-  const LayoutResult layout0 = computeLayout(input);
-  const AtlasResult A = computeAtlas(layout0, AtlasOptions{});
-  const LayoutResult& layout = A.layoutOf(layout0);
-  const HalfedgeMesh& mesh = layout.layoutMesh.mesh();
-  param::RectangleMapOptions po;
-  po.texelsPerUnit = A.targetReport.texelsPerUnit / std::ldexp(1.0, int(A.mipLevel));
-  po.threads = 1;
-  po.minimizeDistortion = false;
-  const param::RectangleMaps H = param::mapPatches(layout, A.sizes, po, &A.problem);
-  double tOld = 0, tNew = 0, eOld = 0, eNew = 0, maxRel = 0;
-  uint64_t itOld = 0, itNew = 0;
-  uint32_t changed = 0, lower = 0, listed = 0;
-  std::string worst;
-  uint32_t patches = 0, differ = 0, skippedOld = 0, skippedNew = 0, byUnknowns[4] = {0, 0, 0, 0};
-  double secondsByUnknowns[2][4] = {{0, 0, 0, 0}, {0, 0, 0, 0}};
-  for (uint32_t p = 0; p < H.patches.size(); ++p) {
-    const param::PatchMap& P = H.patches[p];
-    if (P.kind != param::PatchMapKind::Rectangle) continue;
-    std::vector<Vec3d> pos(P.vertexCount);
-    std::vector<uint8_t> keep(P.vertexCount, 0);
-    uint32_t unknowns = 0;
-    for (uint32_t i = 0; i < P.vertexCount; ++i) {
-      pos[i] = mesh.position(VertexId(H.vertexOf[P.firstVertex + i]));
-      const Vec2d q = H.uv[P.firstVertex + i];
-      const bool vertical = q.x == 0 || q.x == P.m, horizontal = q.y == 0 || q.y == P.n;
-      keep[i] = uint8_t((vertical ? 1 : 0) | (horizontal ? 2 : 0));
-      unknowns += 2 - (keep[i] & 1) - (keep[i] >> 1);
-    }
-    const int bucket = unknowns <= 16 ? 0 : unknowns <= 64 ? 1 : unknowns <= 512 ? 2 : 3;
-    std::vector<Vec2d> a = H.uv, b = H.uv;
-    double t0 = cpuSeconds();
-    const param::DistortionResult ro = param::bench::referenceSymmetricDirichlet(
-        H.triangles, P.firstTriangle, P.triangleCount, P.firstVertex, P.vertexCount, pos, keep, a,
-        param::DistortionOptions{});
-    const double t1 = cpuSeconds();
-    const param::DistortionResult rn = param::minimizeSymmetricDirichlet(
-        H.triangles, P.firstTriangle, P.triangleCount, P.firstVertex, P.vertexCount, pos, keep, b);
-    const double t2 = cpuSeconds();
-    tOld += t1 - t0, tNew += t2 - t1;
-    secondsByUnknowns[0][bucket] += t1 - t0, secondsByUnknowns[1][bucket] += t2 - t1;
-    ++byUnknowns[bucket];
-    ++patches;
-    skippedOld += ro.skipped, skippedNew += rn.skipped;
-    itOld += ro.iterations, itNew += rn.iterations;
-    eOld += ro.finalEnergy, eNew += rn.finalEnergy;
-    if (ro.finalEnergy > 0) {
-      const double rel = std::abs(rn.finalEnergy - ro.finalEnergy) / ro.finalEnergy;
-      maxRel = std::max(maxRel, rel);
-      if (rel > 1e-6) {
-        ++changed;
-        lower += rn.finalEnergy < ro.finalEnergy;
-        if (rel > 1e-2 && listed++ < 8) {
-          char line[200];
-          std::snprintf(line, sizeof line, "    patch %u (%u unknowns, %u iterations -> %u): %.6g -> %.6g\n",
-                        p, unknowns, ro.iterations, rn.iterations, ro.finalEnergy, rn.finalEnergy);
-          worst += line;
-        }
-      }
-    }
-    for (uint32_t i = P.firstVertex; i < P.firstVertex + P.vertexCount; ++i)
-      if (a[i].x != b[i].x || a[i].y != b[i].y) {
-        ++differ;
-        break;
-      }
-  }
-  std::printf("%s: SLIM on %u rectangles' harmonic starts, CPU s, 1 thread: baseline %.3f, now "
-              "%.3f, ratio %.2f; iterations %llu -> %llu; skipped %u -> %u; mean final energy "
-              "%.6f -> %.6f (largest relative change %.2e; %u patches not bit-identical)\n",
-              file.c_str(), patches, tOld, tNew, tOld / tNew, (unsigned long long)itOld,
-              (unsigned long long)itNew, skippedOld, skippedNew, eOld / std::max(1u, patches),
-              eNew / std::max(1u, patches), maxRel, differ);
-  std::printf("  final energy changed by more than 1e-6 (relative) on %u patches, %u of them lower; "
-              "%u of those by more than 1%% (at most 8 listed):\n%s",
-              changed, lower, listed, worst.c_str());
-  const char* names[4] = {"<= 16", "17..64", "65..512", "> 512"};
-  for (int k = 0; k < 4; ++k)
-    std::printf("  unknowns %-8s %6u patches: baseline %.3f s, now %.3f s, ratio %.2f\n", names[k],
-                byUnknowns[k], secondsByUnknowns[0][k], secondsByUnknowns[1][k],
-                secondsByUnknowns[0][k] / std::max(1e-9, secondsByUnknowns[1][k]));
-}
-
 static double meanOf(const std::vector<double>& v) {
   double s = 0;
   size_t c = 0;
@@ -252,12 +160,10 @@ static double meanOf(const std::vector<double>& v) {
 
 int main(int argc, char** argv) {
   std::vector<std::string> meshes;
-  bool speedOnly = false, slimOnly = false;
+  bool speedOnly = false;
   for (int i = 1; i < argc; ++i) {
     if (std::string(argv[i]) == "--speed")
       speedOnly = true;
-    else if (std::string(argv[i]) == "--slim")
-      slimOnly = true;
     else
       meshes.push_back(argv[i]);
   }
@@ -265,10 +171,6 @@ int main(int argc, char** argv) {
     for (const char* m : {"qf_bunny_5k.obj", "qf_armadillo_10k.obj", "qf_demosthenes_6k.obj",
                           "vox_bunny_9k.obj", "t2q_bunny_hr_33k.obj", "t2q_stanford_bunny_37k.obj"})
       meshes.push_back(std::string(RA_SHARED_DIR) + "/corpus/" + m);
-  if (slimOnly) {
-    for (const std::string& file : meshes) slimSpeed(file);
-    return 0;
-  }
   if (speedOnly) {
     for (const std::string& file : meshes) speed(file);
     return 0;
