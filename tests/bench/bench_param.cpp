@@ -23,6 +23,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <exception>
 #include <ctime>
 #include <string>
 #include <vector>
@@ -158,14 +159,23 @@ static double meanOf(const std::vector<double>& v) {
   return c ? s / double(c) : 0;
 }
 
-int main(int argc, char** argv) {
+static int run(int argc, char** argv) {
   std::vector<std::string> meshes;
   bool speedOnly = false;
   for (int i = 1; i < argc; ++i) {
-    if (std::string(argv[i]) == "--speed")
+    const std::string a = argv[i];
+    if (a == "--speed") {
       speedOnly = true;
-    else
-      meshes.push_back(argv[i]);
+    } else if (a == "-h" || a == "--help") {
+      std::printf("usage: bench_param [--speed] [MESH ...] (default: the six issue-4 corpus meshes;\n"
+                  "see the header comment of tests/bench/bench_param.cpp for what each figure is)\n");
+      return 0;
+    } else if (a.rfind("-", 0) == 0) {
+      std::fprintf(stderr, "bench_param: unknown option '%s' (try --help)\n", a.c_str());
+      return 1;
+    } else {
+      meshes.push_back(a);
+    }
   }
   if (meshes.empty())
     for (const char* m : {"qf_bunny_5k.obj", "qf_armadillo_10k.obj", "qf_demosthenes_6k.obj",
@@ -361,4 +371,13 @@ int main(int argc, char** argv) {
                 sideCount / n, total > 0 ? sideExcess / total : 0);
   }
   return 0;
+}
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& e) {  // a mesh that does not read or map: a message, exit 1
+    std::fprintf(stderr, "bench_param: %s\n", e.what());
+    return 1;
+  }
 }
