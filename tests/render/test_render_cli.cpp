@@ -48,7 +48,11 @@ class RenderCli : public VulkanTest {
  protected:
   void SetUp() override {
     VulkanTest::SetUp();
-    dir = (std::filesystem::temp_directory_path() / "rectatlas_render_cli").string();
+    // One folder per test: ctest -j runs the tests of this fixture at once, and a shared folder let
+    // one test read two_quads.obj while another rewrote it ("empty file", CI of b5a1130).
+    dir = (std::filesystem::temp_directory_path() /
+           ("rectatlas_render_cli_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name())))
+              .string();
     std::filesystem::create_directories(dir);
     mesh = writeMesh(dir);
   }
