@@ -12,6 +12,7 @@
 
 #include "mesh_builders.h"
 #include "rectatlas/core/mesh_stats.h"
+#include "scratch_dir.h"
 
 namespace rectatlas::core {
 namespace {
@@ -108,7 +109,7 @@ class CorpusStats : public ::testing::TestWithParam<std::string> {};
 TEST_P(CorpusStats, AgreesWithMeshstatsPy) {
   const fs::path file = fs::path(sharedDir()) / "corpus" / GetParam();
   ASSERT_TRUE(fs::exists(file)) << file;
-  const fs::path tmp = fs::temp_directory_path() / ("ra_meshstats_" + GetParam() + ".json");
+  const fs::path tmp = rectatlas::test::scratchPath("ra_meshstats_" + GetParam()).string() + ".json";
   int status = -1;
   const std::string pyOut =
       run("/usr/bin/python3 '" + sharedDir() + "/tools/meshstats.py' '" + file.string() +

@@ -29,6 +29,7 @@
 #include "rectatlas/core/io.h"
 #include "rectatlas/core/layout.h"
 #include "rectatlas/core/union_find.h"
+#include "../scratch_dir.h"
 
 namespace rectatlas::bake {
 namespace {
@@ -381,7 +382,7 @@ TEST(AtlasBake, BakedCopiesAreBitIdenticalAtEveryMipLevel) {
 TEST(AtlasBake, SpotRoundTripThroughAtlasJson) {
   for (uint32_t l : {0u, 2u}) {
     const auto b = build(spot(), texels(1 << 16, l));
-    const fs::path dir = fs::temp_directory_path() / ("rectatlas_test_atlas_bake_rt" + std::to_string(l));
+    const fs::path dir = rectatlas::test::scratchPath("rectatlas_test_atlas_bake_rt" + std::to_string(l));
     fs::remove_all(dir);
     fs::create_directories(dir);
     core::ObjWriteOptions obj;

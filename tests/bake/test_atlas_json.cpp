@@ -11,6 +11,7 @@
 #include "rectatlas/bake/atlas_json.h"
 #include "rectatlas/core/errors.h"
 #include "rectatlas/core/io.h"
+#include "../scratch_dir.h"
 
 namespace rectatlas::bake {
 namespace {
@@ -18,7 +19,7 @@ namespace {
 namespace fs = std::filesystem;
 
 fs::path scratch(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("rectatlas_test_atlas_json_" + name);
+  const fs::path dir = rectatlas::test::scratchPath("rectatlas_test_atlas_json_" + name);
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;

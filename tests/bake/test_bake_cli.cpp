@@ -9,6 +9,7 @@
 #include <iterator>
 #include <nlohmann/json.hpp>
 #include <string>
+#include "../scratch_dir.h"
 
 namespace {
 
@@ -20,7 +21,7 @@ int run(const std::string& args) {
 }
 
 TEST(BakeCli, WritesMapsMeshAndReport) {
-  const fs::path dir = fs::temp_directory_path() / "rectatlas_test_bake_cli";
+  const fs::path dir = rectatlas::test::scratchPath("rectatlas_test_bake_cli");
   fs::remove_all(dir);
   fs::create_directories(dir);
   // A unit quad whose vt put the texel centres of a 16 x 16 image on its corners.
@@ -54,7 +55,7 @@ int runCapture(const std::string& args, const fs::path& err) {
 // stays as a deprecated alias (a warning on stderr): same maps; --uv-image needs a size and
 // excludes --atlas (exit 1, nothing written).
 TEST(BakeCli, UvImageIsTheNewNameOfAtlasWxH) {
-  const fs::path dir = fs::temp_directory_path() / "rectatlas_test_bake_cli_uv_image";
+  const fs::path dir = rectatlas::test::scratchPath("rectatlas_test_bake_cli_uv_image");
   fs::remove_all(dir);
   fs::create_directories(dir);
   std::ofstream(dir / "quad.obj") << "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\n"
@@ -84,7 +85,7 @@ std::string slurp(const fs::path& p) {
 // Without an atlas option bake computes the GMCG atlas of LOW; its atlas.json bakes again into
 // the same atlas; bad input exits 1 with a message and writes nothing.
 TEST(BakeCli, SpotIntoItsComputedAtlasAndBackThroughAtlasJson) {
-  const fs::path dir = fs::temp_directory_path() / "rectatlas_test_bake_cli_spot";
+  const fs::path dir = rectatlas::test::scratchPath("rectatlas_test_bake_cli_spot");
   fs::remove_all(dir);
   fs::create_directories(dir);
   const std::string spot = std::string(RA_SOURCE_DIR) + "/scenes/spot_control_mesh.obj";

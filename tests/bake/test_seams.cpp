@@ -10,6 +10,7 @@
 #include "bake_test_util.h"
 #include "rectatlas/bake/ambient_occlusion.h"
 #include "rectatlas/bake/image_io.h"
+#include "../scratch_dir.h"
 
 namespace rectatlas::bake {
 namespace {
@@ -134,7 +135,7 @@ TEST(Seams, PngRoundTripKeepsTheRelations) {
     signal(p, p, out);
     out[2] = 0.3f;
   });
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "rectatlas_test_seams";
+  const std::filesystem::path dir = rectatlas::test::scratchPath("rectatlas_test_seams");
   std::filesystem::create_directories(dir);
   for (PixelFormat format : {PixelFormat::kUint8, PixelFormat::kUint16}) {
     const std::string path = (dir / (format == PixelFormat::kUint8 ? "x2_8.png" : "x2_16.png")).string();

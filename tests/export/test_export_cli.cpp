@@ -11,6 +11,7 @@
 #include "rectatlas/core/io.h"
 
 #include "../command_run.h"
+#include "../scratch_dir.h"
 
 namespace {
 
@@ -24,7 +25,7 @@ std::string node(const char* script, const fs::path& file) {
 }
 
 TEST(ExportCli, BakedSceneIsAValidAssetThatThreeJsLoads) {
-  const fs::path dir = fs::temp_directory_path() / "ra_export_cli";
+  const fs::path dir = rectatlas::test::scratchPath("ra_export_cli");
   fs::remove_all(dir);
   const std::string scene = std::string(RA_SOURCE_DIR) + "/scenes/spot_control_mesh.obj";
   const CommandRun bake = run(std::string(RA_CLI) + " bake '" + scene + "' --face-atlas 4 --maps ao,normal --samples 4 -o '" +

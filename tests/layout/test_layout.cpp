@@ -13,6 +13,7 @@
 #include "rectatlas/core/halfedge_mesh.h"
 #include "rectatlas/core/io.h"
 #include "rectatlas/core/layout.h"
+#include "../scratch_dir.h"
 
 namespace rectatlas::core {
 namespace {
@@ -427,7 +428,7 @@ TEST(LayoutCorpus, EveryMeshIsValid) {
 TEST(LayoutCli, ReportAndLayoutFiles) {
   const std::filesystem::path mesh = std::filesystem::path(RA_SHARED_DIR) / "corpus" / "suzanne.obj";
   if (!std::filesystem::exists(mesh)) GTEST_SKIP() << "no corpus mesh " << mesh;
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "rectatlas_test_layout";
+  const std::filesystem::path dir = rectatlas::test::scratchPath("rectatlas_test_layout");
   std::filesystem::create_directories(dir);
   const std::string report = (dir / "r.json").string(), out = (dir / "layout.json").string();
   const std::string cmd = std::string(RA_CLI) + " layout " + mesh.string() + " --report " + report +

@@ -27,6 +27,7 @@
 #include "rectatlas/core/layout.h"
 #include "rectatlas/render/device_dilation.h"
 #include "render_test_util.h"
+#include "../scratch_dir.h"
 
 namespace rectatlas::render::test {
 namespace {
@@ -236,7 +237,7 @@ TEST_F(DeviceDilationTest, OneLayerShortDiffers) {
 // the maps are the CPU default's, byte for byte (analytic: bakeSurfaceFunction's dilation; ao:
 // the AO bake's).
 TEST_F(DeviceDilationTest, BakeCommandDevicePathMatchesCpu) {
-  const std::string dir = (fs::temp_directory_path() / "rectatlas_device_dilation_bake").string();
+  const std::string dir = rectatlas::test::scratchPath("rectatlas_device_dilation_bake").string();
   fs::remove_all(dir);
   std::ostringstream cpuArgs, devArgs;
   cpuArgs << "bake '" << RA_SOURCE_DIR << "/scenes/spot_control_mesh.obj' --maps analytic,ao --samples 1 "

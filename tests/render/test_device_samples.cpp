@@ -31,6 +31,7 @@
 #include "rectatlas/render/device_texel_samples.h"
 #include "bake/bake_test_util.h"
 #include "render_test_util.h"
+#include "../scratch_dir.h"
 
 namespace rectatlas::render::test {
 namespace {
@@ -174,7 +175,7 @@ TEST_F(DeviceSamplesTest, HalfTexelShiftedUvsDisagree) {
 // and the analytic map (a smooth function of the sample points) matches the CPU default's within
 // one 8-bit code everywhere (the sample points differ by float rounding only).
 TEST_F(DeviceSamplesTest, BakeCommandDevicePathMatchesCpu) {
-  const std::string dir = (fs::temp_directory_path() / "rectatlas_device_samples_bake").string();
+  const std::string dir = rectatlas::test::scratchPath("rectatlas_device_samples_bake").string();
   fs::remove_all(dir);
   std::ostringstream cpuArgs, devArgs;
   cpuArgs << "bake '" << RA_SOURCE_DIR << "/scenes/spot_control_mesh.obj' --maps analytic --texels 65536";

@@ -11,6 +11,7 @@
 #include "rectatlas/render/renderer.h"
 #include "rectatlas/render/texture.h"
 #include "render_test_util.h"
+#include "../scratch_dir.h"
 
 namespace rectatlas::render::test {
 namespace {
@@ -106,7 +107,7 @@ TEST(ImageFiles, PngRoundTripIsExactIn8Bits) {
   for (uint32_t y = 0; y < 3; ++y)
     for (uint32_t x = 0; x < 7; ++x)
       image.set(x, y, glm::vec4(x / 6.0f, y / 2.0f, 1.5f, -0.25f));  // out of range: clamped
-  const std::string path = (std::filesystem::temp_directory_path() / "rectatlas_test_image.png").string();
+  const std::string path = rectatlas::test::scratchPath("rectatlas_test_image").string() + ".png";
   writePng(path, image);
   const HostImage back = readImageFile(path);
   ASSERT_EQ(back.width, 7u);

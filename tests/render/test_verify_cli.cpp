@@ -33,6 +33,7 @@
 #include "rectatlas/render/analytic.h"
 #include "rectatlas/render/image_diff.h"
 #include "render_test_util.h"
+#include "../scratch_dir.h"
 
 namespace rectatlas::render::test {
 namespace {
@@ -189,7 +190,7 @@ class VerifyCli : public VulkanTest {
  protected:
   // Writes the cube with `defects`, runs verify on it, returns the exit code; *report gets the JSON.
   int verify(const std::string& name, const CubeDefects& defects, nlohmann::json* report, const std::string& extra = "") {
-    const std::string dir = (std::filesystem::temp_directory_path() / ("rectatlas_verify_" + name)).string();
+    const std::string dir = rectatlas::test::scratchPath("rectatlas_verify_" + name).string();
     std::filesystem::remove_all(dir);
     std::filesystem::create_directories(dir);
     writeCube(dir, defects);
@@ -240,7 +241,7 @@ TEST_F(VerifyCli, UnmodifiedCubePasses) {
   // Every camera wrote its three images.
   for (const nlohmann::json& camera : report["cameras"])
     for (const nlohmann::json& frame : camera["frames"]) {
-      const std::string base = (std::filesystem::temp_directory_path() / "rectatlas_verify_ok" / "out" /
+      const std::string base = (rectatlas::test::scratchPath("rectatlas_verify_ok") / "out" /
                                 frame["name"].get<std::string>()).string();
       for (const char* suffix : {"_render.png", "_reference.png", "_heat.png"})
         EXPECT_TRUE(std::filesystem::exists(base + suffix)) << base << suffix;
@@ -357,7 +358,7 @@ void writeMipStrip(const std::string& dir, uint32_t shiftB, double occluderHeigh
 
 nlohmann::json verifyMipStrip(const std::string& name, uint32_t shiftB, int* exitCode, double occluderHeight = 0.0,
                               bool shiftCopies = false, double occluderX = 1.0) {
-  const std::string dir = (std::filesystem::temp_directory_path() / ("rectatlas_verify_" + name)).string();
+  const std::string dir = rectatlas::test::scratchPath("rectatlas_verify_" + name).string();
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   writeMipStrip(dir, shiftB, occluderHeight, shiftCopies, occluderX);
@@ -492,7 +493,7 @@ TEST_F(VerifyCli, MustFailDefectSeenByTheFallbackPlacement) {
 // the 8-bit code of analyticSignal at the texel's surface point with the wave of 24 texels per
 // period of the median texel (1/32 here), within one code (the bake interpolates positions).
 TEST_F(VerifyCli, BakeWritesTheAnalyticMap) {
-  const std::string dir = (std::filesystem::temp_directory_path() / "rectatlas_verify_bake").string();
+  const std::string dir = rectatlas::test::scratchPath("rectatlas_verify_bake").string();
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   writeCube(dir, {});
@@ -535,7 +536,7 @@ bool writeShiftedX1Cut(const std::string& dir, nlohmann::json* atlas) {
 // verify passes on them (exit 0), ao.png's x1 copies are exact in texture space, and the same
 // atlas with one x1 cut's copies shifted by one texel along the arc fails (exit 2).
 TEST_F(VerifyCli, BakedSpotAtlasVerifiesAndAShiftedCutFails) {
-  const std::string dir = (std::filesystem::temp_directory_path() / "rectatlas_verify_spot").string();
+  const std::string dir = rectatlas::test::scratchPath("rectatlas_verify_spot").string();
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   const CliResult baked = run("bake '" + std::string(RA_SOURCE_DIR) + "/scenes/spot_control_mesh.obj' --maps ao --samples 8 -o '" +
@@ -569,7 +570,7 @@ TEST_F(VerifyCli, BakedSpotAtlasVerifiesAndAShiftedCutFails) {
 // cut's copies are shifted by one texel along the arc: in texture space and in the rendered band,
 // at level 2 too (spot: x1_0 at 32 px per texel, level 2, band p99 0.118 against 0.093 when measured).
 TEST_F(VerifyCli, SpotAtMipLevelTwoVerifiesAndAShiftedCutFailsAtLevelTwo) {
-  const std::string dir = (std::filesystem::temp_directory_path() / "rectatlas_verify_spot_l2").string();
+  const std::string dir = rectatlas::test::scratchPath("rectatlas_verify_spot_l2").string();
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   const CliResult baked = run("bake '" + std::string(RA_SOURCE_DIR) + "/scenes/spot_control_mesh.obj' --mip-level 2 --maps analytic -o '" +
@@ -643,7 +644,7 @@ TEST_F(VerifyCli, SpotAtMipLevelTwoVerifiesAndAShiftedCutFailsAtLevelTwo) {
 TEST_F(VerifyCli, BunnyAtMipLevelTwoVerifiesAndFailsWithoutPads) {
   const std::filesystem::path mesh = std::filesystem::path(RA_SHARED_DIR) / "corpus" / "qf_bunny_5k.obj";
   if (!std::filesystem::exists(mesh)) GTEST_SKIP() << "no corpus mesh " << mesh;
-  const std::string dir = (std::filesystem::temp_directory_path() / "rectatlas_verify_bunny_l2").string();
+  const std::string dir = rectatlas::test::scratchPath("rectatlas_verify_bunny_l2").string();
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   const CliResult baked = run("bake '" + mesh.string() + "' --mip-level 2 --texels 262144 --maps analytic -o '" + dir + "/D'");
@@ -694,7 +695,7 @@ TEST_F(VerifyCli, BunnyAtMipLevelTwoVerifiesAndFailsWithoutPads) {
 TEST_F(VerifyCli, NodeOnNonManifoldEdgeIsNotGatedAsInvisible) {
   const std::filesystem::path mesh = std::filesystem::path(RA_SHARED_DIR) / "corpus" / "osd_catmark_nonman_edges.obj";
   if (!std::filesystem::exists(mesh)) GTEST_SKIP() << "no corpus mesh " << mesh;
-  const std::string dir = (std::filesystem::temp_directory_path() / "rectatlas_verify_nonman").string();
+  const std::string dir = rectatlas::test::scratchPath("rectatlas_verify_nonman").string();
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   const CliResult baked = run("bake '" + mesh.string() + "' --maps ao --samples 8 --texels 65536 -o '" + dir + "/D'");
@@ -744,7 +745,7 @@ TEST_F(VerifyCli, NodeOnNonManifoldEdgeIsNotGatedAsInvisible) {
 // straight down: each chart one colour, the cut between them (the middle column) dark; a quad
 // split into two faces with shared UVs stays one chart.
 TEST_F(VerifyCli, RenderLayoutPassColoursChartsAndDrawsCuts) {
-  const std::string dir = (std::filesystem::temp_directory_path() / "rectatlas_verify_layout").string();
+  const std::string dir = rectatlas::test::scratchPath("rectatlas_verify_layout").string();
   std::filesystem::create_directories(dir);
   std::ofstream(dir + "/two.obj") << "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 2 0 0\nv 2 1 0\n"
                                      "vt 0 0\nvt 0.5 0\nvt 0.5 1\nvt 0 1\nvt 0.6 0\nvt 1 0\nvt 1 1\nvt 0.6 1\n"
@@ -772,7 +773,7 @@ TEST_F(VerifyCli, RenderLayoutPassColoursChartsAndDrawsCuts) {
 }
 
 TEST_F(VerifyCli, BadInputExitsOne) {
-  const std::string dir = (std::filesystem::temp_directory_path() / "rectatlas_verify_bad").string();
+  const std::string dir = rectatlas::test::scratchPath("rectatlas_verify_bad").string();
   std::filesystem::create_directories(dir);
   writeCube(dir, {});
   std::ofstream(dir + "/broken.json") << "{\"format\": \"rectatlas-atlas\", \"version\": 1, \"width\": 4}";
