@@ -85,7 +85,7 @@ VkRenderPass createColorRenderPass(Context& context, uint32_t colorCount, bool w
 
 VkPipeline createGraphicsPipeline(Context& context, const GraphicsPipelineDesc& desc) {
   RA_CHECK(desc.colorCount >= 1 && desc.colorCount <= kMaxColor);
-  RA_CHECK(desc.vertexInput != nullptr);
+  RA_CHECK(desc.vertexStride > 0 && !desc.attributes.empty());
   VkShaderModule vert = createShaderModule(context, desc.vertSpirv, desc.vertBytes);
   VkShaderModule frag = createShaderModule(context, desc.fragSpirv, desc.fragBytes);
   VkPipelineShaderStageCreateInfo stages[2]{};
@@ -97,6 +97,12 @@ VkPipeline createGraphicsPipeline(Context& context, const GraphicsPipelineDesc& 
   stages[1].module = frag;
   stages[1].pName = "main";
 
+  const VkVertexInputBindingDescription binding{0, desc.vertexStride, VK_VERTEX_INPUT_RATE_VERTEX};
+  VkPipelineVertexInputStateCreateInfo vertexInput{VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO};
+  vertexInput.vertexBindingDescriptionCount = 1;
+  vertexInput.pVertexBindingDescriptions = &binding;
+  vertexInput.vertexAttributeDescriptionCount = uint32_t(desc.attributes.size());
+  vertexInput.pVertexAttributeDescriptions = desc.attributes.data();
   VkPipelineInputAssemblyStateCreateInfo assembly{VK_STRUCTURE_TYPE_PIPELINE_INPUT_ASSEMBLY_STATE_CREATE_INFO};
   assembly.topology = VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST;
   VkPipelineViewportStateCreateInfo viewport{VK_STRUCTURE_TYPE_PIPELINE_VIEWPORT_STATE_CREATE_INFO};
@@ -128,7 +134,7 @@ VkPipeline createGraphicsPipeline(Context& context, const GraphicsPipelineDesc& 
   VkGraphicsPipelineCreateInfo info{VK_STRUCTURE_TYPE_GRAPHICS_PIPELINE_CREATE_INFO};
   info.stageCount = 2;
   info.pStages = stages;
-  info.pVertexInputState = desc.vertexInput;
+  info.pVertexInputState = &vertexInput;
   info.pInputAssemblyState = &assembly;
   info.pViewportState = &viewport;
   info.pRasterizationState = &raster;

@@ -3,6 +3,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <span>
 
 #include "rectatlas/render/context.h"
 
@@ -24,7 +25,8 @@ struct GraphicsPipelineDesc {
   size_t vertBytes = 0;
   const uint32_t* fragSpirv = nullptr;
   size_t fragBytes = 0;
-  const VkPipelineVertexInputStateCreateInfo* vertexInput = nullptr;
+  uint32_t vertexStride = 0;  // one interleaved vertex buffer, binding 0, per-vertex rate
+  std::span<const VkVertexInputAttributeDescription> attributes;  // binding 0 each
   VkPolygonMode polygonMode = VK_POLYGON_MODE_FILL;
   bool depthTest = false;  // LESS_OR_EQUAL, with writes
   uint32_t colorCount = 1;

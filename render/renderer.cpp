@@ -44,24 +44,19 @@ VkSampler createSampler(Context& context, VkSamplerMipmapMode mipmapMode) {
 }
 
 VkPipeline createPipeline(Context& context, const Renderer& renderer) {
-  const VkVertexInputBindingDescription binding{0, sizeof(MeshVertex), VK_VERTEX_INPUT_RATE_VERTEX};
   const VkVertexInputAttributeDescription attributes[3] = {
       {RA_LOCATION_POSITION, 0, VK_FORMAT_R32G32B32_SFLOAT, uint32_t(offsetof(MeshVertex, position))},
       {RA_LOCATION_UV, 0, VK_FORMAT_R32G32_SFLOAT, uint32_t(offsetof(MeshVertex, uv))},
       {RA_LOCATION_PATCH, 0, VK_FORMAT_R32_UINT, uint32_t(offsetof(MeshVertex, patchId))},
   };
-  VkPipelineVertexInputStateCreateInfo vertexInput{VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO};
-  vertexInput.vertexBindingDescriptionCount = 1;
-  vertexInput.pVertexBindingDescriptions = &binding;
-  vertexInput.vertexAttributeDescriptionCount = 3;
-  vertexInput.pVertexAttributeDescriptions = attributes;
 
   detail::GraphicsPipelineDesc desc;
   desc.vertSpirv = kMeshVertSpirv;
   desc.vertBytes = sizeof(kMeshVertSpirv);
   desc.fragSpirv = kMeshFragSpirv;
   desc.fragBytes = sizeof(kMeshFragSpirv);
-  desc.vertexInput = &vertexInput;
+  desc.vertexStride = sizeof(MeshVertex);
+  desc.attributes = attributes;
   desc.polygonMode = VK_POLYGON_MODE_FILL;
   desc.depthTest = true;
   desc.colorCount = RA_OUT_COUNT;

@@ -57,7 +57,6 @@ std::vector<TexelVertex> flatTexelVertices(const DisplayMesh& mesh) {
 namespace {
 
 VkPipeline createTexelPipeline(Context& context, const TexelRasterizer& r, VkPolygonMode mode) {
-  const VkVertexInputBindingDescription binding{0, sizeof(TexelVertex), VK_VERTEX_INPUT_RATE_VERTEX};
   const VkVertexInputAttributeDescription attributes[5] = {
       {RA_TEXEL_LOCATION_POSITION, 0, VK_FORMAT_R32G32B32_SFLOAT, uint32_t(offsetof(TexelVertex, position))},
       {RA_TEXEL_LOCATION_NORMAL, 0, VK_FORMAT_R32G32B32_SFLOAT, uint32_t(offsetof(TexelVertex, normal))},
@@ -65,17 +64,13 @@ VkPipeline createTexelPipeline(Context& context, const TexelRasterizer& r, VkPol
       {RA_TEXEL_LOCATION_UV, 0, VK_FORMAT_R32G32_SFLOAT, uint32_t(offsetof(TexelVertex, uv))},
       {RA_TEXEL_LOCATION_PATCH, 0, VK_FORMAT_R32_UINT, uint32_t(offsetof(TexelVertex, patchId))},
   };
-  VkPipelineVertexInputStateCreateInfo vertexInput{VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO};
-  vertexInput.vertexBindingDescriptionCount = 1;
-  vertexInput.pVertexBindingDescriptions = &binding;
-  vertexInput.vertexAttributeDescriptionCount = 5;
-  vertexInput.pVertexAttributeDescriptions = attributes;
   detail::GraphicsPipelineDesc desc;
   desc.vertSpirv = kTexelVertSpirv;
   desc.vertBytes = sizeof(kTexelVertSpirv);
   desc.fragSpirv = kTexelFragSpirv;
   desc.fragBytes = sizeof(kTexelFragSpirv);
-  desc.vertexInput = &vertexInput;
+  desc.vertexStride = sizeof(TexelVertex);
+  desc.attributes = attributes;
   desc.polygonMode = mode;
   desc.depthTest = false;
   desc.colorCount = RA_TEXEL_OUT_COUNT;
