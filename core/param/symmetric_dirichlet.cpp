@@ -254,6 +254,7 @@ DistortionResult minimizeSymmetricDirichlet(const std::vector<std::array<uint32_
       return Vec2d{u < 0 ? 0.0 : d[u], w < 0 ? 0.0 : d[w]};
     };
     double tmax = inf;
+    bool tmaxActive = false;  // the first root is an active triangle's
     for (const Tri& t : T) {
       const Vec2d &p0 = x[t.v[0]], &p1 = x[t.v[1]], &p2 = x[t.v[2]];
       const Vec2d d0 = dir(t.v[0]), d1 = dir(t.v[1]), d2 = dir(t.v[2]);
@@ -262,8 +263,16 @@ DistortionResult minimizeSymmetricDirichlet(const std::vector<std::array<uint32_
       const double c0 = cross2(e1x, e1y, e2x, e2y);
       const double c1 = cross2(e1x, e1y, f2x, f2y) + cross2(f1x, f1y, e2x, e2y);
       const double c2 = cross2(f1x, f1y, f2x, f2y);
-      tmax = std::min(tmax, firstRoot(c0, c1, c2));
+      const double root = firstRoot(c0, c1, c2);
+      if (root < tmax) tmax = root, tmaxActive = t.active;
     }
+    // A step the flip barrier capped at an active triangle says nothing about convergence: the
+    // triangle near its flip holds the whole patch back, and the next local step (new weights, a
+    // new direction) may free it; its own energy keeps it off zero area. Such a step's drop is
+    // not judged against the tolerance. A cap at an inactive triangle (degenerate in 3D, not in
+    // the energy) is judged as before: each capped step takes ~0.9 of its area, and iterating
+    // on took one of fg_cg57_hd_86k's to -8e-16 (patch 16598, flipped).
+    const bool capped = 0.9 * tmax < 1.0 && tmaxActive;
     double step = std::min(1.0, 0.9 * tmax);
     double trialEnergy = inf;
     for (int halving = 0; halving < 40; ++halving, step *= 0.5) {
@@ -282,7 +291,7 @@ DistortionResult minimizeSymmetricDirichlet(const std::vector<std::array<uint32_
     x.swap(trial);
     const double drop = E - trialEnergy;
     E = trialEnergy;
-    if (drop < options.relativeTolerance * E) {
+    if (!capped && drop < options.relativeTolerance * E) {
       out.converged = true;
       break;
     }

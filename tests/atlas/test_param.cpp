@@ -150,6 +150,50 @@ TEST(SymmetricDirichlet, MustSkipAFlippedStart) {
   }
 }
 
+// A bump of height 10 on the 3 x 3 grid (z = 10 exp(-r^2 / 0.36) round (1.485, 1.326), to 6
+// decimals) mapped onto the square [0,3]^2, corners fixed, side vertices sliding, from a
+// flip-free start (a fixed pseudo-random shift). The first SLIM step runs into the flip barrier
+// (capped at 0.9 of 0.67 of the step) and lowers the energy by 6e-5 of it, under the tolerance
+// 1e-4: the stop before the fix read that as convergence (1 iteration, energy 10.5487 -> 10.5480)
+// while the minimum is 6.3934. The stop is only judged after a step the barrier did not cap:
+// 17 iterations, 6.3965, within 0.1% of a run of 400 iterations at tolerance 1e-12 from there.
+TEST(SymmetricDirichlet, CappedStepIsNoConvergence) {
+  const std::vector<Vec3d> pos = {
+      {0, 0, 0.000165}, {1, 0, 0.039302}, {2, 0, 0.036175}, {3, 0, 0.000129},
+      {0, 1, 0.016257}, {1, 1, 3.870676}, {2, 1, 3.562705}, {3, 1, 0.012677},
+      {0, 2, 0.006190}, {1, 2, 1.473726}, {2, 2, 1.356468}, {3, 2, 0.004827},
+      {0, 3, 0.000009}, {1, 3, 0.002169}, {2, 3, 0.001997}, {3, 3, 0.000007}};
+  std::vector<Vec2d> uv = {
+      {0, 0},        {0.744260, 0},        {1.804426, 0},        {3, 0},
+      {0, 0.878647}, {1.135532, 1.105273}, {2.234177, 0.828997}, {3, 0.629428},
+      {0, 2.247358}, {1.153485, 1.603052}, {2.416574, 1.579244}, {3, 1.896322},
+      {0, 3},        {1.034260, 3},        {2.117934, 3},        {3, 3}};
+  const std::vector<uint8_t> fixed = {3, 2, 2, 3, 1, 0, 0, 1, 1, 0, 0, 1, 3, 2, 2, 3};
+  std::vector<std::array<uint32_t, 3>> tris;
+  for (uint32_t j = 0; j < 3; ++j)
+    for (uint32_t i = 0; i < 3; ++i) {
+      const uint32_t a = j * 4 + i;
+      tris.push_back({a, a + 1, a + 5});
+      tris.push_back({a, a + 5, a + 4});
+    }
+  for (const auto& t : tris) ASSERT_GT(signedArea(uv[t[0]], uv[t[1]], uv[t[2]]), 0);
+  const param::DistortionResult d = param::minimizeSymmetricDirichlet(
+      tris, 0, uint32_t(tris.size()), 0, uint32_t(pos.size()), pos, fixed, uv);  // defaults
+  EXPECT_FALSE(d.skipped);
+  EXPECT_TRUE(d.converged);
+  EXPECT_NEAR(d.initialEnergy, 10.5487, 1e-4);
+  EXPECT_GT(d.iterations, 1u);
+  EXPECT_LT(d.finalEnergy, 6.5);
+  for (const auto& t : tris) EXPECT_GT(signedArea(uv[t[0]], uv[t[1]], uv[t[2]]), 0);
+  for (uint32_t v : {1u, 2u, 13u, 14u}) EXPECT_EQ(uv[v].y, v < 4 ? 0.0 : 3.0) << v;
+  for (uint32_t v : {4u, 7u, 8u, 11u}) EXPECT_EQ(uv[v].x, v % 4 == 0 ? 0.0 : 3.0) << v;
+  // Converged means near the minimum: a long run from the result gains less than 0.1%.
+  const param::DistortionResult again = param::minimizeSymmetricDirichlet(
+      tris, 0, uint32_t(tris.size()), 0, uint32_t(pos.size()), pos, fixed, uv, {400, 1e-12});
+  EXPECT_NEAR(again.finalEnergy, 6.3934, 1e-4);
+  EXPECT_GT(again.finalEnergy, (1 - 1e-3) * d.finalEnergy);
+}
+
 // A layout built by hand: the input (pure quads: used as it is) cut only along its boundary,
 // with virtual turns where given, and the atlas at one texel per unit.
 struct HandLayout {

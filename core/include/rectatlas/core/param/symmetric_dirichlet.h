@@ -32,7 +32,9 @@ namespace rectatlas::core::param {
 
 struct DistortionOptions {
   uint32_t maxIterations = 40;
-  // Stop when an iteration lowers the energy by less than this fraction of it.
+  // Stop when an iteration whose step the flip barrier did not cap lowers the energy by less
+  // than this fraction of it (a capped step's small drop is a triangle near its flip holding the
+  // patch back, not convergence).
   double relativeTolerance = 1e-4;
   // Texels per unit of 3D length for the 3D frame; 0: the start's texel area over its 3D area
   // (a fixed boundary fixes the area). A free boundary takes the atlas' texel scale.
