@@ -1,6 +1,6 @@
 // `rectatlas atlas IN -o OUT.obj [--report R.json] [--texels N | --texels-per-unit X]
 // [--atlas WxH] [--max-size N] [--mip-level l] [--layout gmcg|mcg] [--png ATLAS.png]
-// [--layout-json L.json] [--seam-threshold E] [--ratio-selection R] [--split] [-v]`: the T-layout (paper §3), integer sizes (§4),
+// [--layout-json L.json] [--seam-threshold E] [--ratio-selection R] [--patch-bound R] [--split] [-v]`: the T-layout (paper §3), integer sizes (§4),
 // parametrization and packing (§5) of a mesh. Writes the layout mesh split into the atlas's
 // triangles (each quad by its recorded diagonal) with one texture coordinate per patch vertex,
 // v = 0 at the image's bottom row, and the JSON report (the layout keys plus the atlas's);
@@ -48,6 +48,7 @@ struct AtlasCommandOptions {
   bool split = false;         // patch splitting into x2 cuts (§4.5)
   double splitRatio = 0;      // 0: sizing::SplitOptions' default
   double ratioSelection = -1; // §4.4 ratio selection bound (with reweighting); 0: off; < 0: SizeOptions' default (2 at MIP level 0, off above)
+  double patchBound = -1;     // patch-level bound r (SizeOptions::setPatchBound); 0: off; < 0: the default (off)
   bool verbose = false;
 };
 
@@ -132,6 +133,7 @@ int runAtlas(const AtlasCommandOptions& o) {
   options.split.enabled = o.split;
   if (o.splitRatio > 0) options.split.splitRatio = o.splitRatio;
   if (o.ratioSelection >= 0) options.sizes.setRatioSelection(o.ratioSelection);
+  if (o.patchBound >= 0) options.sizes.setPatchBound(o.patchBound);
 
   const PolygonSoup soup = readMesh(o.input);
   const HalfedgeMesh mesh = HalfedgeMesh::build(soup);
@@ -221,6 +223,12 @@ Command addAtlasCommand(CLI::App& app) {
                   "(smaller: less distortion, more visible cuts); 0: the ratio rule alone; given, "
                   "R applies at every MIP level (report: solver.ratio_selection, relaxed_selected, "
                   "reweight_rounds)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--patch-bound", options->patchBound,
+                  "paper section 4.4's ratio threshold for a whole patch: its width, height and "
+                  "aspect (width / target width over height / target height) stay within [1/R, R] "
+                  "(default 0: off; given, R applies at every MIP level; report: solver.patch_bound, bounded_patches, relaxed_bound, "
+                  "patch_bound_relaxed, patch_bound_skipped, patch_bound_violations)")
       ->check(CLI::NonNegativeNumber);
   cmd->add_flag("--split", options->split,
                 "patch splitting (paper section 4.5): patches whose internal paths differ too much "

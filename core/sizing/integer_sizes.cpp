@@ -36,11 +36,20 @@ void SizeOptions::setRatioSelection(double bound) {
   if (ratioSelection) selectionBound = bound;
   ratioReweights = ratioSelection ? 3 : 0;
   selectionMaxMipLevel = std::numeric_limits<uint32_t>::max();
+  patchBoundMaxMipLevel = std::numeric_limits<uint32_t>::max();
+}
+
+void SizeOptions::setPatchBound(double bound) {
+  if (!std::isfinite(bound) || bound < 0 || (bound > 0 && bound < 1))
+    throw InvalidInput("patch bound " + std::to_string(bound) + ": must be 0 (off) or at least 1");
+  patchBound = bound;
+  patchBoundMaxMipLevel = std::numeric_limits<uint32_t>::max();
 }
 
 SizeOptions SizeOptions::atMipLevel(uint32_t level) const {
   SizeOptions o = *this;
   if (level > selectionMaxMipLevel) o.ratioSelection = false, o.ratioReweights = 0;
+  if (level > patchBoundMaxMipLevel) o.patchBound = 0;
   return o;
 }
 
@@ -65,10 +74,148 @@ double weight(double t) {
   return 4.0 / (t * t);
 }
 
-// sum_k coef_k * X_k = 0 over merged variables.
+// lo <= sum_k coef_k * X_k <= hi over merged variables: lo = hi = 0 for the rectangle and arc
+// constraints; the patch-level bound's rows (patch set) are inequalities, and the least-squares
+// relaxation holds a one-sided one at its bound (kkt), the side the patch broke.
 struct Row {
   std::vector<std::pair<uint32_t, double>> terms;
+  double lo = 0, hi = 0;
+  bool hasKkt = true;
+  double kkt = 0;
+  uint32_t patch = kInvalidIndex;  // a patch-level bound's row: its patch
 };
+
+// The patch-level bound (SizeOptions::patchBound): per patch its targets, the bounds that apply
+// (targets of at least ratioMinTarget), and the integer intervals [lo, hi] of its width W (d = 0)
+// and height H (d = 1) in the system (lazily: tightened where a solve broke the bound; +-kInf:
+// none; rows[p]: the patch has rows).
+enum BoundBit : uint8_t {
+  kWidthLo = 1, kWidthHi = 2, kHeightLo = 4, kHeightHi = 8, kAspectLo = 16, kAspectHi = 32,
+};
+struct PatchBounds {
+  double r = 0;
+  std::vector<double> Tw, Th;
+  std::vector<uint8_t> applies, rows;
+  std::vector<double> lo[2], hi[2];
+  bool any() const { return r > 0; }
+  void clear(uint32_t p) {
+    rows[p] = 0;
+    for (uint32_t d = 0; d < 2; ++d) lo[d][p] = -kInf, hi[d][p] = kInf;
+  }
+};
+
+// A bound row over raw half-arcs: lo <= sum a x_h <= hi.
+struct RawRow {
+  std::vector<std::pair<uint32_t, double>> terms;
+  double lo = 0, hi = 0;
+  bool hasKkt = false;
+  double kkt = 0;
+};
+
+// The rows of patch p's bound in the system: lo <= W <= hi over side 0's half-arcs, the same for
+// H over side 1's, where an interval is set. The least-squares relaxation holds a one-sided row at
+// its bound (the side a solve broke); a two-sided one has no kkt value.
+std::vector<RawRow> boundRows(const SizingProblem& P, const PatchBounds& B, uint32_t p) {
+  std::vector<RawRow> rows;
+  if (!B.rows[p]) return rows;
+  const SizingPatch& sp = P.patches[p];
+  for (uint32_t d = 0; d < 2; ++d) {
+    const double lo = B.lo[d][p], hi = B.hi[d][p];
+    if (lo == -kInf && hi == kInf) continue;
+    RawRow row;
+    for (uint32_t i = 0; i < sp.sideCount[d]; ++i) row.terms.push_back({P.sideHalfArcs[sp.sideFirst[d] + i], 1.0});
+    row.lo = lo, row.hi = hi;
+    row.hasKkt = lo == -kInf || hi == kInf;
+    row.kkt = lo == -kInf ? hi : lo;
+    rows.push_back(std::move(row));
+  }
+  return rows;
+}
+
+// Tightens patch p's intervals so that no length vector like x breaks `bits` again: the width or
+// height bound itself ([ceil(T / r), floor(T r)]), or, for the aspect, its excess k / r split
+// evenly between W and H (f = sqrt(k / r)): W <= floor(W_x / f), H >= ceil(H_x f) for k > r (the
+// mirror for k < 1 / r), every point of which has k <= r. The aspect row itself would join the
+// width and height components of the patch (see integer_sizes.h). Returns false when an interval
+// became empty or lies below its sides' half-arc counts; `changed`: whether an interval moved.
+bool tightenBounds(const SizingProblem& P, PatchBounds& B, uint32_t p, const std::vector<int32_t>& x,
+                   uint8_t bits, bool& changed) {
+  const SizingPatch& sp = P.patches[p];
+  double W = 0, H = 0;
+  for (uint32_t i = 0; i < sp.sideCount[0]; ++i) W += x[P.sideHalfArcs[sp.sideFirst[0] + i]];
+  for (uint32_t i = 0; i < sp.sideCount[1]; ++i) H += x[P.sideHalfArcs[sp.sideFirst[1] + i]];
+  const double r = B.r, Tw = B.Tw[p], Th = B.Th[p], eps = 1e-9;
+  double lo[2] = {B.lo[0][p], B.lo[1][p]}, hi[2] = {B.hi[0][p], B.hi[1][p]};
+  if (bits & kWidthLo) lo[0] = std::max(lo[0], std::ceil(Tw / r - eps));
+  if (bits & kWidthHi) hi[0] = std::min(hi[0], std::floor(Tw * r + eps));
+  if (bits & kHeightLo) lo[1] = std::max(lo[1], std::ceil(Th / r - eps));
+  if (bits & kHeightHi) hi[1] = std::min(hi[1], std::floor(Th * r + eps));
+  const double k = (W / Tw) / (H / Th);
+  if (bits & kAspectHi) {
+    const double f = std::sqrt(k / r);
+    hi[0] = std::min(hi[0], std::floor(W / f + eps));
+    lo[1] = std::max(lo[1], std::ceil(H * f - eps));
+  }
+  if (bits & kAspectLo) {
+    const double f = std::sqrt(1 / (k * r));
+    lo[0] = std::max(lo[0], std::ceil(W * f - eps));
+    hi[1] = std::min(hi[1], std::floor(H / f + eps));
+  }
+  changed = false;
+  for (uint32_t d = 0; d < 2; ++d) {
+    changed = changed || lo[d] != B.lo[d][p] || hi[d] != B.hi[d][p];
+    B.lo[d][p] = lo[d], B.hi[d][p] = hi[d];
+  }
+  B.rows[p] = 1;
+  const double count[2] = {double(std::max(sp.sideCount[0], sp.sideCount[2])),
+                           double(std::max(sp.sideCount[1], sp.sideCount[3]))};
+  for (uint32_t d = 0; d < 2; ++d)
+    if (lo[d] > hi[d] || hi[d] < count[d]) return false;
+  return true;
+}
+
+// The rows of patch p's bound that the lengths x break (within a relative 1e-6), of those that
+// apply.
+uint8_t brokenBounds(const SizingProblem& P, const PatchBounds& B, uint32_t p,
+                     const std::vector<int32_t>& x) {
+  const SizingPatch& sp = P.patches[p];
+  double W = 0, H = 0;
+  for (uint32_t i = 0; i < sp.sideCount[0]; ++i) W += x[P.sideHalfArcs[sp.sideFirst[0] + i]];
+  for (uint32_t i = 0; i < sp.sideCount[1]; ++i) H += x[P.sideHalfArcs[sp.sideFirst[1] + i]];
+  const double r = B.r, tol = 1e-6, Tw = B.Tw[p], Th = B.Th[p];
+  uint8_t bits = 0;
+  if (W < Tw / r * (1 - tol)) bits |= kWidthLo;
+  if (W > Tw * r * (1 + tol)) bits |= kWidthHi;
+  if (H < Th / r * (1 - tol)) bits |= kHeightLo;
+  if (H > Th * r * (1 + tol)) bits |= kHeightHi;
+  const double k = (W / Tw) / (H / Th);
+  if (k < (1 - tol) / r) bits |= kAspectLo;
+  if (k > r * (1 + tol)) bits |= kAspectHi;
+  return bits & B.applies[p];
+}
+
+// Whether patch p's bound (the rows in `bits`) has an integer point at all: W at least the
+// half-arc count of sides 0 and 2 (each length >= 1), H of sides 1 and 3.
+bool boundHasIntegerPoint(const SizingProblem& P, const PatchBounds& B, uint32_t p, uint8_t bits,
+                          int32_t maxLength) {
+  const SizingPatch& sp = P.patches[p];
+  const double r = B.r, Tw = B.Tw[p], Th = B.Th[p], eps = 1e-9;
+  double wLo = std::max(sp.sideCount[0], sp.sideCount[2]), wHi = maxLength;
+  double hLo = std::max(sp.sideCount[1], sp.sideCount[3]), hHi = maxLength;
+  if (bits & kWidthLo) wLo = std::max(wLo, std::ceil(Tw / r - eps));
+  if (bits & kWidthHi) wHi = std::min(wHi, std::floor(Tw * r + eps));
+  if (bits & kHeightLo) hLo = std::max(hLo, std::ceil(Th / r - eps));
+  if (bits & kHeightHi) hHi = std::min(hHi, std::floor(Th * r + eps));
+  if (wLo > wHi || hLo > hHi) return false;
+  if (!(bits & (kAspectLo | kAspectHi))) return true;
+  for (double W = wLo; W <= std::min(wHi, wLo + 1e5); ++W) {
+    double lo = hLo, hi = hHi;
+    if (bits & kAspectHi) lo = std::max(lo, std::ceil(Th * W / (r * Tw) - eps));
+    if (bits & kAspectLo) hi = std::min(hi, std::floor(r * Th * W / Tw + eps));
+    if (lo <= hi) return true;
+  }
+  return false;
+}
 
 // The system after union-find: per merged variable f(X) = W X^2 - 2 B X (+ const). Half-arc h
 // is coef[h] X[varOf[h]] with coef a power of two >= 1: x2 arc constraints (§4.3) merge like x1
@@ -81,7 +228,8 @@ struct Merged {
   std::vector<Row> rows;
 };
 
-void addRow(std::vector<Row>& rows, std::vector<std::pair<uint32_t, double>> terms) {
+void addRow(std::vector<Row>& rows, std::vector<std::pair<uint32_t, double>> terms,
+            const RawRow* bound = nullptr, uint32_t patch = kInvalidIndex) {
   std::sort(terms.begin(), terms.end());
   std::vector<std::pair<uint32_t, double>> merged;
   for (const auto& t : terms) {
@@ -91,7 +239,14 @@ void addRow(std::vector<Row>& rows, std::vector<std::pair<uint32_t, double>> ter
       merged.push_back(t);
   }
   std::erase_if(merged, [](const auto& t) { return t.second == 0; });
-  if (!merged.empty()) rows.push_back({std::move(merged)});
+  if (merged.empty()) return;
+  Row row;
+  row.terms = std::move(merged);
+  if (bound) {
+    row.lo = bound->lo, row.hi = bound->hi, row.hasKkt = bound->hasKkt, row.kkt = bound->kkt;
+    row.patch = patch;
+  }
+  rows.push_back(std::move(row));
 }
 
 // Union-find with power-of-two ratios: x_h = 2^exp(h) x_root(h). Roots are the smallest index
@@ -130,7 +285,7 @@ class RatioUnionFind {
 };
 
 Merged mergeSystem(const SizingProblem& P, const std::vector<uint8_t>& active,
-                   const std::vector<double>& weightScale) {
+                   const std::vector<double>& weightScale, const PatchBounds& bounds) {
   const uint32_t n = P.halfArcCount();
   RatioUnionFind uf(n);
   std::vector<uint8_t> asRow(P.arcConstraints.size(), 0);
@@ -189,6 +344,13 @@ Merged mergeSystem(const SizingProblem& P, const std::vector<uint8_t>& active,
       addRow(M.rows, {{M.varOf[a.a], double(a.multiplier) * M.coef[a.a]},
                       {M.varOf[a.b], -M.coef[a.b]}});
   }
+  if (bounds.any())
+    for (uint32_t p = 0; p < P.patches.size(); ++p)
+      for (const RawRow& raw : boundRows(P, bounds, p)) {
+        std::vector<std::pair<uint32_t, double>> terms;
+        for (const auto& [h, a] : raw.terms) terms.push_back({M.varOf[h], a * M.coef[h]});
+        addRow(M.rows, std::move(terms), &raw, p);
+      }
   return M;
 }
 
@@ -205,7 +367,11 @@ int32_t bestInteger(double W, double B, int32_t maxLength) {
 std::vector<double> relaxedOptimum(const Merged& M, const std::vector<uint32_t>& vars,
                                    const std::vector<uint32_t>& rows,
                                    const std::vector<uint32_t>& local) {
-  const int n = static_cast<int>(vars.size()), r = static_cast<int>(rows.size());
+  // Rows without a value to hold (a patch bound's row with both sides in) are left out.
+  std::vector<uint32_t> held;
+  for (uint32_t k : rows)
+    if (M.rows[k].hasKkt) held.push_back(k);
+  const int n = static_cast<int>(vars.size()), r = static_cast<int>(held.size());
   std::vector<Eigen::Triplet<double>> trip;
   Eigen::VectorXd rhs = Eigen::VectorXd::Zero(n + r);
   for (int i = 0; i < n; ++i) {
@@ -213,7 +379,8 @@ std::vector<double> relaxedOptimum(const Merged& M, const std::vector<uint32_t>&
     rhs[i] = 2 * M.B[vars[i]];
   }
   for (int k = 0; k < r; ++k) {
-    for (const auto& [v, coef] : M.rows[rows[k]].terms) {
+    rhs[n + k] = M.rows[held[k]].kkt;
+    for (const auto& [v, coef] : M.rows[held[k]].terms) {
       trip.emplace_back(n + k, int(local[v]), coef);
       trip.emplace_back(int(local[v]), n + k, coef);
     }
@@ -409,7 +576,7 @@ Milp breakpointModel(const Merged& M, const std::vector<uint32_t>& vars,
   for (int i = 0; i < n; ++i) milp.addCol(1, o.maxLength, 0, integer);
   for (int i = 0; i < n; ++i) milp.addCol(-kInf, kInf, 1, false);
   for (uint32_t k : rows) {
-    const int r = milp.addRow(0, 0, {});
+    const int r = milp.addRow(M.rows[k].lo, M.rows[k].hi, {});
     for (const auto& [v, a] : M.rows[k].terms) milp.addTerm(r, int(local[v]), a);
   }
   for (int i = 0; i < n; ++i) {
@@ -510,7 +677,9 @@ Window buildWindow(const Merged& M, const std::vector<uint32_t>& vars,
     double rhs = 0;
     for (const auto& [v, a] : M.rows[k].terms)
       rhs -= a * (local[v] != kInvalidIndex ? w.base[local[v]] : fixed[v]);
-    const int r = w.milp.addRow(rhs, rhs, {});
+    const Row& row = M.rows[k];
+    const int r = w.milp.addRow(row.lo == -kInf ? -kInf : row.lo + rhs,
+                                row.hi == kInf ? kInf : row.hi + rhs, {});
     for (const auto& [v, a] : M.rows[k].terms)
       if (local[v] != kInvalidIndex)
         for (int col = w.firstCol[local[v]]; col < w.firstCol[local[v] + 1]; ++col)
@@ -688,6 +857,9 @@ Milp::Outcome solveWindowed(const Merged& M, const Components& C, uint32_t comp,
           if (subLocal[v] == kInvalidIndex) fixedSum[rowJoin.find(j)] += int64_t(a) * rounded[v];
       bool odd = false;
       for (int64_t sum : fixedSum) odd = odd || (sum % 2 != 0);
+      // The parity argument holds for the equality rows of +-1 / +-2 only: a ring with a patch
+      // bound's row (an inequality) goes to its MILP.
+      for (uint32_t k : subRows) odd = odd && M.rows[k].patch == kInvalidIndex;
       for (uint32_t j = 0; j < rows.size(); ++j) rowLocal[rows[j]] = j;
       Milp::Outcome out = Milp::Outcome::Infeasible;
       std::vector<double> x;
@@ -757,12 +929,14 @@ Milp::Outcome solveWindowed(const Merged& M, const Components& C, uint32_t comp,
 }
 
 // Feasibility relaxation (§4.4) of one infeasible component: drop arc constraints of least total
-// length. Works on raw half-arcs; rectangle constraints are hard. Returns the constraints dropped.
+// length. Works on raw half-arcs; rectangle constraints and the patch bounds' rows in the system
+// (bounds.rows) are hard. Returns the constraints dropped.
 std::vector<uint32_t> feasibilityRelaxation(const SizingProblem& P, const Merged& M,
                                             const Components& C, uint32_t comp,
                                             const std::vector<uint8_t>& active,
                                             const SizeOptions& o,
-                                            std::map<std::string, std::vector<uint32_t>>* memo) {
+                                            std::map<std::string, std::vector<uint32_t>>* memo,
+                                            const PatchBounds& bounds) {
   // The component over raw half-arcs: merging may have made some of them vanish from its rows.
   const uint32_t n = P.halfArcCount();
   UnionFind raw(n);
@@ -775,6 +949,12 @@ std::vector<uint32_t> feasibilityRelaxation(const SizingProblem& P, const Merged
     }
   for (uint32_t c = 0; c < P.arcConstraints.size(); ++c)
     if (active[c]) raw.unite(P.arcConstraints[c].a, P.arcConstraints[c].b);
+  std::vector<std::vector<RawRow>> patchRows(bounds.any() ? P.patches.size() : 0);
+  for (uint32_t p = 0; p < patchRows.size(); ++p) {
+    patchRows[p] = boundRows(P, bounds, p);
+    for (const RawRow& row : patchRows[p])
+      for (const auto& [h, a] : row.terms) raw.unite(row.terms.front().first, h);
+  }
   std::vector<uint8_t> rootIn(n, 0);
   for (uint32_t h = 0; h < n; ++h)
     if (C.ofVar[M.varOf[h]] == comp) rootIn[raw.find(h)] = 1;
@@ -790,6 +970,12 @@ std::vector<uint32_t> feasibilityRelaxation(const SizingProblem& P, const Merged
         milp.addTerm(r, col[P.sideHalfArcs[p.sideFirst[s] + i]], 1.0);
       for (uint32_t i = 0; i < p.sideCount[s + 2]; ++i)
         milp.addTerm(r, col[P.sideHalfArcs[p.sideFirst[s + 2] + i]], -1.0);
+    }
+  for (const std::vector<RawRow>& rows : patchRows)
+    for (const RawRow& row : rows) {
+      if (col[row.terms.front().first] < 0) continue;
+      const int r = milp.addRow(row.lo, row.hi, {});
+      for (const auto& [h, a] : row.terms) milp.addTerm(r, col[h], a);
     }
   const double bigM = 2.0 * o.maxLength + 1;
   std::vector<std::pair<uint32_t, int>> zs;
@@ -842,6 +1028,7 @@ std::string componentKey(const Merged& M, const Components& C, uint32_t comp) {
   for (uint32_t v : vars) put(M.W[v]), put(M.B[v]);
   for (uint32_t k : C.rows[comp]) {
     put(uint32_t(M.rows[k].terms.size()));
+    put(M.rows[k].lo), put(M.rows[k].hi), put(M.rows[k].hasKkt), put(M.rows[k].kkt);
     for (const auto& [v, a] : M.rows[k].terms) {
       const uint32_t i = uint32_t(std::lower_bound(vars.begin(), vars.end(), v) - vars.begin());
       put(i), put(a);
@@ -918,13 +1105,38 @@ SizingResult solveIntegerSizes(const SizingProblem& P, const SizeOptions& o, Siz
       R.drop[c] = ArcDrop::Seam;
       ++R.relaxedSeam;
     }
+  if (!std::isfinite(o.patchBound) || o.patchBound < 0 || (o.patchBound > 0 && o.patchBound < 1))
+    throw InvalidInput("patch bound " + std::to_string(o.patchBound) + ": must be 0 (off) or at least 1");
+  PatchBounds bounds;
+  std::vector<uint8_t> boundState;  // per patch: 0 open, 1 skipped (no integer point), 2 relaxed
+  if (o.patchBound > 0) {
+    bounds.r = o.patchBound;
+    const size_t np = P.patches.size();
+    bounds.Tw.assign(np, 0), bounds.Th.assign(np, 0), bounds.applies.assign(np, 0), bounds.rows.assign(np, 0);
+    for (uint32_t d = 0; d < 2; ++d) bounds.lo[d].assign(np, -kInf), bounds.hi[d].assign(np, kInf);
+    boundState.assign(np, 0);
+    for (uint32_t p = 0; p < np; ++p) {
+      double t[4] = {0, 0, 0, 0};
+      for (uint32_t s = 0; s < 4; ++s)
+        for (uint32_t i = 0; i < P.patches[p].sideCount[s]; ++i)
+          t[s] += P.target[P.sideHalfArcs[P.patches[p].sideFirst[s] + i]];
+      const double Tw = bounds.Tw[p] = 0.5 * (t[0] + t[2]), Th = bounds.Th[p] = 0.5 * (t[1] + t[3]);
+      const bool w = Tw >= o.ratioMinTarget, h = Th >= o.ratioMinTarget;
+      bounds.applies[p] = uint8_t((w ? kWidthLo | kWidthHi : 0) | (h ? kHeightLo | kHeightHi : 0) |
+                                  (w && h ? kAspectLo | kAspectHi : 0));
+    }
+  }
+  R.patchBound = bounds.r;
   if (o.ratioSelection) {
     RatioSelectionOptions so;
     so.bound = o.selectionBound;
     so.minTarget = o.ratioMinTarget;
+    so.patchBound = bounds.r;
     const RatioSelection sel = selectRatioDrops(P, active, so);
     R.selectionBound = o.selectionBound;
     R.selectionFailed = !sel.solved;
+    R.selectionPatchesLeftOut = sel.patchesLeftOut;
+    R.selectionPatchRowsDropped = sel.patchRowsDropped;
     for (uint32_t c : sel.dropped) {
       active[c] = 0;
       R.drop[c] = ArcDrop::Selected;
@@ -951,9 +1163,10 @@ SizingResult solveIntegerSizes(const SizingProblem& P, const SizeOptions& o, Siz
   ++cache.solves;
   std::vector<double> weightScale(n, 1.0);  // the ratio rule's reweighting
   uint32_t maxRounds = o.maxRounds, reweightsLeft = o.ratioReweights;
+  uint32_t boundRoundsLeft = bounds.any() ? o.patchBoundRounds : 0;
   for (uint32_t round = 0;; ++round) {
     R.rounds = round + 1;
-    const Merged M = mergeSystem(P, active, weightScale);
+    const Merged M = mergeSystem(P, active, weightScale, bounds);
     const Components C = findComponents(M);
     R.mergedVariables = static_cast<uint32_t>(M.W.size());
     R.closedForm = 0;
@@ -972,7 +1185,15 @@ SizingResult solveIntegerSizes(const SizingProblem& P, const SizeOptions& o, Siz
     std::vector<uint8_t> scaled(C.vars.size(), 0);
     for (const Row& row : M.rows)
       for (const auto& [v, a] : row.terms)
-        if (std::abs(a) != 1.0 && C.ofVar[v] != kInvalidIndex) scaled[C.ofVar[v]] = 1;
+        if (row.patch == kInvalidIndex && std::abs(a) != 1.0 && C.ofVar[v] != kInvalidIndex)
+          scaled[C.ofVar[v]] = 1;
+    // Components with patch bound rows: odd cycles their repair cannot close remove their rows
+    // (the bound's fractional coefficients make the LP vertex far from half-integral; an arc
+    // dropped for parity there would be one the bound cost).
+    std::vector<uint8_t> withBound(C.vars.size(), 0);
+    std::vector<uint32_t> boundUnresolved;
+    for (const Row& row : M.rows)
+      if (row.patch != kInvalidIndex) withBound[C.ofVar[row.terms.front().first]] = 1;
     for (uint32_t c = 0; c < C.vars.size(); ++c) {
       // A component solved in an earlier round with the same content (the relaxations of a round
       // touch few components): the same solution (solveIntegerSizes is deterministic given it).
@@ -1008,6 +1229,8 @@ SizingResult solveIntegerSizes(const SizingProblem& P, const SizeOptions& o, Siz
             R.status = SolverStatus::TimeLimited;
             ++R.timeLimitedComponents;
           }
+        } else if (S.outcome == Milp::Outcome::Infeasible && !S.unresolved.empty() && withBound[c]) {
+          boundUnresolved.push_back(c);
         } else if (S.outcome == Milp::Outcome::Infeasible && !S.unresolved.empty() &&
                    round + 1 < maxRounds + kParityRounds) {
           for (const std::vector<uint32_t>& cluster : S.unresolved) {
@@ -1059,6 +1282,59 @@ SizingResult solveIntegerSizes(const SizingProblem& P, const SizeOptions& o, Siz
         parityDropped = true;
       }
     }
+    // Components with patch bound rows that found no solution: infeasible ones (proven, or none
+    // in the window) get the feasibility relaxation with the rows (its drops ArcDrop::Bound); when
+    // it drops nothing or fails, and for components CBC left unsolved, the rows of their patches
+    // are removed (patchBoundRelaxed) and the round solved again.
+    bool boundChanged = false;
+    if (bounds.any()) {
+      auto boundPatches = [&](uint32_t comp) {
+        std::vector<uint32_t> ps;
+        for (uint32_t k : C.rows[comp])
+          if (M.rows[k].patch != kInvalidIndex) ps.push_back(M.rows[k].patch);
+        std::sort(ps.begin(), ps.end());
+        ps.erase(std::unique(ps.begin(), ps.end()), ps.end());
+        return ps;
+      };
+      auto relaxBounds = [&](const std::vector<uint32_t>& ps) {
+        for (uint32_t p : ps)
+          if (bounds.rows[p]) bounds.clear(p), boundState[p] = 2, ++R.patchBoundRelaxed;
+      };
+      std::vector<uint32_t> boundDrops;
+      auto take = [&](std::vector<uint32_t>& comps, bool relaxation) {
+        std::vector<uint32_t> rest;
+        for (uint32_t comp : comps) {
+          const std::vector<uint32_t> ps = boundPatches(comp);
+          if (ps.empty()) {
+            rest.push_back(comp);
+            continue;
+          }
+          boundChanged = true;
+          std::vector<uint32_t> dropped;
+          if (relaxation) {
+            try {
+              dropped = feasibilityRelaxation(P, M, C, comp, active, o, &cache.relaxations, bounds);
+            } catch (const SolverError&) {
+              dropped.clear();
+            }
+          }
+          if (dropped.empty()) relaxBounds(ps);
+          boundDrops.insert(boundDrops.end(), dropped.begin(), dropped.end());
+        }
+        comps = std::move(rest);
+      };
+      take(failed, false);
+      take(boundUnresolved, false);
+      take(windowInfeasible, true);
+      take(infeasible, true);
+      for (uint32_t c : boundDrops)
+        if (active[c]) {
+          active[c] = 0;
+          R.drop[c] = ArcDrop::Bound;
+          ++R.relaxedBound;
+        }
+      if (boundChanged) ++maxRounds;
+    }
     // A large component with no solution in its window: the feasibility relaxation decides; when
     // it drops nothing (the component was feasible outside the window) or finds no solution in
     // time: the fallback.
@@ -1066,7 +1342,7 @@ SizingResult solveIntegerSizes(const SizingProblem& P, const SizeOptions& o, Siz
     for (uint32_t comp : windowInfeasible) {
       std::vector<uint32_t> dropped;
       try {
-        dropped = feasibilityRelaxation(P, M, C, comp, active, o, &cache.relaxations);
+        dropped = feasibilityRelaxation(P, M, C, comp, active, o, &cache.relaxations, bounds);
       } catch (const SolverError&) {
         dropped.clear();  // no relaxation found in time on a large component: the fallback
       }
@@ -1112,7 +1388,7 @@ SizingResult solveIntegerSizes(const SizingProblem& P, const SizeOptions& o, Siz
           ++R.relaxedInfeasible;
         }
       for (uint32_t comp : infeasible)
-        for (uint32_t c : feasibilityRelaxation(P, M, C, comp, active, o, &cache.relaxations)) {
+        for (uint32_t c : feasibilityRelaxation(P, M, C, comp, active, o, &cache.relaxations, bounds)) {
           active[c] = 0;
           R.drop[c] = ArcDrop::Infeasible;
           ++R.relaxedInfeasible;
@@ -1121,9 +1397,44 @@ SizingResult solveIntegerSizes(const SizingProblem& P, const SizeOptions& o, Siz
         throw SolverError("the sizing system stayed infeasible after relaxation");
       continue;
     }
-    if (parityDropped) continue;
+    if (parityDropped || boundChanged) continue;
     R.length.assign(n, 1);
     for (uint32_t h = 0; h < n; ++h) R.length[h] = int32_t(M.coef[h]) * X[M.varOf[h]];
+
+    // The patch-level bound: the rows each patch broke join the system (a patch whose bound has
+    // no integer point is skipped), and the system is solved again.
+    if (boundRoundsLeft > 0) {
+      bool added = false;
+      for (uint32_t p = 0; p < P.patches.size(); ++p) {
+        if (boundState[p] != 0) continue;
+        const uint8_t bits = brokenBounds(P, bounds, p, R.length);
+        if (!bits) continue;
+        if (!bounds.rows[p]) {
+          if (!boundHasIntegerPoint(P, bounds, p, bounds.applies[p], o.maxLength)) {
+            boundState[p] = 1;
+            ++R.patchBoundSkipped;
+            continue;
+          }
+          ++R.boundedPatches;
+        }
+        const bool had = bounds.rows[p] != 0;
+        bool changed = false;
+        if (!tightenBounds(P, bounds, p, R.length, bits, changed)) {
+          bounds.clear(p);
+          boundState[p] = 2;
+          ++R.patchBoundRelaxed;
+          added = added || had;
+          continue;
+        }
+        added = added || changed;
+      }
+      if (added) {
+        --boundRoundsLeft;
+        ++maxRounds;
+        ++R.boundRounds;
+        continue;
+      }
+    }
 
     // Ratio rule (§4.4): a side with a length outside [t/r, t r] loses its arc constraints.
     if (round >= maxRounds) break;
@@ -1168,6 +1479,9 @@ SizingResult solveIntegerSizes(const SizingProblem& P, const SizeOptions& o, Siz
     if (!relaxed) break;
   }
 
+  if (bounds.any())
+    for (uint32_t p = 0; p < P.patches.size(); ++p)
+      R.patchBoundViolations += brokenBounds(P, bounds, p, R.length) != 0;
   R.objective = 0;
   for (uint32_t h = 0; h < n; ++h) {
     const double d = R.length[h] - P.target[h];

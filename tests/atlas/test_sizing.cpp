@@ -116,9 +116,11 @@ SizingProblem conflicting() {
 
 // The §4.4 ratio rule alone, as before the ratio selection and the reweighting were on by
 // default (`rectatlas atlas --ratio-selection 0`).
+// The ratio rule alone: no selection, no reweighting, no patch-level bound.
 SizeOptions ratioRuleOnly() {
   SizeOptions o;
   o.setRatioSelection(0);
+  o.patchBound = 0;
   return o;
 }
 
@@ -138,6 +140,7 @@ SizingPatch oneArcPerSide(uint32_t first) {
 SizeOptions withSelection() {
   SizeOptions o;
   o.setRatioSelection(1.25);
+  o.patchBound = 0;
   return o;
 }
 
@@ -293,6 +296,8 @@ TEST(Sizing, DefaultSelectionAtTheRatioBoundKeepsWhatTheBoundAllows) {
   P.sideHalfArcs = {0, 1, 2, 3, 4, 5, 6, 7};
   P.patches = {oneArcPerSide(0), oneArcPerSide(4)};
   P.arcConstraints = {{1, 7, 1, 0, 10.0}};
+  // Without the patch-level bound (patchBound 0, the default).
+  EXPECT_DOUBLE_EQ(d.patchBound, 0.0);
   const SizingResult R = solveIntegerSizes(P, d);
   EXPECT_EQ(validate(P, R), "");
   EXPECT_FALSE(R.selectionFailed);
@@ -300,6 +305,20 @@ TEST(Sizing, DefaultSelectionAtTheRatioBoundKeepsWhatTheBoundAllows) {
   EXPECT_EQ(R.drop[0], ArcDrop::Kept);
   EXPECT_EQ(R.reweightRounds, 1u);
   for (uint32_t h : {1u, 3u, 5u, 7u}) EXPECT_EQ(R.length[h], 16) << h;
+  // With it (`--patch-bound 2`): the first solve's X = 12 leaves Q at 10 x 12 for 10 x 25,
+  // k = 2.083; its box W <= floor(10 / 1.0206) = 9, H >= ceil(12 x 1.0206) = 13 gives X = 13,
+  // W = 9 (k = 1.731), every half-arc within [t/2, 2t]: no reweighting, S kept.
+  SizeOptions db = d;
+  db.setPatchBound(2);
+  const SizingResult Rb = solveIntegerSizes(P, db);
+  EXPECT_EQ(validate(P, Rb), "");
+  EXPECT_EQ(Rb.drop[0], ArcDrop::Kept);
+  EXPECT_EQ(Rb.reweightRounds, 0u);
+  EXPECT_EQ(Rb.boundedPatches, 1u);
+  for (uint32_t h : {1u, 3u, 5u, 7u}) EXPECT_EQ(Rb.length[h], 13) << h;
+  EXPECT_EQ(Rb.length[4], 9);
+  EXPECT_EQ(Rb.length[6], 9);
+  EXPECT_EQ(Rb.length[0], 10);
   // Q's heights asked 50 > 2 x 20: no length within [t/2, 2t] keeps S, the selection drops it.
   P.target[5] = P.target[7] = 50;
   const SizingResult F = solveIntegerSizes(P, d);
@@ -307,6 +326,113 @@ TEST(Sizing, DefaultSelectionAtTheRatioBoundKeepsWhatTheBoundAllows) {
   EXPECT_EQ(F.drop[0], ArcDrop::Selected);
   EXPECT_EQ(F.relaxedRatio, 0u);
   EXPECT_EQ(F.length[7], 50);
+}
+
+// Patch-level bound (SizeOptions::patchBound). P (targets 6 x 6) right of Q (12 x 12) shares
+// Q's height (arc S); U1 and U2 (24 x 12 each) stacked on Q share its width (arcs T1, T2). Every
+// half-arc of the solution stays within [t/2, 2t], so the rule keeps all three arcs, but Q's
+// height is pressed down by P and its width up by U1 and U2.
+SizingProblem pressedPatch() {
+  SizingProblem P;
+  P.target = {6, 6, 6, 6, 12, 12, 12, 12, 24, 12, 24, 12, 24, 12, 24, 12};
+  for (uint32_t h = 0; h < 16; ++h) P.sideHalfArcs.push_back(h);
+  P.patches = {oneArcPerSide(0), oneArcPerSide(4), oneArcPerSide(8), oneArcPerSide(12)};
+  P.arcConstraints = {{1, 7, 1, 0, 6.0}, {6, 8, 1, 1, 12.0}, {10, 12, 1, 2, 24.0}};
+  return P;
+}
+
+double aspectError(const SizingProblem& P, const SizingResult& R, uint32_t p) {
+  const SizingPatch& sp = P.patches[p];
+  const double tw = 0.5 * (P.target[P.sideHalfArcs[sp.sideFirst[0]]] + P.target[P.sideHalfArcs[sp.sideFirst[2]]]);
+  const double th = 0.5 * (P.target[P.sideHalfArcs[sp.sideFirst[1]]] + P.target[P.sideHalfArcs[sp.sideFirst[3]]]);
+  const double k = (R.length[P.sideHalfArcs[sp.sideFirst[0]]] / tw) / (R.length[P.sideHalfArcs[sp.sideFirst[1]]] / th);
+  return std::max(k, 1 / k);
+}
+
+TEST(Sizing, PatchBoundKeepsAnAspectTheHalfArcBoundsLetThrough) {
+  const SizingProblem P = pressedPatch();
+  ASSERT_EQ(P.validate(), "");
+  // Without the bound: heights X = 7 (f = 2 (4/36)(X - 6)^2 + 2 (4/144)(X - 12)^2, 7.2 relaxed),
+  // widths W = 16 (Q's two at 12, U1's and U2's four at 24: 16 exactly); Q at 16 x 7 for 12 x 12,
+  // k = (16/12) / (7/12) = 2.286 > 2, every half-arc within [t/2, 2t]: nothing relaxed.
+  SizeOptions off = ratioRuleOnly();
+  const SizingResult A = solveIntegerSizes(P, off);
+  EXPECT_EQ(validate(P, A), "");
+  EXPECT_EQ(A.relaxedArcs(), 0u);
+  EXPECT_EQ(A.length[5], 7);
+  EXPECT_EQ(A.length[4], 16);
+  EXPECT_NEAR(aspectError(P, A, 1), 16.0 / 7.0, 1e-12);
+  EXPECT_DOUBLE_EQ(A.patchBound, 0.0);
+  EXPECT_EQ(A.boundedPatches, 0u);
+  // With it (r = 2): Q broke its aspect (k = 2.286), split f = sqrt(k / 2) = 1.069: W <= 14 =
+  // floor(16 / f), H >= 8 = ceil(7 f), a box every point of which has k <= 14 / 8 < 2. The solve in
+  // that box: X = 8, W = 14 (its corner: the unconstrained optimum lies outside), k = 1.75.
+  SizeOptions on = ratioRuleOnly();
+  on.patchBound = 2;
+  const SizingResult B = solveIntegerSizes(P, on);
+  EXPECT_EQ(validate(P, B), "");
+  EXPECT_EQ(B.relaxedArcs(), 0u);
+  for (ArcDrop d : B.drop) EXPECT_EQ(d, ArcDrop::Kept);
+  EXPECT_EQ(B.length[5], 8);
+  EXPECT_EQ(B.length[1], 8);  // P's height, tied by S
+  EXPECT_EQ(B.length[4], 14);
+  EXPECT_EQ(B.length[8], 14);  // U1's width, tied by T1
+  EXPECT_NEAR(aspectError(P, B, 1), 1.75, 1e-12);
+  EXPECT_LE(aspectError(P, B, 1), 2.0);
+  EXPECT_DOUBLE_EQ(B.patchBound, 2.0);
+  EXPECT_EQ(B.boundedPatches, 1u);
+  EXPECT_EQ(B.boundRounds, 1u);
+  EXPECT_EQ(B.patchBoundViolations, 0u);
+  EXPECT_EQ(B.patchBoundRelaxed, 0u);
+  EXPECT_EQ(B.relaxedBound, 0u);
+  for (uint32_t p = 0; p < 4; ++p) EXPECT_LE(aspectError(P, B, p), 2.0) << p;
+  // The selection at 2 with its patch rows, reweighting, bound 2: the same.
+  SizeOptions all;
+  all.setPatchBound(2);
+  const SizingResult D = solveIntegerSizes(P, all);
+  EXPECT_EQ(validate(P, D), "");
+  EXPECT_EQ(D.relaxedArcs(), 0u);
+  EXPECT_EQ(D.length[5], 8);
+  EXPECT_EQ(D.length[4], 14);
+  // A looser bound lets k = 2.286 through: r = 2.5 adds nothing.
+  on.patchBound = 2.5;
+  const SizingResult C = solveIntegerSizes(P, on);
+  EXPECT_EQ(C.length, A.length);
+  EXPECT_EQ(C.boundedPatches, 0u);
+}
+
+// A bound the patch cannot meet even alone: its sides 1 and 3 carry 9 half-arcs each (its height
+// is at least 9) for a height target of 4.05, and r = 2 asks H <= 8. The patch is skipped
+// (counted, and counted outside the bound), the solve is the unbounded one.
+TEST(Sizing, PatchBoundSkipsAPatchWithNoIntegerPointAndRejectsBadBounds) {
+  SizingProblem P;
+  // One patch: side 0 one half-arc (target 40), side 2 one (40), sides 1 and 3 nine each (0.45).
+  P.target = {40, 40};
+  P.sideHalfArcs = {0};
+  for (uint32_t i = 0; i < 9; ++i) P.target.push_back(0.45), P.sideHalfArcs.push_back(2 + i);
+  P.sideHalfArcs.push_back(1);
+  for (uint32_t i = 0; i < 9; ++i) P.target.push_back(0.45), P.sideHalfArcs.push_back(11 + i);
+  SizingPatch sp;
+  sp.sideFirst[0] = 0, sp.sideCount[0] = 1;
+  sp.sideFirst[1] = 1, sp.sideCount[1] = 9;
+  sp.sideFirst[2] = 10, sp.sideCount[2] = 1;
+  sp.sideFirst[3] = 11, sp.sideCount[3] = 9;
+  P.patches = {sp};
+  ASSERT_EQ(P.validate(), "");
+  // H = 9 (every length >= 1), T_h = 4.05, T_w = 40: k = (40/40) / (9/4.05) = 0.45 < 1/2, and
+  // no H in [ceil(4.05 / 2), floor(8.1)] = [3, 8] reaches 9.
+  SizeOptions o = ratioRuleOnly();
+  o.patchBound = 2;
+  const SizingResult R = solveIntegerSizes(P, o);
+  EXPECT_EQ(validate(P, R), "");
+  EXPECT_EQ(R.length[0], 40);
+  EXPECT_EQ(R.patchBoundSkipped, 1u);
+  EXPECT_EQ(R.boundedPatches, 0u);
+  EXPECT_EQ(R.patchBoundViolations, 1u);
+  for (double bad : {0.5, -1.0, std::nan("")}) {
+    o.patchBound = bad;
+    EXPECT_THROW(solveIntegerSizes(P, o), InvalidInput) << bad;
+  }
 }
 
 TEST(Sizing, SetRatioSelectionTurnsBothOnOrOffAndRejectsAnEmptyBound) {
@@ -358,6 +484,31 @@ TEST(Sizing, AtMipLevelKeepsTheSelectionAtLevelZeroOnlyUnlessSetExplicitly) {
   EXPECT_DOUBLE_EQ(R2.selectionBound, 0.0);
   EXPECT_EQ(R2.reweightRounds, 0u);
   EXPECT_EQ(R2.drop[0], ArcDrop::Ratio);  // as the rule alone (RatioReweightingKeepsAnArc...)
+  // The patch-level bound is off by default, and set directly (patchBound) it applies up to
+  // patchBoundMaxMipLevel 0; setPatchBound and setRatioSelection apply it at every level, where
+  // it keeps S (X = 13, as at level 0).
+  EXPECT_EQ(d.patchBoundMaxMipLevel, 0u);
+  SizeOptions direct = d;
+  direct.patchBound = 2;
+  EXPECT_DOUBLE_EQ(direct.atMipLevel(0).patchBound, 2.0);
+  EXPECT_DOUBLE_EQ(direct.atMipLevel(1).patchBound, 0.0);
+  const SizingResult D2 = solveIntegerSizes(P, d.atMipLevel(2));
+  EXPECT_DOUBLE_EQ(D2.patchBound, 0.0);
+  EXPECT_EQ(D2.drop[0], ArcDrop::Ratio);
+  SizeOptions b;
+  b.setPatchBound(2);
+  EXPECT_DOUBLE_EQ(b.atMipLevel(15).patchBound, 2.0);
+  EXPECT_FALSE(b.atMipLevel(2).ratioSelection);
+  const SizingResult B2 = solveIntegerSizes(P, b.atMipLevel(2));
+  EXPECT_DOUBLE_EQ(B2.patchBound, 2.0);
+  EXPECT_EQ(B2.drop[0], ArcDrop::Kept);
+  EXPECT_EQ(B2.length[7], 13);
+  SizeOptions e2 = direct;
+  e2.setRatioSelection(2);
+  EXPECT_DOUBLE_EQ(e2.atMipLevel(2).patchBound, 2.0);
+  b.setPatchBound(0);
+  EXPECT_DOUBLE_EQ(b.atMipLevel(0).patchBound, 0.0);
+  for (double bad : {0.5, -1.0, std::nan("")}) EXPECT_THROW(b.setPatchBound(bad), InvalidInput) << bad;
 }
 
 // Qa (heights 20) and Qb (heights 5) stacked on P3's left side, which is two half-arcs A' + B'

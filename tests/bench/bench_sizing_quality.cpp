@@ -12,7 +12,9 @@
 // Usage: bench_sizing_quality [--mip-level L] MESH TEXELS_PER_UNIT [MESH TEXELS_PER_UNIT ...]
 // (texels per unit: report.json's atlas.texels_per_unit of `rectatlas atlas`, at MIP level 0;
 // --mip-level L: the sizes solved at level l as the atlas does, targets divided by 2^l;
-// RA_DEBUG_PATCH=p in the environment: per variant, patch p's lengths / targets side by side.)
+// RA_DEBUG_PATCH=p in the environment: per variant, patch p's lengths / targets side by side and
+// its aspect k; each selection variant runs without and with the patch-level bound
+// (SizeOptions::patchBound; RA_PATCH_BOUND=r sets its r, default 2).)
 // The variants call solveIntegerSizes directly: the selection is on at every level here, as an
 // explicit `--ratio-selection R` (SizeOptions::atMipLevel is the atlas' default).
 #include <algorithm>
@@ -63,6 +65,9 @@ struct Histogram {
 struct Quality {
   double droppedLength = 0, allLength = 0;
   double mipsSizes = 0, lnK = 0, lnScale = 0;  // area-weighted means over rectangular patches
+  // The largest aspect error max(k, 1 / k) over patches with both targets >= 4 texels, and its patch.
+  double maxK = 1;
+  uint32_t maxKPatch = 0;
 };
 
 Quality quality(const SizingProblem& P, const SizingResult& R) {
@@ -82,6 +87,8 @@ Quality quality(const SizingProblem& P, const SizingResult& R) {
     const double Tw = 0.5 * (t[0] + t[2]), Th = 0.5 * (t[1] + t[3]);
     const double k = (x[0] / Tw) / (x[1] / Th);
     const double w = Tw * Th;
+    if (Tw >= 4 && Th >= 4 && std::max(k, 1 / k) > q.maxK)
+      q.maxK = std::max(k, 1 / k), q.maxKPatch = uint32_t(&p - P.patches.data());
     q.mipsSizes += w * (k + 1 / k);
     q.lnK += w * std::abs(std::log(k));
     q.lnScale += w * std::log(x[0] * x[1] / (Tw * Th));
@@ -93,10 +100,13 @@ Quality quality(const SizingProblem& P, const SizingResult& R) {
 
 void printRun(const char* name, const SizingProblem& P, const SizingResult& R, double seconds) {
   const Quality q = quality(P, R);
-  std::printf("  %-22s cut_dropped=%.4f relaxed=%u (ratio %u parity %u infeasible %u fallback %u "
-              "selected %u) rounds=%u (rw %u) objective=%.2f mips_sizes=%.4f |lnk|=%.4f %s %.2fs\n",
+  std::printf("  %-26s cut_dropped=%.4f relaxed=%u (ratio %u parity %u infeasible %u fallback %u "
+              "selected %u bound %u) rounds=%u (rw %u, bound %u) bounded=%u (relaxed %u skipped %u "
+              "outside %u) objective=%.2f mips_sizes=%.4f |lnk|=%.4f max_k=%.3f (patch %u) %s %.2fs\n",
               name, q.droppedLength / q.allLength, R.relaxedArcs(), R.relaxedRatio, R.relaxedParity,
-              R.relaxedInfeasible, R.relaxedFallback, R.relaxedSelected, R.rounds, R.reweightRounds, R.objective, q.mipsSizes, q.lnK,
+              R.relaxedInfeasible, R.relaxedFallback, R.relaxedSelected, R.relaxedBound, R.rounds,
+              R.reweightRounds, R.boundRounds, R.boundedPatches, R.patchBoundRelaxed,
+              R.patchBoundSkipped, R.patchBoundViolations, R.objective, q.mipsSizes, q.lnK, q.maxK, q.maxKPatch,
               toString(R.status), seconds);
 }
 
@@ -156,6 +166,7 @@ int main(int argc, char** argv) {
     none.maxRounds = 0;
     none.ratioSelection = false;
     none.ratioReweights = 0;
+    none.patchBound = 0;
     SizingResult R0;
     const double s0 = timed([&] { R0 = solveIntegerSizes(P, none); });
     printRun("no ratio rule", P, R0, s0);
@@ -195,22 +206,30 @@ int main(int argc, char** argv) {
     SizeOptions old;
     old.ratioSelection = false;
     old.ratioReweights = 0;
+    old.patchBound = 0;
     SizingResult R1;
     const double s1 = timed([&] { R1 = solveIntegerSizes(P, old); });
     printRun("ratio rule (before)", P, R1, s1);
     struct Variant {
       double bound;  // 0: no selection
       uint32_t reweights;
+      double patchBound;  // SizeOptions::patchBound, 0: off
     };
-    for (const Variant& v : std::vector<Variant>{{0, 3}, {2, 0}, {2, 3}, {1.5, 0}, {1.5, 3}, {1.25, 0}, {1.25, 3}}) {
+    // RA_PATCH_BOUND=r: the patch-bound variants use r (default 2).
+    const double pb = std::getenv("RA_PATCH_BOUND") ? std::atof(std::getenv("RA_PATCH_BOUND")) : 2.0;
+    for (const Variant& v : std::vector<Variant>{{0, 0, pb}, {0, 3, 0}, {0, 3, pb}, {2, 0, 0}, {2, 3, 0},
+                                                 {2, 3, pb}, {1.5, 3, 0}, {1.5, 3, pb}, {1.25, 3, 0},
+                                                 {1.25, 3, pb}}) {
       SizeOptions sel;
       sel.ratioSelection = v.bound > 0;
       sel.selectionBound = v.bound;
       sel.ratioReweights = v.reweights;
+      sel.patchBound = v.patchBound;
       SizingResult R2;
       const double s2 = timed([&] { R2 = solveIntegerSizes(P, sel); });
       const std::string name = "sel r=" + std::to_string(v.bound).substr(0, 4) + " rw=" +
-                               std::to_string(v.reweights);
+                               std::to_string(v.reweights) + " pb=" +
+                               std::to_string(v.patchBound).substr(0, 4);
       printRun(name.c_str(), P, R2, s2);
       if (std::getenv("RA_DEBUG_PATCH")) {
         const uint32_t pi = uint32_t(std::atoi(std::getenv("RA_DEBUG_PATCH")));
@@ -223,6 +242,15 @@ int main(int argc, char** argv) {
           }
           std::printf("\n");
         }
+        double x[4] = {0, 0, 0, 0}, t[4] = {0, 0, 0, 0};
+        for (uint32_t s = 0; s < 4; ++s)
+          for (uint32_t i = 0; i < p.sideCount[s]; ++i) {
+            const uint32_t h = P.sideHalfArcs[p.sideFirst[s] + i];
+            x[s] += R2.length[h], t[s] += P.target[h];
+          }
+        const double Tw = 0.5 * (t[0] + t[2]), Th = 0.5 * (t[1] + t[3]);
+        std::printf("    patch %u: %g x %g for targets %.2f x %.2f, aspect k = %.3f\n", pi, x[0], x[1], Tw,
+                    Th, (x[0] / Tw) / (x[1] / Th));
       }
     }
     std::fflush(stdout);

@@ -139,14 +139,61 @@ struct SizeOptions {
   // visible). setRatioSelection (an explicit `--ratio-selection R`) applies R at every level.
   uint32_t selectionMaxMipLevel = 0;
 
+  // Patch-level bound (§4.4's ratio threshold applied to a whole patch): each rectangular patch's
+  // width W (the sum of its side 0's half-arcs), height H (side 1) and aspect k = (W / T_w) /
+  // (H / T_h) lie within [1 / r, r] of their targets T_w = (t_0 + t_2) / 2, T_h = (t_1 + t_3) / 2
+  // (t_s: side s's summed half-arc targets), r = patchBound. The per-half-arc bounds of the ratio
+  // rule and the selection compound: with every half-arc within [t/2, 2t] a patch's aspect may be
+  // off by up to 4. Width and height are bounded where their target is at least ratioMinTarget,
+  // the aspect where both are; at MIP levels up to patchBoundMaxMipLevel (atMipLevel).
+  // Where. (1) The ratio selection's LP (ratio_selection.h) carries the exact rows for every
+  // patch (T_w / r <= W <= r T_w, the same for H, W / T_w - r H / T_h <= 0,
+  // W / T_w - H / (r T_h) >= 0), so its drops let every patch meet the bound. (2) The integer
+  // solve adds rows lazily, for the patches the previous solve broke (up to patchBoundRounds
+  // re-solves): integer intervals lo <= W <= hi, lo <= H <= hi, rows of the MILP like the
+  // rectangle constraints, so the solve stays exact (CBC) within them. A broken aspect k > r is
+  // split evenly (f = sqrt(k / r)): W <= floor(W_x / f) and H >= ceil(H_x f) for the solve's
+  // W_x, H_x, a box every point of which has k <= r. The aspect row itself would join each
+  // patch's width and height components, and joined, CBC took 1.5-3.5 s per solve on
+  // osd_catmark_bishop's 184-variable component at MIP level 2 (17 s for the sizes, against 0.1
+  // s); so the optimum is exact over the box, not over the aspect constraint. A component the
+  // rows make infeasible gets the feasibility relaxation with the rows in it (its drops
+  // ArcDrop::Bound); one where it drops nothing, that CBC leaves unsolved, or whose repair
+  // leaves odd cycles has its patches' rows removed (patchBoundRelaxed). A patch whose bound has
+  // no integer point at all (its sides' half-arc counts, r near 1) is never bounded
+  // (patchBoundSkipped). 0: off, the default: `rectatlas atlas --patch-bound 2` at MIP level 0
+  // (visible_cut_ratio / mips_mean / R10 / R90, main -> bound): suzanne 0.302 / 2.856 / 0.437 /
+  // 2.167 -> 0.454 / 2.765 / 0.430 / 2.171; osd_catmark_bishop 0.294 / 3.540 / 0.506 / 2.054 ->
+  // 0.210 / 3.497 / 0.393 / 2.143; fandisk_quads unchanged; t2q_bunny_hr_33k 0.018 / 2.690 /
+  // 0.532 / 1.877 -> 0.112 / 2.594 / 0.523 / 1.799; t2q_stanford_bunny_37k 0.024 / 2.369 / 0.595
+  // / 1.529 -> 0.024 / 2.362 / 0.599 / 1.530: mips_mean lower on four, visible cuts up on two,
+  // and the sizing of all seam rounds 2-7x slower under the same load (bishop 3.2 -> 22 s,
+  // t2q_bunny_hr_33k's first sizing 0.9 -> 21.6 s): not a gain to make it the default.
+  double patchBound = 0.0;
+  uint32_t patchBoundRounds = 4;
+  // Default 0, as the selection's: at MIP level 2 with the ratio rule alone (bake-all's default)
+  // the bound keeps cuts the rule drops, and bake-all's verify rejects them: suzanne and
+  // osd_catmark_bishop exit 2 (0 without it). With the selection at every level as well
+  // (`--ratio-selection 2 --patch-bound 2`) suzanne and osd_catmark_bishop exit 0 (2 with the
+  // selection alone), but fandisk_quads still exits 2 (verify: chart 0 beside chart 2 at L1), so
+  // the selection stays at level 0 (selectionMaxMipLevel). setRatioSelection and setPatchBound
+  // apply the bound at every level.
+  uint32_t patchBoundMaxMipLevel = 0;
+
+  // `--patch-bound R`: patchBound R (0: off) at every MIP level. \throw InvalidInput for R in
+  // (0, 1), negative or not finite.
+  void setPatchBound(double bound);
+
   // `--ratio-selection R`: R = 0 turns the ratio selection and the reweighting off (the ratio
   // rule alone), R >= 1 turns both on with selectionBound R and ratioReweights 3, at every MIP
-  // level (selectionMaxMipLevel = the largest). \throw InvalidInput for R in (0, 1), negative
+  // level (selectionMaxMipLevel = the largest), and the patch-level bound with them
+  // (patchBoundMaxMipLevel = the largest; patchBound unchanged). \throw InvalidInput for R in (0, 1), negative
   // or not finite.
   void setRatioSelection(double bound);
 
   // These options for sizes solved at MIP level l: unchanged up to selectionMaxMipLevel, above it
-  // the ratio rule alone (ratioSelection off, ratioReweights 0).
+  // the ratio rule alone (ratioSelection off, ratioReweights 0); above patchBoundMaxMipLevel no
+  // patch-level bound (patchBound 0).
   SizeOptions atMipLevel(uint32_t level) const;
 };
 
@@ -169,6 +216,8 @@ enum class ArcDrop : uint8_t {
                    // shortest on a side with T-nodes
   Selected = 6,    // removed before solving by the ratio selection (ratio_selection.h): the least
                    // total 3D length whose removal lets every length lie within [t/2, 2t]
+  Bound = 7,       // removed by the feasibility relaxation of a component that the patch-level
+                   // bound's rows made infeasible (SizeOptions::patchBound)
 };
 
 struct SizingResult {
@@ -185,6 +234,22 @@ struct SizingResult {
   uint32_t relaxedParity = 0;    // ArcDrop::Parity
   uint32_t relaxedSelected = 0;  // ArcDrop::Selected
   uint32_t reweightRounds = 0;   // solves after the ratio rule's reweighting
+  // Patch-level bound (SizeOptions::patchBound; 0: off): the bound used, solves after adding its
+  // rows, patches that got rows, arc constraints dropped for them (ArcDrop::Bound, in
+  // relaxedArcs), patches whose rows were removed again (their component found no solution with
+  // them), patches with no integer point within the bound (never bounded), and patches whose
+  // final size is outside the bound (relaxed, skipped, or rounds exhausted).
+  double patchBound = 0;
+  uint32_t boundRounds = 0;
+  uint32_t boundedPatches = 0;
+  uint32_t relaxedBound = 0;
+  uint32_t patchBoundRelaxed = 0;
+  uint32_t patchBoundSkipped = 0;
+  uint32_t patchBoundViolations = 0;
+  // The ratio selection's patch rows (RatioSelection): patches left out (their rows cannot meet
+  // their half-arc boxes), and whether the LP was solved without the rows (none with them).
+  uint32_t selectionPatchesLeftOut = 0;
+  bool selectionPatchRowsDropped = false;
   bool selectionFailed = false;  // the ratio selection's LP had no solution (nothing selected)
   double selectionBound = 0;     // the ratio selection's bound r used, 0: off (the rule alone)
   uint32_t x2Fallback = 0;       // x2 constraints dropped by the fallback (in relaxedFallback): a
@@ -206,7 +271,7 @@ struct SizingResult {
 
   uint32_t relaxedArcs() const {
     return relaxedInfeasible + relaxedRatio + relaxedFallback + relaxedSeam + relaxedParity +
-           relaxedSelected;
+           relaxedSelected + relaxedBound;
   }
 };
 

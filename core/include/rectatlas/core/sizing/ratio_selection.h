@@ -18,6 +18,15 @@
 // constraints few (an LP vertex); iterated reweighting w_c = length_c / (|s_c| + delta)
 // (Candès, Wakin & Boyd 2008) moves the cost towards the number-weighted total length of the
 // violated constraints, the §4.4 penalty. Constraints with |s_c| > tolerance are returned.
+//
+// With patchBound r_p > 0 (SizeOptions::patchBound) every rectangular patch also keeps its width
+// W, height H and aspect (W / T_w) / (H / T_h) within [1 / r_p, r_p] of its targets (rows
+// T_w / r_p <= W <= r_p T_w, the same for H, W / T_w - r_p H / T_h <= 0, W / T_w - H / (r_p T_h)
+// >= 0; width and height where their target is at least minTarget, the aspect where both are),
+// so the drops also let every patch's aspect stay within the bound: per-half-arc boxes alone
+// allow an aspect error of r^2. A patch whose rows cannot meet its half-arc boxes is left out
+// (patchesLeftOut); when the LP has no solution with the rows it is solved without them
+// (patchRowsDropped).
 #pragma once
 
 #include <cstdint>
@@ -33,12 +42,16 @@ struct RatioSelectionOptions {
   uint32_t reweights = 2;   // reweighted-L1 passes after the first LP
   double delta = 1.0;       // texels, the reweighting's floor
   double tolerance = 1e-6;  // |s| above this: dropped
+  double patchBound = 0;    // r_p, 0: no patch rows
 };
 
 struct RatioSelection {
   std::vector<uint32_t> dropped;  // arc constraint ids, increasing
   bool solved = false;            // false: the LP had no solution (the box is empty somewhere)
   uint32_t lps = 0;               // LP solves
+  uint32_t patchRows = 0;         // patch bound rows in the LP
+  uint32_t patchesLeftOut = 0;    // patches whose bound cannot meet their half-arc boxes
+  bool patchRowsDropped = false;  // the LP had no solution with the patch rows: solved without
 };
 
 // active[c]: the constraint takes part (inactive ones are already visible cuts).
