@@ -114,14 +114,29 @@ Bracket bracketTexels(const BakeAtlas& atlas, glm::vec2 uv, int axis) {
   return b;
 }
 
-// Every triangle side by welded edge (lo, hi, triangle), sorted.
-std::vector<EdgeSide> sortedSides(const BakeAtlas& atlas) {
+// Per vertex, the first vertex of its position (welded by exact equality).
+std::vector<uint32_t> weldedVertices(const BakeAtlas& atlas) {
   std::map<std::array<float, 3>, uint32_t> firstOf;
   std::vector<uint32_t> weld(atlas.positions.size());
   for (uint32_t v = 0; v < atlas.positions.size(); ++v) {
     const glm::vec3 p = atlas.positions[v];
     weld[v] = firstOf.emplace(std::array<float, 3>{p.x, p.y, p.z}, v).first->second;
   }
+  return weld;
+}
+
+// A cut's relation texels (copies on both sides, midpoints and their neighbours), sorted.
+std::vector<uint32_t> relationTexels(const Cut& cut) {
+  std::vector<uint32_t> texels;
+  for (const TexelCopy& copy : cut.copies) texels.insert(texels.end(), {copy.a, copy.b});
+  for (const TexelMidpoint& m : cut.midpoints) texels.insert(texels.end(), {m.texel, m.a, m.b});
+  std::sort(texels.begin(), texels.end());
+  return texels;
+}
+
+// Every triangle side by welded edge (lo, hi, triangle), sorted.
+std::vector<EdgeSide> sortedSides(const BakeAtlas& atlas) {
+  const std::vector<uint32_t> weld = weldedVertices(atlas);
   std::vector<EdgeSide> sides;
   sides.reserve(3 * size_t(atlas.triangleCount()));
   for (uint32_t t = 0; t < atlas.triangleCount(); ++t)
@@ -166,9 +181,7 @@ std::vector<SeamEdge> findSeamEdges(const BakeAtlas& atlas) {
   for (uint32_t c = 0; c < atlas.cuts.size(); ++c) {
     const Cut& cut = atlas.cuts[c];
     cutsOf[std::minmax(cut.patchA, cut.patchB)].push_back(c);
-    for (const TexelCopy& copy : cut.copies) cutTexels[c].insert(cutTexels[c].end(), {copy.a, copy.b});
-    for (const TexelMidpoint& m : cut.midpoints) cutTexels[c].insert(cutTexels[c].end(), {m.texel, m.a, m.b});
-    std::sort(cutTexels[c].begin(), cutTexels[c].end());
+    cutTexels[c] = relationTexels(cut);
   }
   // The direction each cut's texels run along on each of its two patches (0: u, 1: v, -1: no
   // longer extent), from the bounding box of its relations there (copies a on patch A, b and
@@ -370,6 +383,55 @@ DifferenceFigures figures(std::vector<double>& values) {
 
 }  // namespace
 
+namespace {
+
+// Of the cuts `candidates`, which lie on triangle sides of zero 3D length (seam_check.h "Cuts of
+// zero 3D length"): per cut, bit 0 when a side of a triangle of patch A does, bit 1 for patch B.
+// A side of zero length is skipped by sortedSides (its two corners weld to one vertex); here its
+// points at 1/4, 1/2 and 3/4 vote as a seam edge's do on one side (bracketTexels: 6 votes, 4
+// needed, the 8 of 12 of a seam edge).
+std::vector<uint8_t> zeroLengthSides(const BakeAtlas& atlas, const std::vector<uint32_t>& candidates) {
+  std::vector<uint8_t> bits(atlas.cuts.size(), 0);
+  std::map<uint32_t, std::vector<uint32_t>> cutsOfPatch;
+  std::vector<std::vector<uint32_t>> cutTexels(atlas.cuts.size());
+  for (uint32_t c : candidates) {
+    const Cut& cut = atlas.cuts[c];
+    cutsOfPatch[cut.patchA].push_back(c);
+    if (cut.patchB != cut.patchA) cutsOfPatch[cut.patchB].push_back(c);
+    cutTexels[c] = relationTexels(cut);
+  }
+  const std::vector<uint32_t> weld = weldedVertices(atlas);
+  for (uint32_t t = 0; t < atlas.triangleCount(); ++t) {
+    const auto found = cutsOfPatch.find(atlas.trianglePatch[t]);
+    if (found == cutsOfPatch.end()) continue;
+    for (uint32_t k = 0; k < 3; ++k) {
+      if (weld[atlas.triangles[t][k]] != weld[atlas.triangles[t][(k + 1) % 3]]) continue;
+      const glm::vec2 u0 = atlas.cornerUvs[3 * t + k], u1 = atlas.cornerUvs[3 * t + (k + 1) % 3];
+      if (glm::length(u1 - u0) <= kSameUv) continue;
+      const int axis = std::abs(u1.x - u0.x) >= std::abs(u1.y - u0.y) ? 0 : 1;
+      Bracket brackets[3];
+      for (int q = 0; q < 3; ++q) brackets[q] = bracketTexels(atlas, glm::mix(u0, u1, 0.25f * float(q + 1)), axis);
+      for (uint32_t c : found->second) {
+        int score = 0;
+        for (const Bracket& b : brackets)
+          for (const std::vector<uint32_t>& texels : b.texels)
+            for (uint32_t x : texels)
+              if (std::binary_search(cutTexels[c].begin(), cutTexels[c].end(), x)) {
+                ++score;
+                break;
+              }
+        if (score < 4) continue;
+        const Cut& cut = atlas.cuts[c];
+        if (cut.patchA == atlas.trianglePatch[t]) bits[c] |= 1u;
+        if (cut.patchB == atlas.trianglePatch[t]) bits[c] |= 2u;
+      }
+    }
+  }
+  return bits;
+}
+
+}  // namespace
+
 SeamCheckReport checkSeams(const BakeAtlas& atlas, const StoredTexels& texels, const SeamCheckOptions& options) {
   if (texels.width != atlas.width || texels.height != atlas.height || texels.channels == 0 ||
       texels.codes.size() != size_t(texels.width) * texels.height * texels.channels) {
@@ -508,8 +570,13 @@ SeamCheckReport checkSeams(const BakeAtlas& atlas, const StoredTexels& texels, c
     check.corners = figures(corners[k]);
   }
   report.cracks = figures(crackValues);
+  std::vector<uint32_t> onNoEdge;
   for (uint32_t c = 0; c < atlas.cuts.size(); ++c)
-    if (atlas.cuts[c].kind != CutKind::kVisible && cutEdges[c] == 0) report.unmatchedCuts.push_back(c);
+    if (atlas.cuts[c].kind != CutKind::kVisible && cutEdges[c] == 0) onNoEdge.push_back(c);
+  if (!onNoEdge.empty()) {
+    const std::vector<uint8_t> zero = zeroLengthSides(atlas, onNoEdge);
+    for (uint32_t c : onNoEdge) (zero[c] == 3u ? report.zeroLengthCuts : report.unmatchedCuts).push_back(c);
+  }
   if (!report.unmatchedCuts.empty() && report.firstFailure.empty()) {
     std::ostringstream s;
     s << toString(atlas.cuts[report.unmatchedCuts[0]].kind) << " cut " << report.unmatchedCuts[0]

@@ -540,6 +540,7 @@ nlohmann::json seamCheckJson(const bake::SeamCheckReport& r) {
           {"levels", r.levels},
           {"first_failure", r.firstFailure},
           {"unmatched_cuts", r.unmatchedCuts},
+          {"zero_length_cuts", r.zeroLengthCuts},
           {"crack_edges", r.crackEdges},
           {"cracks", {{"samples", r.cracks.samples}, {"max", r.cracks.max}, {"p99", r.cracks.p99}, {"unit", "8-bit codes"}}},
           {"x1", textureSpaceJson(r.kind(bake::CutKind::kInvisibleX1))},

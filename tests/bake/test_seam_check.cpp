@@ -565,6 +565,94 @@ TEST(SeamCheck, ACrackAcrossADegenerateFaceIsNotTheCutBesideIt) {
   EXPECT_FALSE(checkSeams(open, bake8(open)).passed);
 }
 
+// A grid of cols x rows quads (each split along its 0-2 diagonal, as test::addGridPatch) mapping
+// (a, b) in [0, 1]^2 to point(a, b) in 3D and to uv (uv0.x + a du, uv0.y + (1 - b) dv), with one
+// normal for every corner (the map may be degenerate: a line or a point in 3D).
+template <class Point>
+void addMappedPatch(BakeAtlas& atlas, uint32_t patch, Point point, glm::vec3 normal, glm::vec2 uv0, float du, float dv,
+                    uint32_t cols, uint32_t rows) {
+  const uint32_t base = uint32_t(atlas.positions.size());
+  for (uint32_t b = 0; b <= rows; ++b)
+    for (uint32_t a = 0; a <= cols; ++a) atlas.positions.push_back(point(float(a) / float(cols), float(b) / float(rows)));
+  for (uint32_t b = 0; b < rows; ++b)
+    for (uint32_t a = 0; a < cols; ++a) {
+      const uint32_t q[4][2] = {{a, b}, {a + 1, b}, {a + 1, b + 1}, {a, b + 1}};
+      for (const auto& tri : {std::array<int, 3>{0, 1, 2}, std::array<int, 3>{0, 2, 3}}) {
+        std::array<uint32_t, 3> v{};
+        for (int k = 0; k < 3; ++k) {
+          v[k] = base + q[tri[k]][1] * (cols + 1) + q[tri[k]][0];
+          atlas.cornerNormals.push_back(normal);
+          atlas.cornerUvs.push_back({uv0.x + du * float(q[tri[k]][0]) / float(cols),
+                                     uv0.y + dv * (1.0f - float(q[tri[k]][1]) / float(rows))});
+        }
+        atlas.triangles.push_back(v);
+        atlas.trianglePatch.push_back(patch);
+      }
+    }
+}
+
+// fg_a4f_tanker's invisible cuts 537 .. 560 in small: the two-patch x1 atlas of the tests above
+// (rows 0..4 of a 10 x 10 image, cut 0 at x = 1) and below it a patch that is a line in 3D (patch
+// 3, texels 5..9 x 5..9: every row of it one point, an input face whose corners are collinear,
+// zero area) whose side on row 9 is glued by x1 cut 1 to row 9 of patch 2, a fan whose bottom side
+// is the single point O: a patch side of zero 3D length on both patches. No seam edge lies on cut
+// 1 (every mesh edge along it welds to O); before the seam check knew cuts of zero 3D length it
+// failed as 'x1 cut 1 lies on no seam edge between patches 2 and 3'. Now it is counted in
+// zeroLengthCuts and passes; the real cut 0 is still checked (2 edges, 0 codes) and a changed copy
+// on it still fails; and a cut on no seam edge with one side of 3D length 1 (the fan's top row)
+// stays unmatched and fails.
+BakeAtlas zeroLengthCutAtlas(bool fanTopRow) {
+  BakeAtlas atlas;
+  atlas.width = 10;
+  atlas.height = 10;
+  atlas.patches = {{0, 0, 5, 5}, {5, 0, 5, 5}, {0, 5, 5, 5}, {5, 5, 5, 5}};
+  test::addGridPatch(atlas, 0, {0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0}, 4, 4, 2, 2);
+  test::addGridPatch(atlas, 1, {1, 0, 0}, {1, 0, 0}, {0, 1, 0}, {5, 0}, 4, 4, 2, 2);
+  const glm::vec3 o(0.0f, 0.0f, 2.0f);
+  // The fan: b = 0 (row 9) is O, b = 1 (row 5) the segment O + (0, 1, 0) + a (1, 0, 0).
+  addMappedPatch(atlas, 2, [o](float a, float b) { return o + b * glm::vec3(a, 1.0f, 0.0f); }, {0, 0, 1}, {0, 5}, 4, 4,
+                 2, 2);
+  // The line: row b is the point O + b (0, 0, 1), whatever a.
+  addMappedPatch(atlas, 3, [o](float, float b) { return o + b * glm::vec3(0.0f, 0.0f, 1.0f); }, {1, 0, 0}, {5, 5}, 4,
+                 4, 2, 2);
+  atlas.cuts.push_back(makeX1Cut(atlas, 0, {4, 0, 0, 1, 5}, 1, {5, 0, 0, 1, 5}));
+  atlas.cuts.push_back(makeX1Cut(atlas, 2, {0, fanTopRow ? 5u : 9u, 1, 0, 5}, 3, {5, 9, 1, 0, 5}));
+  return atlas;
+}
+
+TEST(SeamCheck, ACutOfZero3DLengthIsCountedNotFailed) {
+  const BakeAtlas atlas = zeroLengthCutAtlas(false);
+  ASSERT_EQ(atlas.validate(), "");
+  const StoredTexels texels = bake8(atlas);
+  const SeamCheckReport r = checkSeams(atlas, texels);
+  EXPECT_TRUE(r.passed) << r.firstFailure;
+  EXPECT_EQ(r.zeroLengthCuts, std::vector<uint32_t>{1});
+  EXPECT_TRUE(r.unmatchedCuts.empty());
+  const KindCheck& x1 = r.kind(CutKind::kInvisibleX1);
+  EXPECT_EQ(x1.edges, 2u);              // cut 0's two mesh edges at x = 1, none of cut 1
+  EXPECT_EQ(x1.all.samples, 32u);       // 2 edges x 2 texels x 8 samples
+  EXPECT_EQ(x1.all.max, 0.0);
+  for (const SeamEdge& e : r.edges) EXPECT_NE(e.cut, 1) << e.v0 << "-" << e.v1;
+
+  // Must-fail: the real cut 0 with one copy changed by 9 codes.
+  StoredTexels broken = texels;
+  const uint32_t b = atlas.cuts[0].copies[2].b;
+  broken.codes[size_t(b) * broken.channels] = uint8_t(broken.codes[size_t(b) * broken.channels] + 9);
+  const SeamCheckReport bad = checkSeams(atlas, broken);
+  EXPECT_FALSE(bad.passed);
+  EXPECT_GE(bad.kind(CutKind::kInvisibleX1).all.max, 4.0);
+  EXPECT_EQ(bad.zeroLengthCuts, std::vector<uint32_t>{1});
+
+  // Must-fail: cut 1 from the fan's top row (3D length 1) to the line's point: on no seam edge, one
+  // side of 3D length 1: unmatched, a failure.
+  const BakeAtlas beside = zeroLengthCutAtlas(true);
+  const SeamCheckReport unmatched = checkSeams(beside, bake8(beside));
+  EXPECT_FALSE(unmatched.passed);
+  EXPECT_EQ(unmatched.unmatchedCuts, std::vector<uint32_t>{1});
+  EXPECT_TRUE(unmatched.zeroLengthCuts.empty());
+  EXPECT_EQ(unmatched.firstFailure, "invisible x1 cut 1 lies on no seam edge between patches 2 and 3");
+}
+
 TEST(SeamCheck, WrongSizeIsInvalidInput) {
   const BakeAtlas atlas = conformingX1Atlas();
   EXPECT_THROW(checkSeams(atlas, StoredTexels{4, 4, 1, std::vector<uint8_t>(16)}), core::InvalidInput);

@@ -49,6 +49,15 @@
 // same vertices that each continue, with their own UVs, into another triangle of the edge are two
 // coincident sheets (duplicate faces of the input in two patches, fg_a4f_tanker), each seamless
 // there: a crack too, not a cut.
+// Cuts of zero 3D length: an invisible cut that no seam edge reaches but whose relations lie, on
+// each of its two patches, on triangle sides of zero 3D length (both corners at one welded
+// position, UVs apart; voted like a seam edge's side: 4 of the 6 texels bracketing its points at
+// 1/4, 1/2, 3/4 in the cut's relations) is a patch side with no 3D extent: every point of it is
+// one 3D point, the triangles along it have zero area, and no renderer can show it (fg_a4f_tanker:
+// 9 x1 cuts, 537 .. 560, sides of patches on input faces that are a line in 3D, between patches
+// 328 .. 336 and their neighbours). It is counted in zeroLengthCuts, not checked and not a
+// failure; a cut on no seam edge whose texels are not on such sides on both patches stays
+// unmatched and fails (a cut placed beside its seam).
 //
 // Criteria (differences in 8-bit codes, the max over the channels given):
 //   invisible x1: max difference <= kExactTolerance (0 up to double rounding) at every level;
@@ -144,6 +153,7 @@ struct SeamCheckReport {
   std::vector<SeamEdge> edges;
   std::array<KindCheck, 3> kinds;        // indexed by CutKind
   std::vector<uint32_t> unmatchedCuts;   // invisible cuts no seam edge was classified to
+  std::vector<uint32_t> zeroLengthCuts;  // invisible cuts on no seam edge, of zero 3D length (above)
   uint32_t crackEdges = 0;               // seam edges that are cracks (visible, in kinds[visible])
   DifferenceFigures cracks;              // their samples, every level (reported, not gated)
   uint32_t relatedCutEnds = 0;           // cut ends (per side) at a NodeRelation's node, gated
