@@ -1,5 +1,5 @@
 // `rectatlas layout IN [--report R.json] [-o layout.json] [-v] [--layout gmcg|mcg] [--tmax X]
-// [--merge-cap summed|shrunk]`:
+// [--merge-cap summed|shrunk] [--max-patch-side X]`:
 // the T-layout of a mesh (paper §3) with its report. Exit code 2 when the layout fails validate().
 #include <chrono>
 #include <cstdio>
@@ -25,6 +25,7 @@ struct LayoutCommandOptions {
   std::string mode = "gmcg";
   double tmax = 20;  // T_max in multiples of the average input face area (§3.6)
   std::string mergeCap = "summed";  // FencedRegionOptions::mergeShrunkCap off (summed) or on
+  double maxPatchSide = core::LayoutOptions{}.maxPatchSide;  // track removal's size cap, 0: off
   bool verbose = false;
 };
 
@@ -36,6 +37,7 @@ int runLayout(const LayoutCommandOptions& o) {
   options.mode = o.mode == "mcg" ? LayoutMode::Mcg : LayoutMode::Gmcg;  // CLI11 checked the value
   options.fencedRegions.tmax = o.tmax;
   options.fencedRegions.mergeShrunkCap = o.mergeCap == "shrunk";
+  options.maxPatchSide = o.maxPatchSide;
 
   auto t0 = Clock::now();
   const PolygonSoup soup = readMesh(o.input);
@@ -96,6 +98,10 @@ Command addLayoutCommand(CLI::App& app) {
                   "T_max test of a merge of two fenced regions: summed (default, paper section 3.6: "
                   "the two grown areas) or shrunk (the union shrunk back first)")
       ->check(CLI::IsMember({"summed", "shrunk"}));
+  cmd->add_option("--max-patch-side", options->maxPatchSide,
+                  "track removal lengthens no patch past this times the square root of the mesh's "
+                  "area (default 0: off)")
+      ->check(CLI::NonNegativeNumber);
   cmd->add_flag("-v,--verbose", options->verbose, "print stage timings to stderr");
   return {cmd, [options] { return runLayout(*options); }};
 }

@@ -576,6 +576,7 @@ nlohmann::json atlasReportJson(const AtlasResult& A) {
                 {"level_height", A.levelHeight()},
                 {"utilization", A.packing.utilization()},
                 {"packing_utilization", A.packing.packingUtilization()},
+                {"pack_variant", A.packing.variant},
                 {"texels_per_unit", A.targetReport.texelsPerUnit},
                 {"fill", {{"mode", toString(A.fill.mode)},
                           {"rounds", A.fill.rounds},

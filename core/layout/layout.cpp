@@ -65,7 +65,7 @@ std::vector<layout::SideChord> sideChords(Workspace& ws, const layout::PatchLayo
 // (else counted in reverted). P must not be base.
 void applyRemoval(const layout::LayoutMesh& lm, const std::vector<uint8_t>& original,
                   const layout::PatchLayout& base, const std::vector<uint32_t>& baseMotorcycle,
-                  const layout::VirtualTurns* vt, layout::TrackOrder order,
+                  const layout::VirtualTurns* vt, layout::TrackOrder order, double maxPatchSide,
                   layout::MotorcycleGraph& g, layout::PatchLayout& P,
                   layout::TrackRemovalReport& report, uint32_t& reverted, Workspace& shared) {
   Workspace fresh;
@@ -73,8 +73,8 @@ void applyRemoval(const layout::LayoutMesh& lm, const std::vector<uint8_t>& orig
   std::vector<uint8_t>& traced = ws.traced;
   traced.assign(original.begin(), original.end());
   const layout::TrackRemovalReport rep =
-      shared.reuse ? layout::removeRedundantTracks(lm, base, traced, vt, order, ws.removal)
-                   : layout::removeRedundantTracks(lm, base, traced, vt, order);
+      shared.reuse ? layout::removeRedundantTracks(lm, base, traced, vt, order, ws.removal, maxPatchSide)
+                   : layout::removeRedundantTracks(lm, base, traced, vt, order, maxPatchSide);
   if (rep.removedTracks <= report.removedTracks) return;
   layout::PatchLayout& Q = ws.spare;
   extract(ws, lm, traced, vt, Q);
@@ -112,12 +112,14 @@ void removeTracks(const layout::LayoutMesh& lm, const LayoutOptions& options,
     P0 = std::move(P), P = layout::PatchLayout{};
   else
     P0 = P;  // the previous path: a copy
-  applyRemoval(lm, original, P0, motorcycle, vt, options.trackOrder, g, P, report, reverted, ws);
+  applyRemoval(lm, original, P0, motorcycle, vt, options.trackOrder, options.maxPatchSide, g, P,
+               report, reverted, ws);
   if (options.tryTrackOrders && !base)
     for (layout::TrackOrder order : {layout::TrackOrder::ArcIndex, layout::TrackOrder::LongestFirst,
                                      layout::TrackOrder::ShortestFirst})
       if (order != options.trackOrder)
-        applyRemoval(lm, original, P0, motorcycle, vt, order, g, P, report, reverted, ws);
+        applyRemoval(lm, original, P0, motorcycle, vt, order, options.maxPatchSide, g, P, report,
+                     reverted, ws);
   const bool kept = report.removedTracks > 0;
   if (!kept && ws.reuse) P = (base && options.tryTrackOrders) ? P0 : std::move(P0);
   if (base && options.tryTrackOrders) {
@@ -142,7 +144,7 @@ void finishTrackOrders(LayoutResult& R, const layout::LayoutMesh& lm, const Layo
   for (layout::TrackOrder order : {layout::TrackOrder::ArcIndex, layout::TrackOrder::LongestFirst,
                                    layout::TrackOrder::ShortestFirst})
     if (order != options.trackOrder)
-      applyRemoval(lm, original, base.patches, base.edgeMotorcycle, vt, order, R.graph,
+      applyRemoval(lm, original, base.patches, base.edgeMotorcycle, vt, order, options.maxPatchSide, R.graph,
                    R.patches, report, R.fallbacks.removalReverted, ws);
   R.seconds.trackRemoval += secondsSince(t0);
 }
@@ -708,6 +710,7 @@ nlohmann::json layoutReportJson(const LayoutResult& R) {
   fallback("removal_reverted", fb.removalReverted);
   j["removed_tracks"] = R.trackRemoval.removedTracks;
   j["removed_track_edges"] = R.trackRemoval.removedEdges;
+  j["size_capped_tracks"] = R.trackRemoval.sizeCapped;
   j["traced_patches"] = R.tracedPatches;
   j["mcg_removed_tracks"] = R.mcgTrackRemoval.removedTracks;
   j["mcg_traced_patches"] = R.mcgTracedPatches;

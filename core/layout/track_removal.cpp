@@ -6,6 +6,7 @@
 #include <deque>
 
 #include "rectatlas/core/check.h"
+#include "rectatlas/core/mesh_measure.h"
 #include "rectatlas/core/union_find.h"
 
 namespace rectatlas::core::layout {
@@ -30,6 +31,8 @@ struct Remover {
   static constexpr uint32_t kAny = kInvalidIndex;
   std::deque<uint32_t> queue;
   TrackRemovalReport report;
+  double maxSide = 0;             // the size cap (3D length), 0: off
+  std::vector<double> patchArea;  // per patch (at its union-find root): 3D area
 
   // The working arrays live in s (reused between calls; every one is reset here).
   Remover(const LayoutMesh& lm, const PatchLayout& layout, std::vector<uint8_t>& t, const VirtualTurns* v,
@@ -60,6 +63,31 @@ struct Remover {
     }
     rect.resize(L.patches.size());
     for (uint32_t p = 0; p < L.patches.size(); ++p) rect[p] = L.patches[p].rectangular();
+  }
+
+  // The size cap (header): its side maxPatchSide sqrt(total area); the patches' 3D areas.
+  void setSizeCap(double maxPatchSide) {
+    if (!(maxPatchSide > 0)) return;
+    patchArea.assign(L.patches.size(), 0.0);
+    double total = 0;
+    for (uint32_t f = 0; f < m.faceCount(); ++f) {
+      const double a = faceArea(m, FaceId(f));
+      total += a;
+      if (L.facePatch[f] < patchArea.size()) patchArea[L.facePatch[f]] += a;
+    }
+    maxSide = maxPatchSide * std::sqrt(total);
+  }
+
+  // Whether merging along chain c (3D length l, a whole side of both patches) lengthens the
+  // patch past maxSide: its extent across the chain, (A_L + A_R) / l, above both maxSide and l
+  // (when l itself is above maxSide both patches are already that long and the merge does not
+  // lengthen them).
+  bool tooLarge(const std::vector<uint32_t>& c, uint32_t pl, uint32_t pr) const {
+    if (!(maxSide > 0)) return false;
+    double l = 0;
+    for (uint32_t h : c) l += edgeLength(m, HalfedgeId(h));
+    const double across = (patchArea[pl] + patchArea[pr]) / std::max(l, 1e-300);
+    return across > maxSide && across > l;
   }
 
   // extractPatches' turn count for the wedge from h to g sweeping `faces` faces.
@@ -157,6 +185,10 @@ struct Remover {
     wNext[t.q] = t.g2, wPrev[t.g2] = t.q, wFaces[t.q] += wFaces[t.h1 ^ 1u];
     for (uint32_t h : c) wNext[h] = wPrev[h] = wNext[h ^ 1u] = wPrev[h ^ 1u] = kInvalidIndex;
     patches.unite(t.pl, t.pr);
+    if (!patchArea.empty()) {
+      const double area = patchArea[t.pl] + patchArea[t.pr];
+      patchArea[patches.find(t.pl)] = area;
+    }
     ++report.removedTracks;
     report.removedEdges += static_cast<uint32_t>(c.size());
     // Only chains ending at a or b can have changed.
@@ -176,6 +208,10 @@ struct Remover {
     Test t;
     if (!test(chain, t)) return false;
     if (maxConflicts != kAny && conflicts(t) > maxConflicts) return false;
+    if (tooLarge(chain, t.pl, t.pr)) {
+      ++report.sizeCapped;
+      return false;
+    }
     remove(chain, t);
     return true;
   }
@@ -217,18 +253,20 @@ struct Remover {
 
 TrackRemovalReport removeRedundantTracks(const LayoutMesh& lm, const PatchLayout& L,
                                          std::vector<uint8_t>& edgeTraced,
-                                         const VirtualTurns* virtualTurns, TrackOrder order) {
+                                         const VirtualTurns* virtualTurns, TrackOrder order,
+                                         double maxPatchSide) {
   TrackRemovalScratch scratch;
-  return removeRedundantTracks(lm, L, edgeTraced, virtualTurns, order, scratch);
+  return removeRedundantTracks(lm, L, edgeTraced, virtualTurns, order, scratch, maxPatchSide);
 }
 
 TrackRemovalReport removeRedundantTracks(const LayoutMesh& lm, const PatchLayout& L,
                                          std::vector<uint8_t>& edgeTraced,
                                          const VirtualTurns* virtualTurns, TrackOrder order,
-                                         TrackRemovalScratch& scratch) {
+                                         TrackRemovalScratch& scratch, double maxPatchSide) {
   RA_CHECK_EQ(edgeTraced.size(), size_t(lm.mesh().edgeCount()));
   RA_CHECK_EQ(L.edgeInGraph.size(), edgeTraced.size());
   Remover r(lm, L, edgeTraced, virtualTurns, scratch);
+  r.setSizeCap(maxPatchSide);
   r.run(order);
   return r.report;
 }

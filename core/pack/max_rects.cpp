@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstring>
 #include <numeric>
+#include <tuple>
 #include <string>
 
 #include "rectatlas/core/check.h"
@@ -131,8 +132,11 @@ std::vector<uint32_t> placementOrder(const std::vector<RectSize>& rects) {
   return order;
 }
 
-PackResult packInto(const std::vector<RectSize>& rects, uint32_t width, uint32_t height,
-                    const PackOptions& options) {
+namespace {
+
+// The default placement (variant 0), the fast path of the header comment.
+PackResult packDefault(const std::vector<RectSize>& rects, uint32_t width, uint32_t height,
+                       const PackOptions& options) {
   PackResult R;
   R.width = width, R.height = height;
   R.placements.resize(rects.size());
@@ -233,6 +237,118 @@ PackResult packInto(const std::vector<RectSize>& rects, uint32_t width, uint32_t
     }
   }
   R.packed = true;
+  return R;
+}
+
+}  // namespace
+
+std::vector<uint32_t> variantOrder(const std::vector<RectSize>& rects, uint32_t sort) {
+  if (sort == 0) return placementOrder(rects);
+  auto key = [&](const RectSize& r) -> uint64_t {
+    switch (sort) {
+      case 1: return uint64_t(r.w) * r.h;
+      case 2: return std::min(r.w, r.h);
+      case 3: return uint64_t(r.w) + r.h;
+      case 4: return r.w;
+      default: return r.h;
+    }
+  };
+  std::vector<uint32_t> order = placementOrder(rects);  // the ties: longer, shorter side, index
+  std::stable_sort(order.begin(), order.end(),
+                   [&](uint32_t a, uint32_t b) { return key(rects[a]) > key(rects[b]); });
+  return order;
+}
+
+PackResult packVariant(const std::vector<RectSize>& rects, uint32_t width, uint32_t height,
+                       const PackOptions& options, uint32_t variant) {
+  RA_CHECK(variant < kPackVariants);
+  PackResult R;
+  R.width = width, R.height = height;
+  R.variant = variant;
+  R.placements.resize(rects.size());
+  if (width > kMaxSide || height > kMaxSide)
+    throw InvalidInput("packing: atlas " + std::to_string(width) + " x " + std::to_string(height) +
+                       " has a side above " + std::to_string(kMaxSide) + " texels");
+  for (const RectSize& r : rects) {
+    RA_CHECK(r.w >= 1 && r.h >= 1);
+    R.rectTexels += uint64_t(r.w) * r.h;
+  }
+  const uint32_t rule = variant % 5;
+  std::vector<Free> free, next, placed;
+  if (width > 0 && height > 0) free.push_back({0, 0, width, height});
+  // The contact of a w x h placement at (x, y) with the atlas border and the placed rectangles.
+  auto contact = [&](uint64_t x, uint64_t y, uint64_t w, uint64_t h) {
+    uint64_t c = 0;
+    if (x == 0 || x + w == width) c += h;
+    if (y == 0 || y + h == height) c += w;
+    for (const Free& P : placed) {
+      if (P.x == x + w || P.x + P.w == x)
+        c += uint64_t(std::max<int64_t>(0, int64_t(std::min<uint64_t>(P.y + P.h, y + h)) -
+                                               int64_t(std::max<uint64_t>(P.y, y))));
+      if (P.y == y + h || P.y + P.h == y)
+        c += uint64_t(std::max<int64_t>(0, int64_t(std::min<uint64_t>(P.x + P.w, x + w)) -
+                                               int64_t(std::max<uint64_t>(P.x, x))));
+    }
+    return c;
+  };
+  for (uint32_t i : variantOrder(rects, variant / 5)) {
+    using Key = std::tuple<uint64_t, uint64_t, uint32_t, uint32_t, int>;
+    Key best{UINT64_MAX, UINT64_MAX, 0, 0, 0};
+    bool found = false;
+    for (const Free& F : free)
+      for (int rot = 0; rot < (options.allowRotation ? 2 : 1); ++rot) {
+        const uint32_t w = rot ? rects[i].h : rects[i].w, h = rot ? rects[i].w : rects[i].h;
+        if (w > F.w || h > F.h) continue;
+        const uint64_t dw = F.w - w, dh = F.h - h, lo = std::min(dw, dh), hi = std::max(dw, dh);
+        Key k;
+        switch (rule) {
+          case 0: k = {lo, hi, F.y, F.x, rot}; break;
+          case 1: k = {hi, lo, F.y, F.x, rot}; break;
+          case 2: k = {uint64_t(F.w) * F.h - uint64_t(w) * h, lo, F.y, F.x, rot}; break;
+          case 3: k = {uint64_t(F.y) + h, F.x, F.y, F.x, rot}; break;
+          default: k = {UINT64_MAX - contact(F.x, F.y, w, h), 0, F.y, F.x, rot}; break;
+        }
+        if (!found || k < best) best = k, found = true;
+      }
+    if (!found) return R;  // packed stays false
+    const int rot = std::get<4>(best);
+    const Free u{std::get<3>(best), std::get<2>(best), rot ? rects[i].h : rects[i].w,
+                 rot ? rects[i].w : rects[i].h};
+    R.placements[i] = {u.x, u.y, rot == 1};
+    R.usedWidth = std::max(R.usedWidth, u.x + u.w);
+    R.usedHeight = std::max(R.usedHeight, u.y + u.h);
+    placed.push_back(u);
+    next.clear();
+    for (const Free& F : free) {
+      if (u.x >= F.x + F.w || u.x + u.w <= F.x || u.y >= F.y + F.h || u.y + u.h <= F.y) {
+        next.push_back(F);
+        continue;
+      }
+      if (u.x > F.x) next.push_back({F.x, F.y, u.x - F.x, F.h});
+      if (u.x + u.w < F.x + F.w) next.push_back({u.x + u.w, F.y, F.x + F.w - u.x - u.w, F.h});
+      if (u.y > F.y) next.push_back({F.x, F.y, F.w, u.y - F.y});
+      if (u.y + u.h < F.y + F.h) next.push_back({F.x, u.y + u.h, F.w, F.y + F.h - u.y - u.h});
+    }
+    free.clear();
+    for (size_t a = 0; a < next.size(); ++a) {
+      bool inside = false;
+      for (size_t b = 0; b < next.size() && !inside; ++b)
+        inside = b != a && next[b].contains(next[a]) && (!next[a].contains(next[b]) || b < a);
+      if (!inside) free.push_back(next[a]);
+    }
+  }
+  R.packed = true;
+  return R;
+}
+
+PackResult packInto(const std::vector<RectSize>& rects, uint32_t width, uint32_t height,
+                    const PackOptions& options) {
+  PackResult R = packDefault(rects, width, height, options);
+  if (R.packed || rects.size() < 2 || rects.size() > options.variantLimit) return R;
+  for (uint32_t v = 1; v < kPackVariants; ++v) {
+    PackResult V = packVariant(rects, width, height, options, v);
+    if (V.packed) return V;
+  }
   return R;
 }
 

@@ -152,6 +152,66 @@ TEST(Pack, SamePlacementsAsTheTextbookMaxRects) {
   }
 }
 
+// spot_quadrangulated's 14 patch rectangles (shrunk merge cap, fill round 3 at 189.806 texels per
+// unit, 86.5% of 512 x 512): the default placement (longer side first, best short side fit)
+// does not fit them; 17 of the other 29 variants do (max_rects.h), packInto keeping the first,
+// variant 3 (longer side first, bottom-left), with variantLimit 256; with 0 (the default for
+// now) it fails as before.
+TEST(Pack, VariantsPackWhatTheDefaultPlacementDoesNot) {
+  const std::vector<RectSize> r = {{140, 285}, {424, 224}, {88, 317}, {14, 262}, {41, 43},
+                                   {56, 165}, {19, 42},   {102, 73}, {131, 64}, {50, 322},
+                                   {97, 48},  {43, 41},   {56, 165}, {19, 42}};
+  EXPECT_FALSE(packVariant(r, 512, 512, {}, 0).packed);
+  EXPECT_FALSE(packInto(r, 512, 512).packed);  // variantLimit 0 by default
+  PackOptions on;
+  on.variantLimit = 256;
+  const PackResult p = packInto(r, 512, 512, on);
+  ASSERT_TRUE(p.packed);
+  EXPECT_EQ(p.variant, 3u);
+  EXPECT_EQ(validate(r, p), "");
+  EXPECT_EQ(p.rectTexels, 226628u);
+  uint32_t packed = 0;
+  for (uint32_t v = 0; v < kPackVariants; ++v) {
+    const PackResult q = packVariant(r, 512, 512, {}, v);
+    if (!q.packed) continue;
+    ++packed;
+    EXPECT_EQ(validate(r, q), "") << v;
+  }
+  EXPECT_EQ(packed, 17u);
+  // Must fail: 512 x 443 (226,816 texels, 0.08% more than the rectangles): no variant packs it.
+  EXPECT_FALSE(packInto(r, 512, 443, on).packed);
+}
+
+// Variant 0 is the default placement: same placements as packInto where that packs; every
+// variant's packing is valid (no overlap, inside) wherever it packs, and the variant orders are
+// permutations.
+TEST(Pack, VariantZeroIsTheDefaultAndEveryVariantIsValid) {
+  for (uint32_t seed : {1u, 2u, 3u}) {
+    const std::vector<RectSize> r = randomRects(60, seed);
+    const PackResult fast = packAuto(r);
+    ASSERT_TRUE(fast.packed);
+    EXPECT_EQ(fast.variant, 0u);
+    const PackResult v0 = packVariant(r, fast.width, fast.height, {}, 0);
+    ASSERT_TRUE(v0.packed);
+    for (size_t i = 0; i < r.size(); ++i) {
+      EXPECT_EQ(v0.placements[i].x, fast.placements[i].x) << seed << " " << i;
+      EXPECT_EQ(v0.placements[i].y, fast.placements[i].y) << seed << " " << i;
+      EXPECT_EQ(v0.placements[i].rotated, fast.placements[i].rotated) << seed << " " << i;
+    }
+    for (uint32_t v = 0; v < kPackVariants; ++v) {
+      const PackResult q = packVariant(r, fast.width, fast.height, {}, v);
+      if (q.packed) {
+        EXPECT_EQ(validate(r, q), "") << seed << " " << v;
+      }
+    }
+    for (uint32_t sort = 0; sort < 6; ++sort) {
+      std::vector<uint32_t> order = variantOrder(r, sort);
+      std::sort(order.begin(), order.end());
+      for (uint32_t i = 0; i < order.size(); ++i) EXPECT_EQ(order[i], i);
+    }
+  }
+}
+
 TEST(Pack, AtlasSidesAbove32768AreInvalidInput) {
   const std::vector<RectSize> r = {{2, 2}};
   EXPECT_THROW(packInto(r, 65536, 4), InvalidInput);

@@ -78,3 +78,8 @@ add_executable(probe_cut probe_cut.cpp ${PROJECT_SOURCE_DIR}/cli/cmd_verify.cpp)
 target_include_directories(probe_cut PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(probe_cut PRIVATE rectatlas::core rectatlas::bake rectatlas::render CLI11::CLI11
                                         ra_warnings ra_sanitizers)
+
+# bench_atlas_fill: the atlas fill's utilization with the layout's merge cap summed and shrunk.
+add_executable(bench_atlas_fill bench_atlas_fill.cpp)
+target_link_libraries(bench_atlas_fill PRIVATE rectatlas::core ra_warnings ra_sanitizers)
+target_compile_definitions(bench_atlas_fill PRIVATE RA_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")

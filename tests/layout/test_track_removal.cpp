@@ -250,6 +250,30 @@ TEST(TrackRemoval, CubeStripsMapWithoutFlip) {
   EXPECT_EQ(A.stats.flipped, 0u);
 }
 
+// The size cap (LayoutOptions::maxPatchSide, track_removal.h) on the cube (in units of its side, area 6):
+// with cap 1 (sqrt 6 = 2.45) two faces may merge across a unit edge (extent 2), a 2 x 1 pair
+// and a third face may not (extent 3 > 2.45: the blocked removals are counted), so the cube does
+// not become the two 3 x 1 strips; every patch stays within 2.45 in both directions. Cap 1.25
+// (3.06) lets the strips through again.
+TEST(TrackRemoval, SizeCapKeepsTheCubeStripsShort) {
+  for (uint32_t n = 1; n <= 3; ++n) {
+    const HalfedgeMesh m = HalfedgeMesh::build(test::subdividedCube(n));
+    LayoutOptions options;
+    options.maxPatchSide = 1;
+    const LayoutResult r = computeLayout(m, options);
+    EXPECT_EQ(r.validate(), "") << n;
+    EXPECT_GT(r.patchCount(), 2u) << n;
+    EXPECT_GT(r.trackRemoval.sizeCapped, 0u) << n;
+    EXPECT_GT(r.trackRemoval.removedTracks, 0u) << n;
+    EXPECT_EQ(layoutReportJson(r)["size_capped_tracks"], r.trackRemoval.sizeCapped);
+    for (const layout::Patch& p : r.patches.patches) EXPECT_LE(p.faceCount, 2 * n * n) << n;
+    options.maxPatchSide = 1.25;
+    const LayoutResult loose = computeLayout(m, options);
+    EXPECT_EQ(loose.patchCount(), 2u) << n;
+    EXPECT_EQ(loose.trackRemoval.sizeCapped, 0u) << n;
+  }
+}
+
 TEST(TrackRemoval, OffKeepsTheTracedGraph) {
   const HalfedgeMesh m = HalfedgeMesh::build(test::subdividedCube(3));
   LayoutOptions options;

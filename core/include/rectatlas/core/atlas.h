@@ -225,7 +225,8 @@ AtlasResult computeAtlas(const LayoutResult& layout, const AtlasOptions& options
 
 // The report's atlas part: flipped, overlap_texels (level-0 texels claimed by two patch
 // rectangles), atlas {width, height (level 0), mip_level, level_width, level_height (the packing
-// at level l), utilization, packing_utilization},
+// at level l), utilization, packing_utilization, pack_variant (pack/max_rects.h: 0 the default
+// placement, else the variant that packed, a fallback)},
 // R10, R90, R_median, r_p10, r_p90, mips_mean, mips_p90, visible_cut_ratio, splits, x2_cuts,
 // x2_cut_length, split {...}, seams {threshold, patches, arcs, max_energy}, patches by map kind,
 // solver {status, relaxed_arcs, seconds}, seconds per stage, atlas.fill {mode, rounds,

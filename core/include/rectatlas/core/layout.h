@@ -97,6 +97,11 @@ enum class LayoutMode : uint8_t {
   Gmcg,  // the generalized motorcycle graph with fenced regions (§3.3-3.8)
 };
 
+// The size cap for a layout made for a square atlas (LayoutOptions::maxPatchSide,
+// track_removal.h): a patch no longer than the side of a square of the mesh's area still fits a
+// square atlas filled to 100% (the fill's scale sqrt(fill W H / area)). No command sets it yet.
+constexpr double kAtlasMaxPatchSide = 1;
+
 struct LayoutOptions {
   LayoutMode mode = LayoutMode::Gmcg;
   layout::RefinementOptions refinement;        // §3.5
@@ -109,6 +114,9 @@ struct LayoutOptions {
   uint32_t maxGmcgRounds = 24;                 // Gmcg traces before the Mcg layout is used
   // Remove redundant tracks from the final graph, both modes (layout/track_removal.h).
   bool removeTracks = true;
+  // Track removal's size cap (track_removal.h): no removal lengthens a patch past
+  // maxPatchSide x sqrt(the mesh's 3D area); 0: off (`rectatlas layout --max-patch-side`).
+  double maxPatchSide = 0;
   // Gmcg rounds with less work, same layout (spawning.h shortcuts: mesh tables kept across
   // rounds, hopeless regions found without a search; region_routes.h direction table). false:
   // the previous path, kept as the benchmark's in-process baseline.

@@ -41,10 +41,13 @@
 //     --merge-cap shrunk against summed): t2q_bunny_hr_33k 1,178 -> 768 patches,
 //     qf_stanford_bunny_holes_4k 89 -> 75, fandisk_quads 11 -> 6, suzanne 44 -> 34,
 //     qf_armadillo_10k 142 -> 124, fg_testpilot 340 -> 342, valid on all 24 meshes. Off by
-//     default for now: the atlas fill packs the coarser layouts worse (test_atlas
-//     AtlasCorpus.ValidWithoutFlip, 2^18 texels: fandisk_quads' 6 patches cover 0.584 of 512 x
-//     512, the fill stopping after 4 rounds; spot_quadrangulated's 14 cover 0.768 in the 5
-//     rounds allowed, 0.848 in 8; the test asks 0.8).
+//     default for now. The packer's variants (pack/max_rects.h, PackOptions::variantLimit 256:
+//     spot_quadrangulated's 14 patches fill 0.768 -> 0.913 of 512 x 512) and track removal's
+//     size cap (track_removal.h, LayoutOptions::maxPatchSide kAtlasMaxPatchSide: fandisk_quads'
+//     longest patch stopped the fill at 0.584; 7 patches, 0.903) pass AtlasCorpus with it on,
+//     but turned on together in the atlas commands they failed two tests of the whole suite
+//     (BakeAll.DefaultSceneGivesTheWholeFolder: bake-all's patch count is no longer `rectatlas
+//     layout`'s; VerifyCli.BunnyAtMipLevelTwoVerifiesAndFailsWithoutPads: a band at l = 2).
 //  3. Shrinking back: faces are removed from the boundary, farthest from the start point first,
 //     while the region stays valid with the same valence and the same singular vertices inside.
 //  4. Convexifying (ours): a concave fence vertex takes the one outside face it has, when the

@@ -14,7 +14,15 @@
 //    depends on it": no T-node ends on the chain (it would be a node inside it, where one side is
 //    straight), and each end is a T-node on a straight line, a crossing, a corner of the boundary
 //    or a point of the boundary (§3.5's padded face counts as in patches.h);
-//  - a and b are distinct and each keeps graph degree >= 2 (no dangling edge is left).
+//  - a and b are distinct and each keeps graph degree >= 2 (no dangling edge is left);
+//  - with the size cap (maxPatchSide > 0, ours; LayoutOptions::maxPatchSide), the merge does
+//    not lengthen the patch past S = maxPatchSide x sqrt(the mesh's 3D area): the merged extent
+//    across the chain, (A_L + A_R) / l (3D areas, l the chain's 3D length, a whole side of
+//    both), is at most max(S, l). A patch longer than the side of the atlas at its texel scale
+//    does not fit, and the fill's scale sqrt(fill W H / area) gives a square atlas W = H a side
+//    of sqrt(area / fill) in 3D units: fandisk_quads' shrunk-cap layout (6 patches, one 241 x
+//    600 at 55 texels per unit) filled 512 x 512 to 58% at most; with the cap (7 patches) 90%.
+//    Blocked removals are counted (sizeCapped).
 // PL and PR may meet elsewhere too (along another chain, at a vertex): the chain is once on each
 // contour, so the merged contour is one loop, and two disks glued along one boundary segment
 // are a disk once cut along the graph edges that remain (a tube cut along one line is a
@@ -49,6 +57,7 @@ struct TrackRemovalReport {
   uint32_t removedTracks = 0;  // chains removed (each merged two patches into one)
   uint32_t removedEdges = 0;   // graph edges on them
   uint32_t tested = 0;         // candidate chains tested
+  uint32_t sizeCapped = 0;     // removable chains kept by the size cap (maxPatchSide)
 };
 
 // Removes redundant tracks from edgeTraced (one byte per layout edge, as for extractPatches),
@@ -58,7 +67,8 @@ struct TrackRemovalReport {
 TrackRemovalReport removeRedundantTracks(const LayoutMesh& layoutMesh, const PatchLayout& L,
                                          std::vector<uint8_t>& edgeTraced,
                                          const VirtualTurns* virtualTurns = nullptr,
-                                         TrackOrder order = TrackOrder::ArcIndex);
+                                         TrackOrder order = TrackOrder::ArcIndex,
+                                         double maxPatchSide = 0);
 
 // Working arrays of the removal (per halfedge, edge, vertex), kept between calls so that the
 // runs of layout.h (several orders, candidates, modes) allocate nothing proportional to the
@@ -71,6 +81,6 @@ struct TrackRemovalScratch {
 TrackRemovalReport removeRedundantTracks(const LayoutMesh& layoutMesh, const PatchLayout& L,
                                          std::vector<uint8_t>& edgeTraced,
                                          const VirtualTurns* virtualTurns, TrackOrder order,
-                                         TrackRemovalScratch& scratch);
+                                         TrackRemovalScratch& scratch, double maxPatchSide = 0);
 
 }  // namespace rectatlas::core::layout

@@ -17,6 +17,18 @@
 // inside them, can never be chosen). A placement costs O(free rectangles). Deterministic.
 // bench_atlas: 1,000 rectangles of 2..41 texels in 0.6 ms against 3.8-8 ms for the previous
 // version (the same process, a loaded machine), same atlas utilization.
+//
+// Variants (ours, for few large rectangles: coarse layouts). Jylänki's heuristics and sort orders
+// each fail on some sets the others pack. When the default placement above does not fit and there
+// are at most PackOptions::variantLimit rectangles, packInto retries with the other orders
+// (area, shorter side, perimeter, width, height descending; ties by the longer side, then index)
+// crossed with the other rules for choosing the free rectangle (best long side fit, best area fit,
+// bottom-left, contact point; ties by the lowest, then the leftmost position, unrotated first):
+// variant v is order v / 5 with rule v % 5 (the default order with the other rules first), tried
+// in that fixed order, and keeps the first that packs (PackResult::variant counts which: a fallback). A textbook max-rects (every free
+// rectangle scored, O(F^2) pruning), so O(n^2) per variant and 30 variants at most. On
+// spot_quadrangulated's 14 rectangles of the shrunk merge cap (fenced_regions.h) at 86% of
+// 512 x 512 the default fails and 17 of the other 29 pack (test_pack).
 #pragma once
 
 #include <cstdint>
@@ -39,7 +51,13 @@ struct PackOptions {
   bool powerOfTwo = true;       // atlas width and height powers of two (§5 default)
   uint32_t maxSize = 16384;     // largest atlas side (texels); packAuto caps it at 32768
   uint32_t maxAspect = 2;       // width / height (or inverse) at most this, powers of two mode
+  uint32_t variantLimit = 0;    // up to this many rectangles a failing packInto tries the
+                                // variants (header comment; 256 is cheap); 0 (default for now,
+                                // the whole suite has not run with it): the default only
 };
+
+// The (sort order, choice rule) pairs packInto tries, variant 0 the default one.
+constexpr uint32_t kPackVariants = 30;
 
 struct PackResult {
   bool packed = false;          // every rectangle found a place
@@ -47,6 +65,7 @@ struct PackResult {
   uint32_t usedWidth = 0, usedHeight = 0;  // bounding box of the placed rectangles
   std::vector<Placement> placements;  // per input rectangle
   uint64_t rectTexels = 0;      // sum of rectangle areas
+  uint32_t variant = 0;         // the variant that packed (0: the default; header comment)
   double packingUtilization() const {
     return usedWidth && usedHeight ? double(rectTexels) / (double(usedWidth) * usedHeight) : 0.0;
   }
@@ -59,7 +78,18 @@ struct PackResult {
 // Exposed so that reference packers (tests, benchmarks) place in the same order.
 std::vector<uint32_t> placementOrder(const std::vector<RectSize>& rects);
 
-// Packs into exactly width x height; packed = false when some rectangle does not fit.
+// The placement order of sort order `sort` (0..5: the variants' orders, 0 = placementOrder).
+std::vector<uint32_t> variantOrder(const std::vector<RectSize>& rects, uint32_t sort);
+
+// Variant `variant` (< kPackVariants: order variant / 5, rule variant % 5) of the textbook
+// max-rects into exactly width x height; variant 0 places as the default (test_pack compares).
+// \throw InvalidInput as packInto.
+PackResult packVariant(const std::vector<RectSize>& rects, uint32_t width, uint32_t height,
+                       const PackOptions& options, uint32_t variant);
+
+// Packs into exactly width x height (the default placement, then the variants when it fails and
+// there are at most options.variantLimit rectangles); packed = false when some rectangle does
+// not fit.
 // \throw InvalidInput when a side exceeds 32768 (the placement key packs coordinates in 15 bits).
 PackResult packInto(const std::vector<RectSize>& rects, uint32_t width, uint32_t height,
                     const PackOptions& options = {});
