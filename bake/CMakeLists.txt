@@ -14,6 +14,7 @@ add_library(rectatlas_bake STATIC
   atlas_image.cpp
   atlas_json.cpp
   bake_image.cpp
+  five_turn_nodes.cpp
   export_mesh.cpp
   image_io.cpp
   normal_map.cpp

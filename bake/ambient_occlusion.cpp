@@ -8,6 +8,7 @@
 #include <string>
 
 #include "parallel_texels.h"
+#include "rectatlas/bake/five_turn_nodes.h"
 #include "rectatlas/core/errors.h"
 
 namespace rectatlas::bake {
@@ -150,6 +151,8 @@ Image bakeAmbientOcclusion(const BakeAtlas& atlas, const TexelSamples& s, const 
     image.texel(texel)[0] = float(open) / float(options.samples);
   });
   finishTexels(atlas, s, image);
+  // Nodes of five quarter turns (five_turn_nodes.h): the pads are copies here (t = 0), the fit the same.
+  applyFiveTurnNodes(atlas, s, image);
   if (statsOut) *statsOut += stats;
   return image;
 }

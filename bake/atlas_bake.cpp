@@ -312,6 +312,37 @@ BakeAtlas bakeAtlasOf(const core::LayoutResult& input, const core::AtlasResult& 
     }
     atlas.cuts.push_back(std::move(cut));
   }
+  // Nodes of five quarter turns (one corner, two straight sides, three arcs, all x1 cuts between
+  // the three patches; five_turn_nodes.h): listed for the bake, which fits their padding.
+  atlas.fiveTurnListed = mipLevel > 0;
+  if (mipLevel > 0) {
+    std::vector<std::vector<uint32_t>> arcsAt(mesh.vertexCount());
+    for (uint32_t arc = 0; arc < L.arcs.size(); ++arc) {
+      const core::layout::Arc& a = L.arcs[arc];
+      if (a.count == 0) continue;
+      arcsAt[mesh.tail(core::HalfedgeId(L.arcHalfedges[a.first])).idx].push_back(arc);
+      arcsAt[mesh.head(core::HalfedgeId(L.arcHalfedges[a.first + a.count - 1])).idx].push_back(arc);
+    }
+    for (uint32_t v = 0; v < mesh.vertexCount(); ++v) {
+      if (nodes.bad[v] || nodes.turns[v] != 5 || nodes.corners[v].size() != 1 || arcsAt[v].size() != 3) continue;
+      FiveTurnSite site;
+      site.corner = nodes.corners[v][0].patch;
+      bool ok = true;
+      uint32_t withCorner = 0;
+      for (size_t k = 0; k < 3 && ok; ++k) {
+        const int32_t cut = arcCut[arcsAt[v][k]];
+        ok = cut >= 0 && atlas.cuts[size_t(cut)].patchA != atlas.cuts[size_t(cut)].patchB;
+        if (!ok) break;
+        site.cuts[k] = uint32_t(cut);
+        withCorner += atlas.cuts[size_t(cut)].patchA == site.corner || atlas.cuts[size_t(cut)].patchB == site.corner;
+      }
+      if (!ok || withCorner != 2) continue;
+      std::sort(site.cuts.begin(), site.cuts.end());
+      if (site.cuts[0] == site.cuts[1] || site.cuts[1] == site.cuts[2]) continue;
+      atlas.fiveTurnSites.push_back(site);
+      ++R.fiveTurnNodes;
+    }
+  }
   // Valence-3 nodes (three corners, every arc at them x1): every corner square copies the same
   // texels, the inside corner square of the first of the three patches (atlas_bake.h).
   for (uint32_t v = 0; mipLevel > 0 && v < mesh.vertexCount(); ++v) {

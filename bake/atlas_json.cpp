@@ -58,6 +58,8 @@ AtlasDescription describeAtlas(const BakeAtlas& atlas) {
   d.patches = atlas.patches;
   d.cuts = atlas.cuts;
   d.nodes = atlas.nodes;
+  d.fiveTurnSites = atlas.fiveTurnSites;
+  d.fiveTurnListed = atlas.fiveTurnListed;
   return d;
 }
 
@@ -108,6 +110,14 @@ std::string atlasJsonText(const AtlasDescription& d, const std::string& mesh) {
       s << (k ? ",\n  " : "\n  ") << j.dump();
     }
     s << "\n ]";
+  }
+  if (d.fiveTurnListed) {
+    s << ",\n \"five_turn_nodes\": [";
+    for (size_t k = 0; k < d.fiveTurnSites.size(); ++k) {
+      const nlohmann::json j = {{"corner", d.fiveTurnSites[k].corner}, {"cuts", d.fiveTurnSites[k].cuts}};
+      s << (k ? ",\n  " : "\n  ") << j.dump();
+    }
+    s << (d.fiveTurnSites.empty() ? "]" : "\n ]");
   }
   s << "\n}\n";
   return s.str();
@@ -262,6 +272,28 @@ AtlasFile parseAtlasJson(const nlohmann::json& j, const std::string& source) {
         node.texels.push_back(x);
       }
       d.nodes.push_back(std::move(node));
+    }
+  }
+  if (j.contains("five_turn_nodes")) {
+    const nlohmann::json& sites = j["five_turn_nodes"];
+    if (!sites.is_array()) bad(source, "\"five_turn_nodes\" is not an array");
+    if (!sites.empty() && d.mipLevel == 0) bad(source, "\"five_turn_nodes\" at mip_level 0");
+    d.fiveTurnListed = true;
+    for (size_t k = 0; k < sites.size(); ++k) {
+      const std::string where = "five-turn node " + std::to_string(k);
+      const nlohmann::json& js = sites[k];
+      FiveTurnSite site;
+      site.corner = unsignedAt(js, "corner", 0, uint32_t(std::max<size_t>(d.patches.size(), 1) - 1), source, where);
+      if (!js.contains("cuts") || !js["cuts"].is_array() || js["cuts"].size() != 3)
+        bad(source, where + " \"cuts\" is not an array of three cut indices");
+      for (size_t c = 0; c < 3; ++c) {
+        const nlohmann::json& x = js["cuts"][c];
+        if (!x.is_number_unsigned() || x.get<uint64_t>() >= d.cuts.size() || d.cuts[x.get<size_t>()].kind != CutKind::kInvisibleX1)
+          bad(source, where + " cut " + x.dump() + " is not the index of a x1 cut");
+        site.cuts[c] = x.get<uint32_t>();
+      }
+      if (!(site.cuts[0] < site.cuts[1] && site.cuts[1] < site.cuts[2])) bad(source, where + " \"cuts\" are not ascending");
+      d.fiveTurnSites.push_back(site);
     }
   }
   return file;

@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "parallel_texels.h"
+#include "rectatlas/bake/five_turn_nodes.h"
 #include "rectatlas/core/check.h"
 
 namespace rectatlas::bake {
@@ -191,6 +192,8 @@ Image bakeSurfaceFunction(const BakeAtlas& atlas, const TexelSamples& s, uint32_
   for (size_t k = 0; k < s.nodeTriangle.size(); ++k)
     if (s.nodeTriangle[k] != kNoTriangle) fn(s.nodePosition[k], s.nodeNormal[k], nodeValues.data() + k * channels);
   finishTexels(atlas, s, image, &padValues, &nodeValues);
+  // Nodes of five quarter turns (five_turn_nodes.h: least squares over the lookups on their cuts).
+  applyFiveTurnNodes(atlas, s, image);
   return image;
 }
 

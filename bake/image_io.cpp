@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "rectatlas/bake/five_turn_nodes.h"
 #include "rectatlas/core/errors.h"
 
 namespace rectatlas::bake {
@@ -20,6 +21,7 @@ std::vector<uint16_t> quantize(const Image& image, uint32_t maxCode, const Texel
     enforceMidpointCodes(*relations, image.channels, codes);
     enforcePadCodes(*relations, image, maxCode, codes);
     enforceNodeCodes(*relations, image, maxCode, codes);
+    enforceFiveTurnCodes(*relations, image, maxCode, codes);
   }
   return codes;
 }

@@ -126,6 +126,14 @@ std::string BakeAtlas::validate() const {
                   << ") is outside the image or its own base",
                 s.str());
   }
+  for (uint32_t k = 0; k < fiveTurnSites.size(); ++k) {
+    const FiveTurnSite& site = fiveTurnSites[k];
+    if (unit == 0 || !fiveTurnListed) return (s << "five-turn node " << k << " at MIP level 0 or not listed", s.str());
+    if (site.corner >= patches.size()) return (s << "five-turn node " << k << " corner patch outside the patches", s.str());
+    for (uint32_t i = 0; i < 3; ++i)
+      if (site.cuts[i] >= cuts.size() || cuts[site.cuts[i]].kind != CutKind::kInvisibleX1 || (i > 0 && site.cuts[i - 1] >= site.cuts[i]))
+        return (s << "five-turn node " << k << " cuts are not three ascending x1 cuts", s.str());
+  }
   return "";
 }
 
@@ -233,6 +241,8 @@ BakeAtlas atlasFromSoup(const core::PolygonSoup& soup, const AtlasDescription& d
   atlas.cuts = description.cuts;
   atlas.mipLevel = description.mipLevel;
   atlas.nodes = description.nodes;
+  atlas.fiveTurnSites = description.fiveTurnSites;
+  atlas.fiveTurnListed = description.fiveTurnListed;
   return atlas;
 }
 

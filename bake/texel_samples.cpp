@@ -9,6 +9,7 @@
 #include <cmath>
 #include <numeric>
 
+#include "rectatlas/bake/five_turn_nodes.h"
 #include "rectatlas/core/check.h"
 #include "rectatlas/core/union_find.h"
 
@@ -145,6 +146,7 @@ void markTexelRelations(const BakeAtlas& atlas, TexelSamples& s) {
   for (const Cut& cut : atlas.cuts) s.pads.insert(s.pads.end(), cut.pads.begin(), cut.pads.end());
   s.nodes = atlas.nodes;
   s.nodeTriangle.clear(), s.nodePosition.clear(), s.nodeNormal.clear();
+  s.fiveTurn.clear(), s.fiveTurnSkipped = 0, s.fiveTurnUnlisted = 0;
   if (s.pads.empty() && s.nodes.empty()) return;
   const auto centre = [&](uint32_t texel) { return glm::dvec2(texel % atlas.width, texel / atlas.width); };
   s.padTriangle.assign(2 * s.pads.size(), kNoTriangle);
@@ -244,6 +246,8 @@ void markTexelRelations(const BakeAtlas& atlas, TexelSamples& s) {
       }
       ++k;
     }
+  // Nodes of five quarter turns (five_turn_nodes.h): their pads are set above, their texels located.
+  s.fiveTurn = findFiveTurnNodes(atlas, s, &s.fiveTurnSkipped, &s.fiveTurnUnlisted);
 }
 
 }  // namespace rectatlas::bake

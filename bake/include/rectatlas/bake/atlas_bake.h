@@ -146,7 +146,10 @@
 // Elsewhere (nodes of five or more corners, where equality would need differences of texels, not
 // copies; nodes on the mesh boundary or beside a visible cut) the corner squares get no copy and
 // dilation fills them (bake_image.h): lookups within half a level-j texel of such a node differ
-// between the sides. At l = 0 the node texels themselves are copies (every patch's texel at a
+// between the sides. Nodes of five quarter turns (one corner, two straight sides, three x1 cuts)
+// get a least-squares fit of their end units' pads and the corner square instead
+// (five_turn_nodes.h, applied after finishTexels by the analytic and AO bakes). At l = 0 the node
+// texels themselves are copies (every patch's texel at a
 // node is that node's 3D point) and nothing else is needed.
 //
 // Visible cuts (interior arcs whose constraint sizing dropped, §4.4, or that have none: arcs of
@@ -174,6 +177,7 @@ struct AtlasBakeReport {
   uint32_t snappedVertices = 0;    // vertices inside kept arcs given mirrored positions (below)
   uint32_t extendedEnds = 0;       // x1 arc ends at flat nodes whose relation continues (l >= 1)
   uint32_t valence3Nodes = 0;      // nodes of three corners whose corner squares copy one square
+  uint32_t fiveTurnNodes = 0;      // nodes of five quarter turns listed (BakeAtlas::fiveTurnSites)
   uint32_t nodeRelations = 0;      // flat nodes given a NodeRelation (l >= 1, "Padding at nodes")
   uint32_t nodeRelationsSkipped = 0;  // flat nodes left as copies: an arc at them is no x1 cut, a
                                       // patch meets them twice, or no integer field basis (counted)

@@ -15,7 +15,11 @@
 //                "copies": [[a,b],...], "midpoints": [[t,a,b],...],
 //                "pads": [[padA,inB,padB,inA],...]} ],   // x1 at mip_level >= 1 (texel_grid.h)
 //     "nodes": [ {"slots": s, "fields": f, "coefficients": [s x f ints], "summed": [s 0/1],
-//                 "texels": [[texel,base,from],...]} ] }   // optional; mip_level >= 1 (NodeRelation)
+//                 "texels": [[texel,base,from],...]} ],    // optional; mip_level >= 1 (NodeRelation)
+//     "five_turn_nodes": [ {"corner": patch, "cuts": [c0,c1,c2]} ] }   // optional, an addition:
+//        mip_level >= 1, the nodes of five quarter turns (FiveTurnSite: the corner's patch, its
+//        three x1 cuts ascending); written by bakeAtlasOf's atlases (empty list: none), absent
+//        from older files (BakeAtlas::fiveTurnListed false: found from the texels, five_turn_nodes.h)
 // A visible cut has no copies and no midpoints; "copies" / "midpoints" / "pads" may be left out
 // when empty (the writer leaves out "pads" then, so files without pads read as before).
 // The writer puts one patch and one cut per line.

@@ -87,7 +87,8 @@ class ScopedDilator {
 
 // Bakes a function of the surface point: fn(position, unit normal, out[channels]) at every kBaked
 // texel (in parallel; fn must be thread-safe) and at every pad's continued points, then
-// finishTexels with those. For smooth analytic signals (seam verification, DESIGN.md) and tests.
+// finishTexels with those, then the relation at nodes of five quarter turns (five_turn_nodes.h).
+// For smooth analytic signals (seam verification, DESIGN.md) and tests.
 using SurfaceFn = std::function<void(const glm::vec3& position, const glm::vec3& normal, float* out)>;
 Image bakeSurfaceFunction(const BakeAtlas& atlas, const TexelSamples& samples, uint32_t channels,
                           const SurfaceFn& fn);

@@ -1,8 +1,9 @@
 // Baked images to files through OpenImageIO (bake/): 8- or 16-bit PNG (the format chosen by the
 // file's extension must be PNG for integer formats), 32-bit float EXR on request. Integer codes are
 // round(clamp(value, 0, 1) x max) and then the x2 midpoint relation and the pad relation are
-// re-applied on the codes (enforceMidpointCodes, enforcePadCodes), so the stored texels themselves
-// satisfy the seam relations at every MIP level 0..l.
+// re-applied on the codes (enforceMidpointCodes, enforcePadCodes, enforceNodeCodes), so the stored
+// texels themselves satisfy the seam relations at every MIP level 0..l; at nodes of five quarter
+// turns the corner squares are re-fitted on the codes (enforceFiveTurnCodes, five_turn_nodes.h).
 #pragma once
 
 #include <cstdint>

@@ -100,6 +100,13 @@ struct Cut {
   std::vector<TexelPad> pads;                     // x1 at MIP level l >= 1 only (above)
 };
 
+// A node of five quarter turns (five_turn_nodes.h): one rectangle corner and two straight sides
+// around an interior vertex whose three arcs are x1 cuts, at l >= 1, as the layout gives it.
+struct FiveTurnSite {
+  uint32_t corner = 0;                // the patch with the corner
+  std::array<uint32_t, 3> cuts = {};  // its three x1 cuts (indices into cuts), ascending
+};
+
 struct BakeAtlas {
   uint32_t width = 0, height = 0;  // texels (MIP level 0)
   // The MIP level l the atlas was sized at (paper §5; atlas_bake.h): width and height are
@@ -117,6 +124,11 @@ struct BakeAtlas {
   std::vector<PatchRect> patches;
   std::vector<Cut> cuts;
   std::vector<NodeRelation> nodes = {};  // l >= 1 only (above)
+  // Nodes of five quarter turns (bakeAtlasOf; atlas.json "five_turn_nodes"). fiveTurnListed false:
+  // the atlas does not say (an older atlas.json, UVs from elsewhere) and findFiveTurnNodes finds
+  // them from the texels alone.
+  std::vector<FiveTurnSite> fiveTurnSites = {};
+  bool fiveTurnListed = false;
 
   uint32_t triangleCount() const { return static_cast<uint32_t>(triangles.size()); }
   uint32_t texelCount() const { return width * height; }
@@ -126,7 +138,8 @@ struct BakeAtlas {
   // rectangles inside the image, each triangle's UVs inside its patch rectangle (1e-3 texel slack),
   // cut texels inside their cut's patches, midpoints adjacent to both of their texels, pads only on
 // x1 cuts at l >= 1, in whole units of 4^(l-1), each pad's four texels in their patches, node
-  // relations only at l >= 1 with slots x fields coefficients in -4..4 and slots x 4^(l-1) texels.
+  // relations only at l >= 1 with slots x fields coefficients in -4..4 and slots x 4^(l-1) texels,
+  // five-turn sites only at l >= 1 (listed) with their corner a patch and three ascending x1 cuts.
   std::string validate() const;
 };
 
@@ -151,6 +164,8 @@ struct AtlasDescription {
   std::vector<Cut> cuts;            // built with makeX1Cut / makeX2Cut against the result
   uint32_t mipLevel = 0;            // copied to BakeAtlas::mipLevel
   std::vector<NodeRelation> nodes = {};  // copied to BakeAtlas::nodes
+  std::vector<FiveTurnSite> fiveTurnSites = {};  // copied to BakeAtlas::fiveTurnSites
+  bool fiveTurnListed = false;                   // and ::fiveTurnListed
 };
 
 // Builds a BakeAtlas from a mesh with OBJ texture coordinates (vt in [0, 1], v = 0 at the image's

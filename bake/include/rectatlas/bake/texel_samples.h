@@ -23,6 +23,18 @@ enum class TexelRole : uint8_t {
   kMidpoint,  // fine side of a x2 cut between two copies: the average of its two neighbours
 };
 
+// A node of five quarter turns (five_turn_nodes.h): the free texels of its relation and the
+// least-squares operators that give them from the image (texel values at `inputs`).
+struct FiveTurnRelation {
+  uint32_t vertex = 0;                // V (the seam check's welded vertex id)
+  int32_t cut = -1;                   // the cut S1/S2 (index into atlas.cuts)
+  std::vector<TexelPad> pads1, pads2; // end units at V of the cuts S1/C and S2/C, 4^(l-1) leaves each
+  std::vector<uint32_t> corner;       // C's corner square X, leaf by leaf
+  std::vector<uint32_t> inputs;       // the texels the operators read
+  std::vector<double> solve;          // 3 x 4^(l-1) rows (delta_1, delta_2, X) x inputs
+  std::vector<double> cornerOf;       // 4^(l-1) rows (X given every other texel) x inputs
+};
+
 struct TexelSamples {
   uint32_t width = 0, height = 0;
   std::vector<TexelRole> role;        // per texel
@@ -53,6 +65,11 @@ struct TexelSamples {
   std::vector<NodeRelation> nodes;
   std::vector<uint32_t> nodeTriangle;
   std::vector<glm::vec3> nodePosition, nodeNormal;
+  // Nodes of five quarter turns (five_turn_nodes.h, found by markTexelRelations at l >= 1) and the
+  // ones that have the shape but an end unit or the corner square was not found (left alone).
+  std::vector<FiveTurnRelation> fiveTurn;
+  uint32_t fiveTurnSkipped = 0;
+  uint32_t fiveTurnUnlisted = 0;  // found from the texels alone: the atlas lists none
 };
 
 // Locates every texel centre of every patch in the patch's triangles (in triangle order; a centre
