@@ -134,9 +134,9 @@ std::vector<uint32_t> placementOrder(const std::vector<RectSize>& rects) {
 
 namespace {
 
-// The default placement (variant 0), the fast path of the header comment.
-PackResult packDefault(const std::vector<RectSize>& rects, uint32_t width, uint32_t height,
-                       const PackOptions& options) {
+// An unpacked result for `rects` in width x height: sizes checked, rectTexels summed.
+// \throw InvalidInput when a side is above kMaxSide.
+PackResult emptyResult(const std::vector<RectSize>& rects, uint32_t width, uint32_t height) {
   PackResult R;
   R.width = width, R.height = height;
   R.placements.resize(rects.size());
@@ -147,6 +147,13 @@ PackResult packDefault(const std::vector<RectSize>& rects, uint32_t width, uint3
     RA_CHECK(r.w >= 1 && r.h >= 1);
     R.rectTexels += uint64_t(r.w) * r.h;
   }
+  return R;
+}
+
+// The default placement (variant 0), the fast path of the header comment.
+PackResult packDefault(const std::vector<RectSize>& rects, uint32_t width, uint32_t height,
+                       const PackOptions& options) {
+  PackResult R = emptyResult(rects, width, height);
   const std::vector<uint32_t> order = placementOrder(rects);
   const bool rotation = options.allowRotation;
   // Usefulness thresholds: a free rectangle that cannot hold the smallest of the rectangles still
@@ -262,17 +269,8 @@ std::vector<uint32_t> variantOrder(const std::vector<RectSize>& rects, uint32_t 
 PackResult packVariant(const std::vector<RectSize>& rects, uint32_t width, uint32_t height,
                        const PackOptions& options, uint32_t variant) {
   RA_CHECK(variant < kPackVariants);
-  PackResult R;
-  R.width = width, R.height = height;
+  PackResult R = emptyResult(rects, width, height);
   R.variant = variant;
-  R.placements.resize(rects.size());
-  if (width > kMaxSide || height > kMaxSide)
-    throw InvalidInput("packing: atlas " + std::to_string(width) + " x " + std::to_string(height) +
-                       " has a side above " + std::to_string(kMaxSide) + " texels");
-  for (const RectSize& r : rects) {
-    RA_CHECK(r.w >= 1 && r.h >= 1);
-    R.rectTexels += uint64_t(r.w) * r.h;
-  }
   const uint32_t rule = variant % 5;
   std::vector<Free> free, next, placed;
   if (width > 0 && height > 0) free.push_back({0, 0, width, height});
